@@ -1,0 +1,54 @@
+// setup-planner: the command-line client. `setup-planner help` lists the subcommands.
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "client/command.h"
+
+namespace {
+
+struct Subcommand {
+  const char* name;
+  const char* usage;
+  std::function<int(const sp::cli::CommandArgs&)> run;
+};
+
+const std::vector<Subcommand>& Subcommands() {
+  static const std::vector<Subcommand> kCommands = {
+      {"mesh-info", "mesh-info FILE [--weld-tolerance T] [--json]   validation report of a mesh",
+       sp::cli::RunMeshInfo},
+      {"generate",
+       "generate PART OUT_FILE [--resolution N] [--slot-width W]   write a parametric test part",
+       sp::cli::RunGenerate},
+  };
+  return kCommands;
+}
+
+void PrintUsage(std::FILE* out) {
+  std::fprintf(out, "usage: setup-planner COMMAND [ARGS]\n\ncommands:\n");
+  for (const auto& c : Subcommands()) std::fprintf(out, "  %s\n", c.usage);
+  std::fprintf(out, "\nExit codes: 0 success, 2 bad input or usage, 1 other failure.\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "help" || name == "--help" || name == "-h") {
+    PrintUsage(stdout);
+    return 0;
+  }
+  const sp::cli::CommandArgs args(argv + 2, argv + argc);
+  for (const auto& c : Subcommands()) {
+    if (name == c.name) return c.run(args);
+  }
+  std::fprintf(stderr, "setup-planner: unknown command '%s'\n\n", name.c_str());
+  PrintUsage(stderr);
+  return 2;
+}

@@ -1,0 +1,39 @@
+# Project-wide helpers: warnings and sanitizers are applied per target, never globally.
+
+add_library(sp_options INTERFACE)
+target_compile_options(sp_options INTERFACE -Wall -Wextra)
+if(SP_WARNINGS_AS_ERRORS)
+  target_compile_options(sp_options INTERFACE -Werror)
+endif()
+
+add_library(sp_sanitizers INTERFACE)
+if(SP_SANITIZE)
+  target_compile_options(sp_sanitizers INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(sp_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+if(SP_TSAN)
+  target_compile_options(sp_sanitizers INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(sp_sanitizers INTERFACE -fsanitize=thread)
+endif()
+
+# sp_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+# A static library core_<NAME> for one module of core/.
+function(sp_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(core_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(core_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(core_${name} PUBLIC ${ARG_PUBLIC_DEPS} sp_sanitizers
+                        PRIVATE ${ARG_PRIVATE_DEPS} sp_options)
+endfunction()
+
+# sp_test(NAME SOURCES ... DEPS ...): one GoogleTest binary, registered with CTest.
+function(sp_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main
+                        sp_options sp_sanitizers)
+  target_compile_definitions(${name} PRIVATE
+    SP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SP_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,141 @@
+#include "core/mesh/build_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+#include "absl/strings/str_cat.h"
+
+namespace sp {
+namespace {
+
+struct BitKey {
+  uint64_t x, y, z;
+  bool operator==(const BitKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct BitKeyHash {
+  size_t operator()(const BitKey& k) const {
+    uint64_t h = k.x * 0x9E3779B97F4A7C15ull;
+    h ^= k.y + 0x7F4A7C159E3779B9ull + (h << 6) + (h >> 2);
+    h ^= k.z + 0x94D049BB133111EBull + (h << 6) + (h >> 2);
+    return static_cast<size_t>(h);
+  }
+};
+
+uint64_t Bits(double v) {
+  if (v == 0.0) v = 0.0;  // -0 and +0 are the same position
+  uint64_t b;
+  std::memcpy(&b, &v, sizeof(b));
+  return b;
+}
+
+// Representative point index for every input point, bit-exact.
+std::vector<int32_t> WeldExact(const std::vector<Vec3>& points) {
+  std::unordered_map<BitKey, int32_t, BitKeyHash> first;
+  first.reserve(points.size());
+  std::vector<int32_t> rep(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3& p = points[i];
+    rep[i] = first.emplace(BitKey{Bits(p.x), Bits(p.y), Bits(p.z)}, static_cast<int32_t>(i))
+                 .first->second;
+  }
+  return rep;
+}
+
+struct CellKey {
+  int64_t x, y, z;
+  bool operator==(const CellKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct CellKeyHash {
+  size_t operator()(const CellKey& k) const {
+    return BitKeyHash()(BitKey{static_cast<uint64_t>(k.x), static_cast<uint64_t>(k.y),
+                               static_cast<uint64_t>(k.z)});
+  }
+};
+
+// Greedy in input order: a point joins the earliest representative within `tol`, else becomes one.
+std::vector<int32_t> WeldWithin(const std::vector<Vec3>& points, const Vec3& origin, double tol) {
+  std::unordered_map<CellKey, std::vector<int32_t>, CellKeyHash> grid;
+  std::vector<int32_t> rep(points.size());
+  const double tol2 = tol * tol;
+  auto cell_of = [&](const Vec3& p) {
+    return CellKey{static_cast<int64_t>(std::floor((p.x - origin.x) / tol)),
+                   static_cast<int64_t>(std::floor((p.y - origin.y) / tol)),
+                   static_cast<int64_t>(std::floor((p.z - origin.z) / tol))};
+  };
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Vec3& p = points[i];
+    const CellKey c = cell_of(p);
+    int32_t best = -1;
+    for (int64_t dx = -1; dx <= 1; ++dx) {
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        for (int64_t dz = -1; dz <= 1; ++dz) {
+          auto it = grid.find({c.x + dx, c.y + dy, c.z + dz});
+          if (it == grid.end()) continue;
+          for (int32_t r : it->second) {
+            if (SquaredNorm(points[r] - p) <= tol2 && (best < 0 || r < best)) best = r;
+          }
+        }
+      }
+    }
+    if (best < 0) {
+      best = static_cast<int32_t>(i);
+      grid[c].push_back(best);
+    }
+    rep[i] = best;
+  }
+  return rep;
+}
+
+}  // namespace
+
+absl::StatusOr<BuiltMesh> BuildTriangleMesh(const PolygonSoup& soup, const WeldOptions& options,
+                                            const std::string& source_name) {
+  if (soup.polygon_count() == 0) {
+    return absl::InvalidArgumentError(absl::StrCat(source_name, ": the mesh contains no faces"));
+  }
+  if (!(options.relative_tolerance >= 0.0) || !std::isfinite(options.relative_tolerance)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("weld tolerance ", options.relative_tolerance, " must be a finite number >= 0"));
+  }
+  Vec3 lo = soup.points.empty() ? Vec3{} : soup.points[0];
+  Vec3 hi = lo;
+  for (const Vec3& p : soup.points) {
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], p[c]);
+      hi[c] = std::max(hi[c], p[c]);
+    }
+  }
+  const double tol = options.relative_tolerance * Norm(hi - lo);
+  const std::vector<int32_t> rep =
+      tol > 0.0 ? WeldWithin(soup.points, lo, tol) : WeldExact(soup.points);
+
+  BuiltMesh out;
+  out.input_points = static_cast<int64_t>(soup.points.size());
+  out.polygons = soup.polygon_count();
+  std::vector<int32_t> new_index(soup.points.size(), -1);
+  auto vertex_of = [&](int32_t point) {
+    const int32_t r = rep[point];
+    if (new_index[r] < 0) {
+      new_index[r] = static_cast<int32_t>(out.mesh.vertices.size());
+      out.mesh.vertices.push_back(soup.points[r]);
+    }
+    return new_index[r];
+  };
+  for (int64_t k = 0; k < soup.polygon_count(); ++k) {
+    const int64_t begin = soup.polygon_offsets[k];
+    const int64_t end = soup.polygon_offsets[k + 1];
+    const int32_t v0 = vertex_of(soup.polygon_indices[begin]);
+    int32_t prev = vertex_of(soup.polygon_indices[begin + 1]);
+    for (int64_t j = begin + 2; j < end; ++j) {
+      const int32_t cur = vertex_of(soup.polygon_indices[j]);
+      out.mesh.faces.push_back({v0, prev, cur});
+      out.face_polygon.push_back(k);
+      prev = cur;
+    }
+  }
+  return out;
+}
+
+}  // namespace sp

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The single list of system dependencies (Debian 12 packages). Used by scripts/demo.sh,
+# scripts/test.sh, CI and docker/Dockerfile. Idempotent: a fast no-op when everything is present.
+#   scripts/install-deps.sh            build + test dependencies
+#   scripts/install-deps.sh --runtime  only the shared libraries the binaries need at run time
+set -euo pipefail
+
+build_packages=(
+  build-essential cmake pkg-config git
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libembree-dev libtbb-dev
+  libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
+  libabsl-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  nlohmann-json3-dev libpng-dev zlib1g-dev
+  python3 python3-grpcio python3-protobuf
+  clang libclang-rt-14-dev
+)
+runtime_packages=(
+  libembree3-3 libtbb12 libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623
+  libgmp10 libmpfr6 libpng16-16 zlib1g ca-certificates
+)
+
+packages=("${build_packages[@]}")
+if [[ "${1:-}" == "--runtime" ]]; then
+  packages=("${runtime_packages[@]}")
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  exit 0
+fi
+
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then
+  sudo="sudo"
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
