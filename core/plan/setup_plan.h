@@ -1,0 +1,96 @@
+// Value types of the plan stage: what a caller asks for (PlanOptions) and what it gets back
+// (SetupPlan). The pipeline in plan_setups.h fills them; the CLI and the server only convert them.
+// Lengths are in the mesh's units, angles in radians.
+#ifndef SETUP_PLANNER_CORE_PLAN_SETUP_PLAN_H_
+#define SETUP_PLANNER_CORE_PLAN_SETUP_PLAN_H_
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/vec3.h"
+
+namespace sp {
+
+struct ToolSpec {
+  double radius = 0.0;         // ball-end radius r >= 0 (0 = line of sight)
+  double length = 0.0;         // cutting length L from the ball centre; 0 = infinitely long
+  double holder_radius = 0.0;  // holder radius beyond L; 0 = no holder (only with length > 0)
+};
+
+enum class ClusterMethod { kKMeans, kGeodesicGrid };
+enum class MhpAlgorithm { kSweep, kBruteForce };
+
+struct PlanOptions {
+  ToolSpec tool;
+  int setups = 2;                 // K >= 1 setup directions
+  int clusters = 0;               // m normal clusters; 0 = the measured default
+  ClusterMethod cluster_method = ClusterMethod::kKMeans;
+  int directions = 0;             // D sampled directions per visibility map; 0 = default
+  int samples = 0;                // W surface samples; 0 = one per face at its centroid
+  uint64_t seed = 1;              // seeds every random choice; same seed, same answer
+  double stepover = 0.0;          // > 0: report scallop heights for this stepover
+  bool refine = true;             // locally refine directions to raise served quality Q
+  MhpAlgorithm algorithm = MhpAlgorithm::kSweep;
+};
+
+struct Patch {
+  int64_t face_count = 0;
+  double area = 0.0;
+  std::vector<int32_t> faces;  // edge-connected faces of one setup, ascending
+};
+
+struct Setup {
+  Vec3 direction;                        // unit tool axis, part -> spindle
+  std::array<double, 9> rotation{};      // row-major R with R * direction = +Z
+  std::array<double, 4> quaternion{};    // (w, x, y, z) of the same rotation
+  int64_t face_count = 0;
+  double area = 0.0;
+  double mean_angle = 0.0;               // area-weighted angle between face normals and direction
+  double max_angle = 0.0;
+  double max_scallop_height = 0.0;       // with stepover > 0
+  std::vector<Patch> patches;            // largest first
+};
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0.0;
+};
+
+struct PlanStats {
+  int64_t faces = 0;
+  int64_t valid_faces = 0;
+  int64_t samples = 0;
+  int64_t clusters = 0;
+  int64_t directions = 0;
+  int64_t rays = 0;
+  std::vector<StageTiming> timings;
+};
+
+inline constexpr int32_t kUnassignedFace = -1;
+inline constexpr int32_t kInvalidFace = -2;
+
+struct SetupPlan {
+  std::vector<Setup> setups;
+  // #F: setup index per input face, kUnassignedFace, or kInvalidFace (degenerate/duplicate).
+  std::vector<int32_t> face_setup;
+  // #F with stepover > 0, else empty: scallop height of each assigned face (0 otherwise).
+  std::vector<double> face_scallop_height;
+  double objective = 0.0;         // E of the paper for the clusters and directions chosen
+  double served_quality = 0.0;    // Q = sum over faces of area * max_{setups reaching it} N.n
+  double total_area = 0.0;
+  double assigned_area = 0.0;
+  double coverage = 0.0;          // assigned_area / total_area
+  double unreachable_area = 0.0;  // area of faces no direction can reach with this tool
+  std::vector<int32_t> unreachable_faces;
+  // The MHP answer before local refinement (equal to `setups` directions when refine is off).
+  std::vector<Vec3> unrefined_directions;
+  double unrefined_served_quality = 0.0;
+  double unrefined_coverage = 0.0;
+  PlanStats stats;
+};
+
+}  // namespace sp
+
+#endif  // SETUP_PLANNER_CORE_PLAN_SETUP_PLAN_H_
