@@ -2,6 +2,14 @@
 
 add_library(sp_options INTERFACE)
 target_compile_options(sp_options INTERFACE -Wall -Wextra)
+# GCC 12.2 (Debian 12) SLP-vectorises `v = {float(v.x), float(v.y), float(v.z)}` over a vector of
+# double triples into code that drops the double->float->double rounding of x and y (measured at
+# -O2; -O1 or -fno-tree-slp-vectorize give the right answer). Float rounding is how we reproduce
+# what Embree and binary STL see, so this pass stays off for project code.
+# tests/common/compiler_regression_test.cc guards it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(sp_options INTERFACE -fno-tree-slp-vectorize)
+endif()
 if(SP_WARNINGS_AS_ERRORS)
   target_compile_options(sp_options INTERFACE -Werror)
 endif()

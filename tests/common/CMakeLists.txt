@@ -1,0 +1,3 @@
+sp_test(common_test
+  SOURCES compiler_regression_test.cc stop_token_test.cc
+  DEPS core_common)
