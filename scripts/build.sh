@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Configures and builds into BUILD_DIR (default build/). Shared by demo.sh, test.sh, CI and Docker.
+#   SP_SANITIZE=1  AddressSanitizer + UBSan build in build-asan/ (RelWithDebInfo)
+#   SP_TSAN=1      ThreadSanitizer build in build-tsan/
+#   SP_BUILD_DIR   override the build folder
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+build_type=Release
+flags=()
+dir=build
+if [[ "${SP_SANITIZE:-0}" == "1" ]]; then
+  build_type=RelWithDebInfo
+  flags+=(-DSP_SANITIZE=ON)
+  dir=build-asan
+elif [[ "${SP_TSAN:-0}" == "1" ]]; then
+  build_type=RelWithDebInfo
+  flags+=(-DSP_TSAN=ON)
+  dir=build-tsan
+fi
+dir=${SP_BUILD_DIR:-$dir}
+
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE="$build_type" "${flags[@]}" "$@" >&2
+cmake --build "$dir" -j"${SP_JOBS:-2}" >&2
+echo "$dir"
