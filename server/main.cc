@@ -1,56 +1,84 @@
-// setup-planner-server: the gRPC service. Serves grpc.health.v1.Health, server reflection and
-// setupplanner.v1.SetupPlanner.
+// setup-planner-server: serves setupplanner.v1.SetupPlanner, grpc.health.v1.Health and server
+// reflection (docs/DEPLOY.md). SIGTERM or SIGINT shuts down gracefully: health turns NOT_SERVING,
+// new calls are refused, running plans get --shutdown-grace-seconds to finish and are then
+// cancelled.
+#include <pthread.h>
+
+#include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <memory>
 #include <string>
-#include <thread>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
-#include "grpcpp/ext/proto_server_reflection_plugin.h"
-#include "grpcpp/grpcpp.h"
-#include "grpcpp/health_check_service_interface.h"
-#include "setupplanner/v1/setup_planner.grpc.pb.h"
+#include "server/production_backend.h"
+#include "server/server_runner.h"
+#include "server/worker_pool.h"
 
-ABSL_FLAG(std::string, listen, "0.0.0.0:50051", "address:port to listen on");
-
-namespace {
-
-class SetupPlannerService final : public setupplanner::v1::SetupPlanner::Service {
-  grpc::Status GetServerInfo(grpc::ServerContext*, const setupplanner::v1::GetServerInfoRequest*,
-                             setupplanner::v1::GetServerInfoResponse* response) override {
-    response->set_version("0.1.0");
-    return grpc::Status::OK;
-  }
-};
-
-volatile std::sig_atomic_t g_stop = 0;
-void OnSignal(int) { g_stop = 1; }
-
-}  // namespace
+ABSL_FLAG(std::string, listen, "0.0.0.0:50051", "host:port to listen on (port 0 picks a free one)");
+ABSL_FLAG(int, max_message_mb, 512,
+          "largest request or response in MiB (a million-face mesh as arrays is about 40 MiB)");
+ABSL_FLAG(int, max_concurrent, 8,
+          "plans (and MHP solves) admitted at once, running or waiting for a worker; one more "
+          "gets RESOURCE_EXHAUSTED");
+ABSL_FLAG(int64_t, max_faces, 5'000'000, "largest mesh accepted, in faces (0 = no limit)");
+ABSL_FLAG(int, workers, 0, "worker threads for the computations (0 = one per hardware thread)");
+ABSL_FLAG(double, shutdown_grace_seconds, 10.0,
+          "on SIGTERM/SIGINT, time running calls get to finish before they are cancelled");
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("setup-planner-server [--listen ADDR]");
+  absl::SetProgramUsageMessage(
+      "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-concurrent N] "
+      "[--max-faces N] [--workers N] [--shutdown-grace-seconds S]");
   absl::ParseCommandLine(argc, argv);
-  grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  SetupPlannerService service;
-  grpc::ServerBuilder builder;
-  int port = 0;
-  builder.AddListeningPort(absl::GetFlag(FLAGS_listen), grpc::InsecureServerCredentials(), &port);
-  builder.RegisterService(&service);
-  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-  if (!server || port == 0) {
-    std::fprintf(stderr, "setup-planner-server: cannot listen on %s\n",
-                 absl::GetFlag(FLAGS_listen).c_str());
-    return 1;
+
+  // Block the signals in every thread (gRPC's and the workers inherit this mask) and take them
+  // synchronously below, so no handler runs in the middle of gRPC code.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  sp::server::ServerConfig config;
+  config.listen = absl::GetFlag(FLAGS_listen);
+  config.max_message_bytes = int64_t{absl::GetFlag(FLAGS_max_message_mb)} << 20;
+  config.service.max_concurrent = absl::GetFlag(FLAGS_max_concurrent);
+  config.service.max_faces = absl::GetFlag(FLAGS_max_faces);
+  config.service.worker_threads = absl::GetFlag(FLAGS_workers);
+  const double grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
+  if (absl::GetFlag(FLAGS_max_message_mb) < 1 || absl::GetFlag(FLAGS_max_message_mb) > 2047) {
+    std::fprintf(stderr, "setup-planner-server: --max-message-mb must be in 1 .. 2047\n");
+    return 2;
   }
-  std::fprintf(stderr, "setup-planner-server: listening on port %d\n", port);
-  std::signal(SIGTERM, OnSignal);
-  std::signal(SIGINT, OnSignal);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  server->Shutdown();
+  if (config.service.worker_threads < 0 || !(grace_seconds >= 0.0)) {
+    std::fprintf(stderr,
+                 "setup-planner-server: --workers and --shutdown-grace-seconds must be >= 0\n");
+    return 2;
+  }
+
+  auto server = sp::server::RunningServer::Start(config, sp::server::ProductionBackend());
+  if (!server.ok()) {
+    std::fprintf(stderr, "setup-planner-server: %s\n",
+                 std::string(server.status().message()).c_str());
+    return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+  }
+  const int workers = config.service.worker_threads > 0 ? config.service.worker_threads
+                                                        : sp::server::WorkerPool::DefaultSize();
+  // Tests and scripts read the port from this line.
+  std::fprintf(stderr,
+               "setup-planner-server: listening on port %d (max message %d MiB, max concurrent "
+               "%d, max faces %lld, %d workers)\n",
+               (*server)->port(), absl::GetFlag(FLAGS_max_message_mb),
+               config.service.max_concurrent, static_cast<long long>(config.service.max_faces),
+               workers);
+
+  int signal_number = 0;
+  sigwait(&signals, &signal_number);
+  std::fprintf(stderr, "setup-planner-server: %s received, shutting down\n",
+               signal_number == SIGTERM ? "SIGTERM" : "SIGINT");
+  (*server)->Shutdown(std::chrono::milliseconds(static_cast<int64_t>(grace_seconds * 1000.0)));
+  std::fprintf(stderr, "setup-planner-server: stopped\n");
   return 0;
 }

@@ -1,0 +1,303 @@
+#include "server/plan_convert.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
+
+namespace sp::server {
+namespace {
+
+void Vec3ToProto(const Vec3& v, v1::Vec3* out) {
+  out->set_x(v.x);
+  out->set_y(v.y);
+  out->set_z(v.z);
+}
+
+Vec3 Vec3FromProto(const v1::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+template <typename T, typename Repeated>
+std::vector<T> ToVector(const Repeated& values) {
+  return std::vector<T>(values.begin(), values.end());
+}
+
+template <size_t N, typename Repeated>
+absl::Status ToArray(const Repeated& values, const std::string& field, std::array<double, N>* out) {
+  if (values.size() != static_cast<int>(N)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, " has ", values.size(), " values, expected ", N));
+  }
+  for (size_t i = 0; i < N; ++i) (*out)[i] = values[static_cast<int>(i)];
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+v1::MeshFormat MeshFormatToProto(MeshFormat format) {
+  switch (format) {
+    case MeshFormat::kStl:
+      return v1::MESH_FORMAT_STL;
+    case MeshFormat::kObj:
+      return v1::MESH_FORMAT_OBJ;
+    case MeshFormat::kPly:
+      return v1::MESH_FORMAT_PLY;
+    case MeshFormat::kOff:
+      return v1::MESH_FORMAT_OFF;
+  }
+  return v1::MESH_FORMAT_UNSPECIFIED;
+}
+
+absl::StatusOr<MeshFormat> MeshFormatFromProto(int format, const char* field) {
+  switch (format) {
+    case v1::MESH_FORMAT_STL:
+      return MeshFormat::kStl;
+    case v1::MESH_FORMAT_OBJ:
+      return MeshFormat::kObj;
+    case v1::MESH_FORMAT_PLY:
+      return MeshFormat::kPly;
+    case v1::MESH_FORMAT_OFF:
+      return MeshFormat::kOff;
+    case v1::MESH_FORMAT_UNSPECIFIED:
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": the file format is not set (STL, OBJ, PLY or OFF)"));
+    default:
+      return absl::InvalidArgumentError(absl::StrCat(field, ": unknown file format ", format));
+  }
+}
+
+void LoadOptionsToProto(const LoadOptions& options, v1::LoadOptions* out) {
+  out->set_weld_relative_tolerance(options.weld.relative_tolerance);
+  out->set_skip_orientation_repair(!options.orient.repair);
+}
+
+absl::StatusOr<LoadOptions> LoadOptionsFromProto(const v1::LoadOptions& options) {
+  const double tolerance = options.weld_relative_tolerance();
+  if (!std::isfinite(tolerance) || tolerance < 0.0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "load.weld_relative_tolerance: ", tolerance, " is not a finite value >= 0"));
+  }
+  LoadOptions out;
+  out.weld.relative_tolerance = tolerance;
+  out.orient.repair = !options.skip_orientation_repair();
+  return out;
+}
+
+int64_t RequestFaceCount(const v1::Mesh& mesh) {
+  if (mesh.has_arrays()) return mesh.arrays().indices_size() / 3;
+  return -1;
+}
+
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load,
+                                           int64_t max_faces) {
+  LoadOptions options = load;
+  auto too_many = [max_faces](int64_t faces) {
+    return absl::InvalidArgumentError(absl::StrCat("mesh: ", faces,
+                                                   " faces exceed this server's limit of ",
+                                                   max_faces, " (--max-faces)"));
+  };
+  switch (mesh.source_case()) {
+    case v1::Mesh::kArrays: {
+      const v1::MeshArrays& arrays = mesh.arrays();
+      const int64_t faces = arrays.indices_size() / 3;
+      if (max_faces > 0 && faces > max_faces) return too_many(faces);
+      if (arrays.indices_size() == 0) {
+        return absl::InvalidArgumentError("mesh.arrays.indices: the mesh has no triangle");
+      }
+      // The core loader takes std::vector; the copy is small next to the welding it does.
+      return LoadMeshArrays(ToVector<double>(arrays.coordinates()),
+                            ToVector<int64_t>(arrays.indices()), "mesh.arrays", options);
+    }
+    case v1::Mesh::kFile: {
+      const v1::MeshFile& file = mesh.file();
+      SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromProto(file.format(), "mesh.file.format"));
+      if (file.data().empty()) {
+        return absl::InvalidArgumentError("mesh.file.data: the file is empty");
+      }
+      // A triangle costs at most three points (STL) and one polygon, so this bounds the reader
+      // before it allocates for a hostile header.
+      if (max_faces > 0) options.limits.max_elements = 3 * max_faces;
+      const std::string name =
+          file.name().empty() ? std::string("mesh.file") : absl::StrCat("mesh.file ", file.name());
+      SP_ASSIGN_OR_RETURN(LoadedMesh loaded, LoadMeshBytes(file.data(), format, name, options));
+      const int64_t faces = static_cast<int64_t>(loaded.mesh.faces.size());
+      if (max_faces > 0 && faces > max_faces) return too_many(faces);
+      return loaded;
+    }
+    case v1::Mesh::SOURCE_NOT_SET:
+      break;
+  }
+  return absl::InvalidArgumentError("mesh: neither arrays nor file is set");
+}
+
+void PlanOptionsToProto(const PlanOptions& options, v1::Tool* tool, v1::PlanOptions* out) {
+  tool->set_radius(options.tool.radius);
+  tool->set_length(options.tool.length);
+  tool->set_holder_radius(options.tool.holder_radius);
+  out->set_setups(options.setups);
+  out->set_clusters(options.clusters);
+  out->set_cluster_method(options.cluster_method == ClusterMethod::kGeodesicGrid
+                              ? v1::CLUSTER_METHOD_GEODESIC_GRID
+                              : v1::CLUSTER_METHOD_K_MEANS);
+  out->set_directions(options.directions);
+  out->set_samples(options.samples);
+  out->set_seed(options.seed);
+  out->set_stepover(options.stepover);
+  out->set_refine(options.refine);
+  out->set_algorithm(options.algorithm == MhpAlgorithm::kBruteForce ? v1::MHP_ALGORITHM_BRUTE_FORCE
+                                                                     : v1::MHP_ALGORITHM_SWEEP);
+}
+
+absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool,
+                                                 const v1::PlanOptions& options) {
+  PlanOptions out;
+  out.tool.radius = tool.radius();
+  out.tool.length = tool.length();
+  out.tool.holder_radius = tool.holder_radius();
+  if (options.setups() != 0) out.setups = options.setups();
+  out.clusters = options.clusters();
+  switch (options.cluster_method()) {
+    case v1::CLUSTER_METHOD_UNSPECIFIED:
+    case v1::CLUSTER_METHOD_K_MEANS:
+      out.cluster_method = ClusterMethod::kKMeans;
+      break;
+    case v1::CLUSTER_METHOD_GEODESIC_GRID:
+      out.cluster_method = ClusterMethod::kGeodesicGrid;
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("options.cluster_method: unknown value ", options.cluster_method()));
+  }
+  out.directions = options.directions();
+  out.samples = options.samples();
+  if (options.has_seed()) out.seed = options.seed();
+  out.stepover = options.stepover();
+  if (options.has_refine()) out.refine = options.refine();
+  switch (options.algorithm()) {
+    case v1::MHP_ALGORITHM_UNSPECIFIED:
+    case v1::MHP_ALGORITHM_SWEEP:
+      out.algorithm = MhpAlgorithm::kSweep;
+      break;
+    case v1::MHP_ALGORITHM_BRUTE_FORCE:
+      out.algorithm = MhpAlgorithm::kBruteForce;
+      break;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("options.algorithm: unknown value ", options.algorithm()));
+  }
+  return out;
+}
+
+void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out) {
+  for (const Setup& s : plan.setups) {
+    v1::Setup* p = out->add_setups();
+    Vec3ToProto(s.direction, p->mutable_direction());
+    for (double v : s.rotation) p->add_rotation(v);
+    for (double v : s.quaternion) p->add_quaternion(v);
+    p->set_face_count(s.face_count);
+    p->set_area(s.area);
+    p->set_mean_angle(s.mean_angle);
+    p->set_max_angle(s.max_angle);
+    p->set_max_scallop_height(s.max_scallop_height);
+    for (const Patch& patch : s.patches) {
+      v1::Patch* q = p->add_patches();
+      q->set_face_count(patch.face_count);
+      q->set_area(patch.area);
+      q->mutable_faces()->Add(patch.faces.begin(), patch.faces.end());
+    }
+  }
+  out->mutable_face_setup()->Add(plan.face_setup.begin(), plan.face_setup.end());
+  out->mutable_face_scallop_height()->Add(plan.face_scallop_height.begin(),
+                                          plan.face_scallop_height.end());
+  out->set_objective(plan.objective);
+  out->set_served_quality(plan.served_quality);
+  out->set_total_area(plan.total_area);
+  out->set_assigned_area(plan.assigned_area);
+  out->set_coverage(plan.coverage);
+  out->set_unreachable_area(plan.unreachable_area);
+  out->mutable_unreachable_faces()->Add(plan.unreachable_faces.begin(),
+                                        plan.unreachable_faces.end());
+  for (const Vec3& d : plan.unrefined_directions) Vec3ToProto(d, out->add_unrefined_directions());
+  out->set_unrefined_served_quality(plan.unrefined_served_quality);
+  out->set_unrefined_coverage(plan.unrefined_coverage);
+  v1::PlanStats* stats = out->mutable_stats();
+  stats->set_faces(plan.stats.faces);
+  stats->set_valid_faces(plan.stats.valid_faces);
+  stats->set_samples(plan.stats.samples);
+  stats->set_clusters(plan.stats.clusters);
+  stats->set_directions(plan.stats.directions);
+  stats->set_rays(plan.stats.rays);
+  for (const StageTiming& t : plan.stats.timings) {
+    v1::StageTiming* q = stats->add_timings();
+    q->set_stage(t.stage);
+    q->set_seconds(t.seconds);
+  }
+}
+
+absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan) {
+  SetupPlan out;
+  out.setups.reserve(plan.setups_size());
+  for (int i = 0; i < plan.setups_size(); ++i) {
+    const v1::Setup& p = plan.setups(i);
+    const std::string field = absl::StrCat("plan.setups[", i, "]");
+    Setup s;
+    s.direction = Vec3FromProto(p.direction());
+    SP_RETURN_IF_ERROR(ToArray(p.rotation(), field + ".rotation", &s.rotation));
+    SP_RETURN_IF_ERROR(ToArray(p.quaternion(), field + ".quaternion", &s.quaternion));
+    s.face_count = p.face_count();
+    s.area = p.area();
+    s.mean_angle = p.mean_angle();
+    s.max_angle = p.max_angle();
+    s.max_scallop_height = p.max_scallop_height();
+    for (const v1::Patch& q : p.patches()) {
+      Patch patch;
+      patch.face_count = q.face_count();
+      patch.area = q.area();
+      patch.faces = ToVector<int32_t>(q.faces());
+      s.patches.push_back(std::move(patch));
+    }
+    out.setups.push_back(std::move(s));
+  }
+  out.face_setup = ToVector<int32_t>(plan.face_setup());
+  out.face_scallop_height = ToVector<double>(plan.face_scallop_height());
+  out.objective = plan.objective();
+  out.served_quality = plan.served_quality();
+  out.total_area = plan.total_area();
+  out.assigned_area = plan.assigned_area();
+  out.coverage = plan.coverage();
+  out.unreachable_area = plan.unreachable_area();
+  out.unreachable_faces = ToVector<int32_t>(plan.unreachable_faces());
+  for (const v1::Vec3& d : plan.unrefined_directions()) {
+    out.unrefined_directions.push_back(Vec3FromProto(d));
+  }
+  out.unrefined_served_quality = plan.unrefined_served_quality();
+  out.unrefined_coverage = plan.unrefined_coverage();
+  const v1::PlanStats& stats = plan.stats();
+  out.stats.faces = stats.faces();
+  out.stats.valid_faces = stats.valid_faces();
+  out.stats.samples = stats.samples();
+  out.stats.clusters = stats.clusters();
+  out.stats.directions = stats.directions();
+  out.stats.rays = stats.rays();
+  for (const v1::StageTiming& t : stats.timings()) {
+    out.stats.timings.push_back({t.stage(), t.seconds()});
+  }
+  return out;
+}
+
+void MeshSummaryToProto(const LoadedMesh& mesh, v1::MeshSummary* out) {
+  const MeshReport& r = mesh.report;
+  out->set_vertices(r.vertex_count);
+  out->set_faces(r.face_count);
+  out->set_input_points(mesh.input_points);
+  out->set_input_polygons(mesh.polygons);
+  out->set_surface_area(r.surface_area);
+  out->set_closed(r.closed);
+  out->set_degenerate_faces(static_cast<int64_t>(r.degenerate_faces.size()));
+  out->set_duplicate_faces(static_cast<int64_t>(r.duplicate_faces.size()));
+  out->set_faces_reoriented(r.faces_reoriented);
+  out->set_flipped_outward(r.flipped_outward);
+}
+
+}  // namespace sp::server

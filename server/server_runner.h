@@ -1,0 +1,57 @@
+// Builds and runs the gRPC server around a PlannerService: listening address, message-size
+// limits, the standard grpc.health.v1.Health service, server reflection (v1alpha in gRPC 1.51)
+// and graceful shutdown. Used by setup-planner-server (server/main.cc) and, on a loopback port, by
+// the tests.
+#ifndef SETUP_PLANNER_SERVER_SERVER_RUNNER_H_
+#define SETUP_PLANNER_SERVER_SERVER_RUNNER_H_
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "grpcpp/server.h"
+#include "server/planner_service.h"
+
+namespace sp::server {
+
+inline constexpr char kServiceName[] = "setupplanner.v1.SetupPlanner";
+
+struct ServerConfig {
+  // host:port; port 0 picks a free one (RunningServer::port() tells which).
+  std::string listen = "0.0.0.0:50051";
+  // Largest request and response, in bytes. gRPC's own default is 4 MiB, too small for meshes.
+  int64_t max_message_bytes = int64_t{512} << 20;
+  ServiceOptions service;
+};
+
+class RunningServer {
+ public:
+  // InvalidArgument naming the field for a bad config; Unavailable when the address cannot be
+  // bound.
+  static absl::StatusOr<std::unique_ptr<RunningServer>> Start(const ServerConfig& config,
+                                                               PlannerBackend backend);
+  // Shuts down (grace 0) if still running.
+  ~RunningServer();
+
+  int port() const { return port_; }
+  PlannerService& service() { return *service_; }
+
+  // Health goes NOT_SERVING, new calls are refused, calls still running after `grace` are
+  // cancelled (their stop tokens trip), and this returns once every call has finished.
+  void Shutdown(std::chrono::milliseconds grace);
+
+ private:
+  RunningServer() = default;
+
+  // Declared before server_ so that the server is destroyed first.
+  std::unique_ptr<PlannerService> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool shut_down_ = false;
+};
+
+}  // namespace sp::server
+
+#endif  // SETUP_PLANNER_SERVER_SERVER_RUNNER_H_

@@ -1,0 +1,20 @@
+// absl::Status <-> grpc::Status at the edges of the service: the server turns every core status
+// into a gRPC status in ToGrpcStatus (one place, so codes and messages cannot drift between RPCs),
+// and the client turns the call's status back with FromGrpcStatus. Both libraries use the
+// canonical code numbering (google.rpc.Code), which is why a cast is enough; gRPC 1.51 ships no
+// such conversion itself (see /usr/include/grpcpp/impl/codegen/status_code_enum.h).
+#ifndef SETUP_PLANNER_SERVER_STATUS_CONVERT_H_
+#define SETUP_PLANNER_SERVER_STATUS_CONVERT_H_
+
+#include "absl/status/status.h"
+#include "grpcpp/support/status.h"
+
+namespace sp::server {
+
+// Same code and message; codes outside 0..16 become UNKNOWN.
+grpc::Status ToGrpcStatus(const absl::Status& status);
+absl::Status FromGrpcStatus(const grpc::Status& status);
+
+}  // namespace sp::server
+
+#endif  // SETUP_PLANNER_SERVER_STATUS_CONVERT_H_
