@@ -10,14 +10,9 @@
 #include <vector>
 
 #include "core/common/vec3.h"
+#include "core/visibility/tool.h"  // ToolSpec
 
 namespace sp {
-
-struct ToolSpec {
-  double radius = 0.0;         // ball-end radius r >= 0 (0 = line of sight)
-  double length = 0.0;         // cutting length L from the ball centre; 0 = infinitely long
-  double holder_radius = 0.0;  // holder radius beyond L; 0 = no holder (only with length > 0)
-};
 
 enum class ClusterMethod { kKMeans, kGeodesicGrid };
 enum class MhpAlgorithm { kSweep, kBruteForce };

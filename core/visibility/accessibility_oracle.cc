@@ -1,0 +1,328 @@
+#include "core/visibility/accessibility_oracle.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <new>
+
+#include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
+#include "core/visibility/embree_scene.h"
+
+namespace sp {
+
+using visibility_internal::EmbreeDevice;
+using visibility_internal::EmbreeScene;
+using visibility_internal::MakeRay;
+
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
+// Squared distance from q to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5),
+// in double precision: these distances decide the start check exactly as documented.
+double SquaredDistanceToTriangle(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = q - a;
+  const double d1 = Dot(ab, ap), d2 = Dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return SquaredNorm(ap);
+  const Vec3 bp = q - b;
+  const double d3 = Dot(ab, bp), d4 = Dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return SquaredNorm(bp);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return SquaredNorm(q - (a + ab * v));
+  }
+  const Vec3 cp = q - c;
+  const double d5 = Dot(ab, cp), d6 = Dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return SquaredNorm(cp);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return SquaredNorm(q - (a + ac * w));
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return SquaredNorm(q - (b + (c - b) * w));
+  }
+  const double denom = va + vb + vc;
+  if (!(std::fabs(denom) > 0.0)) {
+    // Degenerate triangle: its closest point lies on one of its edges.
+    auto seg = [&](const Vec3& s, const Vec3& e) {
+      const Vec3 se = e - s;
+      const double len2 = SquaredNorm(se);
+      const double t = len2 > 0 ? std::clamp(Dot(q - s, se) / len2, 0.0, 1.0) : 0.0;
+      return SquaredNorm(q - (s + se * t));
+    };
+    return std::min({seg(a, b), seg(b, c), seg(c, a)});
+  }
+  const double v = vb / denom, w = vc / denom;
+  return SquaredNorm(q - (a + ab * v + ac * w));
+}
+
+}  // namespace
+
+struct AccessibilityOracle::Impl {
+  ToolSpec tool;
+  double delta = 0.0;
+  double clearance = 0.0;         // r_s
+  double holder_clearance = 0.0;  // R_s
+  double offset = 0.0;            // h
+  AccessSceneStats stats;
+  TriangleMesh mesh;  // double-precision copy for the point-query callback
+  EmbreeDevice device;
+  std::unique_ptr<EmbreeScene> plain;   // triangles: point queries, and rays when r_s = 0
+  std::unique_ptr<EmbreeScene> tool_scene;    // inflated by r_s (null when r_s = 0)
+  std::unique_ptr<EmbreeScene> holder_scene;  // inflated by R_s (null without a holder)
+
+  RTCScene ToolScene() const { return tool_scene ? tool_scene->get() : plain->get(); }
+  RTCScene HolderScene() const { return holder_scene ? holder_scene->get() : plain->get(); }
+  bool HasHolder() const { return tool.length > 0.0 && tool.holder_radius > 0.0; }
+
+  // True if some triangle is closer than `radius` to q (exact in double).
+  bool Overlaps(const Vec3& q, double radius) const;
+  bool HolderClear(const Vec3& centre, const Vec3& d) const;
+};
+
+namespace {
+
+struct PointQueryData {
+  const TriangleMesh* mesh;
+  Vec3 q;
+  double radius2;
+  bool found;
+};
+
+bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
+  auto* data = static_cast<PointQueryData*>(args->userPtr);
+  const Face& t = data->mesh->faces[args->primID];
+  const double d2 = SquaredDistanceToTriangle(data->q, data->mesh->vertices[t[0]],
+                                              data->mesh->vertices[t[1]],
+                                              data->mesh->vertices[t[2]]);
+  if (d2 < data->radius2) {
+    data->found = true;
+    args->query->radius = 0.0f;  // one overlap decides: shrink the search to stop traversal
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool AccessibilityOracle::Impl::Overlaps(const Vec3& q, double radius) const {
+  if (!(radius > 0.0)) return false;
+  PointQueryData data{&mesh, q, radius * radius, false};
+  RTCPointQuery query;
+  query.x = static_cast<float>(q.x);
+  query.y = static_cast<float>(q.y);
+  query.z = static_cast<float>(q.z);
+  query.time = 0.0f;
+  // Enlarged so float rounding of the query never culls a triangle within `radius`; the
+  // callback decides in double.
+  query.radius = static_cast<float>(radius * (1.0 + 1e-5) + 1e-6 * delta);
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(plain->get(), &query, &context, &PointQueryCallback, &data);
+  return data.found;
+}
+
+bool AccessibilityOracle::Impl::HolderClear(const Vec3& centre, const Vec3& d) const {
+  const Vec3 start = centre + d * tool.length;
+  if (Overlaps(start, holder_clearance)) return false;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray = MakeRay(start, d, 0.0f, kInfinity);
+  rtcOccluded1(HolderScene(), &context, &ray);
+  return ray.tfar != -kInfinity;
+}
+
+AccessibilityOracle::AccessibilityOracle(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+AccessibilityOracle::~AccessibilityOracle() = default;
+
+const ToolSpec& AccessibilityOracle::tool() const { return impl_->tool; }
+double AccessibilityOracle::tolerance() const { return impl_->delta; }
+double AccessibilityOracle::clearance_radius() const { return impl_->clearance; }
+double AccessibilityOracle::holder_clearance_radius() const { return impl_->holder_clearance; }
+double AccessibilityOracle::centre_offset() const { return impl_->offset; }
+const AccessSceneStats& AccessibilityOracle::stats() const { return impl_->stats; }
+
+absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
+    const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
+    const StopToken& stop) {
+  auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (!finite_nonneg(tool.radius)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("tool.radius is ", tool.radius, "; expected a finite value >= 0"));
+  }
+  if (!finite_nonneg(tool.length)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("tool.length is ", tool.length, "; expected a finite value >= 0"));
+  }
+  if (!finite_nonneg(tool.holder_radius)) {
+    return absl::InvalidArgumentError(absl::StrCat("tool.holder_radius is ", tool.holder_radius,
+                                                   "; expected a finite value >= 0"));
+  }
+  if (tool.holder_radius > 0.0 && tool.length == 0.0) {
+    return absl::InvalidArgumentError(
+        "tool.holder_radius > 0 needs tool.length > 0 (the holder starts at the length)");
+  }
+  if (!finite_nonneg(tolerance.relative_to_radius) || !finite_nonneg(tolerance.relative_to_extent) ||
+      !finite_nonneg(tolerance.absolute) || tolerance.relative_to_radius >= 1.0) {
+    return absl::InvalidArgumentError(
+        "AccessTolerance: every field must be finite and >= 0, relative_to_radius < 1");
+  }
+  if (mesh.faces.empty()) return absl::InvalidArgumentError("the mesh has no faces");
+  SP_RETURN_IF_ERROR(visibility_internal::ValidateMesh(mesh));
+  SP_RETURN_IF_ERROR(stop.Check());
+
+  try {
+    auto impl = std::make_unique<Impl>();
+    SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle"));
+    impl->tool = tool;
+    impl->mesh = mesh;
+    Vec3 lo = mesh.vertices[mesh.faces[0][0]], hi = lo;
+    double max_abs = 0.0;
+    for (const Vec3& v : mesh.vertices) {
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], v[k]);
+        hi[k] = std::max(hi[k], v[k]);
+        max_abs = std::max(max_abs, std::fabs(v[k]));
+      }
+    }
+    const double extent = std::max(Norm(hi - lo), max_abs);
+    impl->delta = std::max({tolerance.relative_to_radius * tool.radius,
+                            tolerance.relative_to_extent * extent, tolerance.absolute});
+    if (!(impl->delta > 0.0)) {
+      // A single point or all-zero tolerances: keep a positive offset so rays never start on
+      // their own face.
+      impl->delta = std::max(1e-12, 1e-7 * extent);
+    }
+    impl->clearance = std::max(tool.radius - impl->delta, 0.0);
+    impl->offset = std::max(tool.radius, impl->delta);
+    impl->holder_clearance =
+        impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
+    impl->stats.two_sided = !visibility_internal::IsClosedConsistent(mesh);
+
+    RTCDevice device = impl->device.get();
+    impl->plain = std::make_unique<EmbreeScene>(device);
+    if (!visibility_internal::AttachPlainTriangles(device, impl->plain->get(), mesh)) {
+      SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: triangles"));
+      return absl::ResourceExhaustedError("AccessibilityOracle: could not allocate triangles");
+    }
+    rtcCommitScene(impl->plain->get());
+    SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: plain scene"));
+    SP_RETURN_IF_ERROR(stop.Check());
+
+    auto inflated = [&](double radius, std::unique_ptr<EmbreeScene>* out,
+                        visibility_internal::InflatedCounts* counts) -> absl::Status {
+      *out = std::make_unique<EmbreeScene>(device);
+      if (!visibility_internal::AttachInflated(device, (*out)->get(), mesh, radius,
+                                               impl->stats.two_sided, counts)) {
+        SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: inflated scene"));
+        return absl::ResourceExhaustedError(
+            "AccessibilityOracle: could not allocate the inflated scene");
+      }
+      rtcCommitScene((*out)->get());
+      return impl->device.TakeError("AccessibilityOracle: inflated scene commit");
+    };
+    visibility_internal::InflatedCounts counts;
+    if (impl->clearance > 0.0) {
+      SP_RETURN_IF_ERROR(inflated(impl->clearance, &impl->tool_scene, &counts));
+      impl->stats.triangles = counts.triangles;
+      impl->stats.capsules = counts.capsules;
+      impl->stats.spheres = counts.spheres;
+    } else {
+      impl->stats.triangles = static_cast<int64_t>(mesh.faces.size());
+    }
+    SP_RETURN_IF_ERROR(stop.Check());
+    if (impl->holder_clearance > 0.0) {
+      visibility_internal::InflatedCounts holder_counts;
+      SP_RETURN_IF_ERROR(inflated(impl->holder_clearance, &impl->holder_scene, &holder_counts));
+    }
+    return std::unique_ptr<AccessibilityOracle>(new AccessibilityOracle(std::move(impl)));
+  } catch (const std::bad_alloc&) {
+    return absl::ResourceExhaustedError("AccessibilityOracle: out of memory building the scenes");
+  }
+}
+
+bool AccessibilityOracle::StartClear(const Vec3& point, const Vec3& normal) const {
+  if (!IsFinite(point) || !IsFinite(normal)) return false;
+  return !impl_->Overlaps(point + Normalized(normal) * impl_->offset, impl_->clearance);
+}
+
+bool AccessibilityOracle::Accessible(const Vec3& point, const Vec3& normal,
+                                     const Vec3& direction) const {
+  uint8_t out = 0;
+  AccessibleDirections(point, normal, &direction, 1, &out);
+  return out != 0;
+}
+
+void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& normal,
+                                               const Vec3* directions, int64_t count,
+                                               uint8_t* out) const {
+  std::fill(out, out + count, uint8_t{0});
+  const Vec3 n = Normalized(normal);
+  if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return;
+  const Vec3 centre = point + n * impl_->offset;
+  if (impl_->Overlaps(centre, impl_->clearance)) return;  // accessible from nowhere
+  const float t_far = impl_->tool.length > 0.0 ? static_cast<float>(impl_->tool.length) : kInfinity;
+
+  // Streams of up to kChunk rays: rtcOccluded1M measured ~15% faster than single rays.
+  constexpr int kChunk = 64;
+  RTCRay rays[kChunk];
+  int64_t slots[kChunk];
+  Vec3 units[kChunk];
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  int64_t i = 0;
+  while (i < count) {
+    int m = 0;
+    for (; i < count && m < kChunk; ++i) {
+      const Vec3 d = Normalized(directions[i]);
+      if (SquaredNorm(d) == 0.0 || !IsFinite(d) || Dot(d, n) < 0.0) continue;
+      rays[m] = MakeRay(centre, d, 0.0f, t_far);
+      slots[m] = i;
+      units[m] = d;
+      ++m;
+    }
+    if (m == 0) continue;
+    if (m == 1) {
+      rtcOccluded1(impl_->ToolScene(), &context, &rays[0]);
+    } else {
+      rtcOccluded1M(impl_->ToolScene(), &context, rays, m, sizeof(RTCRay));
+    }
+    for (int k = 0; k < m; ++k) {
+      if (rays[k].tfar == -kInfinity) continue;  // blocked
+      if (impl_->HasHolder() && !impl_->HolderClear(centre, units[k])) continue;
+      out[slots[k]] = 1;
+    }
+  }
+}
+
+absl::Status AccessibilityOracle::AccessibleBatch(const std::vector<AccessQuery>& queries,
+                                                  std::vector<uint8_t>* out,
+                                                  const StopToken& stop) const {
+  out->assign(queries.size(), 0);
+  std::atomic<bool> stopped{false};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, queries.size(), 512),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      if (stopped.load(std::memory_order_relaxed)) return;
+                      if (stop.StopRequested()) {
+                        stopped.store(true, std::memory_order_relaxed);
+                        return;
+                      }
+                      for (size_t i = range.begin(); i != range.end(); ++i) {
+                        const AccessQuery& q = queries[i];
+                        (*out)[i] = Accessible(q.point, q.normal, q.direction) ? 1 : 0;
+                      }
+                    });
+  if (stopped.load()) return stop.Check().ok() ? absl::CancelledError("stopped") : stop.Check();
+  return absl::OkStatus();
+}
+
+}  // namespace sp

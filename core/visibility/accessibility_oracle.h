@@ -1,0 +1,109 @@
+// Tool accessibility of surface points by configuration-space ray casting: the visibility test
+// behind V(p) in Tang & Liu 2005, section 3.2 (with the tool size of footnote 3). Pipeline stage
+// SurfaceSamples -> Accessibility; core/plan builds one oracle per (mesh, tool) and queries it
+// from many threads; core/visibility's maps and cones are built on it.
+//
+// Definition (docs/ACCESSIBILITY.md): the point p with outward unit normal n is accessible from
+// the unit direction d (part -> spindle) iff d . n >= 0 and the swept ball
+// {c + t d + x : t >= 0, |x| <= r}, c = p + r n, stays at distance >= r from every triangle.
+// With a length L only t in [0, L] counts; a holder of radius R_h is the swept ball of radius R_h
+// starting at c + L d. A point whose ball at t = 0 already overlaps the part is accessible from
+// nowhere.
+//
+// Tolerance policy: delta = max(relative_to_radius * r, relative_to_extent * E, absolute) with E
+// the larger of the bounding-box diagonal and the largest absolute coordinate. The ball centre
+// is c = p + max(r, delta) n and the required clearance is r_s = max(r - delta, 0): the point's
+// own face is then delta away from the inflated surface the ray starts next to, so float round-off
+// in Embree cannot produce a self-hit, and faceted concave surfaces that a smooth surface would
+// admit are not rejected for being a hair too tight. For r = 0 this is a ray from p + delta n
+// that must not cross any triangle.
+//
+// Construction: a ray from c along d is cast against the part inflated by r_s (offset faces,
+// capsules on the edges, spheres at the vertices — the boundary pieces of the Minkowski sum of
+// the surface with a ball); a ray that starts outside the inflated part misses it iff the swept
+// ball keeps clearance r_s. The start is checked explicitly: the distance from c to the mesh is
+// computed with an Embree point query on the plain triangles (exact double-precision
+// point-triangle distances), so starts inside the inflated part are never traced.
+#ifndef SETUP_PLANNER_CORE_VISIBILITY_ACCESSIBILITY_ORACLE_H_
+#define SETUP_PLANNER_CORE_VISIBILITY_ACCESSIBILITY_ORACLE_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
+#include "core/common/vec3.h"
+#include "core/mesh/triangle_mesh.h"
+#include "core/visibility/tool.h"
+
+namespace sp {
+
+struct AccessTolerance {
+  double relative_to_radius = 1e-3;  // fraction of r forgiven (tessellation of concave surfaces)
+  double relative_to_extent = 1e-5;  // fraction of the part size E (Embree computes in float)
+  double absolute = 0.0;             // machining tolerance in mesh units
+};
+
+struct AccessQuery {
+  Vec3 point;      // p on the surface
+  Vec3 normal;     // outward unit normal n at p
+  Vec3 direction;  // unit tool direction d (normalised again internally)
+};
+
+struct AccessSceneStats {
+  int64_t triangles = 0;  // offset triangles (plain triangles when r = 0)
+  int64_t capsules = 0;
+  int64_t spheres = 0;
+  bool two_sided = false;  // offsets on both sides (the mesh is not closed and consistent)
+};
+
+class AccessibilityOracle {
+ public:
+  // Builds the scenes for `mesh` (#V vertices, #F faces) and `tool`. The oracle keeps no
+  // reference to `mesh`. Cost: O(#F log #F) time, about 200 bytes per face per scene.
+  // Errors: InvalidArgument for an empty mesh, bad indices or coordinates (naming the face or
+  // vertex), or a bad tool (negative / non-finite radius or length, a holder without a length);
+  // Internal if Embree fails; Cancelled/DeadlineExceeded from `stop`.
+  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(
+      const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance = {},
+      const StopToken& stop = {});
+  ~AccessibilityOracle();
+  AccessibilityOracle(const AccessibilityOracle&) = delete;
+  AccessibilityOracle& operator=(const AccessibilityOracle&) = delete;
+
+  const ToolSpec& tool() const;
+  double tolerance() const;                // delta, mesh units
+  double clearance_radius() const;         // r_s = max(r - delta, 0)
+  double holder_clearance_radius() const;  // max(R_h - delta, 0), 0 without a holder
+  double centre_offset() const;            // max(r, delta): c = p + centre_offset() n
+  const AccessSceneStats& stats() const;
+
+  // The t = 0 ball at p + centre_offset() n keeps clearance r_s from every triangle. False means
+  // "accessible from nowhere". Thread-safe.
+  bool StartClear(const Vec3& point, const Vec3& normal) const;
+
+  // The definition above for one direction. A zero or non-finite direction is not accessible.
+  // Thread-safe; about one ray (two with a holder) plus one point query.
+  bool Accessible(const Vec3& point, const Vec3& normal, const Vec3& direction) const;
+
+  // out[i] = Accessible(point, normal, directions[i]) for i < count, with the start checked once
+  // and the rays traced as one stream (rtcOccluded1M). `out` holds `count` bytes. Thread-safe.
+  void AccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions,
+                            int64_t count, uint8_t* out) const;
+
+  // out[i] = Accessible(queries[i]...) computed in parallel with oneTBB; the result does not
+  // depend on scheduling. Errors: Cancelled/DeadlineExceeded from `stop` (out is then partial).
+  absl::Status AccessibleBatch(const std::vector<AccessQuery>& queries, std::vector<uint8_t>* out,
+                               const StopToken& stop = {}) const;
+
+  struct Impl;
+
+ private:
+  explicit AccessibilityOracle(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sp
+
+#endif  // SETUP_PLANNER_CORE_VISIBILITY_ACCESSIBILITY_ORACLE_H_

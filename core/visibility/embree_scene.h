@@ -1,0 +1,96 @@
+// Private to core/visibility (never included outside this folder): the Embree device with its
+// error callback, and builders for the scenes of accessibility_oracle.cc and ray_caster.cc.
+// Embree reports errors through the device callback instead of exceptions (rtcore_device.h:
+// rtcSetDeviceErrorFunction); the callback records the first message so Build() can return it
+// as an absl::Status.
+#ifndef SETUP_PLANNER_CORE_VISIBILITY_EMBREE_SCENE_H_
+#define SETUP_PLANNER_CORE_VISIBILITY_EMBREE_SCENE_H_
+
+#include <embree3/rtcore.h>
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "core/mesh/triangle_mesh.h"
+
+namespace sp::visibility_internal {
+
+// Owns one RTCDevice (one per oracle / ray caster: no process-wide device). Not copyable.
+class EmbreeDevice {
+ public:
+  EmbreeDevice();
+  ~EmbreeDevice();
+  EmbreeDevice(const EmbreeDevice&) = delete;
+  EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+
+  RTCDevice get() const { return device_; }
+  // OK, or Internal with the first message Embree reported (and clears it).
+  absl::Status TakeError(const std::string& what);
+
+ private:
+  static void OnError(void* user, RTCError code, const char* message);
+  RTCDevice device_ = nullptr;
+  std::mutex mutex_;
+  std::string first_error_;
+};
+
+// RAII for a committed scene.
+class EmbreeScene {
+ public:
+  explicit EmbreeScene(RTCDevice device) : scene_(rtcNewScene(device)) {}
+  ~EmbreeScene() {
+    if (scene_ != nullptr) rtcReleaseScene(scene_);
+  }
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+  RTCScene get() const { return scene_; }
+
+ private:
+  RTCScene scene_;
+};
+
+// Checks indices and coordinates: InvalidArgument naming the face or vertex.
+absl::Status ValidateMesh(const TriangleMesh& mesh);
+
+// Attaches the mesh's triangles (primID == face index; degenerate faces are kept, Embree skips
+// them) to `scene`. Returns false if Embree could not allocate the buffers.
+bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh);
+
+struct InflatedCounts {
+  int64_t triangles = 0;
+  int64_t capsules = 0;
+  int64_t spheres = 0;
+};
+
+// Attaches the boundary pieces of the Minkowski sum of the surface with a ball of `radius` > 0:
+// the faces offset by +radius * n (and by -radius * n when `two_sided`), one capsule per unique
+// edge (round linear curve segment, flags 0 so each is an independent capsule), one sphere per
+// vertex used by a face. Returns false on allocation failure.
+bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, double radius,
+                    bool two_sided, InflatedCounts* counts);
+
+// True if every undirected edge has exactly two faces that traverse it in opposite directions.
+bool IsClosedConsistent(const TriangleMesh& mesh);
+
+inline RTCRay MakeRay(const Vec3& origin, const Vec3& direction, float tnear, float tfar) {
+  RTCRay ray;
+  ray.org_x = static_cast<float>(origin.x);
+  ray.org_y = static_cast<float>(origin.y);
+  ray.org_z = static_cast<float>(origin.z);
+  ray.tnear = tnear;
+  ray.dir_x = static_cast<float>(direction.x);
+  ray.dir_y = static_cast<float>(direction.y);
+  ray.dir_z = static_cast<float>(direction.z);
+  ray.time = 0.0f;
+  ray.tfar = tfar;
+  ray.mask = 0xFFFFFFFFu;  // RAY_MASK is compiled into Debian's Embree: 0 would hit nothing
+  ray.id = 0;
+  ray.flags = 0;
+  return ray;
+}
+
+}  // namespace sp::visibility_internal
+
+#endif  // SETUP_PLANNER_CORE_VISIBILITY_EMBREE_SCENE_H_

@@ -1,0 +1,18 @@
+// The cutting tool of the accessibility definition (docs/ACCESSIBILITY.md): a ball-end mill with a
+// cylindrical shank of the same radius and an optional holder. Used by core/visibility (the
+// configuration-space scenes) and carried in core/plan's PlanOptions. Tang & Liu 2005, footnote 3
+// of section 3.2: "the size of the tool ... need also be considered".
+#ifndef SETUP_PLANNER_CORE_VISIBILITY_TOOL_H_
+#define SETUP_PLANNER_CORE_VISIBILITY_TOOL_H_
+
+namespace sp {
+
+struct ToolSpec {
+  double radius = 0.0;         // ball-end radius r >= 0 (0 = line of sight)
+  double length = 0.0;         // cutting length L from the ball centre; 0 = infinitely long
+  double holder_radius = 0.0;  // holder radius beyond L; 0 = no holder (only with length > 0)
+};
+
+}  // namespace sp
+
+#endif  // SETUP_PLANNER_CORE_VISIBILITY_TOOL_H_
