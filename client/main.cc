@@ -22,6 +22,9 @@ const std::vector<Subcommand>& Subcommands() {
       {"generate",
        "generate PART OUT_FILE [--resolution N] [--slot-width W]   write a parametric test part",
        sp::cli::RunGenerate},
+      {"health",
+       "health --server HOST:PORT [--service NAME] [--timeout S]   exit 0 only when SERVING",
+       sp::cli::RunHealth},
   };
   return kCommands;
 }

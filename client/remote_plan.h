@@ -1,0 +1,38 @@
+// The client side of the gRPC service (proto/setupplanner/v1/setup_planner.proto): runs a plan on
+// a setup-planner-server and hands back the same core SetupPlan the in-process PlanSetups would
+// return (the conversion is server/plan_convert.h, shared with the server), so `setup-planner
+// plan --server` prints and writes exactly what the local run does. Also the health query of
+// `setup-planner health`.
+#ifndef SETUP_PLANNER_CLIENT_REMOTE_PLAN_H_
+#define SETUP_PLANNER_CLIENT_REMOTE_PLAN_H_
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "core/common/progress.h"
+#include "core/mesh/load_mesh.h"
+#include "core/plan/setup_plan.h"
+
+namespace sp::cli {
+
+// Sends the bytes of `mesh_path` (format from its extension) with StreamPlan to `address`
+// (host:port) and converts the result back. `load` travels as weld tolerance and orientation
+// repair; the server applies its own size limits. `progress` (may be null) receives the server's
+// progress events in order. `timeout_seconds` > 0 sets the call's deadline (the server stops the
+// plan when it expires); <= 0 waits without a deadline.
+// Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
+// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy,
+// DeadlineExceeded, Unavailable when nothing answers at `address`).
+absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
+                                        const LoadOptions& load, const PlanOptions& options,
+                                        Progress* progress, double timeout_seconds);
+
+// The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole
+// server): "SERVING", "NOT_SERVING", "UNKNOWN"; or the call's error (Unavailable, NotFound for an
+// unknown service, DeadlineExceeded).
+absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service,
+                                        double timeout_seconds);
+
+}  // namespace sp::cli
+
+#endif  // SETUP_PLANNER_CLIENT_REMOTE_PLAN_H_
