@@ -1,0 +1,73 @@
+// The only translation unit of the project that includes CGAL (keeps compile time and memory
+// down; NOTES-deps: ~10 s and ~1 GB per CGAL translation unit).
+#include "core/spherical/exact_predicates.h"
+
+#include <cmath>
+#include <limits>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Interval_nt.h>
+
+namespace sp {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using KVector = Kernel::Vector_3;
+
+KVector ToCgal(const Vec3& v) { return KVector(v.x, v.y, v.z); }
+
+int ToInt(CGAL::Sign s) { return s == CGAL::POSITIVE ? 1 : (s == CGAL::NEGATIVE ? -1 : 0); }
+
+}  // namespace
+
+int OrientationSign(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return ToInt(CGAL::orientation(ToCgal(a), ToCgal(b), ToCgal(c)));
+}
+
+int DotSign(const Vec3& a, const Vec3& b) {
+  // Static filter: with |error| <= 3u * sum |a_i b_i| (u = unit roundoff, plus a margin) the
+  // double result already has the exact sign; only near-zero values go to CGAL.
+  const double d = a.x * b.x + a.y * b.y + a.z * b.z;
+  const double mag = std::fabs(a.x * b.x) + std::fabs(a.y * b.y) + std::fabs(a.z * b.z);
+  constexpr double kRel = 8.0 * std::numeric_limits<double>::epsilon();
+  if (std::fabs(d) > kRel * mag && mag > std::numeric_limits<double>::min() * 1e10) {
+    return d > 0 ? 1 : -1;
+  }
+  // CGAL::angle of two vectors is the sign of their scalar product (ACUTE/RIGHT/OBTUSE).
+  switch (CGAL::angle(ToCgal(a), ToCgal(b))) {
+    case CGAL::ACUTE:
+      return 1;
+    case CGAL::OBTUSE:
+      return -1;
+    default:
+      return 0;
+  }
+}
+
+int CrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  {
+    CGAL::Protect_FPU_rounding<true> guard;
+    using I = CGAL::Interval_nt<false>;
+    auto dot = [](const Vec3& u, const Vec3& v) {
+      return I(u.x) * I(v.x) + I(u.y) * I(v.y) + I(u.z) * I(v.z);
+    };
+    const I value = dot(a, c) * dot(b, d) - dot(a, d) * dot(b, c);
+    const CGAL::Uncertain<CGAL::Sign> s = CGAL::sign(value);
+    if (CGAL::is_certain(s)) return ToInt(CGAL::get_certain(s));
+  }
+  using Q = CGAL::Exact_rational;
+  auto dot = [](const Vec3& u, const Vec3& v) {
+    return Q(u.x) * Q(v.x) + Q(u.y) * Q(v.y) + Q(u.z) * Q(v.z);
+  };
+  const Q value = dot(a, c) * dot(b, d) - dot(a, d) * dot(b, c);
+  return ToInt(CGAL::sign(value));
+}
+
+bool AreParallel(const Vec3& a, const Vec3& b) {
+  // a x b == 0 iff the three points 0, a, b are collinear.
+  const Kernel::Point_3 o(0, 0, 0);
+  return CGAL::collinear(o, o + ToCgal(a), o + ToCgal(b));
+}
+
+}  // namespace sp
