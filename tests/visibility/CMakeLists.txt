@@ -1,0 +1,3 @@
+sp_test(visibility_test
+  SOURCES accessibility_oracle_test.cc
+  DEPS core_visibility core_sampling core_mesh)

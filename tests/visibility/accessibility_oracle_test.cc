@@ -1,0 +1,344 @@
+#include "core/visibility/accessibility_oracle.h"
+
+#include <random>
+#include <string>
+
+#include "core/mesh/part_generators.h"
+#include "core/sampling/sphere_directions.h"
+#include "core/sampling/surface_samples.h"
+#include "gtest/gtest.h"
+#include "tests/visibility/brute_force_access.h"
+
+namespace sp {
+namespace {
+
+using testing::BruteForceAccess;
+using testing::Verdict;
+
+std::unique_ptr<AccessibilityOracle> MustBuild(const TriangleMesh& mesh, const ToolSpec& tool) {
+  auto oracle = AccessibilityOracle::Build(mesh, tool);
+  EXPECT_TRUE(oracle.ok()) << oracle.status();
+  return oracle.ok() ? std::move(*oracle) : nullptr;
+}
+
+TriangleMesh Part(const std::string& name, int resolution = 1, double slot_width = 4.0) {
+  PartOptions options;
+  options.resolution = resolution;
+  options.slot_width = slot_width;
+  auto mesh = MakePart(name, options);
+  EXPECT_TRUE(mesh.ok()) << mesh.status();
+  return *mesh;
+}
+
+struct Agreement {
+  int64_t compared = 0;
+  int64_t ties = 0;
+  int64_t accessible = 0;
+  int64_t mismatches = 0;
+  std::string first_mismatch;
+};
+
+// Compares the oracle with the brute-force reference on face-centroid samples of `mesh`
+// (every `stride`-th) over `directions`.
+Agreement Compare(const TriangleMesh& mesh, const ToolSpec& tool,
+                  const std::vector<Vec3>& directions, int stride = 1) {
+  Agreement out;
+  auto oracle = MustBuild(mesh, tool);
+  if (oracle == nullptr) return out;
+  const BruteForceAccess reference(mesh, tool);
+  EXPECT_DOUBLE_EQ(oracle->tolerance(), reference.delta);
+  auto samples = SampleSurface(mesh, {});
+  EXPECT_TRUE(samples.ok());
+  std::vector<uint8_t> fast(directions.size());
+  for (int64_t s = 0; s < samples->size(); s += stride) {
+    const Vec3 p = samples->points[s], n = samples->normals[s];
+    oracle->AccessibleDirections(p, n, directions.data(), directions.size(), fast.data());
+    for (size_t k = 0; k < directions.size(); ++k) {
+      // The single-ray entry point must agree with the stream.
+      if (k % 7 == 0) {
+        EXPECT_EQ(oracle->Accessible(p, n, directions[k]), fast[k] != 0);
+      }
+      const Verdict v = reference.Access(p, n, directions[k]);
+      ++out.compared;
+      if (v == Verdict::kTie) {
+        ++out.ties;
+        continue;
+      }
+      const bool want = v == Verdict::kAccessible;
+      out.accessible += want;
+      if (want != (fast[k] != 0)) {
+        if (out.mismatches++ == 0) {
+          out.first_mismatch = "face " + std::to_string(samples->faces[s]) + " direction (" +
+                               std::to_string(directions[k].x) + ", " +
+                               std::to_string(directions[k].y) + ", " +
+                               std::to_string(directions[k].z) + ") reference " +
+                               (want ? "accessible" : "blocked");
+        }
+      }
+    }
+  }
+  return out;
+}
+
+struct CompareCase {
+  std::string part;
+  int resolution;
+  double slot_width;
+  ToolSpec tool;
+  int stride;
+};
+
+class OracleMatchesBruteForce : public ::testing::TestWithParam<CompareCase> {};
+
+TEST_P(OracleMatchesBruteForce, OnEveryFaceExceptTies) {
+  const CompareCase& c = GetParam();
+  const TriangleMesh mesh = Part(c.part, c.resolution, c.slot_width);
+  const Agreement a = Compare(mesh, c.tool, SphereDirections(40), c.stride);
+  EXPECT_EQ(a.mismatches, 0) << a.first_mismatch;
+  RecordProperty("compared", std::to_string(a.compared));
+  RecordProperty("ties", std::to_string(a.ties));
+  RecordProperty("accessible", std::to_string(a.accessible));
+  EXPECT_LE(a.ties, a.compared / 50) << "too many near-tangent ties to be meaningful";
+  // Both answers occur, so the comparison is not vacuous.
+  EXPECT_GT(a.accessible, 0);
+  EXPECT_LT(a.accessible, a.compared - a.ties);
+}
+
+ToolSpec Tool(double r, double length = 0, double holder = 0) { return {r, length, holder}; }
+
+INSTANTIATE_TEST_SUITE_P(
+    Parts, OracleMatchesBruteForce,
+    ::testing::Values(CompareCase{"box", 1, 4, Tool(0), 1}, CompareCase{"box", 1, 4, Tool(3), 1},
+                      CompareCase{"pocket_box", 1, 4, Tool(0), 1},
+                      CompareCase{"pocket_box", 1, 4, Tool(2), 1},
+                      CompareCase{"pocket_box", 1, 4, Tool(6), 1},
+                      CompareCase{"slot", 1, 4, Tool(1.5), 1},
+                      CompareCase{"slot", 1, 10, Tool(3), 1},
+                      CompareCase{"overhang", 1, 4, Tool(0), 1},
+                      CompareCase{"overhang", 1, 4, Tool(4), 1},
+                      CompareCase{"overhang", 1, 4, Tool(2, 12, 0), 1},
+                      CompareCase{"overhang", 1, 4, Tool(1, 8, 6), 1},
+                      CompareCase{"pocket_box", 1, 4, Tool(1, 5, 4), 1},
+                      CompareCase{"bowl", 1, 4, Tool(0), 2},
+                      CompareCase{"bowl", 1, 4, Tool(5), 2},
+                      CompareCase{"torus", 1, 4, Tool(0), 3},
+                      CompareCase{"torus", 1, 4, Tool(2), 3}),
+    [](const ::testing::TestParamInfo<CompareCase>& info) {
+      const CompareCase& c = info.param;
+      std::string name = c.part + "_w" + std::to_string(static_cast<int>(c.slot_width)) + "_r" +
+                         std::to_string(static_cast<int>(c.tool.radius * 10)) + "_L" +
+                         std::to_string(static_cast<int>(c.tool.length)) + "_H" +
+                         std::to_string(static_cast<int>(c.tool.holder_radius));
+      return name;
+    });
+
+// Random open triangle soups with degenerate members (zero-area, duplicate, sliver): random
+// points on random faces, random directions.
+TEST(OracleMatchesBruteForce, RandomSoupsWithDegenerateFaces) {
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> coord(0.0, 10.0), unit(-1.0, 1.0), bary(0.0, 1.0);
+  int64_t compared = 0, ties = 0, mismatches = 0, accessible = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    TriangleMesh mesh;
+    for (int t = 0; t < 30; ++t) {
+      const Vec3 a{coord(rng), coord(rng), coord(rng)};
+      const Vec3 b = a + Vec3{unit(rng), unit(rng), unit(rng)} * 3.0;
+      const Vec3 c = a + Vec3{unit(rng), unit(rng), unit(rng)} * 3.0;
+      const int32_t base = static_cast<int32_t>(mesh.vertices.size());
+      mesh.vertices.insert(mesh.vertices.end(), {a, b, c});
+      mesh.faces.push_back({base, base + 1, base + 2});
+    }
+    mesh.faces.push_back(mesh.faces[3]);                          // duplicate
+    mesh.faces.push_back({mesh.faces[4][0], mesh.faces[4][0], 1});  // zero area (repeated index)
+    const int32_t base = static_cast<int32_t>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), {{1, 1, 1}, {6, 1, 1}, {3.5, 1 + 1e-9, 1}});  // sliver
+    mesh.faces.push_back({base, base + 1, base + 2});
+    for (double r : {0.0, 0.3, 1.0}) {
+      const ToolSpec tool = Tool(r, trial % 3 == 2 ? 4.0 : 0.0, trial % 6 == 5 ? 1.5 * r + 0.5 : 0);
+      auto oracle = MustBuild(mesh, tool);
+      ASSERT_NE(oracle, nullptr);
+      EXPECT_TRUE(oracle->stats().two_sided);
+      const BruteForceAccess reference(mesh, tool);
+      for (int q = 0; q < 60; ++q) {
+        const int32_t f = static_cast<int32_t>(rng() % 30);
+        const Face& t = mesh.faces[f];
+        double u = bary(rng), v = bary(rng);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        const Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u +
+                       mesh.vertices[t[2]] * v;
+        const Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f);  // either side: open soup
+        const Vec3 d = Normalized(Vec3{unit(rng), unit(rng), unit(rng)});
+        const Verdict want = reference.Access(p, n, d);
+        ++compared;
+        if (want == Verdict::kTie) {
+          ++ties;
+          continue;
+        }
+        accessible += want == Verdict::kAccessible;
+        if ((want == Verdict::kAccessible) != oracle->Accessible(p, n, d)) {
+          ++mismatches;
+          ADD_FAILURE() << "trial " << trial << " r " << r << " face " << f << " query " << q;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_LE(ties, compared / 50);
+  EXPECT_GT(accessible, compared / 10);
+  EXPECT_LT(accessible, compared - ties - compared / 10);
+}
+
+// A ray starting on the inflated surface: the ball centre sits `gap` beyond r from a wall.
+// It must not self-hit (grazing directions along its own flat face are accessible) and must not
+// miss the wall it touches (directions into the wall are blocked).
+TEST(AccessibilityOracle, StartOnInflatedSurfaceNeitherSelfHitsNorMissesTheWall) {
+  // Floor z = 0 (x in 0..20) and a wall at x = 10 (up to z = 10): an L-shaped step.
+  const TriangleMesh step = VoxelSolid({0, 10, 20}, {0, 10}, {-5, 0, 10},
+                                       [](int i, int, int k) { return k == 0 || i == 1; });
+  const double r = 2.0;
+  auto oracle = MustBuild(step, Tool(r));
+  ASSERT_NE(oracle, nullptr);
+  const double delta = oracle->tolerance();
+  const Vec3 up{0, 0, 1};
+  for (double gap : {0.0, 0.5 * delta, 2 * delta, 1e-3}) {
+    const Vec3 p{10 - r - gap, 5, 0};  // ball centre (8 - gap, 5, 2): touches the wall at x = 10
+    EXPECT_TRUE(oracle->StartClear(p, up)) << gap;
+    EXPECT_TRUE(oracle->Accessible(p, up, up)) << gap;
+    EXPECT_TRUE(oracle->Accessible(p, up, {-1, 0, 0})) << "grazing along the floor, gap " << gap;
+    EXPECT_TRUE(oracle->Accessible(p, up, {0, 1, 0})) << "parallel to the wall, gap " << gap;
+    EXPECT_FALSE(oracle->Accessible(p, up, {1, 0, 0})) << "into the wall, gap " << gap;
+    EXPECT_FALSE(oracle->Accessible(p, up, Normalized({1, 0, 0.3}))) << gap;
+    // Nearly up but drifting 0.08 towards the wall by its top edge: blocked.
+    EXPECT_FALSE(oracle->Accessible(p, up, Normalized({1, 0, 100}))) << gap;
+    EXPECT_TRUE(oracle->Accessible(p, up, Normalized({-1, 0, 100}))) << gap;
+  }
+  // Closer than r - delta to the wall: the t = 0 ball overlaps it, accessible from nowhere.
+  const Vec3 tight{10 - r + 10 * delta, 5, 0};
+  EXPECT_FALSE(oracle->StartClear(tight, up));
+  EXPECT_FALSE(oracle->Accessible(tight, up, up));
+  // Line of sight: rays start delta above the floor and graze it without self-hits.
+  auto sight = MustBuild(step, Tool(0));
+  ASSERT_NE(sight, nullptr);
+  const Vec3 q{5, 5, 0};
+  EXPECT_TRUE(sight->Accessible(q, up, {-1, 0, 0}));
+  EXPECT_TRUE(sight->Accessible(q, up, {0, 1, 0}));
+  EXPECT_FALSE(sight->Accessible(q, up, {1, 0, 0}));
+  EXPECT_FALSE(sight->Accessible(q, up, {0, 0, -1}));  // d . n < 0
+}
+
+TEST(AccessibilityOracle, SlotNarrowerThanTheToolHasAnUnreachableFloorAndAWideOneAReachable) {
+  for (const auto& [width, r, reachable] :
+       std::vector<std::tuple<double, double, bool>>{{4, 3, false}, {10, 1.5, true}}) {
+    const TriangleMesh slot = Part("slot", 2, width);
+    auto oracle = MustBuild(slot, Tool(r));
+    ASSERT_NE(oracle, nullptr);
+    const auto dirs = SphereDirections(200);
+    int floor_faces = 0;
+    for (size_t f = 0; f < slot.faces.size(); ++f) {
+      const Vec3 c = FaceCentroid(slot, f), n = FaceNormal(slot, f);
+      if (!(n.z > 0.99 && std::fabs(c.z - 15) < 1e-9)) continue;
+      ++floor_faces;
+      EXPECT_EQ(oracle->Accessible(c, n, {0, 0, 1}), reachable) << "width " << width << " face " << f;
+      if (!reachable) {
+        std::vector<uint8_t> out(dirs.size());
+        oracle->AccessibleDirections(c, n, dirs.data(), dirs.size(), out.data());
+        EXPECT_EQ(std::count(out.begin(), out.end(), 1), 0) << "face " << f;
+      }
+    }
+    EXPECT_GT(floor_faces, 0);
+  }
+}
+
+TEST(AccessibilityOracle, OverhangHidesTheBaseFromAboveButNotFromTheOpenSide) {
+  const TriangleMesh part = Part("overhang", 2);
+  for (double r : {0.0, 1.0}) {
+    auto oracle = MustBuild(part, Tool(r));
+    ASSERT_NE(oracle, nullptr);
+    int under = 0;
+    for (size_t f = 0; f < part.faces.size(); ++f) {
+      const Vec3 c = FaceCentroid(part, f), n = FaceNormal(part, f);
+      if (!(n.z > 0.99 && std::fabs(c.z - 10) < 1e-9 && c.x > 10 + r)) continue;
+      ++under;
+      EXPECT_FALSE(oracle->Accessible(c, n, {0, 0, 1})) << "face " << f;
+      EXPECT_TRUE(oracle->Accessible(c, n, Normalized({1, 0, 0.2}))) << "face " << f;
+    }
+    EXPECT_GT(under, 0);
+  }
+}
+
+TEST(AccessibilityOracle, BowlInnerSurfaceIsReachableFromAbove) {
+  const TriangleMesh bowl = Part("bowl", 2);
+  for (double r : {0.0, 2.0, 5.0}) {
+    auto oracle = MustBuild(bowl, Tool(r));
+    ASSERT_NE(oracle, nullptr);
+    int inner = 0;
+    for (size_t f = 0; f < bowl.faces.size(); ++f) {
+      const Vec3 c = FaceCentroid(bowl, f), n = FaceNormal(bowl, f);
+      const double rho = std::hypot(c.x, c.y);
+      if (!(c.z < 20 - 1e-9 && c.z > 1e-9 && rho < 29)) continue;  // the cavity
+      ++inner;
+      EXPECT_TRUE(oracle->Accessible(c, n, {0, 0, 1})) << "r " << r << " face " << f;
+    }
+    EXPECT_GT(inner, 100);
+  }
+}
+
+TEST(AccessibilityOracle, EverySphereFaceIsReachableAlongItsNormal) {
+  const TriangleMesh sphere = Part("sphere", 2);
+  for (double r : {0.0, 2.0, 50.0}) {
+    auto oracle = MustBuild(sphere, Tool(r));
+    ASSERT_NE(oracle, nullptr);
+    EXPECT_FALSE(oracle->stats().two_sided);
+    std::vector<AccessQuery> queries;
+    for (size_t f = 0; f < sphere.faces.size(); ++f) {
+      queries.push_back({FaceCentroid(sphere, f), FaceNormal(sphere, f), FaceNormal(sphere, f)});
+      // Pointing into the part is never accessible.
+      queries.push_back({FaceCentroid(sphere, f), FaceNormal(sphere, f), -FaceNormal(sphere, f)});
+    }
+    std::vector<uint8_t> out;
+    ASSERT_TRUE(oracle->AccessibleBatch(queries, &out).ok());
+    for (size_t i = 0; i < out.size(); ++i) EXPECT_EQ(out[i], i % 2 == 0 ? 1 : 0) << i;
+  }
+}
+
+TEST(AccessibilityOracle, BadInputIsInvalidArgumentNamingTheField) {
+  const TriangleMesh box = Part("box");
+  auto expect_invalid = [](const absl::StatusOr<std::unique_ptr<AccessibilityOracle>>& s,
+                           const std::string& word) {
+    EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_NE(std::string(s.status().message()).find(word), std::string::npos)
+        << s.status().message();
+  };
+  expect_invalid(AccessibilityOracle::Build(box, Tool(-1)), "tool.radius");
+  expect_invalid(AccessibilityOracle::Build(box, Tool(std::nan(""))), "tool.radius");
+  expect_invalid(AccessibilityOracle::Build(box, Tool(1, -2)), "tool.length");
+  expect_invalid(AccessibilityOracle::Build(box, Tool(1, 0, 3)), "holder_radius");
+  expect_invalid(AccessibilityOracle::Build(TriangleMesh{}, Tool(1)), "no faces");
+  TriangleMesh bad = box;
+  bad.faces[5][1] = 100000;
+  expect_invalid(AccessibilityOracle::Build(bad, Tool(1)), "face 5");
+  TriangleMesh nan = box;
+  nan.vertices[3].y = std::numeric_limits<double>::infinity();
+  expect_invalid(AccessibilityOracle::Build(nan, Tool(1)), "vertex 3");
+  // Degenerate query vectors are "not accessible", never a crash.
+  auto oracle = MustBuild(box, Tool(1));
+  ASSERT_NE(oracle, nullptr);
+  EXPECT_FALSE(oracle->Accessible({20, 15, 20}, {0, 0, 1}, {0, 0, 0}));
+  EXPECT_FALSE(oracle->Accessible({20, 15, 20}, {0, 0, 0}, {0, 0, 1}));
+  EXPECT_FALSE(oracle->Accessible({20, 15, std::nan("")}, {0, 0, 1}, {0, 0, 1}));
+  EXPECT_TRUE(oracle->Accessible({20, 15, 20}, {0, 0, 1}, {0, 0, 5}));  // any length
+}
+
+TEST(AccessibilityOracle, BatchIsCancelledByTheStopToken) {
+  const TriangleMesh box = Part("box");
+  auto oracle = MustBuild(box, Tool(1));
+  ASSERT_NE(oracle, nullptr);
+  std::vector<AccessQuery> queries(10000, {{20, 15, 20}, {0, 0, 1}, {0, 0, 1}});
+  StopToken stop;
+  stop.RequestStop();
+  std::vector<uint8_t> out;
+  EXPECT_EQ(oracle->AccessibleBatch(queries, &out, stop).code(), absl::StatusCode::kCancelled);
+}
+
+}  // namespace
+}  // namespace sp
