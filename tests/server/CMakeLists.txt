@@ -1,0 +1,14 @@
+# Server tests: in-process servers on 127.0.0.1:0, plus a foreign client (Python grpcio).
+add_library(sp_test_reflection_proto STATIC reflection_wire.proto)
+target_link_libraries(sp_test_reflection_proto PUBLIC protobuf::libprotobuf)
+target_include_directories(sp_test_reflection_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET sp_test_reflection_proto LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}
+  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+
+sp_test(server_test
+  SOURCES server_mechanics_test.cc plan_convert_test.cc
+  DEPS sp_server sp_cli core_mesh sp_test_reflection_proto)
+
+# ctest alone does not build: make the test's inputs part of building server_test.
+add_dependencies(server_test sp_proto_python setup-planner-server)
