@@ -49,7 +49,7 @@ int CrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   {
     CGAL::Protect_FPU_rounding<true> guard;
     using I = CGAL::Interval_nt<false>;
-    auto dot = [](const Vec3& u, const Vec3& v) {
+    auto dot = [](const Vec3& u, const Vec3& v) -> I {
       return I(u.x) * I(v.x) + I(u.y) * I(v.y) + I(u.z) * I(v.z);
     };
     const I value = dot(a, c) * dot(b, d) - dot(a, d) * dot(b, c);
@@ -57,10 +57,16 @@ int CrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     if (CGAL::is_certain(s)) return ToInt(CGAL::get_certain(s));
   }
   using Q = CGAL::Exact_rational;
-  auto dot = [](const Vec3& u, const Vec3& v) {
-    return Q(u.x) * Q(v.x) + Q(u.y) * Q(v.y) + Q(u.z) * Q(v.z);
+  // Explicit return type: Exact_rational may be a Boost.Multiprecision type whose expression
+  // templates would otherwise dangle.
+  auto dot = [](const Vec3& u, const Vec3& v) -> Q {
+    Q r = Q(u.x) * Q(v.x);
+    r += Q(u.y) * Q(v.y);
+    r += Q(u.z) * Q(v.z);
+    return r;
   };
-  const Q value = dot(a, c) * dot(b, d) - dot(a, d) * dot(b, c);
+  const Q ac = dot(a, c), bd = dot(b, d), ad = dot(a, d), bc = dot(b, c);
+  const Q value = ac * bd - ad * bc;
   return ToInt(CGAL::sign(value));
 }
 
