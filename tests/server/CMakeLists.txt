@@ -12,3 +12,10 @@ sp_test(server_test
 
 # ctest alone does not build: make the test's inputs part of building server_test.
 add_dependencies(server_test sp_proto_python setup-planner-server)
+
+# Temporary guard, like server/CMakeLists.txt's, until core/mhp is committed.
+if(TARGET core_mhp)
+  sp_test(server_mhp_test
+    SOURCES mhp_rpc_test.cc
+    DEPS sp_server_production sp_server core_mhp)
+endif()
