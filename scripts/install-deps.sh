@@ -18,6 +18,7 @@ build_packages=(
 )
 runtime_packages=(
   libembree3-3 libtbb12 libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623
+  libc-ares2 libre2-9 libssl3
   libgmp10 libmpfr6 libpng16-16 zlib1g ca-certificates
 )
 
