@@ -1,0 +1,54 @@
+// Visibility cones: a convex spherical polygon inside each sample's sampled accessible set,
+// the convex approximation of V(p) that Tang & Liu 2005 (section 4.2) assume ("V(ni) is usually
+// approximated by a convex spherical polygon"). Pipeline stage Accessibility -> Duals; the duals
+// of cluster_dual.h intersect these cones. Construction and guarantee: docs/ACCESSIBILITY.md.
+#ifndef SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_CONE_H_
+#define SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_CONE_H_
+
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
+#include "core/common/vec3.h"
+#include "core/sampling/surface_samples.h"
+#include "core/spherical/spherical_polygon.h"
+#include "core/visibility/visibility_map.h"
+
+namespace sp {
+
+struct VisibilityCone {
+  // Conservative: no blocked sampled direction (base or refined) lies in it
+  // (SphericalPolygon::Contains, decided exactly), and it lies in the hemisphere d . n >= 0.
+  // Empty when the sample is accessible from nowhere.
+  SphericalPolygon region;
+  Vec3 axis;                            // the accessible direction the cuts were built around
+  bool accessible_from_nowhere = false; // no sampled direction is accessible (or the ball overlaps)
+  int cuts = 0;                         // great-circle cuts added for blocked directions
+};
+
+// Fits the cone of one sample with unit normal `normal` to its map. Thread-safe.
+// Construction (docs/ACCESSIBILITY.md): start from Hemisphere(n); visit the blocked sampled
+// directions b with b . n >= 0 nearest to an axis a first, and give each b still inside the cone
+// a great-circle cut through b (tilted 1e-9 rad past it) that keeps a. In the gnomonic projection
+// about a these are straight lines through the blocked points, so the cone is the convex polygon
+// they bound. Cuts are perpendicular to the arc a -> b, or (second variant) the one of those and
+// the cuts perpendicular to the arcs from b's 4 nearest accessible directions that keeps the most
+// accessible directions. Axes tried: the accessible direction with the largest angular clearance
+// and the accessible direction nearest n. Of the (up to) four cones the one containing the most
+// accessible sampled directions wins (first on ties). Finally every blocked direction is checked
+// with the exact SphericalPolygon::Contains and any survivor (only possible through rounding)
+// gets a wider tilt. Cost O(A B) for the axis plus O(B k + k A) per variant for k cuts, plus the
+// polygon's O(k^3) analysis.
+VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& directions,
+                                 const Vec3& normal);
+
+// Cones of all samples in parallel (oneTBB), element s for sample s, independent of
+// scheduling. Errors: InvalidArgument if maps.size() != samples.size(); Cancelled /
+// DeadlineExceeded from `stop`.
+absl::StatusOr<std::vector<VisibilityCone>> FitVisibilityCones(
+    const std::vector<VisibilityMap>& maps, const SurfaceSamples& samples,
+    const DirectionSet& directions, const StopToken& stop = {});
+
+}  // namespace sp
+
+#endif  // SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_CONE_H_
