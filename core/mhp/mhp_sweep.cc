@@ -33,16 +33,17 @@ struct Ray {
 
 // Sliding-window aggregate (two stacks): the front stack stores suffix aggregates, the back
 // stack one running aggregate, so each element is combined O(1) times while in the window.
+// Sums are kept eagerly (one vector add). Dual intersections are extended lazily, only when a
+// circle needs them (most circles are pruned by the bound and never do): each element still
+// enters each aggregate at most once per stack lifetime, so the amortised bound is unchanged.
 class WindowAggregate {
  public:
   explicit WindowAggregate(const std::vector<Ray>* rays) : rays_(rays) {}
 
   bool empty() const { return front_.empty() && back_.empty(); }
   void Push(int index) {
-    const Ray& r = (*rays_)[index % rays_->size()];
     back_.push_back(index);
-    back_sum_ += r.sum;
-    back_dual_ = back_dual_.Intersect(r.dual);
+    back_sum_ += ray(index).sum;
   }
   int Front() {
     if (front_.empty()) Transfer();
@@ -51,35 +52,45 @@ class WindowAggregate {
   void Pop() {
     if (front_.empty()) Transfer();
     front_.pop_back();
+    front_ready_ = std::min(front_ready_, front_.size());
   }
   Vec3 Sum() const { return (front_.empty() ? Vec3{} : front_.back().sum) + back_sum_; }
-  SphericalPolygon Dual() const {
+  SphericalPolygon Dual() {
+    for (; front_ready_ < front_.size(); ++front_ready_) {
+      Entry& e = front_[front_ready_];
+      e.dual = front_ready_ == 0 ? ray(e.index).dual
+                                 : ray(e.index).dual.Intersect(front_[front_ready_ - 1].dual);
+    }
+    for (; back_ready_ < back_.size(); ++back_ready_) {
+      back_dual_ = back_dual_.Intersect(ray(back_[back_ready_]).dual);
+    }
     return front_.empty() ? back_dual_ : front_.back().dual.Intersect(back_dual_);
   }
 
  private:
   struct Entry {
     int index;
-    Vec3 sum;              // of this element and every element behind it in the front stack
-    SphericalPolygon dual;
+    Vec3 sum;               // of this element and every element below it in the front stack
+    SphericalPolygon dual;  // likewise, valid for the lowest front_ready_ entries
   };
+  const Ray& ray(int index) const { return (*rays_)[index % rays_->size()]; }
   void Transfer() {
     for (auto it = back_.rbegin(); it != back_.rend(); ++it) {
-      const Ray& r = (*rays_)[*it % rays_->size()];
-      if (front_.empty()) {
-        front_.push_back({*it, r.sum, r.dual});
-      } else {
-        front_.push_back({*it, r.sum + front_.back().sum, r.dual.Intersect(front_.back().dual)});
-      }
+      const Vec3 below = front_.empty() ? Vec3{} : front_.back().sum;
+      front_.push_back({*it, ray(*it).sum + below, SphericalPolygon()});
     }
+    front_ready_ = 0;
     back_.clear();
+    back_ready_ = 0;
     back_sum_ = Vec3{};
     back_dual_ = SphericalPolygon();
   }
 
   const std::vector<Ray>* rays_;
   std::vector<Entry> front_;
+  size_t front_ready_ = 0;
   std::vector<int> back_;
+  size_t back_ready_ = 0;
   Vec3 back_sum_;
   SphericalPolygon back_dual_;
 };

@@ -22,6 +22,20 @@ int ToInt(CGAL::Sign s) { return s == CGAL::POSITIVE ? 1 : (s == CGAL::NEGATIVE 
 }  // namespace
 
 int OrientationSign(const Vec3& a, const Vec3& b, const Vec3& c) {
+  // Static filter (the sweep's hot path): det = a . (b x c) in doubles, with the bound on its
+  // rounding error taken from the permanent (Shewchuk's orient3d bound is 7.8e-16 * permanent;
+  // 8 eps = 1.8e-15 leaves a margin). Uncertain cases go to CGAL's exact filtered predicate.
+  const double bc_x = b.y * c.z - b.z * c.y;
+  const double bc_y = b.z * c.x - b.x * c.z;
+  const double bc_z = b.x * c.y - b.y * c.x;
+  const double det = a.x * bc_x + a.y * bc_y + a.z * bc_z;
+  const double permanent =
+      std::fabs(a.x) * (std::fabs(b.y * c.z) + std::fabs(b.z * c.y)) +
+      std::fabs(a.y) * (std::fabs(b.z * c.x) + std::fabs(b.x * c.z)) +
+      std::fabs(a.z) * (std::fabs(b.x * c.y) + std::fabs(b.y * c.x));
+  constexpr double kRel = 8.0 * std::numeric_limits<double>::epsilon();
+  // The lower cut keeps underflow (where the relative bound fails) on the exact path.
+  if (std::fabs(det) > kRel * permanent && permanent > 1e-200) return det > 0 ? 1 : -1;
   return ToInt(CGAL::orientation(ToCgal(a), ToCgal(b), ToCgal(c)));
 }
 

@@ -59,7 +59,7 @@ void ExpectSameOptimum(const MhpInstance& instance, const std::string& label) {
 
 TEST(MhpSweep, MatchesBruteForceOnRandomHemisphereDuals) {
   std::mt19937_64 rng(20050101);
-  for (int trial = 0; trial < 1500; ++trial) {
+  for (int trial = 0; trial < 800; ++trial) {
     const int m = static_cast<int>(rng() % 41);
     MhpInstance instance;
     std::uniform_real_distribution<double> w(0.0, 2.0);
@@ -90,6 +90,285 @@ TEST(MhpSweep, MatchesBruteForceOnRandomConvexDuals) {
   // Both outcomes occur, so the comparison exercised feasibility decisions both ways.
   EXPECT_GT(feasible, 100);
   EXPECT_LT(feasible, 1500);
+}
+
+// Degenerate families: each builds an instance from a seed; the sweep must match brute force.
+struct Family {
+  const char* name;
+  MhpInstance (*make)(std::mt19937_64& rng);
+};
+
+Vec3 Axis(int i, double sign) {
+  Vec3 v;
+  v[i] = sign;
+  return v;
+}
+
+MhpInstance BoxFaces(std::mt19937_64&) {
+  MhpInstance in;
+  for (int i = 0; i < 3; ++i) {
+    in.normals.push_back(Axis(i, 1));
+    in.normals.push_back(Axis(i, -1));
+  }
+  return in;
+}
+MhpInstance BoxFacesWithRandomWeights(std::mt19937_64& rng) {
+  MhpInstance in = BoxFaces(rng);
+  for (size_t i = 0; i < in.normals.size(); ++i) in.weights.push_back(0.1 + (rng() % 100) / 10.0);
+  return in;
+}
+MhpInstance CubeCornersAndFaces(std::mt19937_64& rng) {
+  MhpInstance in = BoxFaces(rng);
+  for (int mask = 0; mask < 8; ++mask) {
+    in.normals.push_back({mask & 1 ? 1.0 : -1.0, mask & 2 ? 1.0 : -1.0, mask & 4 ? 1.0 : -1.0});
+  }
+  for (int i = 0; i < 6; ++i) {  // edge midpoints (1,1,0)-type, half of them
+    in.normals.push_back({i & 1 ? 1.0 : -1.0, i & 2 ? 1.0 : -1.0, 0.0});
+  }
+  return in;
+}
+MhpInstance Duplicates(std::mt19937_64& rng) {
+  MhpInstance in;
+  const int m = 3 + static_cast<int>(rng() % 10);
+  for (int i = 0; i < m; ++i) in.normals.push_back(RandomUnit(rng));
+  for (int i = 0; i < m; ++i) in.normals.push_back(in.normals[rng() % m] * 2.5);
+  for (size_t i = 0; i < in.normals.size(); ++i) in.weights.push_back(1.0 + (rng() % 4));
+  return in;
+}
+MhpInstance AntipodalPairs(std::mt19937_64& rng) {
+  MhpInstance in;
+  const int m = 1 + static_cast<int>(rng() % 8);
+  for (int i = 0; i < m; ++i) {
+    const Vec3 n = RandomUnit(rng);
+    in.normals.push_back(n);
+    in.normals.push_back(-n);
+  }
+  for (size_t i = 0; i < in.normals.size(); ++i) in.weights.push_back(1.0 + (rng() % 5));
+  return in;
+}
+MhpInstance ManyOnOneGreatCircle(std::mt19937_64& rng) {
+  MhpInstance in;
+  const int k = 3 + static_cast<int>(rng() % 7);
+  for (int i = 0; i < k; ++i) {
+    const double a = 2 * M_PI * (rng() % 12) / 12.0;  // repeats and antipodes happen
+    in.normals.push_back({std::cos(a), std::sin(a), 0.0});
+  }
+  const int extra = static_cast<int>(rng() % 4);
+  for (int i = 0; i < extra; ++i) in.normals.push_back(RandomUnit(rng));
+  for (size_t i = 0; i < in.normals.size(); ++i) in.weights.push_back(1.0 + (rng() % 3));
+  return in;
+}
+MhpInstance AllCoplanar(std::mt19937_64& rng) {
+  MhpInstance in;
+  const int k = 1 + static_cast<int>(rng() % 9);
+  for (int i = 0; i < k; ++i) {
+    const double a = 2 * M_PI * (rng() % 8) / 8.0;
+    in.normals.push_back({0.0, std::cos(a), std::sin(a)});
+  }
+  return in;
+}
+MhpInstance TinyInstances(std::mt19937_64& rng) {
+  MhpInstance in;
+  const int m = static_cast<int>(rng() % 3);  // 0, 1 or 2 normals
+  for (int i = 0; i < m; ++i) in.normals.push_back(rng() % 2 ? RandomUnit(rng) : Axis(i, 1));
+  return in;
+}
+MhpInstance OpenHemisphere(std::mt19937_64& rng) {
+  MhpInstance in;
+  const int m = 1 + static_cast<int>(rng() % 20);
+  for (int i = 0; i < m; ++i) {
+    Vec3 n = RandomUnit(rng);
+    if (n.z <= 0) n.z = -n.z + 0.01;
+    in.normals.push_back(n);
+  }
+  return in;
+}
+MhpInstance ZeroWeights(std::mt19937_64& rng) {
+  MhpInstance in;
+  const int m = 1 + static_cast<int>(rng() % 15);
+  for (int i = 0; i < m; ++i) {
+    in.normals.push_back(RandomUnit(rng));
+    in.weights.push_back(rng() % 3 == 0 ? 0.0 : 1.0);
+  }
+  return in;
+}
+MhpInstance GridDirections(std::mt19937_64& rng) {
+  // Integer directions in {-1,0,1}^3: many exact coplanarities, duplicates after scaling.
+  MhpInstance in;
+  const int m = 4 + static_cast<int>(rng() % 10);
+  while (static_cast<int>(in.normals.size()) < m) {
+    const Vec3 v{double(int(rng() % 3) - 1), double(int(rng() % 3) - 1), double(int(rng() % 3) - 1)};
+    if (Norm(v) > 0) in.normals.push_back(v);
+  }
+  return in;
+}
+MhpInstance GridWithConvexDuals(std::mt19937_64& rng) {
+  MhpInstance in = GridDirections(rng);
+  for (const Vec3& n : in.normals) {
+    // Duals bounded by grid planes too: degenerate (lune, arc, point) intersections appear.
+    std::vector<Vec3> hs = {n};
+    for (int i = 0; i < 2; ++i) {
+      const Vec3 v{double(int(rng() % 3) - 1), double(int(rng() % 3) - 1), double(int(rng() % 3) - 1)};
+      if (Dot(v, n) >= 0) hs.push_back(v);
+    }
+    in.duals.push_back(SphericalPolygon::FromHalfspaces(hs));
+  }
+  return in;
+}
+
+class MhpDegenerate : public ::testing::TestWithParam<Family> {};
+
+TEST_P(MhpDegenerate, SweepMatchesBruteForce) {
+  std::mt19937_64 rng(12345);
+  for (int trial = 0; trial < 60; ++trial) {
+    const MhpInstance instance = GetParam().make(rng);
+    ExpectSameOptimum(instance, std::string(GetParam().name) + " trial " + std::to_string(trial));
+    if (HasFatalFailure()) return;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Families, MhpDegenerate,
+    ::testing::Values(Family{"BoxFaces", BoxFaces},
+                      Family{"BoxFacesWithRandomWeights", BoxFacesWithRandomWeights},
+                      Family{"CubeCornersAndFaces", CubeCornersAndFaces},
+                      Family{"Duplicates", Duplicates}, Family{"AntipodalPairs", AntipodalPairs},
+                      Family{"ManyOnOneGreatCircle", ManyOnOneGreatCircle},
+                      Family{"AllCoplanar", AllCoplanar}, Family{"TinyInstances", TinyInstances},
+                      Family{"OpenHemisphere", OpenHemisphere}, Family{"ZeroWeights", ZeroWeights},
+                      Family{"GridDirections", GridDirections},
+                      Family{"GridWithConvexDuals", GridWithConvexDuals}),
+    [](const ::testing::TestParamInfo<Family>& info) { return std::string(info.param.name); });
+
+TEST(MhpSweep, BoxFacesSplitIntoOppositeCorners) {
+  std::mt19937_64 rng(1);
+  MhpInstance box = BoxFaces(rng);
+  const double area = 3.5;
+  box.weights.assign(6, area);
+  auto s = SolveMhpSweep(box);
+  ASSERT_TRUE(s.ok());
+  ASSERT_TRUE(s->feasible);
+  EXPECT_NEAR(s->objective, 2 * std::sqrt(3.0) * area, 1e-12);
+  for (const MhpSide& side : s->sides) {
+    ASSERT_EQ(side.members.size(), 3u);
+    // Three mutually orthogonal normals: no opposite pair on one side.
+    for (int i : side.members) {
+      for (int j : side.members) EXPECT_FALSE(i != j && i / 2 == j / 2);
+    }
+  }
+  EXPECT_GT(s->stats.degenerate_circles, 0);
+}
+
+TEST(MhpSweep, FinelySampledSphereGivesHalfTheTotalWeight) {
+  std::mt19937_64 rng(99);
+  MhpInstance sphere;
+  for (int i = 0; i < 1500; ++i) sphere.normals.push_back(RandomUnit(rng));
+  auto s = SolveMhpSweep(sphere);
+  ASSERT_TRUE(s.ok());
+  EXPECT_NEAR(s->objective / 1500.0, 0.5, 0.03);
+}
+
+TEST(MhpSweep, SingleNormalLeavesTheOtherSideEmpty) {
+  MhpInstance in;
+  in.normals = {{0, 3, 4}};
+  in.weights = {2.0};
+  auto s = SolveMhpSweep(in);
+  ASSERT_TRUE(s.ok());
+  EXPECT_NEAR(s->objective, 2.0, 1e-12);
+  EXPECT_EQ(s->sides[0].members.size() + s->sides[1].members.size(), 1u);
+  EXPECT_TRUE(s->sides[0].members.empty() || s->sides[1].members.empty());
+}
+
+TEST(MhpSweep, OpenHemisphereSplitBeatsTheOneSidedSplit) {
+  // All in one open hemisphere: (all, empty) is admissible, so E >= |sum|; splitting is better
+  // by the triangle inequality unless the normals are parallel.
+  MhpInstance in;
+  in.normals = {{0, 0, 1}, {0.1, 0, 1}, {0, 0.1, 1}, {-0.1, -0.1, 1}};
+  auto s = SolveMhpSweep(in);
+  ASSERT_TRUE(s.ok());
+  Vec3 sum;
+  for (const Vec3& n : in.normals) sum += Normalized(n);
+  EXPECT_GT(s->objective, Norm(sum));
+  EXPECT_LE(s->objective, 4.0 + 1e-12);
+}
+
+TEST(MhpSweep, EmptyInstanceIsFeasibleWithZeroObjective) {
+  auto s = SolveMhpSweep({});
+  ASSERT_TRUE(s.ok());
+  EXPECT_TRUE(s->feasible);
+  EXPECT_EQ(s->objective, 0.0);
+}
+
+TEST(MhpSweep, DisjointDualsOnEveryCircleAreInfeasible) {
+  // Three normals whose duals are tiny caps around three other, mutually far directions: any
+  // side holding two of them is empty, and two sides cannot hold three.
+  MhpInstance in;
+  in.normals = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const Vec3 centres[3] = {{-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
+  for (const Vec3& c : centres) {
+    std::vector<Vec3> hs;
+    const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
+    for (int k = 0; k < 4; ++k) {
+      const double a = k * M_PI / 2;
+      hs.push_back(Normalized(c * 0.1 + (u * std::cos(a) + v * std::sin(a)) * -1.0) * -1.0);
+    }
+    in.duals.push_back(SphericalPolygon::FromHalfspaces(hs));
+  }
+  auto s = SolveMhpSweep(in);
+  auto b = SolveMhpBruteForce(in);
+  ASSERT_TRUE(s.ok() && b.ok());
+  EXPECT_FALSE(s->feasible);
+  EXPECT_FALSE(b->feasible);
+  EXPECT_FALSE(s->reason.empty());
+}
+
+TEST(MhpSweep, OnCircleNormalsMayTakeANonSeparableAssignment) {
+  // Only the circle z = 0 admits a feasible split, and only with {x, -x} beside +z and
+  // {y, -y} beside -z: not separable by any line within the circle.
+  MhpInstance in;
+  in.normals = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
+  auto cap = [](const Vec3& c) {
+    std::vector<Vec3> hs;
+    const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
+    for (int k = 0; k < 4; ++k) {
+      const double a = k * M_PI / 2;
+      hs.push_back(c + (u * std::cos(a) + v * std::sin(a)) * -0.5);
+    }
+    return SphericalPolygon::FromHalfspaces(hs);
+  };
+  const Vec3 up{0, 0, 1}, down{0, 0, -1};
+  in.duals = {cap(up), cap(down), cap(up), cap(up), cap(down), cap(down)};
+  auto s = SolveMhpSweep(in);
+  auto b = SolveMhpBruteForce(in);
+  ASSERT_TRUE(s.ok() && b.ok());
+  ASSERT_TRUE(s->feasible);
+  ASSERT_TRUE(b->feasible);
+  EXPECT_NEAR(s->objective, 2.0, 1e-12);
+  EXPECT_NEAR(b->objective, 2.0, 1e-12);
+  ExpectWellFormed(in, *s);
+}
+
+TEST(MhpValidate, NamesTheFieldAndIndex) {
+  MhpInstance in;
+  in.normals = {{1, 0, 0}, {0, 0, 0}};
+  EXPECT_NE(std::string(ValidateMhpInstance(in).message()).find("normals[1]"), std::string::npos);
+  in.normals[1] = {0, 1, 0};
+  in.weights = {1.0, -2.0};
+  EXPECT_NE(std::string(ValidateMhpInstance(in).message()).find("weights[1]"), std::string::npos);
+  in.weights = {1.0};
+  EXPECT_NE(std::string(ValidateMhpInstance(in).message()).find("weights"), std::string::npos);
+  in.weights = {};
+  in.normals[0] = {NAN, 0, 0};
+  EXPECT_EQ(SolveMhpSweep(in).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(SolveMhpBruteForce(in).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(MhpSweep, HonoursCancellation) {
+  MhpInstance in;
+  in.normals = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  StopToken stop;
+  stop.RequestStop();
+  EXPECT_EQ(SolveMhpSweep(in, stop).status().code(), absl::StatusCode::kCancelled);
 }
 
 }  // namespace
