@@ -7,5 +7,9 @@ target_include_directories(sp_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_cli PUBLIC core_mesh nlohmann_json::nlohmann_json absl::strings
   absl::str_format PRIVATE sp_options sp_sanitizers)
 
+# Tool accessibility and visibility maps (core/visibility).
+target_sources(sp_cli PRIVATE access_command.cc visibility_command.cc)
+target_link_libraries(sp_cli PUBLIC core_visibility)
+
 add_executable(setup-planner main.cc)
 target_link_libraries(setup-planner PRIVATE sp_cli sp_options sp_sanitizers)

@@ -15,6 +15,8 @@ using CommandArgs = std::vector<std::string>;
 int RunMeshInfo(const CommandArgs& args);
 int RunGenerate(const CommandArgs& args);
 int RunHealth(const CommandArgs& args);
+int RunAccess(const CommandArgs& args);
+int RunVisibility(const CommandArgs& args);
 
 // Prints "setup-planner <command>: <message>" to stderr and returns the exit code for `status`.
 int ReportError(const std::string& command, const absl::Status& status);

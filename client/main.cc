@@ -25,6 +25,14 @@ const std::vector<Subcommand>& Subcommands() {
       {"health",
        "health --server HOST:PORT [--service NAME] [--timeout S]   exit 0 only when SERVING",
        sp::cli::RunHealth},
+      {"access",
+       "access MESH --tool-radius R --direction x,y,z [--direction ...] [--tool-length L]\n"
+       "      [--holder-radius H] [--weld-tolerance T] [--json]   per-face tool accessibility",
+       sp::cli::RunAccess},
+      {"visibility",
+       "visibility MESH --tool-radius R --face I [--directions D] [--refine N] [--tool-length L]\n"
+       "      [--holder-radius H] [--weld-tolerance T] [--json]   a face's visibility map and cone",
+       sp::cli::RunVisibility},
   };
   return kCommands;
 }

@@ -1,3 +1,8 @@
 sp_test(visibility_test
   SOURCES accessibility_oracle_test.cc visibility_cone_test.cc ray_caster_test.cc
   DEPS core_visibility core_sampling core_mesh TBB::tbb)
+sp_test(visibility_cli_test
+  SOURCES visibility_cli_test.cc
+  DEPS core_visibility core_mesh nlohmann_json::nlohmann_json)
+add_dependencies(visibility_cli_test setup-planner)
+target_compile_definitions(visibility_cli_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")
