@@ -14,6 +14,8 @@ using CommandArgs = std::vector<std::string>;
 
 int RunMeshInfo(const CommandArgs& args);
 int RunGenerate(const CommandArgs& args);
+int RunPlan(const CommandArgs& args);
+int RunMhp(const CommandArgs& args);
 int RunHealth(const CommandArgs& args);
 int RunAccess(const CommandArgs& args);
 int RunVisibility(const CommandArgs& args);

@@ -17,11 +17,18 @@ struct Subcommand {
 
 const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> kCommands = {
+      {"plan",
+       "plan MESH --tool-radius R [--setups K] [--clusters m] [--directions D] [--samples W]\n"
+       "       [--seed S] [--stepover s] [--json FILE|-] [--ply FILE] [--png FILE] [--server HOST:PORT]\n"
+       "       ...   plan the setups (docs/USAGE.md lists every option)",
+       sp::cli::RunPlan},
       {"mesh-info", "mesh-info FILE [--weld-tolerance T] [--json]   validation report of a mesh",
        sp::cli::RunMeshInfo},
       {"generate",
        "generate PART OUT_FILE [--resolution N] [--slot-width W]   write a parametric test part",
        sp::cli::RunGenerate},
+      {"mhp", "mhp INSTANCE.json [--algorithm sweep|brute] [--json]   solve one MHP instance",
+       sp::cli::RunMhp},
       {"health",
        "health --server HOST:PORT [--service NAME] [--timeout S]   exit 0 only when SERVING",
        sp::cli::RunHealth},
