@@ -349,22 +349,18 @@ std::optional<Vec3> SphericalPolygon::ClosestPoint(const Vec3& target) const {
   }
   for (const SymbolicVertex& v : EnumerateVertices(e)) consider(Cross(e[v.p], e[v.q]));
   if (best) return best;
-  // No vertex and no usable projection (e.g. a great circle or hemisphere whose pole is
-  // +-target): every point of the region is optimal; return one that is exactly inside.
+  // No vertex and no usable projection: a hemisphere or great circle whose pole is parallel to
+  // target. The best points then lie on the constraint circle (value 0) or at the pole; try
+  // both kinds, each exactly inside.
+  const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (const Vec3& h : e) {
-    if (Contains(h)) {
-      consider(h);
-      return best;
-    }
-    const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    if (Contains(h)) consider(h);
     for (const Vec3& axis : axes) {
       const Vec3 c = Cross(h, axis);
-      if (!IsZero(c) && Contains(c)) {
-        consider(c);
-        return best;
-      }
+      if (!IsZero(c) && Contains(c)) consider(c);
     }
   }
+  if (best) return best;
   SP_CHECK(false);  // a non-empty region always has a vertex, a projection or one of these
   return std::nullopt;
 }

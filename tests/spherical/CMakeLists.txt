@@ -1,0 +1,3 @@
+sp_test(spherical_test
+  SOURCES spherical_polygon_test.cc
+  DEPS core_spherical)
