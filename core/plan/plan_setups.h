@@ -13,6 +13,17 @@
 
 namespace sp {
 
+// Defaults and limits (docs/USAGE.md explains how the defaults were measured).
+inline constexpr int kDefaultClusters = 256;      // m
+inline constexpr int kDefaultDirections = 256;    // D
+inline constexpr int64_t kAutoSampleLimit = 20000;  // W: centroids up to this many faces, else W
+inline constexpr int kMaxSetups = 16;
+inline constexpr int kMaxClusters = 5000;
+inline constexpr int kMinDirections = 16;
+inline constexpr int kMaxDirections = 20000;
+inline constexpr int kMaxSamples = 5000000;
+inline constexpr double kMaxToolRadiusPerDiagonal = 100.0;
+
 // InvalidArgument naming the option (e.g. "tool.radius", "setups") when `options` is out of range
 // for `mesh` (limits are documented in docs/USAGE.md).
 absl::Status ValidatePlanOptions(const PlanOptions& options, const LoadedMesh& mesh);

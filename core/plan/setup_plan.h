@@ -23,7 +23,7 @@ struct PlanOptions {
   int clusters = 0;               // m normal clusters; 0 = the measured default
   ClusterMethod cluster_method = ClusterMethod::kKMeans;
   int directions = 0;             // D sampled directions per visibility map; 0 = default
-  int samples = 0;                // W surface samples; 0 = one per face at its centroid
+  int samples = 0;                // W surface samples; 0 = auto (kAutoSampleLimit in plan_setups.h)
   uint64_t seed = 1;              // seeds every random choice; same seed, same answer
   double stepover = 0.0;          // > 0: report scallop heights for this stepover
   bool refine = true;             // locally refine directions to raise served quality Q
@@ -46,6 +46,14 @@ struct Setup {
   double max_angle = 0.0;
   double max_scallop_height = 0.0;       // with stepover > 0
   std::vector<Patch> patches;            // largest first
+};
+
+// One weighted normal of the Gaussian image handed to MHP, with the setup it was given.
+// objective = sum of weight * (unrefined_directions[setup] . normal) over the clusters.
+struct GaussCluster {
+  Vec3 normal;
+  double weight = 0.0;  // summed sample area
+  int32_t setup = -1;   // MHP side / recursion setup; -1 when no setup took it
 };
 
 struct StageTiming {
@@ -83,6 +91,9 @@ struct SetupPlan {
   std::vector<Vec3> unrefined_directions;
   double unrefined_served_quality = 0.0;
   double unrefined_coverage = 0.0;
+  bool mhp_feasible = true;       // false: no split had non-empty duals (see mhp_note)
+  std::string mhp_note;           // why, and what the planner did instead
+  std::vector<GaussCluster> clusters;
   PlanStats stats;
 };
 

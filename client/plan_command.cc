@@ -1,0 +1,159 @@
+// `setup-planner plan MESH --tool-radius R [options]`: the main job, in-process or through a server.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+
+#include "absl/strings/str_cat.h"
+#include "client/args.h"
+#include "client/command.h"
+#include "client/plan_json.h"
+#include "client/remote_plan.h"
+#include "core/mesh/load_mesh.h"
+#include "core/mesh/mesh_writer.h"
+#include "core/plan/plan_setups.h"
+#include "core/render/plan_render.h"
+
+namespace sp::cli {
+namespace {
+
+// A one-line progress bar on stderr, redrawn in place; only when stderr is a terminal.
+class TerminalProgress : public Progress {
+ public:
+  void Report(const std::string& stage, double fraction) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int width = 30;
+    const int filled = static_cast<int>(fraction * width + 0.5);
+    std::fprintf(stderr, "\r%-12s [%s%s] %3d%%", stage.c_str(), std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), static_cast<int>(fraction * 100 + 0.5));
+    std::fflush(stderr);
+  }
+  ~TerminalProgress() override { std::fprintf(stderr, "\r%60s\r", ""); }
+
+ private:
+  std::mutex mutex_;
+};
+
+absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
+  PlanOptions o;
+  if (!args.Has("tool-radius")) return absl::InvalidArgumentError("--tool-radius is required");
+  auto number = [&](const char* name, double fallback) { return args.GetDouble(name, fallback); };
+  auto integer = [&](const char* name, int64_t fallback) { return args.GetInt(name, fallback); };
+  absl::StatusOr<double> d;
+  absl::StatusOr<int64_t> i;
+  if (!(d = number("tool-radius", 0)).ok()) return d.status();
+  o.tool.radius = *d;
+  if (!(d = number("tool-length", 0)).ok()) return d.status();
+  o.tool.length = *d;
+  if (!(d = number("holder-radius", 0)).ok()) return d.status();
+  o.tool.holder_radius = *d;
+  if (!(d = number("stepover", 0)).ok()) return d.status();
+  o.stepover = *d;
+  if (!(i = integer("setups", o.setups)).ok()) return i.status();
+  if (*i < 1 || *i > kMaxSetups) {
+    return absl::InvalidArgumentError(absl::StrCat("--setups: ", *i, " is outside 1..", kMaxSetups));
+  }
+  o.setups = static_cast<int>(*i);
+  if (!(i = integer("clusters", 0)).ok()) return i.status();
+  if (*i < 0 || *i > kMaxClusters) {
+    return absl::InvalidArgumentError(absl::StrCat("--clusters: ", *i, " is outside 0..", kMaxClusters));
+  }
+  o.clusters = static_cast<int>(*i);
+  if (!(i = integer("directions", 0)).ok()) return i.status();
+  if (*i != 0 && (*i < kMinDirections || *i > kMaxDirections)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--directions: ", *i, " is outside ", kMinDirections, "..", kMaxDirections));
+  }
+  o.directions = static_cast<int>(*i);
+  if (!(i = integer("samples", 0)).ok()) return i.status();
+  if (*i < 0 || *i > kMaxSamples) {
+    return absl::InvalidArgumentError(absl::StrCat("--samples: ", *i, " is outside 0..", kMaxSamples));
+  }
+  o.samples = static_cast<int>(*i);
+  if (!(i = integer("seed", 1)).ok()) return i.status();
+  o.seed = static_cast<uint64_t>(*i);
+  const std::string method = args.Get("cluster-method", "kmeans");
+  if (method == "kmeans") {
+    o.cluster_method = ClusterMethod::kKMeans;
+  } else if (method == "grid") {
+    o.cluster_method = ClusterMethod::kGeodesicGrid;
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("--cluster-method: '", method, "' (expected kmeans or grid)"));
+  }
+  const std::string algorithm = args.Get("algorithm", "sweep");
+  if (algorithm == "sweep") {
+    o.algorithm = MhpAlgorithm::kSweep;
+  } else if (algorithm == "brute") {
+    o.algorithm = MhpAlgorithm::kBruteForce;
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("--algorithm: '", algorithm, "' (expected sweep or brute)"));
+  }
+  o.refine = !args.Has("no-refine");
+  return o;
+}
+
+}  // namespace
+
+int RunPlan(const CommandArgs& argv) {
+  const OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method",
+                         "directions", "samples", "seed", "stepover", "algorithm", "weld-tolerance", "json", "ply",
+                         "png", "server", "timeout"},
+                        {"no-refine"}};
+  auto args = Args::Parse(argv, spec);
+  if (!args.ok()) return ReportError("plan", args.status());
+  if (args->positional().size() != 1) {
+    return ReportError("plan", absl::InvalidArgumentError("expected exactly one MESH file"));
+  }
+  const std::string path = args->positional()[0];
+  auto options = ParsePlanOptions(*args);
+  if (!options.ok()) return ReportError("plan", options.status());
+  auto weld = args->GetDouble("weld-tolerance", 0.0);
+  if (!weld.ok()) return ReportError("plan", weld.status());
+  auto timeout = args->GetDouble("timeout", 0.0);
+  if (!timeout.ok()) return ReportError("plan", timeout.status());
+  LoadOptions load;
+  load.weld.relative_tolerance = *weld;
+  auto loaded = LoadMeshFile(path, load);
+  if (!loaded.ok()) return ReportError("plan", loaded.status());
+
+  std::unique_ptr<TerminalProgress> progress;
+  if (::isatty(STDERR_FILENO)) progress = std::make_unique<TerminalProgress>();
+  absl::StatusOr<SetupPlan> plan;
+  if (args->Has("server")) {
+    plan = PlanViaServer(args->Get("server"), path, load, *options, progress.get(), *timeout);
+  } else {
+    StopToken stop;
+    if (*timeout > 0) {
+      stop.SetDeadline(StopToken::Clock::now() +
+                       std::chrono::duration_cast<StopToken::Clock::duration>(std::chrono::duration<double>(*timeout)));
+    }
+    plan = PlanSetups(*loaded, *options, stop, progress.get());
+  }
+  progress.reset();
+  if (!plan.ok()) return ReportError("plan", plan.status());
+
+  const std::string json_target = args->Get("json");
+  if (!json_target.empty()) {
+    nlohmann::json j = PlanJson(*plan, *options);
+    j["file"] = path;
+    const std::string text = j.dump(1) + "\n";
+    if (json_target == "-") {
+      std::cout << text;
+    } else if (absl::Status s = WriteFileBytes(json_target, text); !s.ok()) {
+      return ReportError("plan", s);
+    }
+  }
+  if (args->Has("ply")) {
+    if (absl::Status s = WritePlanPly(args->Get("ply"), loaded->mesh, *plan); !s.ok()) return ReportError("plan", s);
+  }
+  if (args->Has("png")) {
+    auto image = RenderPlan(loaded->mesh, *plan);
+    if (!image.ok()) return ReportError("plan", image.status());
+    if (absl::Status s = WritePng(args->Get("png"), *image); !s.ok()) return ReportError("plan", s);
+  }
+  if (json_target != "-") std::cout << PlanSummary(*plan, *options, path);
+  return 0;
+}
+
+}  // namespace sp::cli

@@ -1,0 +1,127 @@
+#include "client/plan_json.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "client/mesh_json.h"
+
+namespace sp::cli {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+nlohmann::json VecList(const std::vector<Vec3>& v) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Vec3& d : v) out.push_back(ToJson(d));
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
+  nlohmann::json setups = nlohmann::json::array();
+  for (size_t k = 0; k < plan.setups.size(); ++k) {
+    const Setup& s = plan.setups[k];
+    nlohmann::json patches = nlohmann::json::array();
+    for (const Patch& p : s.patches) {
+      patches.push_back({{"face_count", p.face_count}, {"area", p.area}, {"faces", p.faces}});
+    }
+    nlohmann::json j = {{"index", k},
+                        {"direction", ToJson(s.direction)},
+                        {"rotation_to_z", s.rotation},
+                        {"quaternion_wxyz", s.quaternion},
+                        {"face_count", s.face_count},
+                        {"area", s.area},
+                        {"mean_angle_deg", s.mean_angle * kRadToDeg},
+                        {"max_angle_deg", s.max_angle * kRadToDeg},
+                        {"patch_count", s.patches.size()},
+                        {"patches", patches}};
+    if (options.stepover > 0) j["max_scallop_height"] = s.max_scallop_height;
+    setups.push_back(std::move(j));
+  }
+  nlohmann::json clusters = nlohmann::json::array();
+  for (const GaussCluster& c : plan.clusters) {
+    clusters.push_back({{"normal", ToJson(c.normal)}, {"weight", c.weight}, {"setup", c.setup}});
+  }
+  nlohmann::json timings = nlohmann::json::object();
+  for (const StageTiming& t : plan.stats.timings) timings[t.stage] = t.seconds;
+  nlohmann::json out = {
+      {"tool", {{"radius", options.tool.radius}, {"length", options.tool.length},
+                {"holder_radius", options.tool.holder_radius}}},
+      {"setups", setups},
+      {"face_setup", plan.face_setup},
+      {"objective", plan.objective},
+      {"served_quality", plan.served_quality},
+      {"total_area", plan.total_area},
+      {"assigned_area", plan.assigned_area},
+      {"coverage", plan.coverage},
+      {"unreachable_area", plan.unreachable_area},
+      {"unreachable_faces", plan.unreachable_faces},
+      {"unrefined", {{"directions", VecList(plan.unrefined_directions)},
+                     {"served_quality", plan.unrefined_served_quality},
+                     {"coverage", plan.unrefined_coverage}}},
+      {"mhp", {{"feasible", plan.mhp_feasible}, {"note", plan.mhp_note}, {"clusters", clusters}}},
+      {"stats", {{"faces", plan.stats.faces},
+                 {"valid_faces", plan.stats.valid_faces},
+                 {"samples", plan.stats.samples},
+                 {"clusters", plan.stats.clusters},
+                 {"directions", plan.stats.directions},
+                 {"rays", plan.stats.rays},
+                 {"timings_s", timings}}},
+  };
+  if (options.stepover > 0) {
+    out["stepover"] = options.stepover;
+    out["face_scallop_height"] = plan.face_scallop_height;
+  }
+  return out;
+}
+
+std::string PlanSummary(const SetupPlan& plan, const PlanOptions& options, const std::string& mesh_name) {
+  std::string out = absl::StrFormat("%s: %d faces (%d valid), tool radius %g", mesh_name, plan.stats.faces,
+                                    plan.stats.valid_faces, options.tool.radius);
+  if (options.tool.length > 0) absl::StrAppendFormat(&out, ", length %g", options.tool.length);
+  out += "\n\n";
+  for (size_t k = 0; k < plan.setups.size(); ++k) {
+    const Setup& s = plan.setups[k];
+    absl::StrAppendFormat(&out,
+                          "setup %d  direction (%+.4f, %+.4f, %+.4f)\n"
+                          "         %d faces, area %.6g (%.1f%% of the part), %d patch%s\n"
+                          "         angle to normals: mean %.1f deg, max %.1f deg\n",
+                          k + 1, s.direction.x, s.direction.y, s.direction.z, s.face_count, s.area,
+                          plan.total_area > 0 ? 100.0 * s.area / plan.total_area : 0.0, s.patches.size(),
+                          s.patches.size() == 1 ? "" : "es", s.mean_angle * kRadToDeg, s.max_angle * kRadToDeg);
+    if (options.stepover > 0) {
+      absl::StrAppendFormat(&out, "         max scallop height %.4g at stepover %g\n", s.max_scallop_height,
+                            options.stepover);
+    }
+    absl::StrAppendFormat(&out, "         turn the part by quaternion (w x y z) %.4f %.4f %.4f %.4f to face +Z\n",
+                          s.quaternion[0], s.quaternion[1], s.quaternion[2], s.quaternion[3]);
+  }
+  int64_t unassigned = 0, invalid = 0;
+  for (int32_t s : plan.face_setup) {
+    unassigned += s == kUnassignedFace;
+    invalid += s == kInvalidFace;
+  }
+  absl::StrAppendFormat(&out, "\ncoverage %.2f%% of the area; %d faces unassigned", 100.0 * plan.coverage, unassigned);
+  if (!plan.unreachable_faces.empty()) {
+    absl::StrAppendFormat(&out, " (%d of them, area %.6g, unreachable from any direction with this tool)",
+                          plan.unreachable_faces.size(), plan.unreachable_area);
+  }
+  if (invalid > 0) absl::StrAppendFormat(&out, "; %d invalid (degenerate or duplicate) faces skipped", invalid);
+  absl::StrAppendFormat(&out, "\nobjective E %.6g, served quality Q %.6g (%.4f of the area)", plan.objective,
+                        plan.served_quality, plan.total_area > 0 ? plan.served_quality / plan.total_area : 0.0);
+  if (options.refine && plan.unrefined_served_quality != plan.served_quality) {
+    absl::StrAppendFormat(&out, "; before local refinement Q %.6g, coverage %.2f%%", plan.unrefined_served_quality,
+                          100.0 * plan.unrefined_coverage);
+  }
+  out += "\n";
+  if (!plan.mhp_feasible) absl::StrAppendFormat(&out, "note: %s\n", plan.mhp_note);
+  double total_s = 0;
+  for (const auto& t : plan.stats.timings) total_s += t.seconds;
+  absl::StrAppendFormat(&out, "%d samples, %d clusters, %d directions, %d rays, %.2f s\n", plan.stats.samples,
+                        plan.stats.clusters, plan.stats.directions, plan.stats.rays, total_s);
+  return out;
+}
+
+}  // namespace sp::cli

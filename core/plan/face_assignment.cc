@@ -1,0 +1,99 @@
+#include "core/plan/face_assignment.h"
+
+#include <atomic>
+
+#include "core/common/status_macros.h"
+#include "core/plan/setup_plan.h"
+#include "tbb/blocked_range.h"
+#include "tbb/parallel_for.h"
+
+namespace sp {
+namespace {
+
+constexpr size_t kGrain = 256;
+
+}  // namespace
+
+FaceFrame MakeFaceFrame(const TriangleMesh& mesh, const std::vector<bool>& valid) {
+  FaceFrame frame;
+  const size_t nf = mesh.faces.size();
+  frame.centroids.resize(nf);
+  frame.normals.resize(nf);
+  frame.areas.assign(nf, 0.0);
+  frame.valid = valid;
+  for (size_t f = 0; f < nf; ++f) {
+    const int32_t i = static_cast<int32_t>(f);
+    frame.centroids[f] = FaceCentroid(mesh, i);
+    if (!valid[f]) continue;
+    frame.normals[f] = FaceNormal(mesh, i);
+    frame.areas[f] = FaceArea(mesh, i);
+  }
+  return frame;
+}
+
+absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const AccessibilityOracle& oracle,
+                                           const std::vector<Vec3>& directions, const StopToken& stop) {
+  const size_t nf = faces.centroids.size();
+  FaceAssignment out;
+  out.face_setup.assign(nf, kUnassignedFace);
+  std::atomic<bool> stopped{false};
+  std::atomic<int64_t> cast{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nf, kGrain), [&](const tbb::blocked_range<size_t>& range) {
+    if (stopped.load(std::memory_order_relaxed) || stop.StopRequested()) {
+      stopped = true;
+      return;
+    }
+    int64_t local_casts = 0;
+    for (size_t f = range.begin(); f != range.end(); ++f) {
+      if (!faces.valid[f]) {
+        out.face_setup[f] = kInvalidFace;
+        continue;
+      }
+      double best = -2.0;
+      for (size_t k = 0; k < directions.size(); ++k) {
+        const double alignment = Dot(directions[k], faces.normals[f]);
+        if (alignment < 0.0 || alignment <= best) continue;  // cannot win: skip the cast
+        ++local_casts;
+        if (oracle.Accessible(faces.centroids[f], faces.normals[f], directions[k])) {
+          best = alignment;
+          out.face_setup[f] = static_cast<int32_t>(k);
+        }
+      }
+    }
+    cast += local_casts;
+  });
+  SP_RETURN_IF_ERROR(stop.Check());
+  out.rays = cast.load();
+  for (size_t f = 0; f < nf; ++f) {
+    const int32_t s = out.face_setup[f];
+    if (s < 0) continue;
+    out.assigned_area += faces.areas[f];
+    out.served_quality += faces.areas[f] * Dot(directions[s], faces.normals[f]);
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces,
+                                                      const AccessibilityOracle& oracle,
+                                                      const std::vector<int32_t>& face_ids,
+                                                      const std::vector<Vec3>& directions,
+                                                      const StopToken& stop, int64_t* rays) {
+  std::vector<uint8_t> reachable(face_ids.size(), 0);
+  std::atomic<int64_t> cast{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, face_ids.size(), 16), [&](const tbb::blocked_range<size_t>& range) {
+    if (stop.StopRequested()) return;
+    std::vector<uint8_t> bits(directions.size());
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      const int32_t f = face_ids[i];
+      oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], directions.data(),
+                                  static_cast<int64_t>(directions.size()), bits.data());
+      cast += static_cast<int64_t>(directions.size());
+      for (uint8_t b : bits) reachable[i] |= b;
+    }
+  });
+  SP_RETURN_IF_ERROR(stop.Check());
+  *rays += cast.load();
+  return reachable;
+}
+
+}  // namespace sp

@@ -1,0 +1,50 @@
+// Assignment of every face to a setup by exact accessibility checks along the chosen directions
+// (the definition of docs/ACCESSIBILITY.md at the face centroid): reachable from several setups ->
+// the one whose direction is closest to the face normal; from one -> that one; from none ->
+// unassigned. Also the served quality Q of the plan stage. Used by plan_setups.cc.
+#ifndef SETUP_PLANNER_CORE_PLAN_FACE_ASSIGNMENT_H_
+#define SETUP_PLANNER_CORE_PLAN_FACE_ASSIGNMENT_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
+#include "core/common/vec3.h"
+#include "core/mesh/triangle_mesh.h"
+#include "core/visibility/accessibility_oracle.h"
+
+namespace sp {
+
+// Per-face data the assignment needs, computed once per plan.
+struct FaceFrame {
+  std::vector<Vec3> centroids;  // #F
+  std::vector<Vec3> normals;    // #F unit outward normals (zero for invalid faces)
+  std::vector<double> areas;    // #F (0 for invalid faces)
+  std::vector<bool> valid;      // #F
+};
+FaceFrame MakeFaceFrame(const TriangleMesh& mesh, const std::vector<bool>& valid);
+
+struct FaceAssignment {
+  std::vector<int32_t> face_setup;  // #F: setup index, -1 unassigned, -2 invalid
+  double served_quality = 0.0;      // Q = sum of area * (N_setup . n) over assigned faces
+  double assigned_area = 0.0;
+  int64_t rays = 0;                 // accessibility queries made
+};
+
+// Checks every valid face against every direction (#K unit vectors). Ties in N . n go to the
+// lower setup index. Errors: Cancelled/DeadlineExceeded from `stop`.
+absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const AccessibilityOracle& oracle,
+                                           const std::vector<Vec3>& directions, const StopToken& stop);
+
+// For the faces listed, whether any of `directions` (#D unit vectors) reaches the face centroid.
+// out[i] corresponds to face_ids[i]. Errors: Cancelled/DeadlineExceeded.
+absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces,
+                                                      const AccessibilityOracle& oracle,
+                                                      const std::vector<int32_t>& face_ids,
+                                                      const std::vector<Vec3>& directions,
+                                                      const StopToken& stop, int64_t* rays);
+
+}  // namespace sp
+
+#endif  // SETUP_PLANNER_CORE_PLAN_FACE_ASSIGNMENT_H_

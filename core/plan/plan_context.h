@@ -1,0 +1,47 @@
+// Internal to core/plan: the per-plan state the stages share after the visibility stage (face
+// frames, samples with their cones, the oracle) and the sample-level evaluation of a set of
+// directions used by the K-setup recursion and the local refinement.
+#ifndef SETUP_PLANNER_CORE_PLAN_PLAN_CONTEXT_H_
+#define SETUP_PLANNER_CORE_PLAN_PLAN_CONTEXT_H_
+
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
+#include "core/plan/face_assignment.h"
+#include "core/sampling/surface_samples.h"
+#include "core/visibility/accessibility_oracle.h"
+#include "core/visibility/visibility_cone.h"
+
+namespace sp::plan_internal {
+
+struct PlanContext {
+  FaceFrame faces;
+  SurfaceSamples samples;
+  std::vector<VisibilityCone> cones;  // #S
+  std::vector<int32_t> reachable;     // sample indices accessible from some sampled direction
+  std::unique_ptr<AccessibilityOracle> oracle;
+  int64_t rays = 0;
+};
+
+// Which reachable samples each direction serves: served[k][i] for reachable sample i.
+struct SampleService {
+  std::vector<std::vector<uint8_t>> served;
+};
+
+// Accessibility of every reachable sample along `direction` (exact oracle). Errors: from `stop`.
+absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction,
+                                                  const StopToken& stop);
+
+// Sample-level served quality and served weight of a set of directions.
+struct SampleScore {
+  double quality = 0.0;   // sum w * max over serving directions of N . n
+  double covered = 0.0;   // sum w of served samples
+};
+SampleScore ScoreSamples(const PlanContext& ctx, const std::vector<Vec3>& directions,
+                         const SampleService& service);
+
+}  // namespace sp::plan_internal
+
+#endif  // SETUP_PLANNER_CORE_PLAN_PLAN_CONTEXT_H_

@@ -1,0 +1,540 @@
+#include "core/plan/plan_setups.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
+#include "core/gauss_image/gauss_image.h"
+#include "core/mhp/mhp.h"
+#include "core/plan/face_assignment.h"
+#include "core/plan/plan_context.h"
+#include "core/plan/setup_geometry.h"
+#include "core/sampling/surface_samples.h"
+#include "core/spherical/exact_predicates.h"
+#include "core/visibility/cluster_dual.h"
+#include "core/visibility/visibility_map.h"
+
+namespace sp {
+namespace {
+
+using plan_internal::PlanContext;
+using plan_internal::SampleService;
+using plan_internal::ScoreSamples;
+using plan_internal::ServeSamples;
+
+class StageClock {
+ public:
+  StageClock(PlanStats* stats, Progress* progress) : stats_(stats), progress_(progress) {}
+  void Begin(const std::string& stage) {
+    stage_ = stage;
+    start_ = std::chrono::steady_clock::now();
+    Report(0.0);
+  }
+  void Report(double fraction) {
+    if (progress_ != nullptr) progress_->Report(stage_, fraction);
+  }
+  void End() {
+    Report(1.0);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    stats_->timings.push_back({stage_, s});
+  }
+
+ private:
+  PlanStats* stats_;
+  Progress* progress_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+int EffectiveClusters(const PlanOptions& o) { return o.clusters > 0 ? o.clusters : kDefaultClusters; }
+int EffectiveDirections(const PlanOptions& o) { return o.directions > 0 ? o.directions : kDefaultDirections; }
+
+// Visibility maps and cones of every sample, in chunks so progress can be reported and the stop
+// token is honoured between chunks as well as inside them.
+absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int direction_count,
+                          StageClock& clock, const StopToken& stop) {
+  const int64_t n = ctx.samples.size();
+  const int64_t chunk = std::max<int64_t>(1024, n / 20);
+  ctx.cones.clear();
+  ctx.cones.reserve(n);
+  VisibilityMapOptions map_options;
+  map_options.directions = direction_count;
+  for (int64_t begin = 0; begin < n; begin += chunk) {
+    const int64_t end = std::min(n, begin + chunk);
+    SurfaceSamples part;
+    part.points.assign(ctx.samples.points.begin() + begin, ctx.samples.points.begin() + end);
+    part.normals.assign(ctx.samples.normals.begin() + begin, ctx.samples.normals.begin() + end);
+    part.faces.assign(ctx.samples.faces.begin() + begin, ctx.samples.faces.begin() + end);
+    part.weights.assign(ctx.samples.weights.begin() + begin, ctx.samples.weights.begin() + end);
+    SP_ASSIGN_OR_RETURN(std::vector<VisibilityMap> maps,
+                        ComputeVisibilityMaps(*ctx.oracle, part, directions, map_options, stop));
+    for (const VisibilityMap& m : maps) {
+      for (int i = 0; i < direction_count; ++i) {
+        if (Dot(directions.directions()[i], part.normals[&m - maps.data()]) >= 0.0) ++ctx.rays;
+      }
+    }
+    SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones,
+                        FitVisibilityCones(maps, part, directions, stop));
+    for (auto& c : cones) ctx.cones.push_back(std::move(c));
+    clock.Report(static_cast<double>(end) / static_cast<double>(n));
+  }
+  ctx.reachable.clear();
+  for (int64_t s = 0; s < n; ++s) {
+    if (!ctx.cones[s].accessible_from_nowhere) ctx.reachable.push_back(static_cast<int32_t>(s));
+  }
+  return absl::OkStatus();
+}
+
+// Clusters whose dual is empty are split: the members that emptied the running intersection
+// move to a new cluster, whose dual is computed the same way, until every dual is non-empty.
+struct DualClusters {
+  std::vector<std::vector<int32_t>> members;  // sample indices
+  std::vector<SphericalPolygon> duals;
+  int64_t splits = 0;
+};
+
+absl::StatusOr<DualClusters> SplitUntilDualsAreNonEmpty(const PlanContext& ctx,
+                                                        std::vector<std::vector<int32_t>> clusters,
+                                                        const StopToken& stop) {
+  DualClusters out;
+  while (!clusters.empty()) {
+    SP_ASSIGN_OR_RETURN(std::vector<ClusterDual> duals, ComputeClusterDuals(ctx.cones, clusters, stop));
+    std::vector<std::vector<int32_t>> pending;
+    for (size_t c = 0; c < clusters.size(); ++c) {
+      std::vector<int32_t> kept;
+      if (duals[c].conflicting.empty()) {
+        kept = clusters[c];
+      } else {
+        std::vector<int32_t> conflicting = duals[c].conflicting;
+        std::sort(conflicting.begin(), conflicting.end());
+        for (int32_t s : clusters[c]) {
+          if (!std::binary_search(conflicting.begin(), conflicting.end(), s)) kept.push_back(s);
+        }
+        pending.push_back(duals[c].conflicting);
+        ++out.splits;
+      }
+      if (kept.empty()) continue;
+      out.members.push_back(std::move(kept));
+      out.duals.push_back(std::move(duals[c].region));
+    }
+    clusters = std::move(pending);
+  }
+  return out;
+}
+
+struct TwoSetups {
+  std::array<Vec3, 2> directions;
+  bool feasible = false;
+  std::string note;
+  double objective = 0.0;
+  std::vector<GaussCluster> clusters;
+  int64_t splits = 0;
+  int64_t set_aside = 0;  // samples left out of the MHP instance (see SolveTwoSetups)
+};
+
+Vec3 WeightedMeanNormal(const PlanContext& ctx, const std::vector<int32_t>& members) {
+  Vec3 sum;
+  for (int32_t s : members) sum += ctx.samples.weights[s] * ctx.samples.normals[s];
+  return Norm(sum) > 0 ? Normalized(sum) : ctx.samples.normals[members.front()];
+}
+
+// Seed sections 3-4 on the given reachable samples: weighted Gauss image, duals, exact MHP.
+absl::StatusOr<TwoSetups> SolveTwoSetups(const PlanContext& ctx, const std::vector<int32_t>& subset,
+                                         const PlanOptions& options, const StopToken& stop) {
+  TwoSetups out;
+  std::vector<Vec3> normals;
+  std::vector<double> weights;
+  for (int32_t s : subset) {
+    normals.push_back(ctx.samples.normals[s]);
+    weights.push_back(ctx.samples.weights[s]);
+  }
+  GaussImageOptions gauss;
+  gauss.method = options.cluster_method == ClusterMethod::kKMeans ? GaussImageMethod::kSphericalKMeans
+                                                                  : GaussImageMethod::kGeodesicGrid;
+  gauss.clusters = EffectiveClusters(options);
+  gauss.seed = options.seed;
+  SP_ASSIGN_OR_RETURN(GaussImage image, BuildGaussImage(normals, weights, gauss, stop));
+  std::vector<std::vector<int32_t>> clusters(image.normals.size());
+  for (size_t i = 0; i < subset.size(); ++i) clusters[image.sample_cluster[i]].push_back(subset[i]);
+  SP_ASSIGN_OR_RETURN(DualClusters dual_clusters, SplitUntilDualsAreNonEmpty(ctx, clusters, stop));
+  out.splits = dual_clusters.splits;
+
+  // MHP merges identical normals and intersects their duals. A split cluster of a planar
+  // region has exactly its parent's normal, so clusters sharing a normal are merged here,
+  // heaviest first; one whose dual would empty the merged dual is left out of the MHP instance
+  // (its samples still get the exact per-face assignment).
+  std::vector<size_t> order(dual_clusters.members.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::vector<double> cluster_weight(order.size(), 0.0);
+  std::vector<Vec3> cluster_normal(order.size());
+  for (size_t c = 0; c < order.size(); ++c) {
+    for (int32_t s : dual_clusters.members[c]) cluster_weight[c] += ctx.samples.weights[s];
+    cluster_normal[c] = WeightedMeanNormal(ctx, dual_clusters.members[c]);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return cluster_weight[a] > cluster_weight[b]; });
+  MhpInstance instance;
+  for (size_t c : order) {
+    size_t same = instance.normals.size();
+    // The same exact test and normalisation MHP applies when it merges duplicates.
+    const Vec3 unit = Normalized(cluster_normal[c]);
+    for (size_t i = 0; i < instance.normals.size() && same == instance.normals.size(); ++i) {
+      if (SameDirection(Normalized(instance.normals[i]), unit)) same = i;
+    }
+    if (same == instance.normals.size()) {
+      instance.normals.push_back(cluster_normal[c]);
+      instance.weights.push_back(cluster_weight[c]);
+      instance.duals.push_back(dual_clusters.duals[c]);
+      continue;
+    }
+    SphericalPolygon merged = instance.duals[same].Intersect(dual_clusters.duals[c]);
+    if (merged.IsEmpty()) {
+      out.set_aside += static_cast<int64_t>(dual_clusters.members[c].size());
+      continue;
+    }
+    instance.duals[same] = std::move(merged);
+    instance.weights[same] += cluster_weight[c];
+  }
+  absl::StatusOr<MhpSolution> solution =
+      options.algorithm == MhpAlgorithm::kSweep ? SolveMhpSweep(instance, stop) : SolveMhpBruteForce(instance, stop);
+  if (!solution.ok()) return solution.status();
+  if (!solution->feasible) {
+    // The clusters cannot be split between two directions inside their duals. Fall back to the
+    // convex-part duals (hemispheres), which always admit a split; the exact per-face assignment
+    // then decides what each direction really reaches.
+    out.note = absl::StrCat("no great-circle split has non-empty duals on both sides (", solution->reason,
+                            "); directions chosen with hemisphere duals instead");
+    MhpInstance relaxed = instance;
+    relaxed.duals.clear();
+    solution = options.algorithm == MhpAlgorithm::kSweep ? SolveMhpSweep(relaxed, stop)
+                                                          : SolveMhpBruteForce(relaxed, stop);
+    if (!solution.ok()) return solution.status();
+    SP_CHECK(solution->feasible);
+  } else {
+    out.feasible = true;
+  }
+  out.objective = solution->objective;
+  for (int side = 0; side < 2; ++side) out.directions[side] = solution->sides[side].direction;
+  out.clusters.resize(instance.normals.size());
+  for (size_t c = 0; c < instance.normals.size(); ++c) {
+    out.clusters[c] = {instance.normals[c], instance.weights[c], -1};
+  }
+  for (int side = 0; side < 2; ++side) {
+    for (int c : solution->sides[side].members) out.clusters[c].setup = side;
+  }
+  return out;
+}
+
+// The reachable samples served worst by `directions`: those no direction serves, or else the
+// worst-aligned 30% by weight (seed section 6 recurses on the region left over).
+std::vector<int32_t> WorstServedSamples(const PlanContext& ctx, const std::vector<Vec3>& directions,
+                                        const SampleService& service) {
+  std::vector<int32_t> unserved;
+  std::vector<std::pair<double, int32_t>> alignment;
+  for (size_t i = 0; i < ctx.reachable.size(); ++i) {
+    const int32_t s = ctx.reachable[i];
+    double best = -1.0;
+    for (size_t k = 0; k < directions.size(); ++k) {
+      if (service.served[k][i]) best = std::max(best, Dot(directions[k], ctx.samples.normals[s]));
+    }
+    if (best < 0.0) unserved.push_back(s);
+    alignment.push_back({best, s});
+  }
+  if (!unserved.empty()) return unserved;
+  std::sort(alignment.begin(), alignment.end());
+  double total = 0.0;
+  for (const auto& a : alignment) total += ctx.samples.weights[a.second];
+  std::vector<int32_t> worst;
+  double taken = 0.0;
+  for (const auto& a : alignment) {
+    if (taken >= 0.3 * total) break;
+    worst.push_back(a.second);
+    taken += ctx.samples.weights[a.second];
+  }
+  std::sort(worst.begin(), worst.end());
+  return worst;
+}
+
+Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
+  const Vec3 u = AnyOrthogonal(d);
+  const Vec3 v = Cross(d, u);
+  const Vec3 t = u * std::cos(azimuth) + v * std::sin(azimuth);
+  return Normalized(d * std::cos(angle) + t * std::sin(angle));
+}
+
+// Pattern search on the sphere: tilt one direction at a time by 4, 2, 1, 0.5 degrees in six
+// azimuths, keeping a move when the sample-level Q rises and the served sample weight does not
+// fall. Each trial re-casts only the moved direction. The caller re-checks the final answer
+// exactly on the faces.
+absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service,
+                              const StopToken& stop, StageClock& clock) {
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr int kMaxTrials = 96;
+  plan_internal::SampleScore best = ScoreSamples(ctx, directions, service);
+  int trials = 0;
+  const double steps[] = {4 * kDeg, 2 * kDeg, 1 * kDeg, 0.5 * kDeg};
+  for (size_t step = 0; step < 4 && trials < kMaxTrials; ++step) {
+    bool improved = true;
+    while (improved && trials < kMaxTrials) {
+      improved = false;
+      for (size_t k = 0; k < directions.size() && trials < kMaxTrials; ++k) {
+        for (int a = 0; a < 6 && trials < kMaxTrials; ++a) {
+          ++trials;
+          const Vec3 candidate = Tilt(directions[k], steps[step], a * 3.14159265358979323846 / 3);
+          SP_ASSIGN_OR_RETURN(std::vector<uint8_t> served, ServeSamples(ctx, candidate, stop));
+          std::vector<Vec3> trial_dirs = directions;
+          trial_dirs[k] = candidate;
+          std::swap(service.served[k], served);
+          const plan_internal::SampleScore score = ScoreSamples(ctx, trial_dirs, service);
+          if (score.quality > best.quality * (1 + 1e-12) && score.covered >= best.covered) {
+            best = score;
+            directions[k] = candidate;
+            improved = true;
+          } else {
+            std::swap(service.served[k], served);
+          }
+        }
+      }
+      clock.Report(std::min(1.0, trials / static_cast<double>(kMaxTrials)));
+    }
+  }
+  return absl::OkStatus();
+}
+
+void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
+                const std::vector<Vec3>& directions, SetupPlan& plan) {
+  const size_t nf = faces.areas.size();
+  plan.setups.assign(directions.size(), Setup{});
+  std::vector<double> angle_sum(directions.size(), 0.0);
+  if (options.stepover > 0) plan.face_scallop_height.assign(nf, 0.0);
+  for (size_t f = 0; f < nf; ++f) {
+    const int32_t s = plan.face_setup[f];
+    if (s < 0) continue;
+    Setup& setup = plan.setups[s];
+    const double cos_theta = std::clamp(Dot(directions[s], faces.normals[f]), -1.0, 1.0);
+    const double angle = std::acos(cos_theta);
+    ++setup.face_count;
+    setup.area += faces.areas[f];
+    angle_sum[s] += faces.areas[f] * angle;
+    setup.max_angle = std::max(setup.max_angle, angle);
+    if (options.stepover > 0) {
+      const double h = ScallopHeight(options.tool.radius, options.stepover, cos_theta);
+      plan.face_scallop_height[f] = h;
+      setup.max_scallop_height = std::max(setup.max_scallop_height, h);
+    }
+  }
+  for (size_t s = 0; s < directions.size(); ++s) {
+    Setup& setup = plan.setups[s];
+    setup.direction = directions[s];
+    setup.rotation = RotationToPlusZ(directions[s]);
+    setup.quaternion = QuaternionFromRotation(setup.rotation);
+    setup.mean_angle = setup.area > 0 ? angle_sum[s] / setup.area : 0.0;
+    setup.patches = SetupPatches(loaded.mesh, faces.areas, plan.face_setup, static_cast<int32_t>(s));
+  }
+}
+
+}  // namespace
+
+absl::Status ValidatePlanOptions(const PlanOptions& o, const LoadedMesh& mesh) {
+  const double diagonal = mesh.report.bbox_diagonal;
+  auto bad = [](const std::string& field, const std::string& why) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": ", why));
+  };
+  if (!std::isfinite(o.tool.radius) || o.tool.radius < 0) return bad("tool.radius", "must be a finite number >= 0");
+  if (o.tool.radius > kMaxToolRadiusPerDiagonal * diagonal) {
+    return bad("tool.radius", absl::StrCat(o.tool.radius, " is more than ", kMaxToolRadiusPerDiagonal,
+                                           " times the part's bounding-box diagonal (", diagonal, ")"));
+  }
+  if (!std::isfinite(o.tool.length) || o.tool.length < 0) return bad("tool.length", "must be a finite number >= 0 (0 = unlimited)");
+  if (!std::isfinite(o.tool.holder_radius) || o.tool.holder_radius < 0) return bad("tool.holder_radius", "must be a finite number >= 0");
+  if (o.tool.holder_radius > 0 && o.tool.length == 0) return bad("tool.holder_radius", "needs tool.length > 0 (the holder starts at the end of the tool)");
+  if (o.setups < 1 || o.setups > kMaxSetups) return bad("setups", absl::StrCat(o.setups, " is outside 1..", kMaxSetups));
+  if (o.clusters < 0 || o.clusters > kMaxClusters) return bad("clusters", absl::StrCat(o.clusters, " is outside 0..", kMaxClusters, " (0 = default)"));
+  if (o.directions != 0 && (o.directions < kMinDirections || o.directions > kMaxDirections)) {
+    return bad("directions", absl::StrCat(o.directions, " is outside ", kMinDirections, "..", kMaxDirections, " (0 = default)"));
+  }
+  if (o.samples < 0 || o.samples > kMaxSamples) return bad("samples", absl::StrCat(o.samples, " is outside 0..", kMaxSamples, " (0 = auto)"));
+  if (!std::isfinite(o.stepover) || o.stepover < 0) return bad("stepover", "must be a finite number >= 0");
+  if (o.stepover > 0 && o.tool.radius == 0) return bad("stepover", "a scallop height needs tool.radius > 0");
+  if (mesh.report.face_count == 0) return absl::InvalidArgumentError("mesh: no faces");
+  const auto valid = ValidFaceMask(mesh.report);
+  if (std::none_of(valid.begin(), valid.end(), [](bool v) { return v; })) {
+    return absl::InvalidArgumentError("mesh: every face is degenerate or a duplicate");
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions& options,
+                                     const StopToken& stop, Progress* progress) {
+  SP_RETURN_IF_ERROR(ValidatePlanOptions(options, loaded));
+  SP_RETURN_IF_ERROR(stop.Check());
+  SetupPlan plan;
+  StageClock clock(&plan.stats, progress);
+  PlanContext ctx;
+  const std::vector<bool> valid = ValidFaceMask(loaded.report);
+  const int direction_count = EffectiveDirections(options);
+
+  clock.Begin("sample");
+  ctx.faces = MakeFaceFrame(loaded.mesh, valid);
+  const int64_t valid_faces = std::count(valid.begin(), valid.end(), true);
+  SamplingOptions sampling;
+  sampling.seed = options.seed;
+  sampling.samples = options.samples > 0 ? options.samples : (valid_faces > kAutoSampleLimit ? kAutoSampleLimit : 0);
+  SP_ASSIGN_OR_RETURN(ctx.samples, SampleSurface(loaded.mesh, valid, sampling, stop));
+  clock.End();
+
+  clock.Begin("scene");
+  SP_ASSIGN_OR_RETURN(ctx.oracle, AccessibilityOracle::Build(loaded.mesh, options.tool, {}, stop));
+  clock.End();
+
+  clock.Begin("visibility");
+  const DirectionSet directions(direction_count, 6);
+  SP_RETURN_IF_ERROR(ComputeCones(ctx, directions, direction_count, clock, stop));
+  clock.End();
+
+  plan.face_setup.assign(loaded.mesh.faces.size(), kUnassignedFace);
+  plan.stats.faces = static_cast<int64_t>(loaded.mesh.faces.size());
+  plan.stats.valid_faces = valid_faces;
+  plan.stats.samples = ctx.samples.size();
+  plan.stats.directions = direction_count;
+  for (size_t f = 0; f < valid.size(); ++f) {
+    if (valid[f]) plan.total_area += ctx.faces.areas[f];
+  }
+
+  std::vector<Vec3> chosen;
+  SampleService service;
+  if (!ctx.reachable.empty()) {
+    clock.Begin("mhp");
+    SP_ASSIGN_OR_RETURN(TwoSetups top, SolveTwoSetups(ctx, ctx.reachable, options, stop));
+    plan.objective = top.objective;
+    plan.mhp_feasible = top.feasible;
+    plan.mhp_note = top.note;
+    plan.clusters = top.clusters;
+    plan.stats.clusters = static_cast<int64_t>(top.clusters.size());
+    chosen = {top.directions[0], top.directions[1]};
+    for (const Vec3& d : chosen) {
+      SP_ASSIGN_OR_RETURN(std::vector<uint8_t> served, ServeSamples(ctx, d, stop));
+      service.served.push_back(std::move(served));
+    }
+    if (options.setups == 1) {
+      // One setup: keep the MHP direction that serves the samples better on its own.
+      const double q0 = ScoreSamples(ctx, {chosen[0]}, {{service.served[0]}}).quality;
+      const double q1 = ScoreSamples(ctx, {chosen[1]}, {{service.served[1]}}).quality;
+      const int keep = q1 > q0 ? 1 : 0;
+      for (auto& c : plan.clusters) c.setup = c.setup == keep ? 0 : -1;
+      chosen = {chosen[keep]};
+      service.served = {service.served[keep]};
+      plan.objective = 0;
+      for (const auto& c : plan.clusters) {
+        if (c.setup == 0) plan.objective += c.weight * Dot(chosen[0], c.normal);
+      }
+    }
+    clock.End();
+
+    if (options.setups > 2) {
+      clock.Begin("more_setups");
+      while (static_cast<int>(chosen.size()) < options.setups) {
+        const std::vector<int32_t> region = WorstServedSamples(ctx, chosen, service);
+        if (region.empty()) break;
+        SP_ASSIGN_OR_RETURN(TwoSetups more, SolveTwoSetups(ctx, region, options, stop));
+        std::vector<std::vector<uint8_t>> served(2);
+        for (int side = 0; side < 2; ++side) {
+          SP_ASSIGN_OR_RETURN(served[side], ServeSamples(ctx, more.directions[side], stop));
+        }
+        const int room = options.setups - static_cast<int>(chosen.size());
+        if (room >= 2) {
+          for (int side = 0; side < 2; ++side) {
+            chosen.push_back(more.directions[side]);
+            service.served.push_back(std::move(served[side]));
+          }
+        } else {
+          // One slot left: the side that raises the sample-level Q more.
+          double best_q = -1;
+          int best_side = 0;
+          for (int side = 0; side < 2; ++side) {
+            auto dirs = chosen;
+            dirs.push_back(more.directions[side]);
+            SampleService trial = service;
+            trial.served.push_back(served[side]);
+            const double q = ScoreSamples(ctx, dirs, trial).quality;
+            if (q > best_q) {
+              best_q = q;
+              best_side = side;
+            }
+          }
+          chosen.push_back(more.directions[best_side]);
+          service.served.push_back(std::move(served[best_side]));
+        }
+        clock.Report(static_cast<double>(chosen.size()) / options.setups);
+      }
+      clock.End();
+    }
+  } else {
+    plan.mhp_feasible = false;
+    plan.mhp_note = "no sample is accessible from any sampled direction with this tool";
+  }
+
+  // Unrefined answer, exactly on the faces.
+  clock.Begin("assign");
+  FaceAssignment unrefined;
+  if (!chosen.empty()) {
+    SP_ASSIGN_OR_RETURN(unrefined, AssignFaces(ctx.faces, *ctx.oracle, chosen, stop));
+    ctx.rays += unrefined.rays;
+  } else {
+    unrefined.face_setup = plan.face_setup;
+    for (size_t f = 0; f < valid.size(); ++f) {
+      if (!valid[f]) unrefined.face_setup[f] = kInvalidFace;
+    }
+  }
+  clock.End();
+  plan.unrefined_directions = chosen;
+  plan.unrefined_served_quality = unrefined.served_quality;
+  plan.unrefined_coverage = plan.total_area > 0 ? unrefined.assigned_area / plan.total_area : 0.0;
+
+  FaceAssignment final_assignment = unrefined;
+  std::vector<Vec3> final_directions = chosen;
+  if (options.refine && !chosen.empty()) {
+    clock.Begin("refine");
+    std::vector<Vec3> refined = chosen;
+    SP_RETURN_IF_ERROR(RefineDirections(ctx, refined, service, stop, clock));
+    if (refined != chosen) {
+      SP_ASSIGN_OR_RETURN(FaceAssignment candidate, AssignFaces(ctx.faces, *ctx.oracle, refined, stop));
+      ctx.rays += candidate.rays;
+      // Keep the refinement only if the exact face-level answer is better and covers no less.
+      if (candidate.served_quality > unrefined.served_quality &&
+          candidate.assigned_area >= unrefined.assigned_area) {
+        final_assignment = std::move(candidate);
+        final_directions = refined;
+      }
+    }
+    clock.End();
+  }
+
+  clock.Begin("report");
+  plan.face_setup = final_assignment.face_setup;
+  plan.served_quality = final_assignment.served_quality;
+  plan.assigned_area = final_assignment.assigned_area;
+  plan.coverage = plan.total_area > 0 ? plan.assigned_area / plan.total_area : 0.0;
+  // Unassigned faces: reachable from some sampled direction (just not the chosen ones), or from
+  // none: only these need their whole visibility map.
+  std::vector<int32_t> unassigned;
+  for (size_t f = 0; f < plan.face_setup.size(); ++f) {
+    if (plan.face_setup[f] == kUnassignedFace) unassigned.push_back(static_cast<int32_t>(f));
+  }
+  SP_ASSIGN_OR_RETURN(std::vector<uint8_t> reachable,
+                      ReachableFromAny(ctx.faces, *ctx.oracle, unassigned, directions.directions(), stop, &ctx.rays));
+  for (size_t i = 0; i < unassigned.size(); ++i) {
+    if (reachable[i]) continue;
+    plan.unreachable_faces.push_back(unassigned[i]);
+    plan.unreachable_area += ctx.faces.areas[unassigned[i]];
+  }
+  FillSetups(loaded, ctx.faces, options, final_directions, plan);
+  plan.stats.rays = ctx.rays;
+  clock.End();
+  return plan;
+}
+
+}  // namespace sp

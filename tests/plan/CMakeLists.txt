@@ -1,0 +1,8 @@
+sp_test(plan_test
+  SOURCES plan_setups_test.cc setup_geometry_test.cc
+  DEPS core_plan core_render core_mesh)
+sp_test(plan_cli_test
+  SOURCES plan_cli_test.cc
+  DEPS core_mesh nlohmann_json::nlohmann_json)
+add_dependencies(plan_cli_test setup-planner)
+target_compile_definitions(plan_cli_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")

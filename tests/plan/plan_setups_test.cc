@@ -1,0 +1,297 @@
+// The plan pipeline on parts with known answers, and its invariants on every generated part.
+#include "core/plan/plan_setups.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/render/plan_render.h"
+#include "core/sampling/sphere_directions.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/plan/plan_test_util.h"
+
+namespace sp {
+namespace {
+
+using testing::ExpectConsistentPlan;
+using testing::PartMesh;
+
+PlanOptions Tool(double radius) {
+  PlanOptions o;
+  o.tool.radius = radius;
+  return o;
+}
+
+SetupPlan MustPlan(const LoadedMesh& mesh, const PlanOptions& options) {
+  auto plan = PlanSetups(mesh, options);
+  EXPECT_TRUE(plan.ok()) << plan.status();
+  return plan.ok() ? *plan : SetupPlan{};
+}
+
+struct PartCase {
+  const char* part;
+  double radius;
+};
+
+class EveryPart : public ::testing::TestWithParam<PartCase> {};
+
+TEST_P(EveryPart, PlanIsConsistentAndDeterministic) {
+  const LoadedMesh mesh = PartMesh(GetParam().part);
+  const PlanOptions options = Tool(GetParam().radius);
+  const SetupPlan a = MustPlan(mesh, options);
+  ExpectConsistentPlan(mesh, options, a);
+  const SetupPlan b = MustPlan(mesh, options);
+  EXPECT_EQ(a.face_setup, b.face_setup);
+  ASSERT_EQ(a.setups.size(), b.setups.size());
+  for (size_t k = 0; k < a.setups.size(); ++k) EXPECT_EQ(a.setups[k].direction, b.setups[k].direction);
+  EXPECT_EQ(a.objective, b.objective);
+}
+
+INSTANTIATE_TEST_SUITE_P(Parts, EveryPart,
+                         ::testing::Values(PartCase{"box", 1}, PartCase{"pocket_box", 2}, PartCase{"slot", 1},
+                                           PartCase{"bowl", 2}, PartCase{"overhang", 1}, PartCase{"sphere", 1},
+                                           PartCase{"torus", 0.5}, PartCase{"box", 0}),
+                         [](const auto& info) {
+                           return std::string(info.param.part) + "_r" +
+                                  std::to_string(static_cast<int>(info.param.radius * 10));
+                         });
+
+TEST(PlanSetups, ConvexSphereIsCoveredBySplittingIntoHemispheres) {
+  const LoadedMesh mesh = PartMesh("sphere", 2);
+  const SetupPlan plan = MustPlan(mesh, Tool(1));
+  EXPECT_GE(plan.coverage, 0.999);
+  ASSERT_EQ(plan.setups.size(), 2u);
+  // Hemisphere-like: the two directions are (nearly) opposite and serve half the area each.
+  EXPECT_LT(Dot(plan.setups[0].direction, plan.setups[1].direction), -0.99);
+  EXPECT_NEAR(plan.setups[0].area / plan.total_area, 0.5, 0.05);
+  // E / W -> 1/2 for a finely sampled sphere (the mean of cos over a hemisphere).
+  EXPECT_NEAR(plan.objective / plan.total_area, 0.5, 0.02);
+}
+
+TEST(PlanSetups, BoxIsFullyCoveredAndSplitIntoOppositeCorners) {
+  const LoadedMesh mesh = PartMesh("box", 1);
+  const SetupPlan plan = MustPlan(mesh, Tool(1));
+  EXPECT_DOUBLE_EQ(plan.coverage, 1.0);
+  // Each side takes three mutually orthogonal faces: E = 2 |(600, 800, 1200)|.
+  EXPECT_NEAR(plan.objective, 2 * std::sqrt(600.0 * 600 + 800 * 800 + 1200 * 1200), 1e-6);
+}
+
+TEST(PlanSetups, SlotNarrowerThanTheToolLeavesItsFloorUnreachableAndAWiderOneDoesNot) {
+  // Slot width 4 at x in [28, 32], floor at z = 15; a ball of radius 3 (diameter 6) cannot enter.
+  const LoadedMesh mesh = PartMesh("slot", 1, 4.0);
+  const SetupPlan narrow = MustPlan(mesh, Tool(3));
+  const SetupPlan wide = MustPlan(mesh, Tool(1));
+  int floor_faces = 0;
+  for (int32_t f = 0; f < static_cast<int32_t>(mesh.mesh.faces.size()); ++f) {
+    const Vec3 c = FaceCentroid(mesh.mesh, f), n = FaceNormal(mesh.mesh, f);
+    if (!(n.z > 0.99 && std::abs(c.z - 15) < 1e-9 && c.x > 28 && c.x < 32)) continue;
+    ++floor_faces;
+    EXPECT_EQ(narrow.face_setup[f], kUnassignedFace) << "face " << f;
+    EXPECT_THAT(narrow.unreachable_faces, ::testing::Contains(f));
+    // With r = 1 the floor is reachable (only from near +Z, which two setups need not include).
+    EXPECT_THAT(wide.unreachable_faces, ::testing::Not(::testing::Contains(f)));
+  }
+  EXPECT_GT(floor_faces, 0);
+}
+
+TEST(PlanSetups, OverhangHidesTheBaseFromPlusZ) {
+  const LoadedMesh mesh = PartMesh("overhang", 1);
+  const PlanOptions options = Tool(1);
+  const SetupPlan plan = MustPlan(mesh, options);
+  auto oracle = AccessibilityOracle::Build(mesh.mesh, options.tool);
+  ASSERT_TRUE(oracle.ok());
+  int under = 0;
+  for (int32_t f = 0; f < static_cast<int32_t>(mesh.mesh.faces.size()); ++f) {
+    const Vec3 c = FaceCentroid(mesh.mesh, f), n = FaceNormal(mesh.mesh, f);
+    if (!(n.z > 0.99 && std::abs(c.z - 10) < 1e-9 && c.x > 12)) continue;
+    ++under;
+    EXPECT_FALSE((*oracle)->Accessible(c, n, {0, 0, 1}));
+    const int32_t s = plan.face_setup[f];
+    if (s >= 0) {
+      EXPECT_LT(plan.setups[s].direction.z, 0.999) << "face " << f;
+    }
+  }
+  EXPECT_GT(under, 0);
+}
+
+TEST(PlanSetups, BowlCavityIsReachedFromAbove) {
+  const LoadedMesh mesh = PartMesh("bowl", 1);
+  const SetupPlan plan = MustPlan(mesh, Tool(2));
+  double cavity = 0, served = 0;
+  for (int32_t f = 0; f < static_cast<int32_t>(mesh.mesh.faces.size()); ++f) {
+    const Vec3 c = FaceCentroid(mesh.mesh, f);
+    if (std::hypot(c.x, c.y) > 20 || c.z < 4 || c.z > 19.9) continue;  // the spherical cavity
+    cavity += FaceArea(mesh.mesh, f);
+    if (plan.face_setup[f] >= 0) served += FaceArea(mesh.mesh, f);
+  }
+  EXPECT_GT(cavity, 0);
+  EXPECT_GE(served / cavity, 0.99);
+}
+
+TEST(PlanSetups, TorusOuterSurfaceIsCoveredByTheTwoSetups) {
+  const LoadedMesh mesh = PartMesh("torus", 1);
+  const SetupPlan plan = MustPlan(mesh, Tool(0.5));
+  int outer = 0;
+  for (int32_t f = 0; f < static_cast<int32_t>(mesh.mesh.faces.size()); ++f) {
+    const Vec3 c = FaceCentroid(mesh.mesh, f);
+    if (std::hypot(c.x, c.y) < 20 + 1e-9) continue;  // outside the tube's centre circle
+    ++outer;
+    EXPECT_GE(plan.face_setup[f], 0) << "face " << f;
+  }
+  EXPECT_GT(outer, 0);
+}
+
+TEST(PlanSetups, MoreSetupsNeverServeLess) {
+  const LoadedMesh mesh = PartMesh("overhang", 1);
+  PlanOptions options = Tool(1);
+  double previous_coverage = 0;
+  for (int k : {1, 2, 3, 4, 5}) {
+    options.setups = k;
+    const SetupPlan plan = MustPlan(mesh, options);
+    ExpectConsistentPlan(mesh, options, plan);
+    EXPECT_GE(plan.coverage + 1e-12, previous_coverage) << k << " setups";
+    previous_coverage = plan.coverage;
+  }
+  // The C-shape needs +Z, -Z, the opening and tilted views of its side walls.
+  EXPECT_DOUBLE_EQ(previous_coverage, 1.0);
+}
+
+TEST(PlanSetups, StepoverGivesScallopHeights) {
+  const LoadedMesh mesh = PartMesh("sphere", 1);
+  PlanOptions options = Tool(2);
+  options.stepover = 0.5;
+  const SetupPlan plan = MustPlan(mesh, options);
+  ASSERT_EQ(plan.face_scallop_height.size(), mesh.mesh.faces.size());
+  for (size_t k = 0; k < plan.setups.size(); ++k) {
+    double max_h = 0;
+    for (size_t f = 0; f < plan.face_setup.size(); ++f) {
+      if (plan.face_setup[f] == static_cast<int32_t>(k)) max_h = std::max(max_h, plan.face_scallop_height[f]);
+    }
+    EXPECT_DOUBLE_EQ(plan.setups[k].max_scallop_height, max_h);
+    EXPECT_GT(max_h, 2 - std::sqrt(4 - 0.0625));  // at least the head-on value
+  }
+}
+
+TEST(PlanSetups, BadOptionsAreRejectedNamingTheField) {
+  const LoadedMesh mesh = PartMesh("box", 1);
+  struct Bad {
+    PlanOptions options;
+    const char* field;
+  };
+  std::vector<Bad> cases;
+  auto add = [&](auto edit, const char* field) {
+    PlanOptions o = Tool(1);
+    edit(o);
+    cases.push_back({o, field});
+  };
+  add([](PlanOptions& o) { o.tool.radius = -1; }, "tool.radius");
+  add([](PlanOptions& o) { o.tool.radius = std::nan(""); }, "tool.radius");
+  add([](PlanOptions& o) { o.tool.radius = 1e9; }, "tool.radius");
+  add([](PlanOptions& o) { o.tool.length = -2; }, "tool.length");
+  add([](PlanOptions& o) { o.tool.holder_radius = 5; }, "tool.holder_radius");
+  add([](PlanOptions& o) { o.setups = 0; }, "setups");
+  add([](PlanOptions& o) { o.setups = 99; }, "setups");
+  add([](PlanOptions& o) { o.clusters = -1; }, "clusters");
+  add([](PlanOptions& o) { o.directions = 3; }, "directions");
+  add([](PlanOptions& o) { o.samples = -5; }, "samples");
+  add([](PlanOptions& o) { o.stepover = -1; }, "stepover");
+  add([](PlanOptions& o) { o.tool.radius = 0; o.stepover = 1; }, "stepover");
+  for (const Bad& c : cases) {
+    auto plan = PlanSetups(mesh, c.options);
+    ASSERT_FALSE(plan.ok()) << c.field;
+    EXPECT_EQ(plan.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(std::string(plan.status().message()), ::testing::StartsWith(c.field));
+  }
+}
+
+TEST(PlanSetups, CancelledAndExpiredTokensStopThePlan) {
+  const LoadedMesh mesh = PartMesh("torus", 2);
+  StopToken cancelled;
+  cancelled.RequestStop();
+  EXPECT_EQ(PlanSetups(mesh, Tool(1), cancelled).status().code(), absl::StatusCode::kCancelled);
+  StopToken expired;
+  expired.SetDeadline(StopToken::Clock::now() - std::chrono::seconds(1));
+  EXPECT_EQ(PlanSetups(mesh, Tool(1), expired).status().code(), absl::StatusCode::kDeadlineExceeded);
+}
+
+class RecordingProgress : public Progress {
+ public:
+  void Report(const std::string& stage, double fraction) override { events.push_back({stage, fraction}); }
+  std::vector<std::pair<std::string, double>> events;
+};
+
+TEST(PlanSetups, ProgressReportsEveryStageInOrderEndingAtOne) {
+  const LoadedMesh mesh = PartMesh("pocket_box", 1);
+  RecordingProgress progress;
+  ASSERT_TRUE(PlanSetups(mesh, Tool(1), {}, &progress).ok());
+  ASSERT_FALSE(progress.events.empty());
+  std::vector<std::string> stages;
+  for (const auto& [stage, fraction] : progress.events) {
+    EXPECT_GE(fraction, 0.0);
+    EXPECT_LE(fraction, 1.0);
+    if (stages.empty() || stages.back() != stage) stages.push_back(stage);
+  }
+  EXPECT_EQ(stages.front(), "sample");
+  EXPECT_EQ(stages.back(), "report");
+  EXPECT_EQ(progress.events.back().second, 1.0);
+}
+
+// Q of the plan against the best pair of a few hundred candidate directions, each pair scored
+// exactly on every face (the test-only exhaustive reference). Prints the ratio for the docs.
+TEST(PlanSetups, ServedQualityIsCloseToTheBestCandidatePair) {
+  const std::vector<Vec3> candidates = SphereDirections(300);
+  for (const auto& [part, radius] : std::vector<std::pair<const char*, double>>{
+           {"box", 1}, {"pocket_box", 2}, {"slot", 1}, {"overhang", 1}, {"bowl", 2}}) {
+    const LoadedMesh mesh = PartMesh(part, 1);
+    const PlanOptions options = Tool(radius);
+    const SetupPlan plan = MustPlan(mesh, options);
+    auto oracle = AccessibilityOracle::Build(mesh.mesh, options.tool);
+    ASSERT_TRUE(oracle.ok());
+    const int32_t nf = static_cast<int32_t>(mesh.mesh.faces.size());
+    std::vector<std::vector<double>> gain(candidates.size(), std::vector<double>(nf, -1));
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      for (int32_t f = 0; f < nf; ++f) {
+        const Vec3 c = FaceCentroid(mesh.mesh, f), n = FaceNormal(mesh.mesh, f);
+        if ((*oracle)->Accessible(c, n, candidates[k])) gain[k][f] = FaceArea(mesh.mesh, f) * Dot(candidates[k], n);
+      }
+    }
+    double best = 0;
+    for (size_t a = 0; a < candidates.size(); ++a) {
+      for (size_t b = a; b < candidates.size(); ++b) {
+        double q = 0;
+        for (int32_t f = 0; f < nf; ++f) q += std::max({0.0, gain[a][f], gain[b][f]});
+        best = std::max(best, q);
+      }
+    }
+    const double ratio = plan.served_quality / best;
+    std::printf("[ Q ratio ] %-10s plan Q %.2f, best of %zu-direction pairs %.2f, ratio %.3f\n", part,
+                plan.served_quality, candidates.size(), best, ratio);
+    EXPECT_GT(ratio, 0.9) << part;
+  }
+}
+
+TEST(PlanRender, PlyAndPngAreWrittenForAPlan) {
+  const LoadedMesh mesh = PartMesh("pocket_box", 1);
+  const SetupPlan plan = MustPlan(mesh, Tool(1));
+  auto image = RenderPlan(mesh.mesh, plan);
+  ASSERT_TRUE(image.ok()) << image.status();
+  EXPECT_EQ(image->width, 2 * 640);
+  // Some pixels show each setup's colour (shaded), so both setups are visible.
+  const std::string png = std::string(SP_BINARY_DIR) + "/plan_render_test.png";
+  ASSERT_TRUE(WritePng(png, *image).ok());
+  std::FILE* f = std::fopen(png.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  unsigned char magic[8];
+  ASSERT_EQ(std::fread(magic, 1, 8, f), 8u);
+  std::fclose(f);
+  EXPECT_EQ(magic[1], 'P');
+  EXPECT_EQ(magic[2], 'N');
+  const std::string ply = std::string(SP_BINARY_DIR) + "/plan_render_test.ply";
+  ASSERT_TRUE(WritePlanPly(ply, mesh.mesh, plan).ok());
+  auto reread = LoadMeshFile(ply);
+  ASSERT_TRUE(reread.ok()) << reread.status();
+  EXPECT_EQ(reread->mesh.faces.size(), mesh.mesh.faces.size());
+}
+
+}  // namespace
+}  // namespace sp
