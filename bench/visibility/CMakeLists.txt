@@ -1,0 +1,6 @@
+# Accessibility benchmarks (docs/PERFORMANCE.md, "Accessibility"). CGAL's AABB tree is GPL-3.0:
+# it is used only here, as a baseline, never in core/.
+add_executable(visibility_bench visibility_bench.cc)
+target_link_libraries(visibility_bench PRIVATE core_visibility core_sampling core_mesh
+  benchmark::benchmark CGAL::CGAL TBB::tbb sp_options sp_sanitizers)
+target_compile_definitions(visibility_bench PRIVATE SP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,264 @@
+// Rays per second of the configuration-space accessibility casts against a plain Embree
+// rtcOccluded1 loop (RayCaster::Occluded) and CGAL's AABB tree over the same rays, and the whole
+// visibility stage (oracle build, maps, cones) on a ~100k-face part. Single-threaded except the
+// stage benchmark, which uses every core through oneTBB.
+//   build/bench/visibility/visibility_bench --benchmark_min_time=0.5
+// Parts: examples/block_featuretype.stl (weld 1e-6, 3476 faces) and a 1M-face torus.
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "core/mesh/load_mesh.h"
+#include "core/mesh/part_generators.h"
+#include "core/sampling/sphere_directions.h"
+#include "core/sampling/surface_samples.h"
+#include "core/visibility/accessibility_oracle.h"
+#include "core/visibility/ray_caster.h"
+#include "core/visibility/visibility_cone.h"
+#include "core/visibility/visibility_map.h"
+
+namespace sp {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Triangles = std::vector<K::Triangle_3>;
+using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
+using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+
+// A 1/8" ball on the block (inches, 5 x 2.5 x 1.4); on the 1M-face torus (R 20, r 8, edges about
+// 0.1 long) r = 0.1 unless SP_BENCH_TORUS_RADIUS says otherwise: the cost of a configuration-space
+// ray grows with (r / edge length)^2, the number of inflated primitives near its start.
+double RadiusFor(int which) {
+  if (which == 0) return 0.0625;
+  const char* env = std::getenv("SP_BENCH_TORUS_RADIUS");
+  return env != nullptr ? std::atof(env) : 0.1;
+}
+constexpr int kDirections = 32;
+constexpr int kMaxSamples = 4000;
+
+TriangleMesh LoadPart(int which) {
+  if (which == 0) {
+    LoadOptions options;
+    options.weld.relative_tolerance = 1e-6;
+    auto loaded = LoadMeshFile(std::string(SP_SOURCE_DIR) + "/examples/block_featuretype.stl",
+                               options);
+    if (!loaded.ok()) {
+      std::fprintf(stderr, "%s\n", std::string(loaded.status().message()).c_str());
+      std::exit(1);
+    }
+    return loaded->mesh;
+  }
+  return Torus(20, 8, 1000, 500);  // 1,000,000 faces
+}
+
+// Rays of the accessibility stage: from the ball centres of up to kMaxSamples face centroids
+// (every k-th face) along the directions with d . n >= 0.
+struct Workload {
+  TriangleMesh mesh;
+  std::unique_ptr<AccessibilityOracle> oracle;
+  std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<AabbTree> aabb;
+  Triangles triangles;
+  std::vector<Vec3> points, normals, origins, directions;
+  std::vector<Vec3> sphere;
+  std::vector<int> first_ray;  // per sample, into origins/directions; plus an end entry
+  int64_t start_blocked = 0;   // samples whose t = 0 ball overlaps the part (no rays cast)
+  int64_t rays_cast = 0;       // rays of the other samples: what the inflated scene traces
+};
+
+Workload& Get(int which, bool need_aabb) {
+  static std::map<int, std::unique_ptr<Workload>> cache;
+  auto& slot = cache[which];
+  if (!slot) {
+    slot = std::make_unique<Workload>();
+    Workload& w = *slot;
+    w.mesh = LoadPart(which);
+    w.oracle = std::move(*AccessibilityOracle::Build(w.mesh, ToolSpec{RadiusFor(which), 0, 0}));
+    w.caster = std::move(*RayCaster::Build(w.mesh));
+    w.sphere = SphereDirections(kDirections);
+    const int64_t faces = static_cast<int64_t>(w.mesh.faces.size());
+    const int64_t stride = std::max<int64_t>(1, faces / kMaxSamples);
+    for (int64_t f = 0; f < faces; f += stride) {
+      const Vec3 n = FaceNormal(w.mesh, f);
+      if (SquaredNorm(n) == 0) continue;
+      w.first_ray.push_back(static_cast<int>(w.origins.size()));
+      w.points.push_back(FaceCentroid(w.mesh, f));
+      w.normals.push_back(n);
+      const bool clear = w.oracle->StartClear(w.points.back(), n);
+      w.start_blocked += !clear;
+      for (const Vec3& d : w.sphere) {
+        if (Dot(d, n) < 0) continue;
+        w.origins.push_back(w.points.back() + n * w.oracle->centre_offset());
+        w.directions.push_back(d);
+        w.rays_cast += clear;
+      }
+    }
+    w.first_ray.push_back(static_cast<int>(w.origins.size()));
+  }
+  if (need_aabb && !slot->aabb) {
+    Workload& w = *slot;
+    for (size_t f = 0; f < w.mesh.faces.size(); ++f) {
+      const auto& t = w.mesh.faces[f];
+      if (SquaredNorm(FaceNormalScaled(w.mesh, f)) == 0) continue;
+      auto P = [&](int k) {
+        const Vec3& v = w.mesh.vertices[t[k]];
+        return K::Point_3(v.x, v.y, v.z);
+      };
+      w.triangles.emplace_back(P(0), P(1), P(2));
+    }
+    w.aabb = std::make_unique<AabbTree>(w.triangles.begin(), w.triangles.end());
+    w.aabb->build();
+  }
+  return *slot;
+}
+
+void Report(benchmark::State& state, const Workload& w, int64_t blocked) {
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(w.origins.size()));
+  state.counters["rays"] = static_cast<double>(w.origins.size());
+  state.counters["blocked"] = static_cast<double>(blocked);
+  state.counters["faces"] = static_cast<double>(w.mesh.faces.size());
+  state.counters["start_blocked"] = static_cast<double>(w.start_blocked);
+  state.counters["rays_cast"] = static_cast<double>(w.rays_cast);
+  state.counters["inflated_prims"] = static_cast<double>(
+      w.oracle->stats().triangles + w.oracle->stats().capsules + w.oracle->stats().spheres);
+}
+
+// The accessibility stage's own query: start check + one rtcOccluded1M stream per sample
+// against the part inflated by r (offset faces, capsules, spheres).
+void BM_ConfigSpaceCasts(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  std::vector<uint8_t> out(kDirections);
+  int64_t blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (size_t s = 0; s + 1 < w.first_ray.size(); ++s) {
+      const int begin = w.first_ray[s], count = w.first_ray[s + 1] - begin;
+      w.oracle->AccessibleDirections(w.points[s], w.normals[s], w.directions.data() + begin,
+                                     count, out.data());
+      for (int k = 0; k < count; ++k) blocked += out[k] == 0;
+    }
+    benchmark::DoNotOptimize(blocked);
+  }
+  Report(state, w, blocked);
+}
+
+// The start check alone (one point query per sample), to split the cost above.
+void BM_StartCheck(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  int64_t clear = 0;
+  for (auto _ : state) {
+    clear = 0;
+    for (size_t s = 0; s < w.points.size(); ++s) clear += w.oracle->StartClear(w.points[s], w.normals[s]);
+    benchmark::DoNotOptimize(clear);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(w.points.size()));
+}
+
+// The same rays, one Accessible() call each (rtcOccluded1 + point query per ray).
+void BM_ConfigSpaceSingleRays(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  int64_t blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (size_t s = 0; s + 1 < w.first_ray.size(); ++s) {
+      for (int r = w.first_ray[s]; r < w.first_ray[s + 1]; ++r) {
+        blocked += !w.oracle->Accessible(w.points[s], w.normals[s], w.directions[r]);
+      }
+    }
+    benchmark::DoNotOptimize(blocked);
+  }
+  Report(state, w, blocked);
+}
+
+// Plain Embree: rtcOccluded1 from the same origins along the same directions, plain triangles.
+void BM_PlainEmbreeOccluded(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  int64_t blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (size_t r = 0; r < w.origins.size(); ++r) {
+      blocked += w.caster->Occluded(w.origins[r], w.directions[r]);
+    }
+    benchmark::DoNotOptimize(blocked);
+  }
+  Report(state, w, blocked);
+}
+
+// CGAL AABB tree (GPL, bench only): do_intersect with the same rays, plain triangles.
+void BM_CgalAabbDoIntersect(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), true);
+  int64_t blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (size_t r = 0; r < w.origins.size(); ++r) {
+      const Vec3& o = w.origins[r];
+      const Vec3& d = w.directions[r];
+      blocked += w.aabb->do_intersect(K::Ray_3(K::Point_3(o.x, o.y, o.z), K::Vector_3(d.x, d.y, d.z)));
+    }
+    benchmark::DoNotOptimize(blocked);
+  }
+  Report(state, w, blocked);
+}
+
+// The whole visibility stage on a ~100k-face torus with r = 1, D directions, every core:
+// oracle build, face-centroid samples, maps, cones.
+void BM_VisibilityStage100k(benchmark::State& state) {
+  const TriangleMesh mesh = Torus(20, 8, 400, 125);  // 100,000 faces
+  VisibilityMapOptions options;
+  options.directions = static_cast<int>(state.range(0));
+  options.refine_levels = static_cast<int>(state.range(1));
+  double build_s = 0, maps_s = 0, cones_s = 0;
+  int64_t rays = 0, nowhere = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{1.0, 0, 0});
+    const auto t1 = std::chrono::steady_clock::now();
+    const SurfaceSamples samples = *SampleSurface(mesh, {});
+    const DirectionSet directions(options.directions, options.refine_neighbours);
+    auto maps = ComputeVisibilityMaps(**oracle, samples, directions, options);
+    const auto t2 = std::chrono::steady_clock::now();
+    auto cones = FitVisibilityCones(*maps, samples, directions);
+    const auto t3 = std::chrono::steady_clock::now();
+    build_s = std::chrono::duration<double>(t1 - t0).count();
+    maps_s = std::chrono::duration<double>(t2 - t1).count();
+    cones_s = std::chrono::duration<double>(t3 - t2).count();
+    rays = 0;
+    nowhere = 0;
+    for (int64_t s = 0; s < samples.size(); ++s) {
+      for (const Vec3& d : directions.directions()) rays += Dot(d, samples.normals[s]) >= 0;
+      rays += static_cast<int64_t>((*maps)[s].refined_directions.size());
+      nowhere += (*cones)[s].accessible_from_nowhere;
+    }
+  }
+  state.counters["build_s"] = build_s;
+  state.counters["maps_s"] = maps_s;
+  state.counters["cones_s"] = cones_s;
+  state.counters["rays"] = static_cast<double>(rays);
+  state.counters["nowhere"] = static_cast<double>(nowhere);
+}
+
+BENCHMARK(BM_ConfigSpaceCasts)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StartCheck)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ConfigSpaceSingleRays)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlainEmbreeOccluded)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CgalAabbDoIntersect)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VisibilityStage100k)
+    ->Args({128, 0})
+    ->Args({256, 2})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace sp
+
+BENCHMARK_MAIN();
