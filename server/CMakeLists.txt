@@ -17,22 +17,12 @@ target_link_libraries(sp_server PUBLIC sp_plan_convert sp_proto gRPC::grpc++
 add_library(sp_server_production STATIC production_backend.cc)
 target_include_directories(sp_server_production PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_server_production PUBLIC sp_server PRIVATE sp_options sp_sanitizers)
-# Temporary: until core/plan and core/mhp are committed the bindings answer UNIMPLEMENTED.
-if(TARGET core_plan)
-  target_link_libraries(sp_server_production PRIVATE core_plan)
-else()
-  target_compile_definitions(sp_server_production PRIVATE SP_PLANNER_UNAVAILABLE)
-endif()
-if(TARGET core_mhp)
-  # MhpRequest <-> core/mhp types, the SolveMhp edge.
-  add_library(sp_mhp_convert STATIC mhp_convert.cc)
-  target_include_directories(sp_mhp_convert PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(sp_mhp_convert PUBLIC sp_proto core_mhp PRIVATE absl::strings sp_options
-    sp_sanitizers)
-  target_link_libraries(sp_server_production PRIVATE sp_mhp_convert core_mhp)
-else()
-  target_compile_definitions(sp_server_production PRIVATE SP_MHP_UNAVAILABLE)
-endif()
+# MhpRequest <-> core/mhp types, the SolveMhp edge.
+add_library(sp_mhp_convert STATIC mhp_convert.cc)
+target_include_directories(sp_mhp_convert PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sp_mhp_convert PUBLIC sp_proto core_mhp PRIVATE absl::strings sp_options
+  sp_sanitizers)
+target_link_libraries(sp_server_production PRIVATE core_plan core_mhp sp_mhp_convert)
 
 add_executable(setup-planner-server main.cc)
 target_link_libraries(setup-planner-server PRIVATE sp_server_production sp_server absl::flags

@@ -221,6 +221,14 @@ void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out) {
   for (const Vec3& d : plan.unrefined_directions) Vec3ToProto(d, out->add_unrefined_directions());
   out->set_unrefined_served_quality(plan.unrefined_served_quality);
   out->set_unrefined_coverage(plan.unrefined_coverage);
+  out->set_mhp_feasible(plan.mhp_feasible);
+  out->set_mhp_note(plan.mhp_note);
+  for (const GaussCluster& c : plan.clusters) {
+    v1::GaussCluster* q = out->add_clusters();
+    Vec3ToProto(c.normal, q->mutable_normal());
+    q->set_weight(c.weight);
+    q->set_setup(c.setup);
+  }
   v1::PlanStats* stats = out->mutable_stats();
   stats->set_faces(plan.stats.faces);
   stats->set_valid_faces(plan.stats.valid_faces);
@@ -273,6 +281,11 @@ absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan) {
   }
   out.unrefined_served_quality = plan.unrefined_served_quality();
   out.unrefined_coverage = plan.unrefined_coverage();
+  out.mhp_feasible = plan.mhp_feasible();
+  out.mhp_note = plan.mhp_note();
+  for (const v1::GaussCluster& c : plan.clusters()) {
+    out.clusters.push_back({Vec3FromProto(c.normal()), c.weight(), c.setup()});
+  }
   const v1::PlanStats& stats = plan.stats();
   out.stats.faces = stats.faces();
   out.stats.valid_faces = stats.valid_faces();

@@ -13,22 +13,17 @@ sp_test(server_test
 # ctest alone does not build: make the test's inputs part of building server_test.
 add_dependencies(server_test sp_proto_python setup-planner-server)
 
-# Temporary guard, like server/CMakeLists.txt's, until core/mhp is committed.
-if(TARGET core_mhp)
-  sp_test(server_mhp_test
-    SOURCES mhp_rpc_test.cc
-    DEPS sp_server_production sp_server core_mhp)
-endif()
+sp_test(server_mhp_test
+  SOURCES mhp_rpc_test.cc
+  DEPS sp_server_production sp_server core_mhp)
 
-# Temporary guard, like server/CMakeLists.txt's, until core/plan is committed.
-if(TARGET core_plan)
-  sp_test(server_plan_test
-    SOURCES plan_rpc_test.cc
-    DEPS sp_server_production sp_server sp_cli core_plan)
-  # Debian's python3-grpcio calls Plan and the health service of a real setup-planner-server
-  # (stubs generated at build time by protoc + grpc_python_plugin, proto/CMakeLists.txt).
-  add_test(NAME server_python_client
-    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
-      --server $<TARGET_FILE:setup-planner-server> --stubs ${SP_PROTO_PYTHON_DIR})
-  set_tests_properties(server_python_client PROPERTIES TIMEOUT 300)
-endif()
+sp_test(server_plan_test
+  SOURCES plan_rpc_test.cc
+  DEPS sp_server_production sp_server sp_cli core_plan)
+
+# Debian's python3-grpcio calls Plan and the health service of a real setup-planner-server
+# (stubs generated at build time by protoc + grpc_python_plugin, proto/CMakeLists.txt).
+add_test(NAME server_python_client
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
+    --server $<TARGET_FILE:setup-planner-server> --stubs ${SP_PROTO_PYTHON_DIR})
+set_tests_properties(server_python_client PROPERTIES TIMEOUT 300)

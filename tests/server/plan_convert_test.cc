@@ -47,6 +47,11 @@ SetupPlan RandomPlan(std::mt19937_64& rng) {
   for (int d = n(rng); d > 0; --d) plan.unrefined_directions.push_back({u(rng), u(rng), u(rng)});
   plan.unrefined_served_quality = u(rng);
   plan.unrefined_coverage = u(rng);
+  plan.mhp_feasible = rng() % 2;
+  plan.mhp_note = plan.mhp_feasible ? "" : "no split with non-empty duals";
+  for (int c = n(rng); c > 0; --c) {
+    plan.clusters.push_back({{u(rng), u(rng), u(rng)}, u(rng), static_cast<int32_t>(rng() % 3) - 1});
+  }
   plan.stats = {static_cast<int64_t>(rng() >> 1), 2, 3, 4, 5, static_cast<int64_t>(rng() >> 1), {}};
   for (int t = n(rng); t > 0; --t) plan.stats.timings.push_back({"stage" + std::to_string(t), u(rng)});
   return plan;
@@ -84,6 +89,14 @@ void ExpectSame(const SetupPlan& a, const SetupPlan& b) {
   EXPECT_EQ(a.unrefined_directions, b.unrefined_directions);
   EXPECT_EQ(a.unrefined_served_quality, b.unrefined_served_quality);
   EXPECT_EQ(a.unrefined_coverage, b.unrefined_coverage);
+  EXPECT_EQ(a.mhp_feasible, b.mhp_feasible);
+  EXPECT_EQ(a.mhp_note, b.mhp_note);
+  ASSERT_EQ(a.clusters.size(), b.clusters.size());
+  for (size_t c = 0; c < a.clusters.size(); ++c) {
+    EXPECT_EQ(a.clusters[c].normal, b.clusters[c].normal);
+    EXPECT_EQ(a.clusters[c].weight, b.clusters[c].weight);
+    EXPECT_EQ(a.clusters[c].setup, b.clusters[c].setup);
+  }
   EXPECT_EQ(a.stats.faces, b.stats.faces);
   EXPECT_EQ(a.stats.valid_faces, b.stats.valid_faces);
   EXPECT_EQ(a.stats.samples, b.stats.samples);
