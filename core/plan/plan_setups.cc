@@ -142,7 +142,7 @@ Vec3 WeightedMeanNormal(const PlanContext& ctx, const std::vector<int32_t>& memb
 }
 
 // Seed sections 3-4 on the given reachable samples: weighted Gauss image, duals, exact MHP.
-absl::StatusOr<TwoSetups> SolveTwoSetups(const PlanContext& ctx, const std::vector<int32_t>& subset,
+absl::StatusOr<TwoSetups> SolveTwoSetups(PlanContext& ctx, const std::vector<int32_t>& subset,
                                          const PlanOptions& options, const StopToken& stop) {
   TwoSetups out;
   std::vector<Vec3> normals;
@@ -198,21 +198,79 @@ absl::StatusOr<TwoSetups> SolveTwoSetups(const PlanContext& ctx, const std::vect
     instance.duals[same] = std::move(merged);
     instance.weights[same] += cluster_weight[c];
   }
-  absl::StatusOr<MhpSolution> solution =
-      options.algorithm == MhpAlgorithm::kSweep ? SolveMhpSweep(instance, stop) : SolveMhpBruteForce(instance, stop);
+  auto solve = [&](const MhpInstance& i) {
+    return options.algorithm == MhpAlgorithm::kSweep ? SolveMhpSweep(i, stop) : SolveMhpBruteForce(i, stop);
+  };
+  absl::StatusOr<MhpSolution> solution = solve(instance);
   if (!solution.ok()) return solution.status();
   if (!solution->feasible) {
-    // The clusters cannot be split between two directions inside their duals. Fall back to the
-    // convex-part duals (hemispheres), which always admit a split; the exact per-face assignment
-    // then decides what each direction really reaches.
-    out.note = absl::StrCat("no great-circle split has non-empty duals on both sides (", solution->reason,
-                            "); directions chosen with hemisphere duals instead");
-    MhpInstance relaxed = instance;
-    relaxed.duals.clear();
-    solution = options.algorithm == MhpAlgorithm::kSweep ? SolveMhpSweep(relaxed, stop)
-                                                          : SolveMhpBruteForce(relaxed, stop);
-    if (!solution.ok()) return solution.status();
-    SP_CHECK(solution->feasible);
+    // No split keeps every cluster inside its dual: real parts with pockets and undercuts rarely
+    // allow one. Keep the visibility duals of the heaviest clusters and relax the others to the
+    // convex-part dual (the hemisphere of their normal, which contains their visibility dual),
+    // with the largest prefix that is feasible. Feasibility only shrinks as duals are added, so
+    // the prefix is found by bisection; k = 0 (all hemispheres) is always feasible. The exact
+    // per-face assignment then decides what each direction really reaches.
+    std::vector<size_t> by_weight(instance.normals.size());
+    std::iota(by_weight.begin(), by_weight.end(), size_t{0});
+    std::stable_sort(by_weight.begin(), by_weight.end(),
+                     [&](size_t a, size_t b) { return instance.weights[a] > instance.weights[b]; });
+    auto with_prefix = [&](size_t k) {
+      MhpInstance relaxed = instance;
+      for (size_t i = k; i < by_weight.size(); ++i) {
+        relaxed.duals[by_weight[i]] = SphericalPolygon::Hemisphere(instance.normals[by_weight[i]]);
+      }
+      return relaxed;
+    };
+    size_t lo = 0, hi = by_weight.size();  // lo feasible, hi infeasible
+    absl::StatusOr<MhpSolution> best = solve(with_prefix(0));
+    if (!best.ok()) return best.status();
+    SP_CHECK(best->feasible);
+    while (hi - lo > 1) {
+      const size_t mid = lo + (hi - lo) / 2;
+      absl::StatusOr<MhpSolution> trial = solve(with_prefix(mid));
+      if (!trial.ok()) return trial.status();
+      if (trial->feasible) {
+        lo = mid;
+        best = std::move(trial);
+      } else {
+        hi = mid;
+      }
+    }
+    double constrained_weight = 0, total_weight = 0;
+    for (size_t i = 0; i < by_weight.size(); ++i) {
+      total_weight += instance.weights[by_weight[i]];
+      if (i < lo) constrained_weight += instance.weights[by_weight[i]];
+    }
+    out.note = absl::StrCat("no great-circle split keeps every cluster inside its dual; the duals of the ", lo,
+                            " heaviest of ", by_weight.size(), " clusters (",
+                            static_cast<int>(100 * constrained_weight / std::max(total_weight, 1e-300)),
+                            "% of the area) were kept and the rest relaxed to hemispheres");
+    // The conservative cones can pull the directions away from what the tool really reaches:
+    // compare the prefix answer with the all-hemisphere answer exactly on the samples and keep
+    // the one with the higher served quality.
+    if (lo > 0) {
+      absl::StatusOr<MhpSolution> open = solve(with_prefix(0));
+      if (!open.ok()) return open.status();
+      double q[2];
+      const MhpSolution* candidates[2] = {&*best, &*open};
+      for (int c = 0; c < 2; ++c) {
+        SampleService service;
+        std::vector<Vec3> dirs;
+        for (int side = 0; side < 2; ++side) {
+          dirs.push_back(candidates[c]->sides[side].direction);
+          SP_ASSIGN_OR_RETURN(std::vector<uint8_t> served, ServeSamples(ctx, dirs.back(), stop));
+          service.served.push_back(std::move(served));
+        }
+        q[c] = ScoreSamples(ctx, dirs, service).quality;
+      }
+      if (q[1] > q[0]) {
+        best = std::move(open);
+        absl::StrAppend(&out.note, "; the all-hemisphere split served the samples better (Q ", q[1], " vs ", q[0],
+                        ") and was used");
+        lo = 0;
+      }
+    }
+    solution = std::move(best);
   } else {
     out.feasible = true;
   }
