@@ -129,7 +129,7 @@ void Report(benchmark::State& state, const Workload& w, int64_t blocked) {
   state.counters["start_blocked"] = static_cast<double>(w.start_blocked);
   state.counters["rays_cast"] = static_cast<double>(w.rays_cast);
   state.counters["inflated_prims"] = static_cast<double>(
-      w.oracle->stats().triangles + w.oracle->stats().capsules + w.oracle->stats().spheres);
+      w.oracle->stats().triangles + w.oracle->stats().capsules);
 }
 
 // The accessibility stage's own query: start check + one rtcOccluded1M stream per sample

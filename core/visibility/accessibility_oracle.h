@@ -18,9 +18,9 @@
 // admit are not rejected for being a hair too tight. For r = 0 this is a ray from p + delta n
 // that must not cross any triangle.
 //
-// Construction: a ray from c along d is cast against the part inflated by r_s (offset faces,
-// capsules on the edges, spheres at the vertices — the boundary pieces of the Minkowski sum of
-// the surface with a ball); a ray that starts outside the inflated part misses it iff the swept
+// Construction: a ray from c along d is cast against the part inflated by r_s (offset faces and
+// capsules on the edges, whose spherical ends are the vertex balls — the boundary pieces of the
+// Minkowski sum of the surface with a ball); a ray that starts outside the inflated part misses it iff the swept
 // ball keeps clearance r_s. The start is checked explicitly: the distance from c to the mesh is
 // computed with an Embree point query on the plain triangles (exact double-precision
 // point-triangle distances), so starts inside the inflated part are never traced.
@@ -53,8 +53,8 @@ struct AccessQuery {
 
 struct AccessSceneStats {
   int64_t triangles = 0;  // offset triangles (plain triangles when r = 0)
-  int64_t capsules = 0;
-  int64_t spheres = 0;
+  int64_t capsules = 0;  // one per unique edge; their spherical ends are the vertex balls
+  int64_t spheres = 0;   // only for vertices of point-like faces (all three indices equal)
   bool two_sided = false;  // offsets on both sides (the mesh is not closed and consistent)
 };
 

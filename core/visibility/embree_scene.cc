@@ -180,7 +180,10 @@ bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, 
     auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(uint32_t), edges.size()));
     // Without flags, consecutive segments are treated as one curve and clipped against each
-    // other; zero flags make every segment an independent capsule (NOTES-deps.md).
+    // other; zero flags make every segment an independent capsule with spherical ends
+    // (NOTES-deps.md). Those ends are the vertex balls of the Minkowski sum (a vertex without
+    // an edge gets a sphere below), so no sphere geometry is needed: a ball at a vertex lies inside
+    // the capsule of any incident edge (tested by PassingAConvexCornerIsDecidedByTheVertexAlone).
     auto* flags = static_cast<uint8_t*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, sizeof(uint8_t), edges.size()));
     if (vertices == nullptr || indices == nullptr || flags == nullptr) {
@@ -199,28 +202,32 @@ bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, 
     counts->capsules = static_cast<int64_t>(edges.size());
   }
 
-  std::vector<char> used(mesh.vertices.size(), 0);
+  // A face whose three indices coincide is a point with no edge: its ball needs a sphere.
+  std::vector<char> in_edge(mesh.vertices.size(), 0);
+  for (const auto& [a, b] : edges) in_edge[a] = in_edge[b] = 1;
+  std::vector<int32_t> isolated;
   for (const Face& t : mesh.faces) {
-    for (int k = 0; k < 3; ++k) used[t[k]] = 1;
+    if (!in_edge[t[0]]) {
+      isolated.push_back(t[0]);
+      in_edge[t[0]] = 1;
+    }
   }
-  const size_t sphere_count = static_cast<size_t>(std::count(used.begin(), used.end(), 1));
-  if (sphere_count > 0) {
+  if (!isolated.empty()) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     if (geom == nullptr) return false;
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), sphere_count));
+        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), isolated.size()));
     if (vertices == nullptr) {
       rtcReleaseGeometry(geom);
       return false;
     }
-    size_t s = 0;
-    for (size_t v = 0; v < used.size(); ++v) {
-      if (used[v]) PutFloat4(vertices + 4 * s++, mesh.vertices[v], radius);
+    for (size_t i = 0; i < isolated.size(); ++i) {
+      PutFloat4(vertices + 4 * i, mesh.vertices[isolated[i]], radius);
     }
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene, geom);
     rtcReleaseGeometry(geom);
-    counts->spheres = static_cast<int64_t>(sphere_count);
+    counts->spheres = static_cast<int64_t>(isolated.size());
   }
   return true;
 }

@@ -61,13 +61,14 @@ bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& 
 struct InflatedCounts {
   int64_t triangles = 0;
   int64_t capsules = 0;
-  int64_t spheres = 0;
+  int64_t spheres = 0;  // only for vertices of point-like faces (all three indices equal)
 };
 
 // Attaches the boundary pieces of the Minkowski sum of the surface with a ball of `radius` > 0:
-// the faces offset by +radius * n (and by -radius * n when `two_sided`), one capsule per unique
-// edge (round linear curve segment, flags 0 so each is an independent capsule), one sphere per
-// vertex used by a face. Returns false on allocation failure.
+// the faces offset by +radius * n (and by -radius * n when `two_sided`) and one capsule per
+// unique edge (round linear curve segment, flags 0 so each is an independent capsule whose
+// spherical ends are the vertex balls), and a sphere for each vertex that has no edge (faces whose
+// three indices coincide). Returns false on allocation failure.
 bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, double radius,
                     bool two_sided, InflatedCounts* counts);
 

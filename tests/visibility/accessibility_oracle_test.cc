@@ -226,6 +226,44 @@ TEST(AccessibilityOracle, StartOnInflatedSurfaceNeitherSelfHitsNorMissesTheWall)
   EXPECT_FALSE(sight->Accessible(q, up, {0, 0, -1}));  // d . n < 0
 }
 
+// A swept ball that passes a convex box corner where only the corner vertex is near it (every
+// nearby point of the edges is the vertex itself): it is blocked at 0.8 r and free at 1.2 r.
+// This is the part of the inflated solid that only the capsules' spherical ends represent.
+TEST(AccessibilityOracle, PassingAConvexCornerIsDecidedByTheVertexAlone) {
+  const TriangleMesh box = VoxelSolid({0, 10}, {0, 10}, {0, 10}, [](int, int, int) { return true; });
+  const double r = 1.0;
+  auto oracle = MustBuild(box, Tool(r));
+  ASSERT_NE(oracle, nullptr);
+  const Vec3 corner{10, 10, 10};
+  const Vec3 d = Normalized({1, -1, 0});
+  const Vec3 n{0, 0, 1};
+  for (const auto& [rho, free] : std::vector<std::pair<double, bool>>{
+           {0.8, false}, {0.95, false}, {1.05, true}, {1.2, true}}) {
+    const Vec3 closest = corner + Normalized({1, 1, 1}) * (rho * r);
+    const Vec3 centre = closest - d * 5.0;
+    const Vec3 p = centre - n * oracle->centre_offset();
+    ASSERT_TRUE(oracle->StartClear(p, n));
+    EXPECT_EQ(oracle->Accessible(p, n, d), free) << "rho " << rho;
+    const BruteForceAccess reference(box, Tool(r));
+    EXPECT_EQ(reference.Access(p, n, d), free ? Verdict::kAccessible : Verdict::kBlocked);
+  }
+}
+
+// A face with three equal indices is a point obstacle: its ball must still block.
+TEST(AccessibilityOracle, PointLikeFaceStillBlocks) {
+  TriangleMesh mesh;
+  mesh.vertices = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {3, 3, 5}};
+  mesh.faces = {{0, 1, 2}, {3, 3, 3}};
+  auto oracle = MustBuild(mesh, Tool(1.0));
+  ASSERT_NE(oracle, nullptr);
+  EXPECT_EQ(oracle->stats().spheres, 1);
+  const Vec3 n{0, 0, 1};
+  EXPECT_FALSE(oracle->Accessible({3.5, 3, 0}, n, n));  // passes 0.5 from the point
+  EXPECT_TRUE(oracle->Accessible({5.5, 3, 0}, n, n));   // passes 2.5 from it
+  const BruteForceAccess reference(mesh, Tool(1.0));
+  EXPECT_EQ(reference.Access({3.5, 3, 0}, n, n), Verdict::kBlocked);
+}
+
 TEST(AccessibilityOracle, SlotNarrowerThanTheToolHasAnUnreachableFloorAndAWideOneAReachable) {
   for (const auto& [width, r, reachable] :
        std::vector<std::tuple<double, double, bool>>{{4, 3, false}, {10, 1.5, true}}) {
