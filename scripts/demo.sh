@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
-# Installs dependencies if missing, builds (Release) into build/, and runs the main job on a
-# bundled example part, printing a readable summary.
+# Installs dependencies if missing, builds (Release) into build/, and plans the setups of a bundled
+# real part, printing a readable summary and writing the plan as JSON, a coloured PLY and a PNG.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/install-deps.sh
 dir=$(scripts/build.sh | tail -n 1)
-part=examples/block_featuretype.stl
+cli="$dir"/client/setup-planner
+part=examples/bracket_idler_riser.stl
+out="$dir"/demo
+mkdir -p "$out"
+
 echo
-echo "== setup-planner mesh-info $part --weld-tolerance 1e-6"
-"$dir"/client/setup-planner mesh-info "$part" --weld-tolerance 1e-6
+echo "== $part"
+"$cli" mesh-info "$part" --weld-tolerance 1e-6
+echo
+echo "== setup-planner plan $part --weld-tolerance 1e-6 --tool-radius 0.03 --stepover 0.01"
+"$cli" plan "$part" --weld-tolerance 1e-6 --tool-radius 0.03 --stepover 0.01 \
+  --json "$out"/plan.json --ply "$out"/plan.ply --png "$out"/plan.png
+echo
+echo "wrote $out/plan.json, $out/plan.ply (open in MeshLab) and $out/plan.png"
