@@ -183,8 +183,11 @@ std::vector<std::string> PartNames() {
 
 absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions& options) {
   const int res = options.resolution;
-  if (res < 1 || res > 8) {
-    return absl::InvalidArgumentError(absl::StrCat("resolution ", res, " is outside 1..8"));
+  // The icosphere has 20 * 4^(res + 1) faces, the others grow with res^2.
+  const int max_res = name == "sphere" ? 7 : 32;
+  if (res < 1 || res > max_res) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("resolution ", res, " is outside 1..", max_res, " for '", name, "'"));
   }
   TriangleMesh mesh;
   if (name == "box") {
