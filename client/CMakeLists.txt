@@ -13,7 +13,7 @@ target_sources(sp_cli PRIVATE access_command.cc visibility_command.cc)
 target_link_libraries(sp_cli PUBLIC core_visibility)
 
 # Maximum hemispherical partitioning (core/mhp).
-target_sources(sp_cli PRIVATE mhp_command.cc)
+target_sources(sp_cli PRIVATE mhp_command.cc mhp_instance_json.cc)
 target_link_libraries(sp_cli PUBLIC core_mhp)
 
 add_executable(setup-planner main.cc)

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "client/args.h"
 #include "client/command.h"
+#include "client/mhp_instance_json.h"
 #include "core/mhp/mhp.h"
 #include "nlohmann/json.hpp"
 
@@ -18,83 +19,6 @@ namespace sp::cli {
 namespace {
 
 using nlohmann::json;
-
-absl::StatusOr<Vec3> ReadVec3(const json& j, const std::string& field) {
-  if (!j.is_array() || j.size() != 3) {
-    return absl::InvalidArgumentError(field + ": expected an array of 3 numbers");
-  }
-  Vec3 v;
-  for (int k = 0; k < 3; ++k) {
-    if (!j[k].is_number()) return absl::InvalidArgumentError(absl::StrCat(field, "[", k, "]: not a number"));
-    v[k] = j[k].get<double>();
-    if (!std::isfinite(v[k])) return absl::InvalidArgumentError(absl::StrCat(field, "[", k, "]: not finite"));
-  }
-  return v;
-}
-
-absl::StatusOr<MhpInstance> ParseInstance(const std::string& text, const std::string& path) {
-  // nlohmann::json throws on malformed input; the exception stops here.
-  json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return absl::InvalidArgumentError(path + ": not valid JSON");
-  if (!doc.is_object()) return absl::InvalidArgumentError(path + ": expected a JSON object");
-  if (!doc.contains("normals") || !doc["normals"].is_array()) {
-    return absl::InvalidArgumentError(path + ": normals: missing or not an array");
-  }
-  MhpInstance instance;
-  const json& normals = doc["normals"];
-  for (size_t i = 0; i < normals.size(); ++i) {
-    auto v = ReadVec3(normals[i], absl::StrCat("normals[", i, "]"));
-    if (!v.ok()) return v.status();
-    if (v->x == 0 && v->y == 0 && v->z == 0) {
-      return absl::InvalidArgumentError(absl::StrCat("normals[", i, "]: zero vector"));
-    }
-    const Vec3 n = Normalized(*v);
-    if (!IsFinite(n) || Norm(n) == 0.0) {
-      return absl::InvalidArgumentError(absl::StrCat("normals[", i, "]: cannot be normalised"));
-    }
-    instance.normals.push_back(n);
-  }
-  const size_t m = instance.normals.size();
-  if (doc.contains("weights") && !doc["weights"].is_null()) {
-    const json& w = doc["weights"];
-    if (!w.is_array()) return absl::InvalidArgumentError("weights: not an array");
-    if (w.size() != m) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("weights: length ", w.size(), " differs from normals length ", m));
-    }
-    for (size_t i = 0; i < m; ++i) {
-      if (!w[i].is_number()) return absl::InvalidArgumentError(absl::StrCat("weights[", i, "]: not a number"));
-      instance.weights.push_back(w[i].get<double>());
-    }
-  }
-  if (doc.contains("duals") && !doc["duals"].is_null()) {
-    const json& d = doc["duals"];
-    if (!d.is_array()) return absl::InvalidArgumentError("duals: not an array");
-    if (d.size() != m) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("duals: length ", d.size(), " differs from normals length ", m));
-    }
-    for (size_t i = 0; i < m; ++i) {
-      if (d[i].is_null()) {
-        instance.duals.push_back(SphericalPolygon::Hemisphere(instance.normals[i]));
-        continue;
-      }
-      if (!d[i].is_array()) {
-        return absl::InvalidArgumentError(absl::StrCat("duals[", i, "]: expected null or an array"));
-      }
-      std::vector<Vec3> hs;
-      for (size_t k = 0; k < d[i].size(); ++k) {
-        auto h = ReadVec3(d[i][k], absl::StrCat("duals[", i, "][", k, "]"));
-        if (!h.ok()) return h.status();
-        hs.push_back(*h);
-      }
-      instance.duals.push_back(SphericalPolygon::FromHalfspaces(std::move(hs)));
-    }
-  }
-  const absl::Status valid = ValidateMhpInstance(instance);
-  if (!valid.ok()) return valid;
-  return instance;
-}
 
 json ToJsonVec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
 
@@ -138,7 +62,7 @@ int RunMhp(const CommandArgs& argv) {
   if (!file) return ReportError("mhp", absl::NotFoundError(path + ": cannot open"));
   std::stringstream buffer;
   buffer << file.rdbuf();
-  auto instance = ParseInstance(buffer.str(), path);
+  auto instance = ParseMhpInstanceJson(buffer.str(), path);
   if (!instance.ok()) return ReportError("mhp", instance.status());
   auto solution = algorithm == "sweep" ? SolveMhpSweep(*instance) : SolveMhpBruteForce(*instance);
   if (!solution.ok()) return ReportError("mhp", solution.status());

@@ -1,0 +1,40 @@
+// The bodies of the libFuzzer targets (fuzz/*_fuzzer.cc), as plain functions so that the crash
+// inputs kept in tests/data/fuzz/ are replayed by an ordinary g++ GoogleTest binary
+// (tests/fuzz/fuzz_replay_test.cc) as well as by the clang fuzzers. They cover what a user or a
+// client can hand us before the pipeline starts: the mesh readers and loader (Mesh stage,
+// core/mesh), the MHP instance JSON (client/mhp_instance_json.h, seed section 4) and the
+// PlanRequest decoding and validation of the service (server/plan_convert.h, ValidatePlanOptions).
+//
+// Every function accepts any bytes. It returns normally when the input is rejected with a status
+// or accepted with a result that satisfies the invariants the next stage relies on; it aborts
+// (SP_CHECK) when a result breaks them, so the fuzzer reports a logic error as a crash.
+#ifndef SETUP_PLANNER_FUZZ_FUZZ_ENTRY_POINTS_H_
+#define SETUP_PLANNER_FUZZ_FUZZ_ENTRY_POINTS_H_
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/mesh/mesh_reader.h"
+
+namespace sp::fuzz {
+
+// `data` is a whole file in `format`, loaded with the default LoadOptions (weld, triangulate,
+// orient, analyse). Checks: indices in range, finite vertices, report counts consistent.
+void FuzzMeshFile(MeshFormat format, const uint8_t* data, size_t size);
+
+// `data` is the body of a binary STL (50-byte records); the 84-byte header announcing exactly
+// size / 50 triangles is made up here, so every input reaches the binary reader.
+void FuzzBinaryStlBody(const uint8_t* data, size_t size);
+
+// `data` is an MHP instance JSON document. Accepted instances with at most 6 normals are also
+// solved by the sweep and the brute-force reference, which must agree on feasibility and E.
+void FuzzMhpJson(const uint8_t* data, size_t size);
+
+// `data` is a serialised setupplanner.v1.PlanRequest, decoded exactly as PlannerService::RunPlan
+// does up to planning: load options, plan options, the mesh (max 100000 faces), then
+// ValidatePlanOptions.
+void FuzzPlanRequest(const uint8_t* data, size_t size);
+
+}  // namespace sp::fuzz
+
+#endif  // SETUP_PLANNER_FUZZ_FUZZ_ENTRY_POINTS_H_

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in build-fuzz/ and runs each
+# one for SECONDS (default 30). Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]
+# Targets: stl_ascii stl_binary obj ply off mhp_json plan_request (default: all).
+# Seeds: fuzz_make_seeds (generated parts) plus the real parts in examples/. The growing corpus
+# stays in build-fuzz/corpus/<target>/. A crash leaves build-fuzz/artifacts/<target>/crash-*,
+# makes this script exit 1, and is to be kept as tests/data/fuzz/<target>/<name> once fixed
+# (tests/fuzz replays every file there).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+seconds=${1:-30}
+shift || true
+targets=("$@")
+if [[ ${#targets[@]} -eq 0 ]]; then
+  targets=(stl_ascii stl_binary obj ply off mhp_json plan_request)
+fi
+dir=${SP_FUZZ_BUILD_DIR:-build-fuzz}
+
+if ! command -v clang++ >/dev/null; then
+  echo "fuzz.sh: clang++ not found (apt-get install clang)" >&2
+  exit 2
+fi
+CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSP_BUILD_FUZZ=ON \
+  -DSP_SANITIZE=ON -DSP_BUILD_TESTS=OFF -DSP_BUILD_BENCH=OFF >&2
+build=(fuzz_make_seeds)
+for t in "${targets[@]}"; do build+=("fuzz_$t"); done
+cmake --build "$dir" -j"${SP_JOBS:-2}" --target "${build[@]}" >&2
+
+rm -rf "$dir/seeds"
+"$dir/fuzz/fuzz_make_seeds" "$dir/seeds"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+failed=()
+for t in "${targets[@]}"; do
+  corpus="$dir/corpus/$t"
+  artifacts="$dir/artifacts/$t"
+  mkdir -p "$corpus" "$artifacts"
+  seeds=("$dir/seeds/$t")
+  # Crash inputs already fixed stay seeds, so the fuzzer starts from what once broke.
+  [[ -d tests/data/fuzz/$t ]] && seeds+=("tests/data/fuzz/$t")
+  case $t in
+    obj) seeds+=(examples/fandisk.obj) ;;
+  esac
+  # libFuzzer takes seed files only inside folders: copy the example parts into one.
+  extra="$dir/seeds/$t-examples"
+  mkdir -p "$extra"
+  for s in "${seeds[@]:1}"; do
+    if [[ -f $s ]]; then cp "$s" "$extra/"; fi
+  done
+  if [[ $t == stl_binary ]]; then
+    # The example STLs are binary: their 50-byte records (after the 84-byte header) are seeds.
+    for s in examples/*.stl; do tail -c +85 "$s" >"$extra/$(basename "$s" .stl).body"; done
+  fi
+  dirs=()
+  for s in "${seeds[@]}"; do [[ -d $s ]] && dirs+=("$s"); done
+  echo "fuzz.sh: $t for ${seconds}s" >&2
+  # -max_len 65536: the example parts are larger and enter the corpus truncated, which keeps
+  # each execution fast; -rss_limit_mb 2048 turns a hostile header's allocation into a crash.
+  if ! "$dir/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
+      -timeout=25 -print_final_stats=1 -artifact_prefix="$artifacts/" \
+      "$corpus" "${dirs[@]}" "$extra" >"$dir/fuzz_$t.log" 2>&1; then
+    failed+=("$t")
+    tail -n 60 "$dir/fuzz_$t.log" >&2
+  fi
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$dir/fuzz_$t.log" |
+    sed "s/^/fuzz.sh: $t /" >&2 || true
+done
+if [[ ${#failed[@]} -gt 0 ]]; then
+  echo "fuzz.sh: FAILED: ${failed[*]} (inputs in $dir/artifacts/<target>/)" >&2
+  exit 1
+fi
+echo "fuzz.sh: ${#targets[@]} targets ran ${seconds}s each with no crash" >&2
