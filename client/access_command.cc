@@ -14,6 +14,7 @@
 #include "core/common/status_macros.h"
 #include "core/mesh/load_mesh.h"
 #include "core/visibility/accessibility_oracle.h"
+#include "core/visibility/face_access.h"
 #include "nlohmann/json.hpp"
 
 namespace sp::cli {
@@ -59,22 +60,7 @@ absl::Status Run(const Args& args, std::ostream& out) {
   SP_ASSIGN_OR_RETURN(const auto oracle, AccessibilityOracle::Build(mesh, tool));
 
   const int64_t faces = static_cast<int64_t>(mesh.faces.size());
-  std::vector<AccessQuery> queries(faces);
-  std::vector<bool> degenerate(faces, false);
-  std::vector<std::vector<uint8_t>> rows;
-  for (const Vec3& d : directions) {
-    for (int64_t f = 0; f < faces; ++f) {
-      const Vec3 n = FaceNormal(mesh, static_cast<int32_t>(f));
-      degenerate[f] = SquaredNorm(n) == 0.0;  // never accessible: it has no normal
-      queries[f] = {FaceCentroid(mesh, static_cast<int32_t>(f)), n, d};
-    }
-    std::vector<uint8_t> row;
-    SP_RETURN_IF_ERROR(oracle->AccessibleBatch(queries, &row));
-    for (int64_t f = 0; f < faces; ++f) {
-      if (degenerate[f]) row[f] = 0;
-    }
-    rows.push_back(std::move(row));
-  }
+  SP_ASSIGN_OR_RETURN(const auto rows, FaceAccessibility(*oracle, mesh, directions));
 
   if (args.Has("json")) {
     nlohmann::json j;

@@ -6,6 +6,7 @@
 #include "core/mesh/part_generators.h"
 #include "core/sampling/sphere_directions.h"
 #include "core/sampling/surface_samples.h"
+#include "core/visibility/face_access.h"
 #include "gtest/gtest.h"
 #include "tests/visibility/brute_force_access.h"
 
@@ -365,6 +366,28 @@ TEST(AccessibilityOracle, BadInputIsInvalidArgumentNamingTheField) {
   EXPECT_FALSE(oracle->Accessible({20, 15, 20}, {0, 0, 0}, {0, 0, 1}));
   EXPECT_FALSE(oracle->Accessible({20, 15, std::nan("")}, {0, 0, 1}, {0, 0, 1}));
   EXPECT_TRUE(oracle->Accessible({20, 15, 20}, {0, 0, 1}, {0, 0, 5}));  // any length
+}
+
+TEST(FaceAccessibility, RowsAreTheOracleAtEachCentroidAndDegenerateFacesAreZero) {
+  TriangleMesh part = Part("pocket_box");
+  part.faces.push_back({0, 0, 1});  // degenerate
+  auto oracle = MustBuild(part, Tool(2));
+  ASSERT_NE(oracle, nullptr);
+  const std::vector<Vec3> dirs{{0, 0, 1}, Normalized({1, 1, 1}), {0, -1, 0}};
+  auto rows = FaceAccessibility(*oracle, part, dirs);
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_EQ(rows->size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    ASSERT_EQ((*rows)[k].size(), part.faces.size());
+    for (size_t f = 0; f + 1 < part.faces.size(); ++f) {
+      EXPECT_EQ((*rows)[k][f] != 0,
+                oracle->Accessible(FaceCentroid(part, f), FaceNormal(part, f), dirs[k]));
+    }
+    EXPECT_EQ((*rows)[k].back(), 0);
+  }
+  auto bad = FaceAccessibility(*oracle, part, {{0, 0, 1}, {0, 0, 0}});
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(std::string(bad.status().message()).find("direction 1"), std::string::npos);
 }
 
 TEST(AccessibilityOracle, BatchIsCancelledByTheStopToken) {

@@ -1,0 +1,30 @@
+// Exact per-face accessibility along a few chosen directions: the check core/plan runs on the
+// setup directions the MHP stage picks (Tang & Liu 2005, section 4: each face is then machined
+// from one of them), and what `setup-planner access` prints. Uses the definition of
+// accessibility_oracle.h at each face centroid, not the cone approximation.
+#ifndef SETUP_PLANNER_CORE_VISIBILITY_FACE_ACCESS_H_
+#define SETUP_PLANNER_CORE_VISIBILITY_FACE_ACCESS_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
+#include "core/common/vec3.h"
+#include "core/mesh/triangle_mesh.h"
+#include "core/visibility/accessibility_oracle.h"
+
+namespace sp {
+
+// rows[k][f] = 1 if face f (at its centroid, with its unit normal) is accessible from
+// directions[k]; degenerate faces (zero normal) are 0. Shape: #directions x #F. `oracle` must
+// have been built from `mesh`. Parallel over faces (oneTBB), independent of scheduling.
+// Errors: InvalidArgument for a zero or non-finite direction (naming its index);
+// Cancelled / DeadlineExceeded from `stop`.
+absl::StatusOr<std::vector<std::vector<uint8_t>>> FaceAccessibility(
+    const AccessibilityOracle& oracle, const TriangleMesh& mesh, const std::vector<Vec3>& directions,
+    const StopToken& stop = {});
+
+}  // namespace sp
+
+#endif  // SETUP_PLANNER_CORE_VISIBILITY_FACE_ACCESS_H_
