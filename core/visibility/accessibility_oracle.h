@@ -61,7 +61,8 @@ struct AccessSceneStats {
 class AccessibilityOracle {
  public:
   // Builds the scenes for `mesh` (#V vertices, #F faces) and `tool`. The oracle keeps no
-  // reference to `mesh`. Cost: O(#F log #F) time, about 200 bytes per face per scene.
+  // reference to `mesh`. Cost: O(#F log #F) time; memory linear in #F (a double copy of the
+  // mesh, the plain triangles, 1 or 2 offset triangles per face and a capsule per edge).
   // Errors: InvalidArgument for an empty mesh, bad indices or coordinates (naming the face or
   // vertex), or a bad tool (negative / non-finite radius or length, a holder without a length);
   // Internal if Embree fails; Cancelled/DeadlineExceeded from `stop`.
