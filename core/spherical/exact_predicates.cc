@@ -9,6 +9,8 @@
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Interval_nt.h>
 
+#include "core/spherical/expansion_sign.h"
+
 namespace sp {
 namespace {
 
@@ -36,6 +38,10 @@ int OrientationSign(const Vec3& a, const Vec3& b, const Vec3& c) {
   constexpr double kRel = 8.0 * std::numeric_limits<double>::epsilon();
   // The lower cut keeps underflow (where the relative bound fails) on the exact path.
   if (std::fabs(det) > kRel * permanent && permanent > 1e-200) return det > 0 ? 1 : -1;
+  // Undecided (in practice: exactly zero, e.g. coplanar normals or a repeated vector): exact
+  // expansion arithmetic, about 50 times cheaper than CGAL's multi-precision fallback.
+  int sign = 0;
+  if (spherical_internal::ExpansionOrientationSign(a, b, c, &sign)) return sign;
   return ToInt(CGAL::orientation(ToCgal(a), ToCgal(b), ToCgal(c)));
 }
 
@@ -48,6 +54,8 @@ int DotSign(const Vec3& a, const Vec3& b) {
   if (std::fabs(d) > kRel * mag && mag > std::numeric_limits<double>::min() * 1e10) {
     return d > 0 ? 1 : -1;
   }
+  int sign = 0;
+  if (spherical_internal::ExpansionDotSign(a, b, &sign)) return sign;
   // CGAL::angle of two vectors is the sign of their scalar product (ACUTE/RIGHT/OBTUSE).
   switch (CGAL::angle(ToCgal(a), ToCgal(b))) {
     case CGAL::ACUTE:
@@ -70,6 +78,8 @@ int CrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
     const CGAL::Uncertain<CGAL::Sign> s = CGAL::sign(value);
     if (CGAL::is_certain(s)) return ToInt(CGAL::get_certain(s));
   }
+  int sign = 0;
+  if (spherical_internal::ExpansionCrossDotSign(a, b, c, d, &sign)) return sign;
   using Q = CGAL::Exact_rational;
   // Explicit return type: Exact_rational may be a Boost.Multiprecision type whose expression
   // templates would otherwise dangle.
@@ -85,6 +95,17 @@ int CrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 }
 
 bool AreParallel(const Vec3& a, const Vec3& b) {
+  // Filter: a component of a x b computed in doubles that exceeds its rounding-error bound
+  // (one product error per term plus the subtraction, 4 eps leaves a margin) is non-zero.
+  constexpr double kRel = 4.0 * std::numeric_limits<double>::epsilon();
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3, k = (i + 2) % 3;
+    const double p = a[j] * b[k], q = a[k] * b[j];
+    const double mag = std::fabs(p) + std::fabs(q);
+    if (std::fabs(p - q) > kRel * mag && mag > 1e-200) return false;
+  }
+  bool zero = false;
+  if (spherical_internal::ExpansionCrossIsZero(a, b, &zero)) return zero;
   // a x b == 0 iff the three points 0, a, b are collinear.
   const Kernel::Point_3 o(0, 0, 0);
   return CGAL::collinear(o, o + ToCgal(a), o + ToCgal(b));
