@@ -112,6 +112,12 @@ int RunPlan(const CommandArgs& argv) {
   if (!weld.ok()) return ReportError("plan", weld.status());
   auto timeout = args->GetDouble("timeout", 0.0);
   if (!timeout.ok()) return ReportError("plan", timeout.status());
+  // A negative timeout was silently "no deadline"; it is a mistake (docs/ERRORS.md).
+  if (*timeout < 0) {
+    return ReportError("plan", absl::InvalidArgumentError(absl::StrCat(
+                                   "--timeout: ", *timeout,
+                                   " must be a finite number of seconds >= 0 (0 = none)")));
+  }
   LoadOptions load;
   load.weld.relative_tolerance = *weld;
   auto loaded = LoadMeshFile(path, load);
