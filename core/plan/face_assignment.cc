@@ -44,19 +44,35 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
       return;
     }
     int64_t local_casts = 0;
+    std::vector<Vec3> candidates;
+    std::vector<int32_t> candidate_setup;
+    std::vector<uint8_t> reached;
     for (size_t f = range.begin(); f != range.end(); ++f) {
       if (!faces.valid[f]) {
         out.face_setup[f] = kInvalidFace;
         continue;
       }
-      double best = -2.0;
+      // Only directions in the face's hemisphere can reach it; one call checks the start ball
+      // once and streams the rays of all of them.
+      candidates.clear();
+      candidate_setup.clear();
       for (size_t k = 0; k < directions.size(); ++k) {
-        const double alignment = Dot(directions[k], faces.normals[f]);
-        if (alignment < 0.0 || alignment <= best) continue;  // cannot win: skip the cast
-        ++local_casts;
-        if (oracle.Accessible(faces.centroids[f], faces.normals[f], directions[k])) {
+        if (Dot(directions[k], faces.normals[f]) >= 0.0) {
+          candidates.push_back(directions[k]);
+          candidate_setup.push_back(static_cast<int32_t>(k));
+        }
+      }
+      if (candidates.empty()) continue;
+      reached.resize(candidates.size());
+      oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], candidates.data(),
+                                  static_cast<int64_t>(candidates.size()), reached.data());
+      local_casts += static_cast<int64_t>(candidates.size());
+      double best = -1.0;
+      for (size_t i = 0; i < candidates.size(); ++i) {
+        const double alignment = Dot(candidates[i], faces.normals[f]);
+        if (reached[i] && alignment > best) {  // ties keep the lower setup index
           best = alignment;
-          out.face_setup[f] = static_cast<int32_t>(k);
+          out.face_setup[f] = candidate_setup[i];
         }
       }
     }

@@ -330,7 +330,7 @@ Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
 absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service,
                               const StopToken& stop, StageClock& clock) {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  constexpr int kMaxTrials = 96;
+  constexpr int kMaxTrials = 48;
   plan_internal::SampleScore best = ScoreSamples(ctx, directions, service);
   int trials = 0;
   const double steps[] = {4 * kDeg, 2 * kDeg, 1 * kDeg, 0.5 * kDeg};
