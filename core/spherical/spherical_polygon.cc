@@ -76,11 +76,6 @@ bool VanishesAt(const std::vector<Vec3>& h, const SymbolicVertex& v, const Vec3&
   return OrientationSign(h[v.p], h[v.q], c) == 0;
 }
 
-// Sign of c . v for the symbolic vertex v.
-int SignAt(const std::vector<Vec3>& h, const SymbolicVertex& v, const Vec3& c) {
-  return OrientationSign(h[v.p], h[v.q], c);
-}
-
 }  // namespace
 
 SphericalPolygon::SphericalPolygon() = default;
@@ -141,8 +136,22 @@ SphericalPolygon SphericalPolygon::Analyze(std::vector<Vec3> normals) {
     if (rays.size() >= 2) {
       // A lune: its two bounding half-spaces are the normals of the two boundary rays.
       out.halfspaces_ = {h[rays[0].first], h[rays[1].first]};
+    } else if (rays.size() == 1) {
+      // A semicircle through l and -l towards the ray r = s (l x h_a): the plane h_a . d = 0
+      // (both signs) and one constraint strictly positive on r. Kept minimal so that later
+      // clips of long chains of coplanar normals stay O(1) (every side face of a prism).
+      const int a = rays[0].first, s = rays[0].second;
+      out.halfspaces_ = {h[a], -h[a]};
+      for (int c = 0; c < k; ++c) {
+        if (s * CrossDotSign(h[0], h[j], h[a], h[c]) > 0) {
+          out.halfspaces_.push_back(h[c]);
+          break;
+        }
+      }
+      SP_CHECK(out.halfspaces_.size() == 3);
     } else {
-      out.halfspaces_ = std::move(h);  // two antipodal points or a semicircle: kept whole
+      // Two antipodal points l, -l: the two planes h_0 . d = 0 and h_j . d = 0.
+      out.halfspaces_ = {h[0], -h[0], h[j], -h[j]};
     }
     return out;
   }
@@ -153,25 +162,48 @@ SphericalPolygon SphericalPolygon::Analyze(std::vector<Vec3> normals) {
     out.halfspaces_ = std::move(h);
     return out;
   }
-  if (vertices.size() <= 2) {
-    // A point or an arc: the constraints vanishing at an endpoint define it exactly (the others
-    // are strictly positive on it), plus, for a point, one strictly positive constraint that
-    // excludes the antipode.
-    std::vector<Vec3> kept;
-    for (const Vec3& c : h) {
-      bool vanishes = false;
-      for (const SymbolicVertex& v : vertices) vanishes = vanishes || VanishesAt(h, v, c);
-      if (vanishes) kept.push_back(c);
-    }
-    if (vertices.size() == 1) {
-      for (const Vec3& c : h) {
-        if (SignAt(h, vertices[0], c) > 0) {
-          kept.push_back(c);
-          break;
+  if (vertices.size() == 1) {
+    // A point v: the constraints vanishing at v span the plane orthogonal to v (else the region
+    // would extend along it), so two independent ones g1, g2 with both signs pin the line of v
+    // and one constraint strictly positive at v excludes -v. Five half-spaces however many
+    // constraints met at v (the minimal form keeps later clips cheap).
+    const SymbolicVertex& v = vertices[0];
+    int g1 = -1, g2 = -1, positive = -1;
+    for (int c = 0; c < k; ++c) {
+      if (VanishesAt(h, v, h[c])) {
+        if (g1 < 0) {
+          g1 = c;
+        } else if (g2 < 0 && !AreParallel(h[g1], h[c])) {
+          g2 = c;
         }
+      } else if (positive < 0) {
+        positive = c;
       }
     }
-    out.halfspaces_ = std::move(kept);
+    SP_CHECK(g1 >= 0 && g2 >= 0 && positive >= 0);
+    out.halfspaces_ = {h[g1], -h[g1], h[g2], -h[g2], h[positive]};
+    return out;
+  }
+  if (vertices.size() == 2) {
+    // An arc v0 -> v1 (shorter than pi, the region lies in an open hemisphere) on the great
+    // circle g . d = 0: some constraint vanishes at both ends (it is +-g: the region is flat, so
+    // +-g generate the lineality of its dual cone, which only constraints parallel to g can do),
+    // and each end has a constraint vanishing there and positive at the other end. The two
+    // half-circles those cut from the great circle meet exactly in the arc.
+    int g = -1, e0 = -1, e1 = -1;
+    for (int c = 0; c < k; ++c) {
+      const bool at0 = VanishesAt(h, vertices[0], h[c]);
+      const bool at1 = VanishesAt(h, vertices[1], h[c]);
+      if (at0 && at1) {
+        if (g < 0) g = c;
+      } else if (at0) {
+        if (e0 < 0) e0 = c;
+      } else if (at1) {
+        if (e1 < 0) e1 = c;
+      }
+    }
+    SP_CHECK(g >= 0 && e0 >= 0 && e1 >= 0);
+    out.halfspaces_ = {h[g], -h[g], h[e0], h[e1]};
     return out;
   }
   // Proper polygon: facets are the constraints vanishing at two distinct vertices.

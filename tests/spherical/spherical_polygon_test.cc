@@ -85,6 +85,45 @@ TEST(SphericalPolygon, IncrementalClippingMatchesMembershipOfAllHalfspaces) {
   }
 }
 
+TEST(SphericalPolygon, DegenerateRegionsOfManyConstraintsKeepAMinimalExactForm) {
+  // Integer constraints from {-1, 0, 1}^3 make points, arcs, semicircles and antipodal pairs
+  // common. Whatever the number of constraints, a degenerate region keeps at most five
+  // half-spaces, and membership still equals that of all constraints on the candidate points
+  // of such regions: the cross products of constraint pairs (exact integer vectors).
+  std::mt19937_64 rng(2718);
+  int degenerate = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<Vec3> hs;
+    const int k = 2 + static_cast<int>(rng() % 14);
+    const bool planar = trial % 3 == 0;  // all normals in z = 0: rank-2 regions
+    while (static_cast<int>(hs.size()) < k) {
+      const Vec3 v{double(int(rng() % 3) - 1), double(int(rng() % 3) - 1),
+                   planar ? 0.0 : double(int(rng() % 3) - 1)};
+      if (Norm(v) > 0) hs.push_back(v);
+    }
+    const SphericalPolygon poly = SphericalPolygon::FromHalfspaces(hs);
+    if (!poly.IsEmpty() && !poly.IsProperPolygon() && !poly.IsWholeSphere()) {
+      ++degenerate;
+      EXPECT_LE(poly.halfspaces().size(), 5u) << "trial " << trial;
+    }
+    std::vector<Vec3> probes = {{0, 0, 1}, {0, 0, -1}};
+    for (const Vec3& a : hs) {
+      for (const Vec3& b : hs) {
+        probes.push_back(Cross(a, b));
+        probes.push_back(Cross(a, b) * -1.0);
+      }
+      probes.push_back(a);
+    }
+    for (const Vec3& d : probes) {
+      if (Norm(d) == 0) continue;
+      bool inside = true;
+      for (const Vec3& h : hs) inside = inside && DotSign(h, d) >= 0;
+      ASSERT_EQ(poly.Contains(d), inside) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(degenerate, 500);
+}
+
 TEST(ExactPredicates, DecideNearlyDegenerateSignsExactly) {
   const Vec3 a{1, 0, 0}, b{0, 1, 0};
   EXPECT_EQ(OrientationSign(a, b, Vec3{1e-300, 1, 1e-320}), 1);
