@@ -9,3 +9,12 @@ dir=$(scripts/build.sh | tail -n 1)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 ctest --test-dir "$dir" --output-on-failure -j"${SP_JOBS:-2}" --timeout 1200
+
+# A short libFuzzer pass over every target (scripts/fuzz.sh) when clang is installed:
+# SP_FUZZ_SECONDS per target (default 20; 0 skips it, which this line then says).
+fuzz_seconds=${SP_FUZZ_SECONDS:-20}
+if [[ "$fuzz_seconds" != "0" ]] && command -v clang++ >/dev/null; then
+  scripts/fuzz.sh "$fuzz_seconds"
+else
+  echo "test.sh: fuzz pass not run (SP_FUZZ_SECONDS=$fuzz_seconds, clang++: $(command -v clang++ || echo none))"
+fi
