@@ -14,7 +14,7 @@
 namespace sp {
 
 // Defaults and limits (docs/USAGE.md explains how the defaults were measured).
-inline constexpr int kDefaultClusters = 256;      // m
+inline constexpr int kDefaultClusters = 64;       // m (docs/PERFORMANCE.md, "Choosing m")
 inline constexpr int kDefaultDirections = 256;    // D
 inline constexpr int64_t kAutoSampleLimit = 20000;  // W: centroids up to this many faces, else W
 inline constexpr int kMaxSetups = 16;
