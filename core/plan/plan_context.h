@@ -13,13 +13,16 @@
 #include "core/sampling/surface_samples.h"
 #include "core/visibility/accessibility_oracle.h"
 #include "core/visibility/visibility_cone.h"
+#include "core/visibility/visibility_map.h"
 
 namespace sp::plan_internal {
 
 struct PlanContext {
   FaceFrame faces;
   SurfaceSamples samples;
+  std::vector<VisibilityMap> maps;    // #S, over `directions`
   std::vector<VisibilityCone> cones;  // #S
+  std::vector<Vec3> directions;       // the D sampled directions of the maps
   std::vector<int32_t> reachable;     // sample indices accessible from some sampled direction
   std::unique_ptr<AccessibilityOracle> oracle;
   int64_t rays = 0;

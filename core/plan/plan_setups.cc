@@ -60,6 +60,9 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
   const int64_t chunk = std::max<int64_t>(1024, n / 20);
   ctx.cones.clear();
   ctx.cones.reserve(n);
+  ctx.maps.clear();
+  ctx.maps.reserve(n);
+  ctx.directions = directions.directions();
   VisibilityMapOptions map_options;
   map_options.directions = direction_count;
   for (int64_t begin = 0; begin < n; begin += chunk) {
@@ -79,6 +82,7 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
     SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones,
                         FitVisibilityCones(maps, part, directions, stop));
     for (auto& c : cones) ctx.cones.push_back(std::move(c));
+    for (auto& m : maps) ctx.maps.push_back(std::move(m));
     clock.Report(static_cast<double>(end) / static_cast<double>(n));
   }
   ctx.reachable.clear();
@@ -314,6 +318,55 @@ std::vector<int32_t> WorstServedSamples(const PlanContext& ctx, const std::vecto
   }
   std::sort(worst.begin(), worst.end());
   return worst;
+}
+
+// Replaces one direction at a time by the best of the D sampled directions, scored exactly on the
+// samples through their visibility maps (no new rays: the maps hold the oracle's answer for every
+// sampled direction). A replacement is kept when the sample-level Q rises and the served weight
+// does not fall. O(K D W) per round; at most three rounds.
+void SwapWithSampledDirections(const PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service) {
+  const size_t w = ctx.reachable.size();
+  const size_t d = ctx.directions.size();
+  plan_internal::SampleScore current = ScoreSamples(ctx, directions, service);
+  for (int round = 0; round < 3; ++round) {
+    bool improved = false;
+    for (size_t k = 0; k < directions.size(); ++k) {
+      // Best alignment each sample gets from the other directions (-1: none serves it).
+      std::vector<double> others(w, -1.0);
+      for (size_t i = 0; i < w; ++i) {
+        const Vec3& n = ctx.samples.normals[ctx.reachable[i]];
+        for (size_t o = 0; o < directions.size(); ++o) {
+          if (o != k && service.served[o][i]) others[i] = std::max(others[i], Dot(directions[o], n));
+        }
+      }
+      double best_q = current.quality * (1 + 1e-12);
+      double best_cov = current.covered;
+      int64_t best_j = -1;
+      for (size_t j = 0; j < d; ++j) {
+        const Vec3& dir = ctx.directions[j];
+        double q = 0.0, cov = 0.0;
+        for (size_t i = 0; i < w; ++i) {
+          const int32_t s = ctx.reachable[i];
+          double a = others[i];
+          if (ctx.maps[s].Accessible(static_cast<int>(j))) a = std::max(a, Dot(dir, ctx.samples.normals[s]));
+          if (a < 0.0) continue;
+          q += ctx.samples.weights[s] * a;
+          cov += ctx.samples.weights[s];
+        }
+        if (q > best_q && cov >= best_cov) {
+          best_q = q;
+          best_cov = cov;
+          best_j = static_cast<int64_t>(j);
+        }
+      }
+      if (best_j < 0) continue;
+      directions[k] = ctx.directions[best_j];
+      for (size_t i = 0; i < w; ++i) service.served[k][i] = ctx.maps[ctx.reachable[i]].Accessible(static_cast<int>(best_j));
+      current = {best_q, best_cov};
+      improved = true;
+    }
+    if (!improved) break;
+  }
 }
 
 Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
@@ -557,6 +610,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   if (options.refine && !chosen.empty()) {
     clock.Begin("refine");
     std::vector<Vec3> refined = chosen;
+    SwapWithSampledDirections(ctx, refined, service);
     SP_RETURN_IF_ERROR(RefineDirections(ctx, refined, service, stop, clock));
     if (refined != chosen) {
       SP_ASSIGN_OR_RETURN(FaceAssignment candidate, AssignFaces(ctx.faces, *ctx.oracle, refined, stop));
