@@ -56,6 +56,37 @@ INSTANTIATE_TEST_SUITE_P(Parts, EveryPart,
                                   std::to_string(static_cast<int>(info.param.radius * 10));
                          });
 
+struct ExampleCase {
+  const char* file;
+  double radius;
+};
+
+class EveryExamplePart : public ::testing::TestWithParam<ExampleCase> {};
+
+// The real parts in examples/ (CAD exports that close with a 1e-6 weld).
+TEST_P(EveryExamplePart, PlanIsConsistentAndDeterministic) {
+  LoadOptions load;
+  load.weld.relative_tolerance = 1e-6;
+  auto mesh = LoadMeshFile(std::string(SP_SOURCE_DIR) + "/examples/" + GetParam().file, load);
+  ASSERT_TRUE(mesh.ok()) << mesh.status();
+  const PlanOptions options = Tool(GetParam().radius);
+  const SetupPlan a = MustPlan(*mesh, options);
+  ExpectConsistentPlan(*mesh, options, a);
+  EXPECT_GT(a.coverage, 0.5);
+  const SetupPlan b = MustPlan(*mesh, options);
+  EXPECT_EQ(a.face_setup, b.face_setup);
+  EXPECT_EQ(a.served_quality, b.served_quality);
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, EveryExamplePart,
+                         ::testing::Values(ExampleCase{"block_featuretype.stl", 0.05},
+                                           ExampleCase{"bracket_idler_riser.stl", 0.03},
+                                           ExampleCase{"fandisk.obj", 0.02}, ExampleCase{"torus.stl", 0.05}),
+                         [](const auto& info) {
+                           std::string name = info.param.file;
+                           return name.substr(0, name.find('.'));
+                         });
+
 TEST(PlanSetups, ConvexSphereIsCoveredBySplittingIntoHemispheres) {
   const LoadedMesh mesh = PartMesh("sphere", 2);
   const SetupPlan plan = MustPlan(mesh, Tool(1));
