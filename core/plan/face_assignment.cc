@@ -2,10 +2,9 @@
 
 #include <atomic>
 
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/plan/setup_plan.h"
-#include "tbb/blocked_range.h"
-#include "tbb/parallel_for.h"
 
 namespace sp {
 namespace {
@@ -36,18 +35,13 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
   const size_t nf = faces.centroids.size();
   FaceAssignment out;
   out.face_setup.assign(nf, kUnassignedFace);
-  std::atomic<bool> stopped{false};
   std::atomic<int64_t> cast{0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, nf, kGrain), [&](const tbb::blocked_range<size_t>& range) {
-    if (stopped.load(std::memory_order_relaxed) || stop.StopRequested()) {
-      stopped = true;
-      return;
-    }
+  SP_RETURN_IF_ERROR(ParallelForChunks(nf, kGrain, stop, [&](size_t begin, size_t end) {
     int64_t local_casts = 0;
     std::vector<Vec3> candidates;
     std::vector<int32_t> candidate_setup;
     std::vector<uint8_t> reached;
-    for (size_t f = range.begin(); f != range.end(); ++f) {
+    for (size_t f = begin; f != end; ++f) {
       if (!faces.valid[f]) {
         out.face_setup[f] = kInvalidFace;
         continue;
@@ -77,8 +71,7 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
       }
     }
     cast += local_casts;
-  });
-  SP_RETURN_IF_ERROR(stop.Check());
+  }));
   out.rays = cast.load();
   for (size_t f = 0; f < nf; ++f) {
     const int32_t s = out.face_setup[f];
@@ -96,18 +89,16 @@ absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces,
                                                       const StopToken& stop, int64_t* rays) {
   std::vector<uint8_t> reachable(face_ids.size(), 0);
   std::atomic<int64_t> cast{0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, face_ids.size(), 16), [&](const tbb::blocked_range<size_t>& range) {
-    if (stop.StopRequested()) return;
+  SP_RETURN_IF_ERROR(ParallelForChunks(face_ids.size(), 16, stop, [&](size_t begin, size_t end) {
     std::vector<uint8_t> bits(directions.size());
-    for (size_t i = range.begin(); i != range.end(); ++i) {
+    for (size_t i = begin; i != end; ++i) {
       const int32_t f = face_ids[i];
       oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], directions.data(),
                                   static_cast<int64_t>(directions.size()), bits.data());
       cast += static_cast<int64_t>(directions.size());
       for (uint8_t b : bits) reachable[i] |= b;
     }
-  });
-  SP_RETURN_IF_ERROR(stop.Check());
+  }));
   *rays += cast.load();
   return reachable;
 }

@@ -2,9 +2,8 @@
 
 #include <atomic>
 
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
-#include "tbb/blocked_range.h"
-#include "tbb/parallel_for.h"
 
 namespace sp::plan_internal {
 
@@ -13,18 +12,16 @@ absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& 
   const size_t n = ctx.reachable.size();
   std::vector<uint8_t> served(n, 0);
   std::atomic<int64_t> cast{0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 256), [&](const tbb::blocked_range<size_t>& r) {
-    if (stop.StopRequested()) return;
+  SP_RETURN_IF_ERROR(ParallelForChunks(n, 256, stop, [&](size_t begin, size_t end) {
     int64_t local = 0;
-    for (size_t i = r.begin(); i != r.end(); ++i) {
+    for (size_t i = begin; i != end; ++i) {
       const int32_t s = ctx.reachable[i];
       if (Dot(direction, ctx.samples.normals[s]) < 0.0) continue;
       ++local;
       served[i] = ctx.oracle->Accessible(ctx.samples.points[s], ctx.samples.normals[s], direction);
     }
     cast += local;
-  });
-  SP_RETURN_IF_ERROR(stop.Check());
+  }));
   ctx.rays += cast.load();
   return served;
 }

@@ -10,6 +10,7 @@
 #include <new>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/visibility/embree_scene.h"
 
@@ -308,21 +309,12 @@ absl::Status AccessibilityOracle::AccessibleBatch(const std::vector<AccessQuery>
                                                   std::vector<uint8_t>* out,
                                                   const StopToken& stop) const {
   out->assign(queries.size(), 0);
-  std::atomic<bool> stopped{false};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, queries.size(), 512),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      if (stopped.load(std::memory_order_relaxed)) return;
-                      if (stop.StopRequested()) {
-                        stopped.store(true, std::memory_order_relaxed);
-                        return;
-                      }
-                      for (size_t i = range.begin(); i != range.end(); ++i) {
-                        const AccessQuery& q = queries[i];
-                        (*out)[i] = Accessible(q.point, q.normal, q.direction) ? 1 : 0;
-                      }
-                    });
-  if (stopped.load()) return stop.Check().ok() ? absl::CancelledError("stopped") : stop.Check();
-  return absl::OkStatus();
+  return ParallelForChunks(queries.size(), 512, stop, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i != end; ++i) {
+      const AccessQuery& q = queries[i];
+      (*out)[i] = Accessible(q.point, q.normal, q.direction) ? 1 : 0;
+    }
+  });
 }
 
 }  // namespace sp

@@ -6,6 +6,7 @@
 #include <atomic>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 
 namespace sp {
@@ -43,22 +44,11 @@ absl::StatusOr<std::vector<ClusterDual>> ComputeClusterDuals(
     }
   }
   std::vector<ClusterDual> duals(clusters.size());
-  std::atomic<bool> stopped{false};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, clusters.size(), 1),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      if (stopped.load(std::memory_order_relaxed)) return;
-                      if (stop.StopRequested()) {
-                        stopped.store(true, std::memory_order_relaxed);
-                        return;
-                      }
-                      for (size_t c = range.begin(); c != range.end(); ++c) {
-                        duals[c] = ComputeClusterDual(cones, clusters[c]);
-                      }
-                    });
-  if (stopped.load()) {
-    const absl::Status status = stop.Check();
-    return status.ok() ? absl::CancelledError("cluster duals: stopped") : status;
-  }
+  SP_RETURN_IF_ERROR(ParallelForChunks(clusters.size(), 1, stop, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c != end; ++c) {
+      duals[c] = ComputeClusterDual(cones, clusters[c]);
+    }
+  }));
   return duals;
 }
 

@@ -1,3 +1,5 @@
+#include "core/common/parallel_for.h"
+#include "core/common/status_macros.h"
 #include "core/visibility/visibility_cone.h"
 
 #include <tbb/blocked_range.h>
@@ -179,22 +181,11 @@ absl::StatusOr<std::vector<VisibilityCone>> FitVisibilityCones(
                                                    " maps for ", samples.size(), " samples"));
   }
   std::vector<VisibilityCone> cones(maps.size());
-  std::atomic<bool> stopped{false};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, maps.size(), 64),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      if (stopped.load(std::memory_order_relaxed)) return;
-                      if (stop.StopRequested()) {
-                        stopped.store(true, std::memory_order_relaxed);
-                        return;
-                      }
-                      for (size_t s = range.begin(); s != range.end(); ++s) {
-                        cones[s] = FitVisibilityCone(maps[s], directions, samples.normals[s]);
-                      }
-                    });
-  if (stopped.load()) {
-    const absl::Status status = stop.Check();
-    return status.ok() ? absl::CancelledError("visibility cones: stopped") : status;
-  }
+  SP_RETURN_IF_ERROR(ParallelForChunks(maps.size(), 64, stop, [&](size_t begin, size_t end) {
+    for (size_t s = begin; s != end; ++s) {
+      cones[s] = FitVisibilityCone(maps[s], directions, samples.normals[s]);
+    }
+  }));
   return cones;
 }
 

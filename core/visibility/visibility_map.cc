@@ -6,6 +6,7 @@
 #include <atomic>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/sampling/sphere_directions.h"
 
@@ -96,23 +97,12 @@ absl::StatusOr<std::vector<VisibilityMap>> ComputeVisibilityMaps(
                                                    options.directions));
   }
   std::vector<VisibilityMap> maps(samples.points.size());
-  std::atomic<bool> stopped{false};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, maps.size(), 16),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      if (stopped.load(std::memory_order_relaxed)) return;
-                      if (stop.StopRequested()) {
-                        stopped.store(true, std::memory_order_relaxed);
-                        return;
-                      }
-                      for (size_t s = range.begin(); s != range.end(); ++s) {
-                        maps[s] = ComputeVisibilityMap(oracle, samples.points[s],
-                                                       samples.normals[s], directions, options);
-                      }
-                    });
-  if (stopped.load()) {
-    const absl::Status status = stop.Check();
-    return status.ok() ? absl::CancelledError("visibility maps: stopped") : status;
-  }
+  SP_RETURN_IF_ERROR(ParallelForChunks(maps.size(), 16, stop, [&](size_t begin, size_t end) {
+    for (size_t s = begin; s != end; ++s) {
+      maps[s] = ComputeVisibilityMap(oracle, samples.points[s],
+                                     samples.normals[s], directions, options);
+    }
+  }));
   return maps;
 }
 
