@@ -65,28 +65,50 @@ absl::StatusOr<MergedInstance> MergeInstance(const MhpInstance& instance) {
   for (int i = 0; i < m; ++i) {
     const Vec3 n = Normalized(instance.normals[i]);
     const double w = instance.weights.empty() ? 1.0 : instance.weights[i];
-    const SphericalPolygon dual =
-        instance.duals.empty() ? SphericalPolygon::Hemisphere(n) : instance.duals[i];
     int found = -1;
     for (int j = 0; j < static_cast<int>(merged.dirs.size()) && found < 0; ++j) {
       if (SameDirection(merged.dirs[j], n)) found = j;
     }
+    // A dual that is the hemisphere of the normal as given (the planner's relaxed duals) means
+    // the convex-part dual, exactly what empty `duals` means: it becomes the hemisphere of the
+    // unit vector the solvers use. (Normalising rounds, so H(normal) and H(unit) can differ by
+    // an ulp; keeping the two apart would cost the separable on-circle search, docs/MHP.md.)
+    const Vec3& unit = found < 0 ? n : merged.dirs[found];
+    SphericalPolygon dual = instance.duals.empty() ? SphericalPolygon::Hemisphere(unit)
+                                                   : instance.duals[i];
+    if (!instance.duals.empty() && !dual.IsEmpty() && dual.halfspaces().size() == 1) {
+      // The pole is the normal: the same direction exactly, or (a caller that normalised the
+      // normal but not the pole, like the instance JSON reader) normalising to the very same
+      // doubles. No tolerance is involved.
+      const Vec3& pole = dual.halfspaces()[0];
+      if (SameDirection(pole, instance.normals[i]) || Normalized(pole) == instance.normals[i] ||
+          Normalized(pole) == n) {
+        dual = SphericalPolygon::Hemisphere(unit);
+      }
+    }
     if (found < 0) {
       merged.dirs.push_back(n);
       merged.weighted.push_back(w * n);
+      merged.weight.push_back(w);
       merged.duals.push_back(dual);
       merged.members.push_back({i});
     } else {
       // Same direction: the first copy's unit vector stands for all (exactly parallel anyway).
       merged.weighted[found] += w * merged.dirs[found];
+      merged.weight[found] += w;
       merged.duals[found] = merged.duals[found].Intersect(dual);
       merged.members[found].push_back(i);
     }
   }
   const int u = static_cast<int>(merged.dirs.size());
   merged.antipode.assign(u, -1);
+  merged.hemisphere_dual.assign(u, false);
   for (int j = 0; j < u; ++j) {
     if (merged.duals[j].IsEmpty()) merged.any_empty_dual = true;
+    // Exact: a hemisphere keeps its single pole as given (SphericalPolygon's contract).
+    const std::vector<Vec3>& hs = merged.duals[j].halfspaces();
+    merged.hemisphere_dual[j] = !merged.duals[j].IsEmpty() && hs.size() == 1 &&
+                                SameDirection(hs[0], merged.dirs[j]);
     for (int k = j + 1; k < u; ++k) {
       if (OppositeDirection(merged.dirs[j], merged.dirs[k])) {
         merged.antipode[j] = k;
@@ -130,7 +152,7 @@ MhpSolution MakeSolution(const MhpInstance& instance, const MergedInstance& merg
     side[j] = s > 0 ? 0 : 1;
   }
   for (size_t i = 0; i < best.split.on_circle.size(); ++i) {
-    side[best.split.on_circle[i]] = ((best.split.mask >> i) & 1) ? 0 : 1;
+    side[best.split.on_circle[i]] = best.split.on_side1[i] ? 0 : 1;
   }
   for (int j = 0; j < u; ++j) {
     for (int i : merged.members[j]) solution.sides[side[j]].members.push_back(i);

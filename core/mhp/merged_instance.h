@@ -5,6 +5,7 @@
 #ifndef SETUP_PLANNER_CORE_MHP_MERGED_INSTANCE_H_
 #define SETUP_PLANNER_CORE_MHP_MERGED_INSTANCE_H_
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct MergedInstance {
   std::vector<SphericalPolygon> duals;    // #u: intersection of the merged duals
   std::vector<std::vector<int>> members;  // #u: input indices merged into j (ascending)
   std::vector<int> antipode;              // #u: index of the exactly opposite direction or -1
+  std::vector<double> weight;             // #u: sum of merged weights (= |weighted[j]|)
+  // #u: duals[j] is exactly the hemisphere of dirs[j] (the convex-part dual). Such normals on a
+  // circle only need the separable on-circle assignments (docs/MHP.md, "On-circle normals").
+  std::vector<bool> hemisphere_dual;
   bool any_empty_dual = false;
 };
 
@@ -29,12 +34,12 @@ absl::StatusOr<MergedInstance> MergeInstance(const MhpInstance& instance);
 
 // A split of the unique directions: the circle with pole q = dirs[a] x dirs[b] (b = -1: a pole
 // orthogonal to every direction, used when all are parallel) puts j with q . dirs[j] > 0 on
-// side 1, < 0 on side 2, and on_circle[i] on side 1 iff bit i of mask is set.
+// side 1, < 0 on side 2, and on_circle[i] on side 1 iff on_side1[i] is non-zero.
 struct Split {
   int a = -1;
   int b = -1;
   std::vector<int> on_circle;
-  uint64_t mask = 0;
+  std::vector<uint8_t> on_side1;  // same length as on_circle
 };
 
 // Best split found so far.

@@ -41,10 +41,15 @@ struct MhpStats {
   int64_t unique_normals = 0;       // after merging exact duplicate directions
   int64_t circles = 0;              // distinct candidate great circles examined
   int64_t degenerate_circles = 0;   // circles carrying 3 or more distinct normals
-  int64_t truncated_circles = 0;    // circles whose on-circle assignments were not all tried
+  // Always 0: every circle's on-circle search is exact (docs/MHP.md). Kept because the CLI
+  // output and the SolveMhp RPC report it.
+  int64_t truncated_circles = 0;
+  int64_t separable_circles = 0;    // circles whose >= 4 hemisphere-dual normals took the
+                                    // separable assignments only (docs/MHP.md)
+  int64_t branch_nodes = 0;         // nodes of the on-circle branch and bound
   int64_t assignments = 0;          // (circle, on-circle assignment) splits considered
   int64_t evaluated = 0;            // splits whose side optima were computed
-  int64_t pruned = 0;               // splits skipped by the bound |t1| + |t2| <= best E
+  int64_t pruned = 0;               // splits or branches skipped by the weight bound
 };
 
 struct MhpSide {
@@ -61,10 +66,12 @@ struct MhpSolution {
 };
 
 struct MhpOptions {
-  // Circles with at most this many distinct normals on them try all 2^k on-circle assignments;
-  // beyond it the sweep tries the 16 assignments of the four blocks {pivot}, {antipode},
-  // {same ray}, {opposite ray} and counts the circle in stats.truncated_circles.
-  int max_exhaustive_on_circle = 12;
+  // Speed only, never the result. On a circle, the normals whose duals are general polygons
+  // are assigned by a depth-first branch and bound; while more than this many of them are
+  // still unassigned, a branch whose side intersection is already empty is cut at once; the
+  // last ones are enumerated and only their leaves test emptiness (fewer intersections when
+  // few remain). Must be >= 0.
+  int max_exhaustive_on_circle = 4;
 };
 
 // InvalidArgument naming the field and index ("normals[3]: zero vector", "weights[2]: negative",

@@ -63,7 +63,8 @@ absl::Status TryCircle(const MergedInstance& merged, int a, int b, const std::ve
     if (!best->feasible || e1 + e2 > best->objective) {
       best->feasible = true;
       best->objective = e1 + e2;
-      best->split = {a, b, on, mask};
+      best->split = {a, b, on, std::vector<uint8_t>(on.size())};
+      for (size_t i = 0; i < on.size(); ++i) best->split.on_side1[i] = (mask >> i) & 1;
       best->n1 = n1;
       best->n2 = n2;
     }

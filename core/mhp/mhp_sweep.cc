@@ -10,6 +10,9 @@
 // a circle costs O(1) aggregate operations plus the evaluation of its on-circle assignments,
 // which is skipped when the bound |t1| + |t2| cannot beat the best E found so far.
 #include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
 #include <cmath>
 
 #include "core/common/status_macros.h"
@@ -95,103 +98,346 @@ class WindowAggregate {
   SphericalPolygon back_dual_;
 };
 
-// Evaluates every admissible assignment of the on-circle blocks for one circle.
+// Evaluates the on-circle assignments of one circle that can be optimal (docs/MHP.md,
+// "On-circle normals"). A line through the origin in the circle's plane that puts the normals
+// on its positive side on side 1 (the at most two on the line go either way) gives a separable
+// assignment; there are O(k) of them. They are evaluated first: every one is a valid split, and
+// when every on-circle dual is its normal's hemisphere no other assignment can be better. When
+// some duals are general polygons, a depth-first branch and bound then assigns those (exact:
+// cut only by an empty side intersection or by a bound that no completion can beat), with the
+// separable assignments of the hemisphere-dual ones at each leaf.
 class CircleEvaluator {
  public:
   CircleEvaluator(const MergedInstance& merged, const MhpOptions& options, Best* best,
                   MhpStats* stats)
       : merged_(merged), options_(options), best_(best), stats_(stats) {}
 
-  // `blocks`: groups of unique indices on the circle; `pole_a`, `pole_b` define side 1.
-  void Evaluate(int pole_a, int pole_b, const std::vector<std::vector<int>>& blocks,
-                const Vec3& up_sum, const Vec3& down_sum, WindowAggregate* up,
-                WindowAggregate* down) {
-    std::vector<int> units;  // unique indices, one per free unit (exhaustive mode)
-    size_t on_count = 0;
-    for (const auto& b : blocks) on_count += b.size();
+  // `on_circle`: the unique indices on the circle whose pole is dirs[pole_a] x dirs[pole_b]
+  // (pole_b = -1: all directions are parallel and any circle through them is meant).
+  // `up_sum`, `down_sum`, `up`, `down`: the off-circle parts of sides 1 and 2.
+  absl::Status Evaluate(int pole_a, int pole_b, const std::vector<int>& on_circle,
+                        const Vec3& up_sum, const Vec3& down_sum, WindowAggregate* up,
+                        WindowAggregate* down, const StopToken& stop) {
     ++stats_->circles;
-    if (on_count >= 3) ++stats_->degenerate_circles;
-    const bool exhaustive = static_cast<int>(on_count) <= options_.max_exhaustive_on_circle;
-    if (!exhaustive) ++stats_->truncated_circles;
-    std::vector<std::vector<int>> unit_members;
-    if (exhaustive) {
-      for (const auto& b : blocks) {
-        for (int j : b) unit_members.push_back({j});
-      }
-    } else {
-      for (const auto& b : blocks) {
-        if (!b.empty()) unit_members.push_back(b);
-      }
+    const size_t k = on_circle.size();
+    if (k >= 3) ++stats_->degenerate_circles;
+    pole_a_ = pole_a;
+    pole_b_ = pole_b;
+    up_ = up;
+    down_ = down;
+    stop_ = &stop;
+    units_ = on_circle;
+    general_.clear();
+    hemi_.clear();
+    all_.clear();
+    for (size_t p = 0; p < k; ++p) {
+      (merged_.hemisphere_dual[units_[p]] ? hemi_ : general_).push_back(p);
+      all_.push_back(p);
     }
-    std::vector<Vec3> unit_sum(unit_members.size());
-    for (size_t i = 0; i < unit_members.size(); ++i) {
-      for (int j : unit_members[i]) unit_sum[i] += merged_.weighted[j];
+    BuildOrientation();
+    const size_t depth = general_.size() + 1;
+    if (c_[0].size() < depth) {
+      for (auto& c : c_) c.resize(depth);
+      for (auto& v : valid_) v.resize(depth);
     }
-    bool have_duals = false;
-    SphericalPolygon up_dual, down_dual;
-    const uint64_t count = uint64_t{1} << unit_members.size();
-    for (uint64_t mask = 0; mask < count; ++mask) {
-      ++stats_->assignments;
-      Vec3 t1 = up_sum, t2 = down_sum;
-      for (size_t i = 0; i < unit_members.size(); ++i) {
-        if ((mask >> i) & 1) {
-          t1 += unit_sum[i];
-        } else {
-          t2 += unit_sum[i];
-        }
-      }
-      // E of a side is at most |t| (N is a unit vector): a valid bound for pruning.
-      if (best_->feasible && Norm(t1) + Norm(t2) <= best_->objective) {
-        ++stats_->pruned;
-        continue;
-      }
-      ++stats_->evaluated;
-      if (!have_duals) {
-        up_dual = up->Dual();
-        down_dual = down->Dual();
-        have_duals = true;
-      }
-      SphericalPolygon c1 = up_dual;
-      for (size_t i = 0; i < unit_members.size() && !c1.IsEmpty(); ++i) {
-        if ((mask >> i) & 1) {
-          for (int j : unit_members[i]) c1 = c1.Intersect(merged_.duals[j]);
-        }
-      }
-      double e1, e2;
-      Vec3 n1, n2;
-      if (!mhp_internal::SideOptimum(c1, t1, &e1, &n1)) continue;
-      SphericalPolygon c2 = down_dual;
-      for (size_t i = 0; i < unit_members.size() && !c2.IsEmpty(); ++i) {
-        if (!((mask >> i) & 1)) {
-          for (int j : unit_members[i]) c2 = c2.Intersect(merged_.duals[j]);
-        }
-      }
-      if (!mhp_internal::SideOptimum(c2, t2, &e2, &n2)) continue;
-      if (!best_->feasible || e1 + e2 > best_->objective) {
-        best_->feasible = true;
-        best_->objective = e1 + e2;
-        best_->split.a = pole_a;
-        best_->split.b = pole_b;
-        best_->split.on_circle.clear();
-        uint64_t full_mask = 0;
-        for (size_t i = 0; i < unit_members.size(); ++i) {
-          for (int j : unit_members[i]) {
-            if ((mask >> i) & 1) full_mask |= uint64_t{1} << best_->split.on_circle.size();
-            best_->split.on_circle.push_back(j);
-          }
-        }
-        best_->split.mask = full_mask;
-        best_->n1 = n1;
-        best_->n2 = n2;
+    valid_[0][0] = valid_[1][0] = false;
+    side_of_general_.assign(general_.size(), 0);
+    BuildAngularOrder();
+    in_set_.assign(k, 1);
+    Vec3 total;
+    SeparableOf(all_, &candidates_, &total);
+    if (k >= 4) ++stats_->separable_circles;
+    EvaluateCandidates(0, up_sum, down_sum, all_, candidates_, /*sorted=*/true);
+    if (general_.empty()) return absl::OkStatus();
+    if (static_cast<int>(general_.size()) > options_.max_exhaustive_on_circle) {
+      // Documented limit (docs/MHP.md): only the separable assignments were tried.
+      ++stats_->truncated_circles;
+      return absl::OkStatus();
+    }
+    for (size_t p : general_) in_set_[p] = 0;
+    SeparableOf(hemi_, &hemi_candidates_, &total);
+    return Branch(0, up_sum, down_sum);
+  }
+
+ private:
+  // orient_[x * k + y] = sign of (u_x x u_y) . pole for on-circle units x, y: their angular
+  // order in the circle's plane, exact because the pole is dirs[a] x dirs[b] (Binet-Cauchy, no
+  // constructed vector). Only needed (and only defined: pole_b >= 0) for four or more units.
+  void BuildOrientation() {
+    const size_t k = units_.size();
+    orient_.assign(k * k, 0);
+    if (k < 4) return;
+    SP_CHECK(pole_b_ >= 0);
+    for (size_t x = 0; x < k; ++x) {
+      for (size_t y = x + 1; y < k; ++y) {
+        const int o = CrossDotSign(merged_.dirs[units_[x]], merged_.dirs[units_[y]],
+                                   merged_.dirs[pole_a_], merged_.dirs[pole_b_]);
+        orient_[x * k + y] = static_cast<int8_t>(o);
+        orient_[y * k + x] = static_cast<int8_t>(-o);
       }
     }
   }
 
- private:
+  // The cyclic angular order of the units in the circle's plane (positions into units_):
+  // half-planes relative to unit 0, then orientation. Needs orient_ (four or more units).
+  void BuildAngularOrder() {
+    const size_t k = units_.size();
+    order_.clear();
+    if (k < 4) return;
+    std::vector<int> cls(k);
+    for (size_t y = 0; y < k; ++y) {
+      const int o = orient_[y];  // row of unit 0
+      cls[y] = y == 0 ? 0 : (o > 0 ? 1 : (o < 0 ? 3 : 2));  // 2: the antipode of unit 0
+    }
+    for (size_t y = 0; y < k; ++y) order_.push_back(y);
+    std::sort(order_.begin(), order_.end(), [&](size_t x, size_t y) {
+      if (cls[x] != cls[y]) return cls[x] < cls[y];
+      return orient_[x * k + y] > 0;  // same open half-plane: counter-clockwise first
+    });
+  }
+
+  // The separable assignments of the units in `set` (positions into units_, each flagged in
+  // in_set_): all 2^n for n <= 3 (each is separable for n <= 2 anyway), else for each unit i,
+  // the open half-plane left or right of the line through i with every choice for the units on
+  // that line (i and its antipode, if present); O(n) in all, by prefix sums over the angular
+  // order. Each candidate carries its side-1 sum; its flags come from FlagsOf. May repeat.
+  struct Separable {
+    Vec3 s1;           // sum of weighted normals put on side 1
+    size_t line;       // unit on the line (SIZE_MAX: n <= 3, `ties` is the whole mask)
+    int open_side;     // +1: left of the line on side 1, -1: right
+    uint32_t ties;     // bit 0: unit `line` on side 1, bit 1: its antipode on side 1
+    size_t antipode;   // position of the antipode of `line` in units_, or SIZE_MAX
+  };
+  void SeparableOf(const std::vector<size_t>& set, std::vector<Separable>* out, Vec3* total) {
+    out->clear();
+    *total = Vec3{};
+    for (size_t p : set) *total += W(p);
+    const size_t n = set.size();
+    if (n <= 3) {
+      for (uint32_t mask = 0; mask < (1u << n); ++mask) {
+        Vec3 s1;
+        for (size_t q = 0; q < n; ++q) {
+          if ((mask >> q) & 1) s1 += W(set[q]);
+        }
+        out->push_back({s1, SIZE_MAX, 0, mask, SIZE_MAX});
+      }
+      return;
+    }
+    const size_t k = units_.size();
+    sorted_.clear();
+    for (size_t p : order_) {
+      if (in_set_[p]) sorted_.push_back(p);
+    }
+    SP_CHECK(sorted_.size() == n);
+    prefix_.assign(2 * n + 1, Vec3{});
+    for (size_t q = 0; q < 2 * n; ++q) prefix_[q + 1] = prefix_[q] + W(sorted_[q % n]);
+    size_t end = 1;
+    for (size_t a = 0; a < n; ++a) {
+      const size_t i = sorted_[a];
+      const int8_t* row = &orient_[i * k];
+      end = std::max(end, a + 1);
+      while (end < a + n && row[sorted_[end % n]] > 0) ++end;
+      const Vec3 left = prefix_[end] - prefix_[a + 1];
+      size_t antipode = SIZE_MAX;
+      if (end < a + n && row[sorted_[end % n]] == 0) antipode = sorted_[end % n];
+      const Vec3 on_line = antipode == SIZE_MAX ? W(i) : W(i) + W(antipode);
+      const Vec3 right = *total - left - on_line;
+      const uint32_t tie_masks = antipode == SIZE_MAX ? 2 : 4;
+      for (int open_side = -1; open_side <= 1; open_side += 2) {
+        for (uint32_t t = 0; t < tie_masks; ++t) {
+          Vec3 s1 = open_side > 0 ? left : right;
+          if (t & 1) s1 += W(i);
+          if (t & 2) s1 += W(antipode);
+          out->push_back({s1, i, open_side, t, antipode});
+        }
+      }
+    }
+  }
+
+  // Side-1 flags over `set` of a candidate from SeparableOf(set).
+  void FlagsOf(const std::vector<size_t>& set, const Separable& c, std::vector<uint8_t>* flags) {
+    const size_t n = set.size();
+    flags->assign(n, 0);
+    if (c.line == SIZE_MAX) {
+      for (size_t q = 0; q < n; ++q) (*flags)[q] = (c.ties >> q) & 1;
+      return;
+    }
+    const int8_t* row = &orient_[c.line * units_.size()];
+    for (size_t q = 0; q < n; ++q) {
+      const size_t p = set[q];
+      if (p == c.line) {
+        (*flags)[q] = c.ties & 1;
+      } else if (p == c.antipode) {
+        (*flags)[q] = (c.ties >> 1) & 1;
+      } else {
+        (*flags)[q] = row[p] == c.open_side ? 1 : 0;
+      }
+    }
+  }
+
+  const Vec3& W(size_t position) const { return merged_.weighted[units_[position]]; }
+
+  // Branch over general unit general_[i] (side 1 first); t1, t2: the sums with the general
+  // units before i assigned.
+  absl::Status Branch(size_t i, const Vec3& t1, const Vec3& t2) {
+    ++stats_->branch_nodes;
+    if ((stats_->branch_nodes & 1023) == 0) SP_RETURN_IF_ERROR(stop_->Check());
+    if (best_->feasible && SeparableBound(i, t1, t2) <= best_->objective) {
+      ++stats_->pruned;
+      return absl::OkStatus();
+    }
+    // Cut a branch whose side intersection is already empty (neighbouring duals of real parts
+    // often miss each other).
+    if (i > 0 && (Materialize(0, i).IsEmpty() || Materialize(1, i).IsEmpty())) {
+      return absl::OkStatus();
+    }
+    if (i == general_.size()) {
+      EvaluateCandidates(i, t1, t2, hemi_, hemi_candidates_, /*sorted=*/false);
+      return absl::OkStatus();
+    }
+    const int j = units_[general_[i]];
+    for (int side = 0; side < 2; ++side) {
+      side_of_general_[i] = side;
+      valid_[0][i + 1] = valid_[1][i + 1] = false;
+      SP_RETURN_IF_ERROR(Branch(i + 1, side == 0 ? t1 + merged_.weighted[j] : t1,
+                                side == 1 ? t2 + merged_.weighted[j] : t2));
+    }
+    return absl::OkStatus();
+  }
+
+  // Upper bound on E over every completion of a node: the unassigned units R (general units
+  // from i on, and every hemisphere-dual unit) add s_S to side 1 and s_R - s_S to side 2, and E
+  // <= |t1 + s_S| + |t2 + s_R - s_S|, a convex function of s_S. Its maximum over all subsets S
+  // is attained at a vertex of the zonotope of R, i.e. at a separable S. A small relative
+  // margin absorbs the rounding of the norms.
+  double SeparableBound(size_t i, const Vec3& t1, const Vec3& t2) {
+    remaining_.assign(general_.begin() + static_cast<std::ptrdiff_t>(i), general_.end());
+    remaining_.insert(remaining_.end(), hemi_.begin(), hemi_.end());
+    for (size_t q = 0; q < general_.size(); ++q) in_set_[general_[q]] = q >= i ? 1 : 0;
+    Vec3 total;
+    SeparableOf(remaining_, &bound_candidates_, &total);
+    double bound = 0.0;
+    for (const Separable& c : bound_candidates_) {
+      bound = std::max(bound, Norm(t1 + c.s1) + Norm(t2 + total - c.s1));
+    }
+    return bound * (1.0 + 1e-12);
+  }
+
+  // The side's dual intersection with the general units before `depth` applied, on demand.
+  const SphericalPolygon& Materialize(int side, size_t depth) {
+    if (!valid_[side][depth]) {
+      if (depth == 0) {
+        c_[side][0] = side == 0 ? up_->Dual() : down_->Dual();
+      } else {
+        const SphericalPolygon& parent = Materialize(side, depth - 1);
+        c_[side][depth] = side_of_general_[depth - 1] == side
+                              ? parent.Intersect(merged_.duals[units_[general_[depth - 1]]])
+                              : parent;
+      }
+      valid_[side][depth] = true;
+    }
+    return c_[side][depth];
+  }
+
+  // Evaluates the assignments `candidates` (from SeparableOf(set)) on top of the node at
+  // `depth` (sums t1, t2). E of a side is at most |t| (N is a unit vector), so a candidate whose
+  // |t1| + |t2| does not beat the best E is skipped; `sorted`: most promising first, so that
+  // once the best E reaches the next candidate's bound the rest are pruned at once.
+  void EvaluateCandidates(size_t depth, const Vec3& t1_base, const Vec3& t2_base,
+                          const std::vector<size_t>& set, const std::vector<Separable>& candidates,
+                          bool sorted) {
+    scored_.clear();
+    Vec3 total;
+    for (size_t p : set) total += W(p);
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      const Vec3 t1 = t1_base + candidates[c].s1;
+      const Vec3 t2 = t2_base + (total - candidates[c].s1);
+      scored_.push_back({Norm(t1) + Norm(t2), t1, t2, c});
+    }
+    if (sorted) {
+      std::sort(scored_.begin(), scored_.end(), [](const Scored& x, const Scored& y) {
+        return x.bound != y.bound ? x.bound > y.bound : x.index < y.index;
+      });
+    }
+    stats_->assignments += static_cast<int64_t>(scored_.size());
+    for (size_t r = 0; r < scored_.size(); ++r) {
+      if (best_->feasible && scored_[r].bound <= best_->objective) {
+        if (sorted) {
+          stats_->pruned += static_cast<int64_t>(scored_.size() - r);  // the rest too
+          break;
+        }
+        ++stats_->pruned;
+        continue;
+      }
+      ++stats_->evaluated;
+      FlagsOf(set, candidates[scored_[r].index], &flags_);
+      const std::vector<uint8_t>& flags = flags_;
+      double e[2];
+      Vec3 n[2];
+      bool feasible = true;
+      for (int side = 0; side < 2 && feasible; ++side) {
+        SphericalPolygon c = Materialize(side, depth);
+        for (size_t q = 0; q < set.size() && !c.IsEmpty(); ++q) {
+          if ((flags[q] != 0) != (side == 0)) continue;
+          const int j = units_[set[q]];
+          // A hemisphere dual is a clip by the unit's own direction.
+          c = merged_.hemisphere_dual[j] ? c.Clip(merged_.dirs[j]) : c.Intersect(merged_.duals[j]);
+        }
+        feasible = mhp_internal::SideOptimum(c, side == 0 ? scored_[r].t1 : scored_[r].t2,
+                                             &e[side], &n[side]);
+      }
+      if (!feasible) continue;
+      if (!best_->feasible || e[0] + e[1] > best_->objective) {
+        best_->feasible = true;
+        best_->objective = e[0] + e[1];
+        best_->split.a = pole_a_;
+        best_->split.b = pole_b_;
+        best_->split.on_circle = units_;
+        best_->split.on_side1.assign(units_.size(), 0);
+        for (size_t g = 0; g < depth; ++g) {
+          best_->split.on_side1[general_[g]] = side_of_general_[g] == 0;
+        }
+        for (size_t q = 0; q < set.size(); ++q) best_->split.on_side1[set[q]] = flags[q];
+        best_->n1 = n[0];
+        best_->n2 = n[1];
+      }
+    }
+  }
+
   const MergedInstance& merged_;
   const MhpOptions& options_;
   Best* best_;
   MhpStats* stats_;
+  // Per-circle state (buffers reused across circles).
+  int pole_a_ = -1;
+  int pole_b_ = -1;
+  WindowAggregate* up_ = nullptr;
+  WindowAggregate* down_ = nullptr;
+  const StopToken* stop_ = nullptr;
+  std::vector<int> units_;       // on-circle unique indices
+  std::vector<size_t> all_;      // 0 .. #units - 1
+  std::vector<size_t> general_;  // positions of units with general duals (branching order)
+  std::vector<size_t> hemi_;     // positions of units whose dual is their own hemisphere
+  std::vector<size_t> remaining_;
+  std::vector<int8_t> orient_;
+  std::vector<size_t> order_;    // all units in angular order
+  std::vector<uint8_t> in_set_;  // membership of the set SeparableOf is called with
+  std::vector<size_t> sorted_;
+  std::vector<Vec3> prefix_;
+  std::vector<uint8_t> flags_;
+  std::vector<Separable> candidates_;
+  std::vector<Separable> hemi_candidates_;
+  std::vector<Separable> bound_candidates_;
+  struct Scored {
+    double bound;  // |t1| + |t2|
+    Vec3 t1;
+    Vec3 t2;
+    size_t index;  // into the candidate list
+  };
+  std::vector<Scored> scored_;
+  std::vector<int> side_of_general_;                // 0: side 1, 1: side 2 (above the branch)
+  std::array<std::vector<SphericalPolygon>, 2> c_;  // per side, per depth
+  std::array<std::vector<bool>, 2> valid_;
 };
 
 // Angular order about pivot a relative to the reference direction r (an input normal):
@@ -208,7 +454,7 @@ int AngleClass(const Vec3& a, const Vec3& r, const Vec3& n) {
 absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const StopToken& stop,
                                           const MhpOptions& options) {
   SP_ASSIGN_OR_RETURN(const MergedInstance merged, mhp_internal::MergeInstance(instance));
-  SP_CHECK(options.max_exhaustive_on_circle >= 0 && options.max_exhaustive_on_circle <= 40);
+  SP_CHECK(options.max_exhaustive_on_circle >= 0);
   MhpStats stats;
   stats.input_normals = static_cast<int64_t>(instance.normals.size());
   const int u = static_cast<int>(merged.dirs.size());
@@ -221,6 +467,7 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
   }
   CircleEvaluator evaluator(merged, options, &best, &stats);
   std::vector<int> order;
+  std::vector<int> on_circle;
   std::vector<int> cls(u);
   for (int a = 0; a < u; ++a) {
     SP_RETURN_IF_ERROR(stop.Check());
@@ -228,7 +475,6 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
     const int ap = merged.antipode[a];
     std::vector<int> pivot_block = {a};
     if (ap >= 0) pivot_block.push_back(ap);
-    std::vector<int> antipode_block;
     order.clear();
     for (int j = 0; j < u; ++j) {
       if (j != a && j != ap) order.push_back(j);
@@ -237,7 +483,8 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
       // Only a (and its antipode): every circle through a carries everything.
       if (ap < 0 || a < ap) {
         WindowAggregate none_up(nullptr), none_down(nullptr);
-        evaluator.Evaluate(a, -1, {pivot_block}, Vec3{}, Vec3{}, &none_up, &none_down);
+        SP_RETURN_IF_ERROR(evaluator.Evaluate(a, -1, pivot_block, Vec3{}, Vec3{}, &none_up,
+                                              &none_down, stop));
       }
       continue;
     }
@@ -284,10 +531,14 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
       int circle_min = std::min(pivot_min, rays[s].min_index);
       if (opposite >= 0) circle_min = std::min(circle_min, rays[opposite % g].min_index);
       if (circle_min < a) continue;
-      std::vector<std::vector<int>> blocks = {{a}, {}, rays[s].members, {}};
-      if (ap >= 0) blocks[1] = {ap};
-      if (opposite >= 0) blocks[3] = rays[opposite % g].members;
-      evaluator.Evaluate(a, rays[s].members[0], blocks, up.Sum(), down.Sum(), &up, &down);
+      on_circle = pivot_block;
+      on_circle.insert(on_circle.end(), rays[s].members.begin(), rays[s].members.end());
+      if (opposite >= 0) {
+        const std::vector<int>& o = rays[opposite % g].members;
+        on_circle.insert(on_circle.end(), o.begin(), o.end());
+      }
+      SP_RETURN_IF_ERROR(evaluator.Evaluate(a, rays[s].members[0], on_circle, up.Sum(),
+                                            down.Sum(), &up, &down, stop));
     }
   }
   return mhp_internal::MakeSolution(instance, merged, best, stats);
