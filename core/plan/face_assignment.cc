@@ -5,14 +5,9 @@
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/plan/setup_plan.h"
+#include "core/visibility/face_access.h"
 
 namespace sp {
-namespace {
-
-constexpr size_t kGrain = 256;
-
-}  // namespace
-
 FaceFrame MakeFaceFrame(const TriangleMesh& mesh, const std::vector<bool>& valid) {
   FaceFrame frame;
   const size_t nf = mesh.faces.size();
@@ -34,50 +29,25 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
                                            const std::vector<Vec3>& directions, const StopToken& stop) {
   const size_t nf = faces.centroids.size();
   FaceAssignment out;
+  SP_ASSIGN_OR_RETURN(const std::vector<std::vector<uint8_t>> reached,
+                      PointAccessibility(oracle, faces.centroids, faces.normals, directions, stop, &out.rays));
   out.face_setup.assign(nf, kUnassignedFace);
-  std::atomic<int64_t> cast{0};
-  SP_RETURN_IF_ERROR(ParallelForChunks(nf, kGrain, stop, [&](size_t begin, size_t end) {
-    int64_t local_casts = 0;
-    std::vector<Vec3> candidates;
-    std::vector<int32_t> candidate_setup;
-    std::vector<uint8_t> reached;
-    for (size_t f = begin; f != end; ++f) {
-      if (!faces.valid[f]) {
-        out.face_setup[f] = kInvalidFace;
-        continue;
-      }
-      // Only directions in the face's hemisphere can reach it; one call checks the start ball
-      // once and streams the rays of all of them.
-      candidates.clear();
-      candidate_setup.clear();
-      for (size_t k = 0; k < directions.size(); ++k) {
-        if (Dot(directions[k], faces.normals[f]) >= 0.0) {
-          candidates.push_back(directions[k]);
-          candidate_setup.push_back(static_cast<int32_t>(k));
-        }
-      }
-      if (candidates.empty()) continue;
-      reached.resize(candidates.size());
-      oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], candidates.data(),
-                                  static_cast<int64_t>(candidates.size()), reached.data());
-      local_casts += static_cast<int64_t>(candidates.size());
-      double best = -1.0;
-      for (size_t i = 0; i < candidates.size(); ++i) {
-        const double alignment = Dot(candidates[i], faces.normals[f]);
-        if (reached[i] && alignment > best) {  // ties keep the lower setup index
-          best = alignment;
-          out.face_setup[f] = candidate_setup[i];
-        }
+  for (size_t f = 0; f < nf; ++f) {
+    if (!faces.valid[f]) {
+      out.face_setup[f] = kInvalidFace;
+      continue;
+    }
+    double best = -1.0;
+    for (size_t k = 0; k < directions.size(); ++k) {
+      const double alignment = Dot(directions[k], faces.normals[f]);
+      if (reached[k][f] && alignment > best) {  // ties keep the lower setup index
+        best = alignment;
+        out.face_setup[f] = static_cast<int32_t>(k);
       }
     }
-    cast += local_casts;
-  }));
-  out.rays = cast.load();
-  for (size_t f = 0; f < nf; ++f) {
-    const int32_t s = out.face_setup[f];
-    if (s < 0) continue;
+    if (out.face_setup[f] < 0) continue;
     out.assigned_area += faces.areas[f];
-    out.served_quality += faces.areas[f] * Dot(directions[s], faces.normals[f]);
+    out.served_quality += faces.areas[f] * best;
   }
   return out;
 }

@@ -25,6 +25,13 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> FaceAccessibility(
     const AccessibilityOracle& oracle, const TriangleMesh& mesh, const std::vector<Vec3>& directions,
     const StopToken& stop = {});
 
+// The same for given points and unit normals (#P each; a zero normal gives 0 everywhere):
+// rows[k][p]. Each point's start ball is checked once and its rays to the directions with
+// d . n >= 0 are traced as one stream. `*rays` (may be null) is increased by the rays traced.
+absl::StatusOr<std::vector<std::vector<uint8_t>>> PointAccessibility(
+    const AccessibilityOracle& oracle, const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+    const std::vector<Vec3>& directions, const StopToken& stop = {}, int64_t* rays = nullptr);
+
 }  // namespace sp
 
 #endif  // SETUP_PLANNER_CORE_VISIBILITY_FACE_ACCESS_H_
