@@ -15,6 +15,11 @@ if(SP_WARNINGS_AS_ERRORS)
 endif()
 
 add_library(sp_sanitizers INTERFACE)
+# GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (<regex>, std::function)
+# once sanitizer instrumentation changes inlining; keep it a warning in sanitizer builds.
+if(SP_SANITIZE OR SP_TSAN)
+  target_compile_options(sp_sanitizers INTERFACE -Wno-error=maybe-uninitialized)
+endif()
 if(SP_SANITIZE)
   target_compile_options(sp_sanitizers INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
