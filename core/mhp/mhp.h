@@ -41,8 +41,8 @@ struct MhpStats {
   int64_t unique_normals = 0;       // after merging exact duplicate directions
   int64_t circles = 0;              // distinct candidate great circles examined
   int64_t degenerate_circles = 0;   // circles carrying 3 or more distinct normals
-  // Always 0: every circle's on-circle search is exact (docs/MHP.md). Kept because the CLI
-  // output and the SolveMhp RPC report it.
+  // Circles with more than MhpOptions::max_exhaustive_on_circle general-dual normals, where
+  // only the separable on-circle assignments were tried (never for hemisphere duals).
   int64_t truncated_circles = 0;
   int64_t separable_circles = 0;    // circles whose >= 4 hemisphere-dual normals took the
                                     // separable assignments only (docs/MHP.md)
@@ -66,12 +66,12 @@ struct MhpSolution {
 };
 
 struct MhpOptions {
-  // Speed only, never the result. On a circle, the normals whose duals are general polygons
-  // are assigned by a depth-first branch and bound; while more than this many of them are
-  // still unassigned, a branch whose side intersection is already empty is cut at once; the
-  // last ones are enumerated and only their leaves test emptiness (fewer intersections when
-  // few remain). Must be >= 0.
-  int max_exhaustive_on_circle = 4;
+  // On a circle, the normals whose duals are general polygons (not their own hemisphere) are
+  // assigned exactly by branch and bound when there are at most this many of them (2^k leaves
+  // at worst, usually far fewer). With more, only the separable assignments of the circle's
+  // normals are tried and the circle is counted in stats.truncated_circles (docs/MHP.md).
+  // Hemisphere-dual normals never count: their separable assignments are provably enough.
+  int max_exhaustive_on_circle = 12;
 };
 
 // InvalidArgument naming the field and index ("normals[3]: zero vector", "weights[2]: negative",
