@@ -1,11 +1,18 @@
 // Sweep vs brute-force reference on the same random instances (fixed seed), hemisphere duals
-// and random convex duals. Run:
+// and random convex duals, and the sweep on the planner's real instances for
+// examples/block_featuretype.stl (bench/mhp/data, dumped once from the MHP calls of
+// SolveTwoSetups: the visibility duals, a bisection step with mixed duals, and the
+// all-hemisphere fallback). Run:
 //   build/bench/mhp/mhp_bench --benchmark_min_time=0.01
 // Complexity fits (BigO) are printed per family; see docs/PERFORMANCE.md, "MHP sweep".
+#include <fstream>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include "benchmark/benchmark.h"
 #include "core/mhp/mhp.h"
+#include "nlohmann/json.hpp"
 
 namespace sp {
 namespace {
@@ -35,6 +42,55 @@ MhpInstance MakeInstance(int m, bool convex_duals) {
   }
   return in;
 }
+
+// The dumped planner instance, read as it was (no re-normalisation, so it is bit-identical to
+// what SolveMhpSweep received). `hemisphere`: drop the duals (the planner's fallback call).
+MhpInstance LoadPlannerInstance(const std::string& name, bool hemisphere) {
+  std::ifstream file(std::string(SP_BENCH_DATA_DIR) + "/" + name);
+  std::stringstream text;
+  text << file.rdbuf();
+  const nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, false);
+  MhpInstance in;
+  if (doc.is_discarded()) return in;
+  auto vec = [](const nlohmann::json& v) {
+    return Vec3{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+  };
+  for (const auto& n : doc["normals"]) in.normals.push_back(vec(n));
+  for (const auto& w : doc["weights"]) in.weights.push_back(w.get<double>());
+  if (!hemisphere) {
+    for (const auto& d : doc["duals"]) {
+      std::vector<Vec3> hs;
+      for (const auto& h : d) hs.push_back(vec(h));
+      in.duals.push_back(SphericalPolygon::FromHalfspaces(hs));
+    }
+  }
+  return in;
+}
+
+void BM_Planner(benchmark::State& state, const char* name, bool hemisphere) {
+  const MhpInstance in = LoadPlannerInstance(name, hemisphere);
+  if (in.normals.empty()) {
+    state.SkipWithError("cannot read the instance");
+    return;
+  }
+  double objective = 0.0;
+  for (auto _ : state) {
+    auto s = SolveMhpSweep(in);
+    if (!s.ok()) {
+      state.SkipWithError(std::string(s.status().message()).c_str());
+      return;
+    }
+    objective = s->feasible ? s->objective : -1.0;
+  }
+  state.counters["E"] = objective;  // -1: infeasible
+  state.counters["m"] = static_cast<double>(in.normals.size());
+}
+BENCHMARK_CAPTURE(BM_Planner, block_visibility_duals, "block_featuretype_visibility_duals.json",
+                  false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Planner, block_mixed_duals, "block_featuretype_mixed_duals.json", false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Planner, block_hemisphere_duals, "block_featuretype_mixed_duals.json", true)
+    ->Unit(benchmark::kMillisecond);
 
 template <bool kConvex, bool kBrute>
 void BM_Mhp(benchmark::State& state) {
