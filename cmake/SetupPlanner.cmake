@@ -17,7 +17,7 @@ endif()
 add_library(sp_sanitizers INTERFACE)
 # GCC 12's -Wmaybe-uninitialized reports false positives inside libstdc++ (<regex>, std::function)
 # once sanitizer instrumentation changes inlining; keep it a warning in sanitizer builds.
-if(SP_SANITIZE OR SP_TSAN)
+if((SP_SANITIZE OR SP_TSAN) AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(sp_sanitizers INTERFACE -Wno-error=maybe-uninitialized)
 endif()
 if(SP_SANITIZE)
