@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs dependencies if missing, builds, and runs every test with CTest.
-# Exits non-zero on any failure. SP_SANITIZE=1 runs the same tests under ASan + UBSan.
+# Exits non-zero on any failure. SP_SANITIZE=1 runs the same tests under ASan + UBSan,
+# SP_TSAN=1 under ThreadSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -8,6 +9,8 @@ scripts/install-deps.sh
 dir=$(scripts/build.sh | tail -n 1)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# SP_TSAN=1: races inside Debian's uninstrumented libraries are suppressed, ours are not.
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp}
 ctest --test-dir "$dir" --output-on-failure -j"${SP_JOBS:-2}" --timeout 1200
 
 # A short libFuzzer pass over every target (scripts/fuzz.sh) when clang is installed:

@@ -69,6 +69,11 @@ class PlannerService final : public setupplanner::v1::SetupPlanner::CallbackServ
   // Calls currently admitted (for tests and the log).
   int admitted() const { return admitted_.load(); }
 
+  // Runs what is still queued and joins the workers. Call after grpc::Server::Wait() and before
+  // the server is destroyed: a worker may still be inside a reactor's Finish() when Wait()
+  // returns (ThreadSanitizer caught that race with the server's deletion).
+  void JoinWorkers() { pool_.reset(); }
+
   // Internal to the reactors (planner_service.cc).
   bool TryAdmit();
   void Release();

@@ -66,6 +66,7 @@ void RunningServer::Shutdown(std::chrono::milliseconds grace) {
   }
   server_->Shutdown(std::chrono::system_clock::now() + grace);
   server_->Wait();
+  service_->JoinWorkers();
 }
 
 }  // namespace sp::server
