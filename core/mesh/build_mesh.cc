@@ -59,10 +59,14 @@ std::vector<int32_t> WeldWithin(const std::vector<Vec3>& points, const Vec3& ori
   std::unordered_map<CellKey, std::vector<int32_t>, CellKeyHash> grid;
   std::vector<int32_t> rep(points.size());
   const double tol2 = tol * tol;
+  // Clamped so a tiny tolerance or a huge extent cannot overflow int64; the clamp is monotone and
+  // never moves two neighbouring cells more than one apart, so the 27-cell search stays exact.
+  auto index = [&](double offset) {
+    const double c = std::clamp(std::floor(offset / tol), -4.0e18, 4.0e18);
+    return static_cast<int64_t>(c);
+  };
   auto cell_of = [&](const Vec3& p) {
-    return CellKey{static_cast<int64_t>(std::floor((p.x - origin.x) / tol)),
-                   static_cast<int64_t>(std::floor((p.y - origin.y) / tol)),
-                   static_cast<int64_t>(std::floor((p.z - origin.z) / tol))};
+    return CellKey{index(p.x - origin.x), index(p.y - origin.y), index(p.z - origin.z)};
   };
   for (size_t i = 0; i < points.size(); ++i) {
     const Vec3& p = points[i];

@@ -531,10 +531,12 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
           }
           continue;
         }
-        const int64_t n = static_cast<int64_t>(value);
-        if (n < 0 || static_cast<double>(n) != value) {
+        // Checked before the conversion: a float count type can hold NaN, infinity or 1e30.
+        if (!(value >= 0.0) || value > static_cast<double>(limits.max_elements) ||
+            value != std::floor(value)) {
           return absl::InvalidArgumentError(absl::StrCat(where, ": bad list length ", value));
         }
+        const int64_t n = static_cast<int64_t>(value);
         for (int64_t j = 0; j < n; ++j) {
           double item = 0;
           if (!values.Read(p.value_type, &item)) {
