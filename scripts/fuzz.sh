@@ -58,7 +58,11 @@ for t in "${targets[@]}"; do
   echo "fuzz.sh: $t for ${seconds}s" >&2
   # -max_len 65536: the example parts are larger and enter the corpus truncated, which keeps
   # each execution fast; -rss_limit_mb 2048 turns a hostile header's allocation into a crash.
-  if ! "$dir/fuzz/fuzz_$t" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
+  # A fixed seed makes a pass repeatable; SP_FUZZ_RUNS (a run count instead of a time budget, as
+  # CI uses) makes it exactly repeatable on any machine speed.
+  budget=(-max_total_time="$seconds")
+  [[ -n "${SP_FUZZ_RUNS:-}" ]] && budget=(-runs="$SP_FUZZ_RUNS")
+  if ! "$dir/fuzz/fuzz_$t" "${budget[@]}" -seed="${SP_FUZZ_SEED:-1}" -max_len=65536 -rss_limit_mb=2048 \
       -timeout=25 -print_final_stats=1 -artifact_prefix="$artifacts/" \
       "$corpus" "${dirs[@]}" "$extra" >"$dir/fuzz_$t.log" 2>&1; then
     failed+=("$t")
@@ -71,4 +75,6 @@ if [[ ${#failed[@]} -gt 0 ]]; then
   echo "fuzz.sh: FAILED: ${failed[*]} (inputs in $dir/artifacts/<target>/)" >&2
   exit 1
 fi
-echo "fuzz.sh: ${#targets[@]} targets ran ${seconds}s each with no crash" >&2
+done_text="${seconds}s"
+[[ -n "${SP_FUZZ_RUNS:-}" ]] && done_text="$SP_FUZZ_RUNS runs"
+echo "fuzz.sh: ${#targets[@]} targets ran $done_text each with no crash" >&2
