@@ -74,10 +74,11 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
     part.weights.assign(ctx.samples.weights.begin() + begin, ctx.samples.weights.begin() + end);
     SP_ASSIGN_OR_RETURN(std::vector<VisibilityMap> maps,
                         ComputeVisibilityMaps(*ctx.oracle, part, directions, map_options, stop));
-    for (const VisibilityMap& m : maps) {
-      for (int i = 0; i < direction_count; ++i) {
-        if (Dot(directions.directions()[i], part.normals[&m - maps.data()]) >= 0.0) ++ctx.rays;
-      }
+    // A map casts one ray per base direction in the sample's hemisphere, none when the start
+    // ball already overlaps the part.
+    for (size_t s = 0; s < maps.size(); ++s) {
+      if (!maps[s].start_clear) continue;
+      for (const Vec3& d : directions.directions()) ctx.rays += Dot(d, part.normals[s]) >= 0.0;
     }
     SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones,
                         FitVisibilityCones(maps, part, directions, stop));
@@ -229,6 +230,7 @@ absl::StatusOr<TwoSetups> SolveTwoSetups(PlanContext& ctx, const std::vector<int
     absl::StatusOr<MhpSolution> best = solve(with_prefix(0));
     if (!best.ok()) return best.status();
     SP_CHECK(best->feasible);
+    const MhpSolution all_hemispheres = *best;  // compared with the bisection's answer below
     while (hi - lo > 1) {
       const size_t mid = lo + (hi - lo) / 2;
       absl::StatusOr<MhpSolution> trial = solve(with_prefix(mid));
@@ -253,10 +255,8 @@ absl::StatusOr<TwoSetups> SolveTwoSetups(PlanContext& ctx, const std::vector<int
     // compare the prefix answer with the all-hemisphere answer exactly on the samples and keep
     // the one with the higher served quality.
     if (lo > 0) {
-      absl::StatusOr<MhpSolution> open = solve(with_prefix(0));
-      if (!open.ok()) return open.status();
       double q[2];
-      const MhpSolution* candidates[2] = {&*best, &*open};
+      const MhpSolution* candidates[2] = {&*best, &all_hemispheres};
       for (int c = 0; c < 2; ++c) {
         SampleService service;
         std::vector<Vec3> dirs;
@@ -268,7 +268,7 @@ absl::StatusOr<TwoSetups> SolveTwoSetups(PlanContext& ctx, const std::vector<int
         q[c] = ScoreSamples(ctx, dirs, service).quality;
       }
       if (q[1] > q[0]) {
-        best = std::move(open);
+        best = all_hemispheres;
         absl::StrAppend(&out.note, "; the all-hemisphere split served the samples better (Q ", q[1], " vs ", q[0],
                         ") and was used");
         lo = 0;
