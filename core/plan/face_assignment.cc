@@ -1,5 +1,6 @@
 #include "core/plan/face_assignment.h"
 
+#include <algorithm>
 #include <atomic>
 
 #include "core/common/parallel_for.h"
@@ -26,11 +27,34 @@ FaceFrame MakeFaceFrame(const TriangleMesh& mesh, const std::vector<bool>& valid
 }
 
 absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const AccessibilityOracle& oracle,
-                                           const std::vector<Vec3>& directions, const StopToken& stop) {
+                                           const std::vector<Vec3>& directions, const StopToken& stop,
+                                           FaceRowCache* cache) {
   const size_t nf = faces.centroids.size();
   FaceAssignment out;
-  SP_ASSIGN_OR_RETURN(const std::vector<std::vector<uint8_t>> reached,
-                      PointAccessibility(oracle, faces.centroids, faces.normals, directions, stop, &out.rays));
+  FaceRowCache local;
+  if (cache == nullptr) cache = &local;
+  // Rows missing from the cache are computed together, so each face's start ball is checked
+  // once for all of them.
+  std::vector<Vec3> missing;
+  for (const Vec3& d : directions) {
+    if (std::find(cache->directions.begin(), cache->directions.end(), d) == cache->directions.end() &&
+        std::find(missing.begin(), missing.end(), d) == missing.end()) {
+      missing.push_back(d);
+    }
+  }
+  if (!missing.empty()) {
+    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows,
+                        PointAccessibility(oracle, faces.centroids, faces.normals, missing, stop, &out.rays));
+    for (size_t k = 0; k < missing.size(); ++k) {
+      cache->directions.push_back(missing[k]);
+      cache->rows.push_back(std::move(rows[k]));
+    }
+  }
+  std::vector<const std::vector<uint8_t>*> reached;
+  for (const Vec3& d : directions) {
+    const size_t at = std::find(cache->directions.begin(), cache->directions.end(), d) - cache->directions.begin();
+    reached.push_back(&cache->rows[at]);
+  }
   out.face_setup.assign(nf, kUnassignedFace);
   for (size_t f = 0; f < nf; ++f) {
     if (!faces.valid[f]) {
@@ -40,7 +64,7 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
     double best = -1.0;
     for (size_t k = 0; k < directions.size(); ++k) {
       const double alignment = Dot(directions[k], faces.normals[f]);
-      if (reached[k][f] && alignment > best) {  // ties keep the lower setup index
+      if ((*reached[k])[f] && alignment > best) {  // ties keep the lower setup index
         best = alignment;
         out.face_setup[f] = static_cast<int32_t>(k);
       }

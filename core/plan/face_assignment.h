@@ -32,10 +32,21 @@ struct FaceAssignment {
   int64_t rays = 0;                 // accessibility queries made
 };
 
+// Exact per-face rows already computed (rows[k][f] for directions[k]), so that a second
+// assignment re-checks only the directions that changed (the refinement usually moves one).
+// Directions are matched exactly (bitwise equal vectors).
+struct FaceRowCache {
+  std::vector<Vec3> directions;
+  std::vector<std::vector<uint8_t>> rows;  // #directions x #F
+};
+
 // Checks every valid face against every direction (#K unit vectors). Ties in N . n go to the
-// lower setup index. Errors: Cancelled/DeadlineExceeded from `stop`.
+// lower setup index. With `cache`, rows found there are reused and the new ones are added to it
+// (the answer is the same either way; `rays` counts only the queries made now).
+// Errors: Cancelled/DeadlineExceeded from `stop`.
 absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const AccessibilityOracle& oracle,
-                                           const std::vector<Vec3>& directions, const StopToken& stop);
+                                           const std::vector<Vec3>& directions, const StopToken& stop,
+                                           FaceRowCache* cache = nullptr);
 
 // For the faces listed, whether any of `directions` (#D unit vectors) reaches the face centroid.
 // out[i] corresponds to face_ids[i]. Errors: Cancelled/DeadlineExceeded.

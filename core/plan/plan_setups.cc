@@ -437,13 +437,15 @@ void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOpti
       setup.max_scallop_height = std::max(setup.max_scallop_height, h);
     }
   }
+  std::vector<std::vector<Patch>> patches =
+      SetupPatches(loaded.mesh, faces.areas, plan.face_setup, static_cast<int32_t>(directions.size()));
   for (size_t s = 0; s < directions.size(); ++s) {
     Setup& setup = plan.setups[s];
     setup.direction = directions[s];
     setup.rotation = RotationToPlusZ(directions[s]);
     setup.quaternion = QuaternionFromRotation(setup.rotation);
     setup.mean_angle = setup.area > 0 ? angle_sum[s] / setup.area : 0.0;
-    setup.patches = SetupPatches(loaded.mesh, faces.areas, plan.face_setup, static_cast<int32_t>(s));
+    setup.patches = std::move(patches[s]);
   }
 }
 
@@ -591,8 +593,9 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   // Unrefined answer, exactly on the faces.
   clock.Begin("assign");
   FaceAssignment unrefined;
+  FaceRowCache face_rows;
   if (!chosen.empty()) {
-    SP_ASSIGN_OR_RETURN(unrefined, AssignFaces(ctx.faces, *ctx.oracle, chosen, stop));
+    SP_ASSIGN_OR_RETURN(unrefined, AssignFaces(ctx.faces, *ctx.oracle, chosen, stop, &face_rows));
     ctx.rays += unrefined.rays;
   } else {
     unrefined.face_setup = plan.face_setup;
@@ -613,7 +616,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     SwapWithSampledDirections(ctx, refined, service);
     SP_RETURN_IF_ERROR(RefineDirections(ctx, refined, service, stop, clock));
     if (refined != chosen) {
-      SP_ASSIGN_OR_RETURN(FaceAssignment candidate, AssignFaces(ctx.faces, *ctx.oracle, refined, stop));
+      SP_ASSIGN_OR_RETURN(FaceAssignment candidate, AssignFaces(ctx.faces, *ctx.oracle, refined, stop, &face_rows));
       ctx.rays += candidate.rays;
       // Keep the refinement only if the exact face-level answer is better and covers no less.
       if (candidate.served_quality > unrefined.served_quality &&

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <cstdint>
 
 namespace sp {
 
@@ -62,43 +62,67 @@ Vec3 Rotate(const std::array<double, 9>& r, const Vec3& v) {
           r[6] * v.x + r[7] * v.y + r[8] * v.z};
 }
 
-std::vector<Patch> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
-                                const std::vector<int32_t>& face_setup, int32_t setup) {
+std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
+                                             const std::vector<int32_t>& face_setup, int32_t setup_count) {
   const int32_t nf = static_cast<int32_t>(mesh.faces.size());
-  // Union-find over the setup's faces, joined across shared undirected edges.
+  // One sorted list of (undirected edge, face) for all setups: a hash map per setup cost seconds
+  // at a million faces. Faces of the same setup on one edge are joined (non-manifold edges too).
+  struct EdgeFace {
+    uint64_t key;
+    int32_t face;
+    bool operator<(const EdgeFace& o) const { return key != o.key ? key < o.key : face < o.face; }
+  };
+  std::vector<EdgeFace> edges;
+  edges.reserve(3 * static_cast<size_t>(nf));
+  for (int32_t f = 0; f < nf; ++f) {
+    if (face_setup[f] < 0 || face_setup[f] >= setup_count) continue;
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t a = static_cast<uint32_t>(mesh.faces[f][k]);
+      const uint32_t b = static_cast<uint32_t>(mesh.faces[f][(k + 1) % 3]);
+      if (a == b) continue;
+      edges.push_back({(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), f});
+    }
+  }
+  std::sort(edges.begin(), edges.end());
   std::vector<int32_t> parent(nf);
   for (int32_t f = 0; f < nf; ++f) parent[f] = f;
   auto find = [&](int32_t f) {
     while (parent[f] != f) f = parent[f] = parent[parent[f]];
     return f;
   };
-  std::unordered_map<uint64_t, int32_t> edge_owner;
-  for (int32_t f = 0; f < nf; ++f) {
-    if (face_setup[f] != setup) continue;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = static_cast<uint32_t>(mesh.faces[f][k]);
-      const uint32_t b = static_cast<uint32_t>(mesh.faces[f][(k + 1) % 3]);
-      const uint64_t key = (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
-      auto [it, inserted] = edge_owner.emplace(key, f);
-      if (!inserted) {
-        const int32_t ra = find(it->second), rb = find(f);
+  for (size_t begin = 0; begin < edges.size();) {
+    size_t end = begin + 1;
+    while (end < edges.size() && edges[end].key == edges[begin].key) ++end;
+    for (size_t i = begin + 1; i < end; ++i) {
+      for (size_t j = begin; j < i; ++j) {  // join to the first earlier face of the same setup
+        if (face_setup[edges[j].face] != face_setup[edges[i].face]) continue;
+        const int32_t ra = find(edges[i].face), rb = find(edges[j].face);
         if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+        break;
       }
     }
+    begin = end;
   }
-  std::unordered_map<int32_t, size_t> patch_of_root;
-  std::vector<Patch> patches;
+  // Roots are each component's smallest face, so scanning faces in order creates patches in
+  // order of their first face and fills each patch's face list in ascending order.
+  std::vector<std::vector<Patch>> patches(std::max(setup_count, 0));
+  std::vector<int32_t> patch_of_root(nf, -1);
   for (int32_t f = 0; f < nf; ++f) {
-    if (face_setup[f] != setup) continue;
-    auto [it, inserted] = patch_of_root.emplace(find(f), patches.size());
-    if (inserted) patches.emplace_back();
-    Patch& p = patches[it->second];
+    const int32_t s = face_setup[f];
+    if (s < 0 || s >= setup_count) continue;
+    const int32_t root = find(f);
+    if (patch_of_root[root] < 0) {
+      patch_of_root[root] = static_cast<int32_t>(patches[s].size());
+      patches[s].emplace_back();
+    }
+    Patch& p = patches[s][patch_of_root[root]];
     p.faces.push_back(f);
     ++p.face_count;
     p.area += face_area[f];
   }
-  std::stable_sort(patches.begin(), patches.end(),
-                   [](const Patch& a, const Patch& b) { return a.area > b.area; });
+  for (auto& list : patches) {
+    std::stable_sort(list.begin(), list.end(), [](const Patch& a, const Patch& b) { return a.area > b.area; });
+  }
   return patches;
 }
 

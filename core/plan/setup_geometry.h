@@ -21,11 +21,12 @@ std::array<double, 9> RotationToPlusZ(const Vec3& direction);
 std::array<double, 4> QuaternionFromRotation(const std::array<double, 9>& r);
 Vec3 Rotate(const std::array<double, 9>& r, const Vec3& v);
 
-// Edge-connected components of the faces f with face_setup[f] == setup, largest area first
-// (ties: smallest first face). Faces are connected when they share an undirected edge.
-// `face_area` and `face_setup` have #F entries.
-std::vector<Patch> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
-                                const std::vector<int32_t>& face_setup, int32_t setup);
+// For each setup s < setup_count: the edge-connected components of the faces f with
+// face_setup[f] == s, largest area first (ties: smallest first face). Faces are connected when they
+// share an undirected edge. `face_area` and `face_setup` have #F entries; faces with a setup
+// outside 0..setup_count-1 (unassigned, invalid) belong to no patch. O(#F log #F).
+std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
+                                             const std::vector<int32_t>& face_setup, int32_t setup_count);
 
 // Scallop (cusp) height of a ball-end tool of radius r > 0 with stepover s >= 0 on a surface whose
 // normal is at angle theta from the tool axis: h = r - sqrt(r^2 - (s / (2 cos theta))^2).

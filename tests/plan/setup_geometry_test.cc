@@ -1,5 +1,6 @@
 #include "core/plan/setup_geometry.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -51,13 +52,79 @@ TEST(SetupPatches, SplitsFacesIntoEdgeConnectedComponents) {
       ++top_faces;
     }
   }
-  const auto patches = SetupPatches(*box, area, setup, 0);
+  const auto all = SetupPatches(*box, area, setup, 2);
+  ASSERT_EQ(all.size(), 2u);
+  const auto& patches = all[0];
   ASSERT_EQ(patches.size(), 2u);
   EXPECT_EQ(patches[0].face_count + patches[1].face_count, top_faces);
   EXPECT_NEAR(patches[0].area, 1200, 1e-9);
-  const auto sides = SetupPatches(*box, area, setup, 1);
+  const auto& sides = all[1];
   ASSERT_EQ(sides.size(), 1u);  // the four walls form a ring
   EXPECT_NEAR(sides[0].area, 2 * (600 + 800), 1e-9);
+}
+
+// Reference: breadth-first search over faces sharing an undirected edge, per setup.
+std::vector<std::vector<std::vector<int32_t>>> ReferencePatches(const TriangleMesh& mesh,
+                                                                const std::vector<int32_t>& setup, int k) {
+  const int32_t nf = static_cast<int32_t>(mesh.faces.size());
+  auto shares_edge = [&](int32_t f, int32_t g) {
+    int common = 0;
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b) common += mesh.faces[f][a] == mesh.faces[g][b];
+    }
+    return common >= 2;
+  };
+  std::vector<std::vector<std::vector<int32_t>>> out(k);
+  std::vector<bool> seen(nf, false);
+  for (int32_t f = 0; f < nf; ++f) {
+    if (seen[f] || setup[f] < 0 || setup[f] >= k) continue;
+    std::vector<int32_t> component = {f};
+    seen[f] = true;
+    for (size_t i = 0; i < component.size(); ++i) {
+      for (int32_t g = 0; g < nf; ++g) {
+        if (!seen[g] && setup[g] == setup[f] && shares_edge(component[i], g)) {
+          seen[g] = true;
+          component.push_back(g);
+        }
+      }
+    }
+    std::sort(component.begin(), component.end());
+    out[setup[f]].push_back(component);
+  }
+  return out;
+}
+
+TEST(SetupPatches, MatchesABreadthFirstReferenceOnRandomAssignments) {
+  auto sphere = MakePart("sphere", {.resolution = 2});
+  ASSERT_TRUE(sphere.ok());
+  const int32_t nf = static_cast<int32_t>(sphere->faces.size());
+  std::vector<double> area(nf);
+  for (int32_t f = 0; f < nf; ++f) area[f] = FaceArea(*sphere, f);
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int k = 1 + trial % 4;
+    std::uniform_int_distribution<int> pick(-2, k - 1);  // -2, -1: invalid and unassigned faces
+    std::vector<int32_t> setup(nf);
+    for (auto& s : setup) s = pick(rng);
+    const auto got = SetupPatches(*sphere, area, setup, k);
+    const auto want = ReferencePatches(*sphere, setup, k);
+    ASSERT_EQ(got.size(), static_cast<size_t>(k));
+    for (int s = 0; s < k; ++s) {
+      std::vector<std::vector<int32_t>> got_faces;
+      double previous = INFINITY;
+      for (const Patch& p : got[s]) {
+        EXPECT_LE(p.area, previous);  // largest first
+        previous = p.area;
+        EXPECT_EQ(p.face_count, static_cast<int64_t>(p.faces.size()));
+        EXPECT_TRUE(std::is_sorted(p.faces.begin(), p.faces.end()));
+        got_faces.push_back(p.faces);
+      }
+      auto want_faces = want[s];
+      std::sort(got_faces.begin(), got_faces.end());
+      std::sort(want_faces.begin(), want_faces.end());
+      EXPECT_EQ(got_faces, want_faces) << "trial " << trial << " setup " << s;
+    }
+  }
 }
 
 TEST(ScallopHeight, MatchesTheFormulaAndSaturates) {
