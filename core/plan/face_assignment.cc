@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <utility>
 
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
@@ -84,14 +85,33 @@ absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces,
   std::vector<uint8_t> reachable(face_ids.size(), 0);
   std::atomic<int64_t> cast{0};
   SP_RETURN_IF_ERROR(ParallelForChunks(face_ids.size(), 16, stop, [&](size_t begin, size_t end) {
-    std::vector<uint8_t> bits(directions.size());
+    std::vector<std::pair<double, size_t>> order;
+    std::vector<Vec3> sorted;
+    std::vector<uint8_t> bits;
+    int64_t local = 0;
     for (size_t i = begin; i != end; ++i) {
       const int32_t f = face_ids[i];
-      oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], directions.data(),
-                                  static_cast<int64_t>(directions.size()), bits.data());
-      cast += static_cast<int64_t>(directions.size());
-      for (uint8_t b : bits) reachable[i] |= b;
+      // Facing directions best aligned with the normal first, in batches of 1, 8, 64, ...: a
+      // reachable face usually answers on the first ray; an unreachable one still gets every
+      // direction (at most four start checks instead of one).
+      order.clear();
+      for (size_t k = 0; k < directions.size(); ++k) {
+        const double a = Dot(directions[k], faces.normals[f]);
+        if (a >= 0.0) order.push_back({-a, k});
+      }
+      std::sort(order.begin(), order.end());
+      sorted.clear();
+      for (const auto& [a, k] : order) sorted.push_back(directions[k]);
+      bits.resize(sorted.size());
+      for (size_t at = 0, batch = 1; at < sorted.size() && !reachable[i]; at += batch, batch *= 8) {
+        const size_t n = std::min(batch, sorted.size() - at);
+        oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], sorted.data() + at,
+                                    static_cast<int64_t>(n), bits.data() + at);
+        local += static_cast<int64_t>(n);
+        for (size_t j = at; j < at + n; ++j) reachable[i] |= bits[j];
+      }
     }
+    cast += local;
   }));
   *rays += cast.load();
   return reachable;

@@ -36,6 +36,11 @@ struct SampleService {
 // Accessibility of every reachable sample along `direction` (exact oracle). Errors: from `stop`.
 absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction,
                                                   const StopToken& stop);
+// The same for several directions at once: rows[k][i] for directions[k]. Each sample's start
+// ball is checked once for all of them (as expensive as a ray on finely tessellated parts).
+absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx,
+                                                               const std::vector<Vec3>& directions,
+                                                               const StopToken& stop);
 
 // Sample-level served quality and served weight of a set of directions.
 struct SampleScore {

@@ -257,15 +257,15 @@ absl::StatusOr<TwoSetups> SolveTwoSetups(PlanContext& ctx, const std::vector<int
     if (lo > 0) {
       double q[2];
       const MhpSolution* candidates[2] = {&*best, &all_hemispheres};
+      std::vector<Vec3> all_dirs;
+      for (int c = 0; c < 2; ++c) {
+        for (int side = 0; side < 2; ++side) all_dirs.push_back(candidates[c]->sides[side].direction);
+      }
+      SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, all_dirs, stop));
       for (int c = 0; c < 2; ++c) {
         SampleService service;
-        std::vector<Vec3> dirs;
-        for (int side = 0; side < 2; ++side) {
-          dirs.push_back(candidates[c]->sides[side].direction);
-          SP_ASSIGN_OR_RETURN(std::vector<uint8_t> served, ServeSamples(ctx, dirs.back(), stop));
-          service.served.push_back(std::move(served));
-        }
-        q[c] = ScoreSamples(ctx, dirs, service).quality;
+        service.served = {std::move(rows[2 * c]), std::move(rows[2 * c + 1])};
+        q[c] = ScoreSamples(ctx, {all_dirs[2 * c], all_dirs[2 * c + 1]}, service).quality;
       }
       if (q[1] > q[0]) {
         best = all_hemispheres;
@@ -377,12 +377,15 @@ Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
 }
 
 // Pattern search on the sphere: tilt one direction at a time by 4, 2, 1, 0.5 degrees in six
-// azimuths, keeping a move when the sample-level Q rises and the served sample weight does not
-// fall. Each trial re-casts only the moved direction. The caller re-checks the final answer
-// exactly on the faces.
+// azimuths and keep the best of the six when the sample-level Q rises and the served sample weight
+// does not fall. The six candidates are cast together, so each sample's start ball is checked
+// once per batch rather than once per candidate. The caller re-checks the final answer exactly
+// on the faces.
 absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service,
                               const StopToken& stop, StageClock& clock) {
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kDeg = kPi / 180.0;
+  constexpr int kAzimuths = 6;
   constexpr int kMaxTrials = 48;
   plan_internal::SampleScore best = ScoreSamples(ctx, directions, service);
   int trials = 0;
@@ -392,21 +395,26 @@ absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, S
     while (improved && trials < kMaxTrials) {
       improved = false;
       for (size_t k = 0; k < directions.size() && trials < kMaxTrials; ++k) {
-        for (int a = 0; a < 6 && trials < kMaxTrials; ++a) {
-          ++trials;
-          const Vec3 candidate = Tilt(directions[k], steps[step], a * 3.14159265358979323846 / 3);
-          SP_ASSIGN_OR_RETURN(std::vector<uint8_t> served, ServeSamples(ctx, candidate, stop));
+        std::vector<Vec3> candidates;
+        for (int a = 0; a < kAzimuths; ++a) candidates.push_back(Tilt(directions[k], steps[step], a * kPi / 3));
+        trials += kAzimuths;
+        SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> served, ServeSamples(ctx, candidates, stop));
+        int pick = -1;
+        for (int a = 0; a < kAzimuths; ++a) {
           std::vector<Vec3> trial_dirs = directions;
-          trial_dirs[k] = candidate;
-          std::swap(service.served[k], served);
+          trial_dirs[k] = candidates[a];
+          std::swap(service.served[k], served[a]);
           const plan_internal::SampleScore score = ScoreSamples(ctx, trial_dirs, service);
+          std::swap(service.served[k], served[a]);
           if (score.quality > best.quality * (1 + 1e-12) && score.covered >= best.covered) {
             best = score;
-            directions[k] = candidate;
-            improved = true;
-          } else {
-            std::swap(service.served[k], served);
+            pick = a;
           }
+        }
+        if (pick >= 0) {
+          directions[k] = candidates[pick];
+          service.served[k] = std::move(served[pick]);
+          improved = true;
         }
       }
       clock.Report(std::min(1.0, trials / static_cast<double>(kMaxTrials)));
@@ -528,10 +536,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     plan.clusters = top.clusters;
     plan.stats.clusters = static_cast<int64_t>(top.clusters.size());
     chosen = {top.directions[0], top.directions[1]};
-    for (const Vec3& d : chosen) {
-      SP_ASSIGN_OR_RETURN(std::vector<uint8_t> served, ServeSamples(ctx, d, stop));
-      service.served.push_back(std::move(served));
-    }
+    SP_ASSIGN_OR_RETURN(service.served, ServeSamples(ctx, chosen, stop));
     if (options.setups == 1) {
       // One setup: keep the MHP direction that serves the samples better on its own.
       const double q0 = ScoreSamples(ctx, {chosen[0]}, {{service.served[0]}}).quality;
@@ -553,10 +558,8 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
         const std::vector<int32_t> region = WorstServedSamples(ctx, chosen, service);
         if (region.empty()) break;
         SP_ASSIGN_OR_RETURN(TwoSetups more, SolveTwoSetups(ctx, region, options, stop));
-        std::vector<std::vector<uint8_t>> served(2);
-        for (int side = 0; side < 2; ++side) {
-          SP_ASSIGN_OR_RETURN(served[side], ServeSamples(ctx, more.directions[side], stop));
-        }
+        SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> served,
+                            ServeSamples(ctx, std::vector<Vec3>{more.directions[0], more.directions[1]}, stop));
         const int room = options.setups - static_cast<int>(chosen.size());
         if (room >= 2) {
           for (int side = 0; side < 2; ++side) {
