@@ -25,6 +25,7 @@ json ToJsonVec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
 json SolutionJson(const MhpSolution& s) {
   json out;
   out["feasible"] = s.feasible;
+  out["proven_optimal"] = s.proven_optimal;
   if (s.feasible) {
     out["objective"] = s.objective;
   } else {
@@ -39,7 +40,8 @@ json SolutionJson(const MhpSolution& s) {
   const MhpStats& st = s.stats;
   out["stats"] = {{"input_normals", st.input_normals},   {"unique_normals", st.unique_normals},
                   {"circles", st.circles},               {"degenerate_circles", st.degenerate_circles},
-                  {"truncated_circles", st.truncated_circles}, {"assignments", st.assignments},
+                  {"truncated_circles", st.truncated_circles}, {"branch_nodes", st.branch_nodes},
+                  {"assignments", st.assignments},
                   {"evaluated", st.evaluated},           {"pruned", st.pruned}};
   return out;
 }
@@ -88,6 +90,7 @@ int RunMhp(const CommandArgs& argv) {
               static_cast<long long>(s.stats.circles), static_cast<long long>(s.stats.degenerate_circles),
               static_cast<long long>(s.stats.truncated_circles), static_cast<long long>(s.stats.evaluated),
               static_cast<long long>(s.stats.pruned));
+  if (!s.proven_optimal) std::printf("  not proven optimal: the on-circle node budget ran out\n");
   return 0;
 }
 

@@ -35,9 +35,7 @@ absl::StatusOr<MhpInstance> MhpInstanceFromProto(const v1::MhpRequest& request) 
 
 MhpOptions MhpOptionsFromProto(const v1::MhpRequest& request) {
   MhpOptions options;
-  if (request.max_exhaustive_on_circle() > 0) {
-    options.max_exhaustive_on_circle = request.max_exhaustive_on_circle();
-  }
+  if (request.max_branch_nodes() > 0) options.max_branch_nodes = request.max_branch_nodes();
   return options;
 }
 
@@ -45,6 +43,7 @@ void MhpSolutionToProto(const MhpSolution& solution, v1::MhpResponse* out) {
   out->set_feasible(solution.feasible);
   out->set_reason(solution.reason);
   out->set_objective(solution.objective);
+  out->set_proven_optimal(solution.proven_optimal);
   for (const MhpSide& side : solution.sides) {
     v1::MhpSide* s = out->add_sides();
     s->mutable_direction()->set_x(side.direction.x);

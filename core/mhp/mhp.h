@@ -10,8 +10,10 @@
 //   E = sum_{i in S1} w_i N1 . n_i + sum_{i in S2} w_i N2 . n_i.
 // Both solvers return the exact optimum over every split the definition allows: which normals
 // lie on a circle, and whether a side's dual intersection is empty, are decided with exact
-// predicates on the (normalised) input. See docs/MHP.md for the argument and its one limit
-// (circles carrying more than MhpOptions::max_exhaustive_on_circle distinct normals).
+// predicates on the (normalised) input. See docs/MHP.md for the argument. The one way the sweep
+// can return less than a proven optimum is the safety valve MhpOptions::max_branch_nodes (an
+// on-circle search exponential in the number of general-dual normals on one circle); then
+// MhpSolution::proven_optimal is false.
 #ifndef SETUP_PLANNER_CORE_MHP_MHP_H_
 #define SETUP_PLANNER_CORE_MHP_MHP_H_
 
@@ -41,12 +43,13 @@ struct MhpStats {
   int64_t unique_normals = 0;       // after merging exact duplicate directions
   int64_t circles = 0;              // distinct candidate great circles examined
   int64_t degenerate_circles = 0;   // circles carrying 3 or more distinct normals
-  // Circles with more than MhpOptions::max_exhaustive_on_circle general-dual normals, where
-  // only the separable on-circle assignments were tried (never for hemisphere duals).
+  // Circles whose on-circle branch and bound was cut short by MhpOptions::max_branch_nodes
+  // (every separable assignment of such a circle was still evaluated). 0 = proven optimal.
   int64_t truncated_circles = 0;
   int64_t separable_circles = 0;    // circles whose >= 4 hemisphere-dual normals took the
                                     // separable assignments only (docs/MHP.md)
   int64_t branch_nodes = 0;         // nodes of the on-circle branch and bound
+  int64_t forced = 0;               // on-circle units forced to a side by an empty intersection
   int64_t assignments = 0;          // (circle, on-circle assignment) splits considered
   int64_t evaluated = 0;            // splits whose side optima were computed
   int64_t pruned = 0;               // splits or branches skipped by the weight bound
@@ -61,17 +64,23 @@ struct MhpSolution {
   bool feasible = false;
   std::string reason;      // why no split is feasible (when !feasible)
   double objective = 0.0;  // E, recomputed from the input normals and weights
+  // False only when the sweep's node budget (MhpOptions::max_branch_nodes) cut a circle's
+  // search short: the answer is then a valid split (feasible, objective recomputed) but maybe
+  // not the optimum, and when !feasible, infeasibility is not proven. Always true for the
+  // brute force (which refuses what it cannot enumerate).
+  bool proven_optimal = true;
   std::array<MhpSide, 2> sides;  // every input index appears in exactly one side
   MhpStats stats;
 };
 
 struct MhpOptions {
   // On a circle, the normals whose duals are general polygons (not their own hemisphere) are
-  // assigned exactly by branch and bound when there are at most this many of them (2^k leaves
-  // at worst, usually far fewer). With more, only the separable assignments of the circle's
-  // normals are tried and the circle is counted in stats.truncated_circles (docs/MHP.md).
-  // Hemisphere-dual normals never count: their separable assignments are provably enough.
-  int max_exhaustive_on_circle = 12;
+  // assigned exactly by a branch and bound (docs/MHP.md, "On-circle search"); hemisphere-dual
+  // normals need only their separable assignments. The search is exponential in the number of
+  // general-dual normals on one circle at worst, so this caps its nodes per solve (all circles
+  // together): once reached, the remaining searches stop, their circles count in
+  // stats.truncated_circles and MhpSolution::proven_optimal is false. Must be >= 0.
+  int64_t max_branch_nodes = 20'000'000;
 };
 
 // InvalidArgument naming the field and index ("normals[3]: zero vector", "weights[2]: negative",

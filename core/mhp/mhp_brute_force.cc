@@ -19,6 +19,37 @@ namespace {
 
 constexpr int kMaxBruteOnCircle = 20;
 
+// Every assignment of on[i..] on top of sides (c1, t1) and (c2, t2): a plain depth-first
+// enumeration of all 2^k leaves, no pruning (only the intersections along the path are shared,
+// so a leaf costs O(1) intersections instead of O(k)).
+void Enumerate(const MergedInstance& merged, int a, int b, const std::vector<int>& on, size_t i,
+               const SphericalPolygon& c1, const SphericalPolygon& c2, const Vec3& t1,
+               const Vec3& t2, std::vector<uint8_t>* on_side1, Best* best, MhpStats* stats) {
+  if (i == on.size()) {
+    ++stats->assignments;
+    ++stats->evaluated;
+    double e1, e2;
+    Vec3 n1, n2;
+    if (!mhp_internal::SideOptimum(c1, t1, &e1, &n1)) return;
+    if (!mhp_internal::SideOptimum(c2, t2, &e2, &n2)) return;
+    if (!best->feasible || e1 + e2 > best->objective) {
+      best->feasible = true;
+      best->objective = e1 + e2;
+      best->split = {a, b, on, *on_side1};
+      best->n1 = n1;
+      best->n2 = n2;
+    }
+    return;
+  }
+  const int j = on[i];
+  (*on_side1)[i] = 1;
+  Enumerate(merged, a, b, on, i + 1, c1.Intersect(merged.duals[j]), c2, t1 + merged.weighted[j],
+            t2, on_side1, best, stats);
+  (*on_side1)[i] = 0;
+  Enumerate(merged, a, b, on, i + 1, c1, c2.Intersect(merged.duals[j]), t1,
+            t2 + merged.weighted[j], on_side1, best, stats);
+}
+
 // Tries every assignment of `on` for the circle (a, b) with fixed sides `up` and `down`.
 absl::Status TryCircle(const MergedInstance& merged, int a, int b, const std::vector<int>& up,
                        const std::vector<int>& down, const std::vector<int>& on, Best* best,
@@ -41,34 +72,8 @@ absl::Status TryCircle(const MergedInstance& merged, int a, int b, const std::ve
     down_dual = down_dual.Intersect(merged.duals[j]);
     down_sum += merged.weighted[j];
   }
-  for (uint64_t mask = 0; mask < (uint64_t{1} << on.size()); ++mask) {
-    ++stats->assignments;
-    ++stats->evaluated;
-    SphericalPolygon c1 = up_dual, c2 = down_dual;
-    Vec3 t1 = up_sum, t2 = down_sum;
-    for (size_t i = 0; i < on.size(); ++i) {
-      const int j = on[i];
-      if ((mask >> i) & 1) {
-        c1 = c1.Intersect(merged.duals[j]);
-        t1 += merged.weighted[j];
-      } else {
-        c2 = c2.Intersect(merged.duals[j]);
-        t2 += merged.weighted[j];
-      }
-    }
-    double e1, e2;
-    Vec3 n1, n2;
-    if (!mhp_internal::SideOptimum(c1, t1, &e1, &n1)) continue;
-    if (!mhp_internal::SideOptimum(c2, t2, &e2, &n2)) continue;
-    if (!best->feasible || e1 + e2 > best->objective) {
-      best->feasible = true;
-      best->objective = e1 + e2;
-      best->split = {a, b, on, std::vector<uint8_t>(on.size())};
-      for (size_t i = 0; i < on.size(); ++i) best->split.on_side1[i] = (mask >> i) & 1;
-      best->n1 = n1;
-      best->n2 = n2;
-    }
-  }
+  std::vector<uint8_t> on_side1(on.size(), 0);
+  Enumerate(merged, a, b, on, 0, up_dual, down_dual, up_sum, down_sum, &on_side1, best, stats);
   return absl::OkStatus();
 }
 

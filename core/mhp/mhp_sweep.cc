@@ -14,7 +14,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 #include "core/mhp/merged_instance.h"
 #include "core/mhp/mhp.h"
@@ -99,13 +103,14 @@ class WindowAggregate {
 };
 
 // Evaluates the on-circle assignments of one circle that can be optimal (docs/MHP.md,
-// "On-circle normals"). A line through the origin in the circle's plane that puts the normals
-// on its positive side on side 1 (the at most two on the line go either way) gives a separable
-// assignment; there are O(k) of them. They are evaluated first: every one is a valid split, and
-// when every on-circle dual is its normal's hemisphere no other assignment can be better. When
-// some duals are general polygons, a depth-first branch and bound then assigns those (exact:
-// cut only by an empty side intersection or by a bound that no completion can beat), with the
-// separable assignments of the hemisphere-dual ones at each leaf.
+// "On-circle normals" and "On-circle search"). A line through the origin in the circle's plane
+// that puts the normals on its positive side on side 1 (the at most two on the line go either
+// way) gives a separable assignment; there are O(k) of them. They are evaluated first: every
+// one is a valid split, and when every on-circle dual is its normal's hemisphere no other
+// assignment can be better. When some duals are general polygons, a depth-first branch and
+// bound then assigns those exactly, with the separable assignments of the hemisphere-dual ones
+// at each leaf. A node is only ever cut by an empty side intersection or by an upper bound on
+// every completion that does not beat the best E found so far.
 class CircleEvaluator {
  public:
   CircleEvaluator(const MergedInstance& merged, const MhpOptions& options, Best* best,
@@ -134,31 +139,34 @@ class CircleEvaluator {
       (merged_.hemisphere_dual[units_[p]] ? hemi_ : general_).push_back(p);
       all_.push_back(p);
     }
+    root_ready_ = {false, false};
+    assigned_.assign(k, -1);
     BuildOrientation();
-    const size_t depth = general_.size() + 1;
-    if (c_[0].size() < depth) {
-      for (auto& c : c_) c.resize(depth);
-      for (auto& v : valid_) v.resize(depth);
-    }
-    valid_[0][0] = valid_[1][0] = false;
-    side_of_general_.assign(general_.size(), 0);
     BuildAngularOrder();
     in_set_.assign(k, 1);
     Vec3 total;
     SeparableOf(all_, &candidates_, &total);
     if (k >= 4) ++stats_->separable_circles;
-    EvaluateCandidates(0, up_sum, down_sum, all_, candidates_, /*sorted=*/true);
-    if (general_.empty()) return absl::OkStatus();
-    if (static_cast<int>(general_.size()) > options_.max_exhaustive_on_circle) {
-      // Documented limit (docs/MHP.md): only the separable assignments were tried.
-      ++stats_->truncated_circles;
+    EvaluateCandidates(nullptr, up_sum, down_sum, all_, candidates_, /*sorted=*/true);
+    // Up to three units, SeparableOf listed all 2^k assignments; without general duals the
+    // separable ones are provably enough.
+    if (general_.empty() || k <= 3) return absl::OkStatus();
+    if (stats_->branch_nodes >= options_.max_branch_nodes) {
+      ++stats_->truncated_circles;  // budget spent on earlier circles: separable ones only
       return absl::OkStatus();
     }
     for (size_t p : general_) in_set_[p] = 0;
     SeparableOf(hemi_, &hemi_candidates_, &total);
-    return Branch(0, up_sum, down_sum);
+    Node root;
+    root.c = {RootDual(0), RootDual(1)};
+    if (root.c[0].IsEmpty() || root.c[1].IsEmpty()) return absl::OkStatus();  // nothing fits
+    root.t = {up_sum, down_sum};
+    root.free = general_;
+    budget_hit_ = false;
+    SP_RETURN_IF_ERROR(Search(std::move(root)));
+    if (budget_hit_) ++stats_->truncated_circles;
+    return absl::OkStatus();
   }
-
  private:
   // orient_[x * k + y] = sign of (u_x x u_y) . pole for on-circle units x, y: their angular
   // order in the circle's plane, exact because the pole is dirs[a] x dirs[b] (Binet-Cauchy, no
@@ -277,75 +285,204 @@ class CircleEvaluator {
 
   const Vec3& W(size_t position) const { return merged_.weighted[units_[position]]; }
 
-  // Branch over general unit general_[i] (side 1 first); t1, t2: the sums with the general
-  // units before i assigned.
-  absl::Status Branch(size_t i, const Vec3& t1, const Vec3& t2) {
+  // One node of the on-circle search: the general units outside `free` are assigned (their
+  // sides in assigned_), `c` and `t` are the side intersections and sums with them applied.
+  struct Node {
+    std::array<SphericalPolygon, 2> c;
+    std::array<Vec3, 2> t;
+    std::vector<size_t> free;  // positions into units_ of the unassigned general units
+  };
+
+  // assigned_ is not undone on backtracking: on every root-to-leaf path each general unit is
+  // assigned exactly once before the leaf reads it.
+  absl::Status Search(Node node) {
+    if (stats_->branch_nodes >= options_.max_branch_nodes) {
+      budget_hit_ = true;
+      return absl::OkStatus();
+    }
     ++stats_->branch_nodes;
     if ((stats_->branch_nodes & 1023) == 0) SP_RETURN_IF_ERROR(stop_->Check());
-    if (best_->feasible && SeparableBound(i, t1, t2) <= best_->objective) {
+    // The cheapest bound first: most nodes of a circle that cannot win die here.
+    if (best_->feasible && ZonotopeBound(node) <= best_->objective) {
       ++stats_->pruned;
       return absl::OkStatus();
     }
-    // Cut a branch whose side intersection is already empty (neighbouring duals of real parts
-    // often miss each other).
-    if (i > 0 && (Materialize(0, i).IsEmpty() || Materialize(1, i).IsEmpty())) {
+    if (!Propagate(&node)) return absl::OkStatus();
+    // Support-function bound: for every completion N_s lies in c[s] and a unit u that joins
+    // side s puts N_s in c[s] ∩ dual(u), so
+    //   E <= h_c1(t1) + h_c2(t2) + sum over unassigned u of max_s h_{c_s ∩ dual(u)}(w_u n_u),
+    // with h_C(x) = max over N in C of N . x (a sum's h is at most the sum of h's). A
+    // hemisphere dual only requires N . n_u >= 0, so its term is h_{c_s}(w_u n_u) on each side
+    // it fits.
+    double bound = Support(node.c[0], node.t[0]) + Support(node.c[1], node.t[1]);
+    double scale = Norm(node.t[0]) + Norm(node.t[1]);
+    prefer_.clear();
+    for (size_t q = 0; q < node.free.size(); ++q) {
+      const size_t p = node.free[q];
+      const double a = Support(inter_[q][0], W(p));
+      const double b = Support(inter_[q][1], W(p));
+      bound += std::max(a, b);
+      scale += merged_.weight[units_[p]];
+      prefer_.push_back(a >= b ? 0 : 1);
+    }
+    for (size_t p : hemi_) {
+      const Vec3& n = merged_.dirs[units_[p]];
+      double term = -std::numeric_limits<double>::infinity();
+      for (int s = 0; s < 2; ++s) {
+        if (!node.c[s].Clip(n).IsEmpty()) term = std::max(term, Support(node.c[s], W(p)));
+      }
+      bound += term;
+      scale += merged_.weight[units_[p]];
+    }
+    // Rounded support values are at most a few ulps of `scale` below the true ones.
+    const double slack = 1e-12 * scale;
+    if (best_->feasible && bound + slack <= best_->objective) {
+      ++stats_->pruned;
       return absl::OkStatus();
     }
-    if (i == general_.size()) {
-      EvaluateCandidates(i, t1, t2, hemi_, hemi_candidates_, /*sorted=*/false);
+    if (best_->feasible && !SupportZonotopeBoundBeatsBest(node, slack)) {
+      ++stats_->pruned;
       return absl::OkStatus();
     }
-    const int j = units_[general_[i]];
-    for (int side = 0; side < 2; ++side) {
-      side_of_general_[i] = side;
-      valid_[0][i + 1] = valid_[1][i + 1] = false;
-      SP_RETURN_IF_ERROR(Branch(i + 1, side == 0 ? t1 + merged_.weighted[j] : t1,
-                                side == 1 ? t2 + merged_.weighted[j] : t2));
+    if (node.free.empty()) {
+      EvaluateCandidates(&node.c, node.t[0], node.t[1], hemi_, hemi_candidates_,
+                         /*sorted=*/false);
+      return absl::OkStatus();
+    }
+    // Branch on the heaviest unassigned unit (it moves the bounds most), on the side its
+    // support term prefers first (finds good incumbents early).
+    size_t pick = 0;
+    for (size_t q = 1; q < node.free.size(); ++q) {
+      if (merged_.weight[units_[node.free[q]]] > merged_.weight[units_[node.free[pick]]]) pick = q;
+    }
+    const int first = prefer_[pick];
+    std::array<SphericalPolygon, 2> pick_inter = inter_[pick];  // inter_ is reused by children
+    for (int side : {first, 1 - first}) {
+      Node child = node;
+      Assign(&child, pick, side, pick_inter[side]);
+      SP_RETURN_IF_ERROR(Search(std::move(child)));
+      if (budget_hit_) break;
     }
     return absl::OkStatus();
   }
 
-  // Upper bound on E over every completion of a node: the unassigned units R (general units
-  // from i on, and every hemisphere-dual unit) add s_S to side 1 and s_R - s_S to side 2, and E
-  // <= |t1 + s_S| + |t2 + s_R - s_S|, a convex function of s_S. Its maximum over all subsets S
-  // is attained at a vertex of the zonotope of R, i.e. at a separable S. A small relative
-  // margin absorbs the rounding of the norms.
-  double SeparableBound(size_t i, const Vec3& t1, const Vec3& t2) {
-    remaining_.assign(general_.begin() + static_cast<std::ptrdiff_t>(i), general_.end());
+  // Assigns node->free[q] to `side`; `side_dual` is node->c[side] ∩ the unit's dual.
+  void Assign(Node* node, size_t q, int side, SphericalPolygon side_dual) {
+    const size_t p = node->free[q];
+    assigned_[p] = side;
+    node->c[side] = std::move(side_dual);
+    node->t[side] += W(p);
+    node->free.erase(node->free.begin() + static_cast<std::ptrdiff_t>(q));
+  }
+
+  // Unit propagation: a free unit whose dual misses one side's intersection must join the other
+  // side (intersections only shrink below this node); one that misses both cuts the node, and so
+  // does a hemisphere-dual unit that fits neither side. Repeated until nothing is forced. On
+  // true, inter_[q] = {c1 ∩ dual, c2 ∩ dual} of node->free[q], both non-empty.
+  bool Propagate(Node* node) {
+    for (bool changed = true; changed;) {
+      changed = false;
+      inter_.clear();
+      for (size_t q = 0; q < node->free.size();) {
+        const SphericalPolygon& dual = merged_.duals[units_[node->free[q]]];
+        std::array<SphericalPolygon, 2> x = {node->c[0].Intersect(dual),
+                                             node->c[1].Intersect(dual)};
+        if (x[0].IsEmpty() && x[1].IsEmpty()) return false;
+        if (x[0].IsEmpty() || x[1].IsEmpty()) {
+          const int side = x[0].IsEmpty() ? 1 : 0;
+          Assign(node, q, side, std::move(x[side]));
+          ++stats_->forced;
+          changed = true;  // the intersections already in inter_ are now stale
+          continue;
+        }
+        inter_.push_back(std::move(x));
+        ++q;
+      }
+    }
+    for (size_t p : hemi_) {
+      const Vec3& n = merged_.dirs[units_[p]];
+      if (node->c[0].Clip(n).IsEmpty() && node->c[1].Clip(n).IsEmpty()) return false;
+    }
+    return true;
+  }
+
+  // h_C(x) = max over N in C of N . x, for a non-empty C (Appendix B's optimum).
+  static double Support(const SphericalPolygon& c, const Vec3& x) {
+    if (x.x == 0.0 && x.y == 0.0 && x.z == 0.0) return 0.0;
+    const std::optional<Vec3> n = c.ClosestPoint(x);
+    SP_CHECK(n.has_value());
+    return Dot(*n, x);
+  }
+
+  // Flags the node's unassigned units (free general ones and every hemisphere-dual one) in
+  // in_set_ and lists them in remaining_.
+  void SetRemaining(const Node& node) {
+    for (size_t p : general_) in_set_[p] = 0;
+    for (size_t p : node.free) in_set_[p] = 1;
+    remaining_ = node.free;
     remaining_.insert(remaining_.end(), hemi_.begin(), hemi_.end());
-    for (size_t q = 0; q < general_.size(); ++q) in_set_[general_[q]] = q >= i ? 1 : 0;
+  }
+
+  // Upper bound on E over every completion of a node: the unassigned units R add s_S to side 1
+  // and s_R - s_S to side 2, and E <= |t1 + s_S| + |t2 + s_R - s_S|, a convex function of s_S.
+  // Its maximum over all subsets S is attained at a vertex of the zonotope of R, i.e. at a
+  // separable S. A small relative margin absorbs the rounding of the norms.
+  double ZonotopeBound(const Node& node) {
+    SetRemaining(node);
     Vec3 total;
     SeparableOf(remaining_, &bound_candidates_, &total);
     double bound = 0.0;
     for (const Separable& c : bound_candidates_) {
-      bound = std::max(bound, Norm(t1 + c.s1) + Norm(t2 + total - c.s1));
+      bound = std::max(bound, Norm(node.t[0] + c.s1) + Norm(node.t[1] + total - c.s1));
     }
     return bound * (1.0 + 1e-12);
   }
 
-  // The side's dual intersection with the general units before `depth` applied, on demand.
-  const SphericalPolygon& Materialize(int side, size_t depth) {
-    if (!valid_[side][depth]) {
-      if (depth == 0) {
-        c_[side][0] = side == 0 ? up_->Dual() : down_->Dual();
-      } else {
-        const SphericalPolygon& parent = Materialize(side, depth - 1);
-        c_[side][depth] = side_of_general_[depth - 1] == side
-                              ? parent.Intersect(merged_.duals[units_[general_[depth - 1]]])
-                              : parent;
-      }
-      valid_[side][depth] = true;
+  // The same argument with h_c1, h_c2 in place of the norms (support functions are convex
+  // too): E <= max over separable S of h_c1(t1 + s_S) + h_c2(t2 + s_R - s_S). Only decides
+  // whether that beats the best E: candidates in decreasing |.| + |.| (an upper bound of each
+  // term), stopping at the first that beats it or once |.| + |.| no longer can.
+  bool SupportZonotopeBoundBeatsBest(const Node& node, double slack) {
+    SetRemaining(node);
+    Vec3 total;
+    SeparableOf(remaining_, &bound_candidates_, &total);
+    bound_order_.clear();
+    for (size_t c = 0; c < bound_candidates_.size(); ++c) {
+      const Vec3& s1 = bound_candidates_[c].s1;
+      bound_order_.push_back(
+          {Norm(node.t[0] + s1) + Norm(node.t[1] + total - s1), Vec3{}, Vec3{}, c});
     }
-    return c_[side][depth];
+    std::sort(bound_order_.begin(), bound_order_.end(), [](const Scored& x, const Scored& y) {
+      return x.bound != y.bound ? x.bound > y.bound : x.index < y.index;
+    });
+    for (const Scored& o : bound_order_) {
+      if (o.bound * (1.0 + 1e-12) + slack <= best_->objective) return false;
+      const Vec3& s1 = bound_candidates_[o.index].s1;
+      const double h = Support(node.c[0], node.t[0] + s1) + Support(node.c[1], node.t[1] + total - s1);
+      if (h + slack > best_->objective) return true;
+    }
+    return false;
   }
 
-  // Evaluates the assignments `candidates` (from SeparableOf(set)) on top of the node at
-  // `depth` (sums t1, t2). E of a side is at most |t| (N is a unit vector), so a candidate whose
-  // |t1| + |t2| does not beat the best E is skipped; `sorted`: most promising first, so that
-  // once the best E reaches the next candidate's bound the rest are pruned at once.
-  void EvaluateCandidates(size_t depth, const Vec3& t1_base, const Vec3& t2_base,
-                          const std::vector<size_t>& set, const std::vector<Separable>& candidates,
-                          bool sorted) {
+  // The off-circle part of a side's dual intersection, built on first use (most circles are
+  // pruned before they need it).
+  const SphericalPolygon& RootDual(int side) {
+    if (!root_ready_[side]) {
+      root_[side] = side == 0 ? up_->Dual() : down_->Dual();
+      root_ready_[side] = true;
+    }
+    return root_[side];
+  }
+
+  // Evaluates the assignments `candidates` (from SeparableOf(set)) on top of the side
+  // intersections `base` (nullptr: the circle's off-circle parts) and sums t1, t2; the general
+  // units outside `set` are on the sides in assigned_. E of a side is at most |t| (N is a unit
+  // vector), so a candidate whose |t1| + |t2| does not beat the best E is skipped; `sorted`:
+  // most promising first, so that once the best E reaches the next candidate's bound the rest
+  // are pruned at once.
+  void EvaluateCandidates(const std::array<SphericalPolygon, 2>* base, const Vec3& t1_base,
+                          const Vec3& t2_base, const std::vector<size_t>& set,
+                          const std::vector<Separable>& candidates, bool sorted) {
     scored_.clear();
     Vec3 total;
     for (size_t p : set) total += W(p);
@@ -376,7 +513,7 @@ class CircleEvaluator {
       Vec3 n[2];
       bool feasible = true;
       for (int side = 0; side < 2 && feasible; ++side) {
-        SphericalPolygon c = Materialize(side, depth);
+        SphericalPolygon c = base != nullptr ? (*base)[side] : RootDual(side);
         for (size_t q = 0; q < set.size() && !c.IsEmpty(); ++q) {
           if ((flags[q] != 0) != (side == 0)) continue;
           const int j = units_[set[q]];
@@ -394,9 +531,7 @@ class CircleEvaluator {
         best_->split.b = pole_b_;
         best_->split.on_circle = units_;
         best_->split.on_side1.assign(units_.size(), 0);
-        for (size_t g = 0; g < depth; ++g) {
-          best_->split.on_side1[general_[g]] = side_of_general_[g] == 0;
-        }
+        for (size_t p = 0; p < units_.size(); ++p) best_->split.on_side1[p] = assigned_[p] == 0;
         for (size_t q = 0; q < set.size(); ++q) best_->split.on_side1[set[q]] = flags[q];
         best_->n1 = n[0];
         best_->n2 = n[1];
@@ -416,7 +551,7 @@ class CircleEvaluator {
   const StopToken* stop_ = nullptr;
   std::vector<int> units_;       // on-circle unique indices
   std::vector<size_t> all_;      // 0 .. #units - 1
-  std::vector<size_t> general_;  // positions of units with general duals (branching order)
+  std::vector<size_t> general_;  // positions of units with general duals
   std::vector<size_t> hemi_;     // positions of units whose dual is their own hemisphere
   std::vector<size_t> remaining_;
   std::vector<int8_t> orient_;
@@ -435,9 +570,13 @@ class CircleEvaluator {
     size_t index;  // into the candidate list
   };
   std::vector<Scored> scored_;
-  std::vector<int> side_of_general_;                // 0: side 1, 1: side 2 (above the branch)
-  std::array<std::vector<SphericalPolygon>, 2> c_;  // per side, per depth
-  std::array<std::vector<bool>, 2> valid_;
+  std::vector<Scored> bound_order_;
+  std::array<SphericalPolygon, 2> root_;  // RootDual's cache
+  std::array<bool, 2> root_ready_ = {false, false};
+  std::vector<int> assigned_;  // per position: 0 side 1, 1 side 2, -1 not (yet) assigned
+  std::vector<std::array<SphericalPolygon, 2>> inter_;  // Propagate's output, per free unit
+  std::vector<int> prefer_;                             // per free unit: side tried first
+  bool budget_hit_ = false;    // max_branch_nodes reached during this circle's search
 };
 
 // Angular order about pivot a relative to the reference direction r (an input normal):
@@ -454,7 +593,10 @@ int AngleClass(const Vec3& a, const Vec3& r, const Vec3& n) {
 absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const StopToken& stop,
                                           const MhpOptions& options) {
   SP_ASSIGN_OR_RETURN(const MergedInstance merged, mhp_internal::MergeInstance(instance));
-  SP_CHECK(options.max_exhaustive_on_circle >= 0);
+  if (options.max_branch_nodes < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_branch_nodes: negative (", options.max_branch_nodes, ")"));
+  }
   MhpStats stats;
   stats.input_normals = static_cast<int64_t>(instance.normals.size());
   const int u = static_cast<int>(merged.dirs.size());
@@ -541,7 +683,14 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
                                             down.Sum(), &up, &down, stop));
     }
   }
-  return mhp_internal::MakeSolution(instance, merged, best, stats);
+  MhpSolution solution = mhp_internal::MakeSolution(instance, merged, best, stats);
+  solution.proven_optimal = stats.truncated_circles == 0;
+  if (!solution.feasible && !solution.proven_optimal) {
+    solution.reason = absl::StrCat(
+        "no feasible split found before the on-circle search reached max_branch_nodes (",
+        options.max_branch_nodes, "); infeasibility is not proven");
+  }
+  return solution;
 }
 
 }  // namespace sp

@@ -1,6 +1,9 @@
 // Circles carrying many normals (a cylinder's side facets all lie on one great circle): the
 // sweep against the brute force (every one of the 2^k on-circle assignments) for 13..20
-// normals on a circle, and against optima computed independently in the test beyond that.
+// normals on a circle, and against optima computed independently in the test beyond that
+// (25..60 general-dual normals: a planar reference, and instances whose optimum is known by
+// construction). The on-circle search must be exact for any k: no truncated circle, proven
+// optimal, except when a tiny node budget is asked for.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -49,6 +52,7 @@ void ExpectSweepMatchesBrute(const MhpInstance& in, const std::string& label) {
   ASSERT_TRUE(brute.ok()) << label << ": " << brute.status();
   ASSERT_EQ(sweep->feasible, brute->feasible) << label;
   EXPECT_EQ(sweep->stats.truncated_circles, 0) << label;
+  EXPECT_TRUE(sweep->proven_optimal) << label;
   if (sweep->feasible) {
     EXPECT_NEAR(sweep->objective, brute->objective, 1e-9 * (1 + brute->objective)) << label;
   }
@@ -83,20 +87,33 @@ TEST(MhpCircle, ThirteenToTwentyPolygonDualNormalsOnOneCircleMatchBruteForce) {
   EXPECT_GT(feasible, 0);
 }
 
-TEST(MhpCircle, UpToTwelvePolygonDualNormalsOnOneCircleAreSearchedExactly) {
-  // Up to 12 general-dual normals on the circle the branch and bound is exact (no truncation).
+TEST(MhpCircle, FourteenToTwentyNormalsAllWithPolygonDualsMatchBruteForce) {
+  // Every on-circle dual general (more than the old limit of 12): the branch and bound alone.
+  std::mt19937_64 rng(1420);
+  int feasible = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const int k = trial == 4 ? 20 : 14 + trial;
+    MhpInstance in = EquatorInstance(rng, k, static_cast<int>(rng() % 3));
+    for (const Vec3& n : in.normals) in.duals.push_back(WideDual(rng, n));
+    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k));
+    if (HasFatalFailure()) return;
+    feasible += SolveMhpSweep(in)->feasible ? 1 : 0;
+  }
+  EXPECT_GT(feasible, 2);
+}
+
+TEST(MhpCircle, EightToTwelvePolygonDualNormalsOnOneCircleMatchBruteForce) {
   std::mt19937_64 rng(77);
   int feasible = 0;
   for (int trial = 0; trial < 20; ++trial) {
     MhpInstance in = EquatorInstance(rng, 8 + trial % 5, 2);
     for (const Vec3& n : in.normals) in.duals.push_back(WideDual(rng, n));
-    MhpOptions wide;
-    wide.max_exhaustive_on_circle = 12;
-    auto a = SolveMhpSweep(in, {}, wide);
+    auto a = SolveMhpSweep(in);
     auto b = SolveMhpBruteForce(in);
     ASSERT_TRUE(a.ok() && b.ok());
     ASSERT_EQ(a->feasible, b->feasible) << trial;
     EXPECT_EQ(a->stats.truncated_circles, 0);
+    EXPECT_TRUE(a->proven_optimal);
     feasible += a->feasible ? 1 : 0;
     if (a->feasible) {
       EXPECT_NEAR(a->objective, b->objective, 1e-9 * (1 + b->objective)) << trial;
@@ -133,6 +150,7 @@ TEST(MhpCircle, RegularPrismWithCapsReachesTheAnalyticOptimum) {
   const double side_sum = 1.0 / std::sin(M_PI / k);
   EXPECT_NEAR(s->objective, 2 * std::sqrt(cap * cap + side_sum * side_sum), 1e-9);
   EXPECT_EQ(s->stats.truncated_circles, 0);
+  EXPECT_TRUE(s->proven_optimal);
   EXPECT_GT(s->stats.separable_circles, 0);
 }
 
@@ -205,6 +223,259 @@ TEST(MhpCircle, SixtyRandomNormalsOnOneCircleMatchAnIndependentPlanarOptimum) {
     EXPECT_NEAR(s->objective, reference, 1e-9 * (1 + reference)) << "trial " << trial;
     EXPECT_EQ(s->stats.truncated_circles, 0);
   }
+}
+
+// --- 25..60 general-dual normals on one circle -------------------------------------------------
+
+// A planar model of normals on the circle z = 0 whose duals are lunes H(n_u) ∩ H(g_u) with g_u
+// in that plane too, at angle a_u + beta_u (0 < |beta_u| < pi/2). Such a region holds the poles
+// +-z (value 0 for an in-plane target) and the in-plane directions of the arc
+// I_u = [a_u - pi/2 + max(beta_u, 0), a_u + pi/2 + min(beta_u, 0)], shorter than pi; off-plane
+// points are dominated by those. So a side's value is max(0, max over theta in the intersection
+// of its members' arcs of t . (cos theta, sin theta)): trigonometry only, no SphericalPolygon.
+struct PlanarArc {
+  bool full = true;    // no constraint yet
+  bool empty = false;  // only the poles remain
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+PlanarArc IntersectArc(const PlanarArc& c, double lo, double hi) {
+  if (c.empty) return c;
+  PlanarArc r;
+  r.full = false;
+  if (c.full) {
+    r.lo = lo;
+    r.hi = hi;
+    return r;
+  }
+  // Both arcs are shorter than pi: shifted next to c, the intersection is one arc or empty.
+  const double shift = 2 * M_PI * std::round((c.lo - lo) / (2 * M_PI));
+  r.lo = std::max(c.lo, lo + shift);
+  r.hi = std::min(c.hi, hi + shift);
+  r.empty = r.lo > r.hi;
+  return r;
+}
+
+// max(0, max over theta in c of (tx, ty) . (cos theta, sin theta)).
+double ArcSupport(const PlanarArc& c, double tx, double ty) {
+  const double r = std::hypot(tx, ty);
+  if (r == 0.0 || c.empty) return 0.0;
+  if (c.full) return r;
+  const double phi = std::atan2(ty, tx);
+  const double d = phi - c.lo - 2 * M_PI * std::floor((phi - c.lo) / (2 * M_PI));
+  if (d <= c.hi - c.lo) return r;
+  return std::max({0.0, tx * std::cos(c.lo) + ty * std::sin(c.lo),
+                   tx * std::cos(c.hi) + ty * std::sin(c.hi)});
+}
+
+struct PlanarLunes {
+  std::vector<double> angle, weight, lo, hi;
+  MhpInstance instance;  // the same normals and lunes for the solvers
+};
+
+PlanarLunes RandomPlanarLunes(std::mt19937_64& rng, int k) {
+  std::uniform_real_distribution<double> uni(0.0, 2 * M_PI), wd(0.2, 2.0), bd(0.3, 1.3);
+  PlanarLunes p;
+  for (int u = 0; u < k; ++u) {
+    const double a = uni(rng);
+    const double beta = rng() % 2 ? bd(rng) : -bd(rng);
+    p.angle.push_back(a);
+    p.weight.push_back(wd(rng));
+    p.lo.push_back(a - M_PI / 2 + std::max(beta, 0.0));
+    p.hi.push_back(a + M_PI / 2 + std::min(beta, 0.0));
+    const Vec3 n{std::cos(a), std::sin(a), 0.0};
+    p.instance.normals.push_back(n);
+    p.instance.weights.push_back(p.weight.back());
+    p.instance.duals.push_back(SphericalPolygon::FromHalfspaces(
+        {n, Vec3{std::cos(a + beta), std::sin(a + beta), 0.0}}));
+  }
+  return p;
+}
+
+// The optimum of the planar model over all 2^k assignments (the only circle is z = 0): a
+// depth-first search, heaviest unit first, unit 0 fixed on side 1 (E is symmetric in the
+// sides). With `bound`, a branch is cut when h1(t1) + h2(t2) + sum over the unassigned u of
+// max_s h_{arc_s ∩ I_u}(w_u n_u) cannot beat the best (h: ArcSupport); without, all leaves.
+class PlanarReference {
+ public:
+  PlanarReference(const PlanarLunes& p, bool bound) : p_(p), bound_(bound) {
+    for (size_t u = 0; u < p.angle.size(); ++u) order_.push_back(static_cast<int>(u));
+    std::sort(order_.begin(), order_.end(), [&](int x, int y) {
+      return p.weight[x] != p.weight[y] ? p.weight[x] > p.weight[y] : x < y;
+    });
+  }
+  double Solve() {
+    best_ = 0.0;
+    if (order_.empty()) return 0.0;
+    const int u = order_[0];
+    Search(1, IntersectArc({}, p_.lo[u], p_.hi[u]), {}, Wx(u), Wy(u), 0.0, 0.0);
+    return best_;
+  }
+
+ private:
+  double Wx(int u) const { return p_.weight[u] * std::cos(p_.angle[u]); }
+  double Wy(int u) const { return p_.weight[u] * std::sin(p_.angle[u]); }
+  void Search(size_t i, const PlanarArc& c1, const PlanarArc& c2, double x1, double y1, double x2,
+              double y2) {
+    const double value = ArcSupport(c1, x1, y1) + ArcSupport(c2, x2, y2);
+    if (i == order_.size()) {
+      best_ = std::max(best_, value);
+      return;
+    }
+    if (bound_) {
+      double b = value, scale = std::hypot(x1, y1) + std::hypot(x2, y2);
+      for (size_t r = i; r < order_.size(); ++r) {
+        const int u = order_[r];
+        b += std::max(ArcSupport(IntersectArc(c1, p_.lo[u], p_.hi[u]), Wx(u), Wy(u)),
+                      ArcSupport(IntersectArc(c2, p_.lo[u], p_.hi[u]), Wx(u), Wy(u)));
+        scale += p_.weight[u];
+      }
+      if (b + 1e-12 * scale <= best_) return;
+    }
+    const int u = order_[i];
+    Search(i + 1, IntersectArc(c1, p_.lo[u], p_.hi[u]), c2, x1 + Wx(u), y1 + Wy(u), x2, y2);
+    Search(i + 1, c1, IntersectArc(c2, p_.lo[u], p_.hi[u]), x1, y1, x2 + Wx(u), y2 + Wy(u));
+  }
+
+  const PlanarLunes& p_;
+  const bool bound_;
+  std::vector<int> order_;
+  double best_ = 0.0;
+};
+
+TEST(MhpCircle, PlanarLuneReferenceAgreesWithItsExhaustiveFormAndTheBruteForce) {
+  // Validates the reference itself: its bound cuts nothing that matters (2^k leaves without
+  // it) and its planar model is the problem (the brute force on the same instance).
+  std::mt19937_64 rng(1616);
+  for (int trial = 0; trial < 4; ++trial) {
+    const PlanarLunes p = RandomPlanarLunes(rng, 12 + trial);
+    const double with_bound = PlanarReference(p, true).Solve();
+    EXPECT_NEAR(with_bound, PlanarReference(p, false).Solve(), 1e-12 * (1 + with_bound));
+    auto brute = SolveMhpBruteForce(p.instance);
+    ASSERT_TRUE(brute.ok()) << brute.status();
+    ASSERT_TRUE(brute->feasible);
+    EXPECT_NEAR(brute->objective, with_bound, 1e-9 * (1 + with_bound)) << trial;
+  }
+}
+
+TEST(MhpCircle, TwentyFiveToSixtyLuneDualNormalsOnOneCircleMatchThePlanarReference) {
+  std::mt19937_64 rng(2560);
+  for (int k : {25, 25, 40, 40, 60, 60}) {
+    const PlanarLunes p = RandomPlanarLunes(rng, k);
+    const double reference = PlanarReference(p, true).Solve();
+    auto s = SolveMhpSweep(p.instance);
+    ASSERT_TRUE(s.ok()) << s.status();
+    ASSERT_TRUE(s->feasible);
+    EXPECT_TRUE(s->proven_optimal) << "k " << k;
+    EXPECT_EQ(s->stats.truncated_circles, 0);
+    EXPECT_GT(s->stats.branch_nodes, 0);
+    EXPECT_NEAR(s->objective, reference, 1e-9 * (1 + reference)) << "k " << k;
+    EXPECT_NEAR(MhpObjective(p.instance, s->sides), s->objective, 1e-9 * (1 + reference));
+  }
+}
+
+// A square cap of directions around c (half-spaces c - 0.5 u_k): the caps around +z and -z are
+// disjoint, so a side holds normals of one label only.
+SphericalPolygon Cap(const Vec3& c) {
+  std::vector<Vec3> hs;
+  const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
+  for (int k = 0; k < 4; ++k) {
+    const double a = k * M_PI / 2;
+    hs.push_back(c + (u * std::cos(a) + v * std::sin(a)) * -0.5);
+  }
+  return SphericalPolygon::FromHalfspaces(hs);
+}
+
+// k normals on z = 0 with labels up / down (both present) and duals Cap(+-z). The one feasible
+// split (up to swapping sides) puts each label on its own side; its value is
+// h_Cap(+z)(t_up) + h_Cap(-z)(t_down). Interleaved labels make it far from separable.
+struct LabelledCircle {
+  MhpInstance instance;
+  double optimum = 0.0;
+};
+
+LabelledCircle RandomLabelledCircle(std::mt19937_64& rng, int k) {
+  std::uniform_real_distribution<double> uni(0.0, 2 * M_PI), wd(0.2, 2.0);
+  const Vec3 up{0, 0, 1}, down{0, 0, -1};
+  LabelledCircle lc;
+  Vec3 t[2];
+  for (int u = 0; u < k; ++u) {
+    const double a = uni(rng);
+    const int label = u < 2 ? u : static_cast<int>(rng() % 2);
+    const Vec3 n{std::cos(a), std::sin(a), 0.0};
+    lc.instance.normals.push_back(n);
+    lc.instance.weights.push_back(wd(rng));
+    lc.instance.duals.push_back(Cap(label == 0 ? up : down));
+    t[label] += n * lc.instance.weights.back();
+  }
+  for (int s = 0; s < 2; ++s) {
+    const SphericalPolygon cap = Cap(s == 0 ? up : down);
+    lc.optimum += Dot(*cap.ClosestPoint(t[s]), t[s]);
+  }
+  return lc;
+}
+
+TEST(MhpCircle, FortyAndSixtyLabelledCapDualsFindTheOnlyFeasibleSplit) {
+  std::mt19937_64 rng(4060);
+  for (int k : {40, 60}) {
+    const LabelledCircle lc = RandomLabelledCircle(rng, k);
+    auto s = SolveMhpSweep(lc.instance);
+    ASSERT_TRUE(s.ok()) << s.status();
+    ASSERT_TRUE(s->feasible) << "k " << k;
+    EXPECT_TRUE(s->proven_optimal);
+    EXPECT_GT(s->stats.forced, 0);  // propagation, not enumeration, found it
+    EXPECT_NEAR(s->objective, lc.optimum, 1e-9 * (1 + lc.optimum)) << "k " << k;
+  }
+}
+
+// The solution is a partition whose directions lie in their members' duals and reproduce the
+// objective (independently of how it was found).
+void ExpectValidSplit(const MhpInstance& in, const MhpSolution& s) {
+  ASSERT_TRUE(s.feasible);
+  std::vector<int> seen(in.normals.size(), 0);
+  for (const MhpSide& side : s.sides) {
+    for (int i : side.members) {
+      ++seen[i];
+      for (const Vec3& h : in.duals[i].halfspaces()) {
+        EXPECT_GE(Dot(Normalized(h), side.direction), -1e-9) << "member " << i;
+      }
+    }
+  }
+  EXPECT_EQ(seen, std::vector<int>(in.normals.size(), 1));
+  EXPECT_NEAR(MhpObjective(in, s.sides), s.objective, 1e-9 * (1 + std::fabs(s.objective)));
+}
+
+TEST(MhpCircle, TinyNodeBudgetReturnsAValidSplitNotProvenOptimal) {
+  std::mt19937_64 rng(31);
+  const PlanarLunes p = RandomPlanarLunes(rng, 40);
+  auto exact = SolveMhpSweep(p.instance);
+  ASSERT_TRUE(exact.ok());
+  ASSERT_TRUE(exact->proven_optimal);
+  for (int64_t budget : {0, 1, 5}) {
+    MhpOptions options;
+    options.max_branch_nodes = budget;
+    auto s = SolveMhpSweep(p.instance, {}, options);
+    ASSERT_TRUE(s.ok()) << s.status();
+    EXPECT_FALSE(s->proven_optimal) << budget;
+    EXPECT_EQ(s->stats.truncated_circles, 1);  // the one circle
+    EXPECT_LE(s->stats.branch_nodes, budget);
+    ExpectValidSplit(p.instance, *s);
+    EXPECT_LE(s->objective, exact->objective + 1e-9 * (1 + exact->objective));
+  }
+  // Interleaved labels: no separable assignment is feasible, so without the search no split is
+  // found, and that is not reported as proven infeasibility.
+  const LabelledCircle lc = RandomLabelledCircle(rng, 30);
+  MhpOptions none;
+  none.max_branch_nodes = 0;
+  auto s = SolveMhpSweep(lc.instance, {}, none);
+  ASSERT_TRUE(s.ok());
+  EXPECT_FALSE(s->feasible);
+  EXPECT_FALSE(s->proven_optimal);
+  EXPECT_NE(s->reason.find("not proven"), std::string::npos) << s->reason;
+  none.max_branch_nodes = -1;
+  EXPECT_EQ(SolveMhpSweep(lc.instance, {}, none).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace
