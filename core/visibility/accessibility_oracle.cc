@@ -155,6 +155,12 @@ const AccessSceneStats& AccessibilityOracle::stats() const { return impl_->stats
 absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
     const StopToken& stop) {
+  return Build(mesh, tool, tolerance, AccessSceneOptions{}, stop);
+}
+
+absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
+    const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
+    const AccessSceneOptions& scene, const StopToken& stop) {
   auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!finite_nonneg(tool.radius)) {
     return absl::InvalidArgumentError(
@@ -222,8 +228,9 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     auto inflated = [&](double radius, std::unique_ptr<EmbreeScene>* out,
                         visibility_internal::InflatedCounts* counts) -> absl::Status {
       *out = std::make_unique<EmbreeScene>(device);
-      if (!visibility_internal::AttachInflated(device, (*out)->get(), mesh, radius,
-                                               impl->stats.two_sided, counts)) {
+      if (!visibility_internal::AttachInflated(device, out->get(), mesh, radius, extent,
+                                               impl->stats.two_sided, scene.full_capsules,
+                                               counts)) {
         SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: inflated scene"));
         return absl::ResourceExhaustedError(
             "AccessibilityOracle: could not allocate the inflated scene");
@@ -237,6 +244,10 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
       impl->stats.triangles = counts.triangles;
       impl->stats.capsules = counts.capsules;
       impl->stats.spheres = counts.spheres;
+      impl->stats.strips = counts.strips;
+      impl->stats.patches = counts.patches;
+      impl->stats.culled_edges = counts.culled_edges;
+      impl->stats.culled_vertices = counts.culled_vertices;
     } else {
       impl->stats.triangles = static_cast<int64_t>(mesh.faces.size());
     }

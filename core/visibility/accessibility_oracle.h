@@ -18,9 +18,11 @@
 // admit are not rejected for being a hair too tight. For r = 0 this is a ray from p + delta n
 // that must not cross any triangle.
 //
-// Construction: a ray from c along d is cast against the part inflated by r_s (offset faces and
-// capsules on the edges, whose spherical ends are the vertex balls — the boundary pieces of the
-// Minkowski sum of the surface with a ball); a ray that starts outside the inflated part misses it iff the swept
+// Construction: a ray from c along d is cast against the part inflated by r_s: offset faces, and
+// on edges and vertices only the pieces of cylinders and spheres that can be the first boundary
+// point a ray from outside meets (strips over the edges' normal wedges, patches over the
+// vertices' normal cones, native capsules for sharp, boundary and non-manifold edges; see
+// docs/ACCESSIBILITY.md). A ray that starts outside the inflated part misses them iff the swept
 // ball keeps clearance r_s. The start is checked explicitly: the distance from c to the mesh is
 // computed with an Embree point query on the plain triangles (exact double-precision
 // point-triangle distances), so starts inside the inflated part are never traced.
@@ -51,10 +53,22 @@ struct AccessQuery {
   Vec3 direction;  // unit tool direction d (normalised again internally)
 };
 
+// How the inflated scene is built; the default is the culled construction.
+struct AccessSceneOptions {
+  // One native capsule per unique edge and nothing else (the earlier construction, whose cost per
+  // ray grows with (r / edge length)^2): kept so tests and benchmarks can compare the two.
+  bool full_capsules = false;
+};
+
+// Counts of the tool scene's pieces (the scene inflated by r_s).
 struct AccessSceneStats {
   int64_t triangles = 0;  // offset triangles (plain triangles when r = 0)
-  int64_t capsules = 0;  // one per unique edge; their spherical ends are the vertex balls
-  int64_t spheres = 0;   // only for vertices of point-like faces (all three indices equal)
+  int64_t capsules = 0;   // native capsules: sharp, boundary and non-manifold edges
+  int64_t spheres = 0;    // native spheres: point-like faces, vertices whose cone is not a cap
+  int64_t strips = 0;     // cylinder strips over the normal wedges of smooth manifold edges
+  int64_t patches = 0;    // sphere caps over the normal cones of vertices without capsules
+  int64_t culled_edges = 0;     // concave edges of closed parts: no piece needed
+  int64_t culled_vertices = 0;  // vertices with an empty normal cone: no piece needed
   bool two_sided = false;  // offsets on both sides (the mesh is not closed and consistent)
 };
 
@@ -62,13 +76,18 @@ class AccessibilityOracle {
  public:
   // Builds the scenes for `mesh` (#V vertices, #F faces) and `tool`. The oracle keeps no
   // reference to `mesh`. Cost: O(#F log #F) time; memory linear in #F (a double copy of the
-  // mesh, the plain triangles, 1 or 2 offset triangles per face and a capsule per edge).
+  // mesh, the plain triangles, 1 or 2 offset triangles per face, a strip or capsule per edge
+  // and a patch per smooth vertex).
   // Errors: InvalidArgument for an empty mesh, bad indices or coordinates (naming the face or
   // vertex), or a bad tool (negative / non-finite radius or length, a holder without a length);
   // Internal if Embree fails; Cancelled/DeadlineExceeded from `stop`.
   static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(
       const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance = {},
       const StopToken& stop = {});
+  // The same with a choice of scene construction (the answers agree; only the cost differs).
+  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(
+      const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
+      const AccessSceneOptions& scene, const StopToken& stop = {});
   ~AccessibilityOracle();
   AccessibilityOracle(const AccessibilityOracle&) = delete;
   AccessibilityOracle& operator=(const AccessibilityOracle&) = delete;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -86,25 +87,127 @@ bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& 
 
 namespace {
 
-std::vector<std::pair<int32_t, int32_t>> UniqueEdges(const TriangleMesh& mesh) {
-  std::vector<std::pair<int32_t, int32_t>> edges;
-  edges.reserve(mesh.faces.size() * 3);
-  for (const Face& t : mesh.faces) {
-    for (int k = 0; k < 3; ++k) {
-      const int32_t a = t[k], b = t[(k + 1) % 3];
-      if (a != b) edges.push_back(std::minmax(a, b));
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  return edges;
-}
-
 void PutFloat4(float* out, const Vec3& p, double radius) {
   out[0] = static_cast<float>(p.x);
   out[1] = static_cast<float>(p.y);
   out[2] = static_cast<float>(p.z);
   out[3] = static_cast<float>(radius);
+}
+
+// User-geometry callbacks (rtcore_geometry.h: RTCBoundsFunction, RTCIntersectFunctionN,
+// RTCOccludedFunctionN) for strips and patches; `Kind` selects the piece type.
+struct StripKind {
+  static const std::vector<Strip>& Items(const InflatedPieces& p) { return p.strips; }
+  static bool Hit(const InflatedPieces& p, const Strip& s, const Vec3& o, const Vec3& d,
+                  double t0, double t1, double* t, Vec3* n) {
+    return IntersectStrip(p, s, o, d, t0, t1, t, n);
+  }
+  static void Bounds(const InflatedPieces& p, const Strip& s, Vec3* lo, Vec3* hi) {
+    StripBounds(p, s, lo, hi);
+  }
+};
+struct PatchKind {
+  static const std::vector<Patch>& Items(const InflatedPieces& p) { return p.patches; }
+  static bool Hit(const InflatedPieces& p, const Patch& s, const Vec3& o, const Vec3& d,
+                  double t0, double t1, double* t, Vec3* n) {
+    return IntersectPatch(p, s, o, d, t0, t1, t, n);
+  }
+  static void Bounds(const InflatedPieces& p, const Patch& s, Vec3* lo, Vec3* hi) {
+    PatchBounds(p, s, lo, hi);
+  }
+};
+
+template <typename Kind>
+void BoundsCallback(const RTCBoundsFunctionArguments* args) {
+  const auto* pieces = static_cast<const InflatedPieces*>(args->geometryUserPtr);
+  Vec3 lo, hi;
+  Kind::Bounds(*pieces, Kind::Items(*pieces)[args->primID], &lo, &hi);
+  // Outward rounding to float plus a relative pad: Embree must never cull a primitive whose
+  // double-precision test would hit.
+  auto down = [&](double x) {
+    const double pad = 1e-7 * (std::fabs(x) + pieces->radius);
+    return std::nextafter(static_cast<float>(x - pad), -std::numeric_limits<float>::infinity());
+  };
+  auto up = [&](double x) {
+    const double pad = 1e-7 * (std::fabs(x) + pieces->radius);
+    return std::nextafter(static_cast<float>(x + pad), std::numeric_limits<float>::infinity());
+  };
+  RTCBounds* b = args->bounds_o;
+  b->lower_x = down(lo.x);
+  b->lower_y = down(lo.y);
+  b->lower_z = down(lo.z);
+  b->upper_x = up(hi.x);
+  b->upper_y = up(hi.y);
+  b->upper_z = up(hi.z);
+}
+
+// The float ray as Embree holds it, widened to double: the roots are computed in double.
+inline void ReadRay(RTCRayN* ray, unsigned int n, unsigned int i, Vec3* o, Vec3* d) {
+  *o = {RTCRayN_org_x(ray, n, i), RTCRayN_org_y(ray, n, i), RTCRayN_org_z(ray, n, i)};
+  *d = {RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)};
+}
+
+template <typename Kind>
+void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
+  const auto* pieces = static_cast<const InflatedPieces*>(args->geometryUserPtr);
+  const auto& piece = Kind::Items(*pieces)[args->primID];
+  const unsigned int n = args->N;
+  RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
+  RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
+  for (unsigned int i = 0; i < n; ++i) {
+    if (args->valid[i] != -1) continue;
+    Vec3 o, d, normal;
+    ReadRay(ray, n, i, &o, &d);
+    double t = 0.0;
+    if (!Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), &t,
+                   &normal)) {
+      continue;
+    }
+    RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
+    RTCHitN_Ng_x(hit, n, i) = static_cast<float>(normal.x);
+    RTCHitN_Ng_y(hit, n, i) = static_cast<float>(normal.y);
+    RTCHitN_Ng_z(hit, n, i) = static_cast<float>(normal.z);
+    RTCHitN_u(hit, n, i) = 0.0f;
+    RTCHitN_v(hit, n, i) = 0.0f;
+    RTCHitN_primID(hit, n, i) = args->primID;
+    RTCHitN_geomID(hit, n, i) = args->geomID;
+    RTCHitN_instID(hit, n, i, 0) = args->context->instID[0];
+  }
+}
+
+template <typename Kind>
+void OccludedCallback(const RTCOccludedFunctionNArguments* args) {
+  const auto* pieces = static_cast<const InflatedPieces*>(args->geometryUserPtr);
+  const auto& piece = Kind::Items(*pieces)[args->primID];
+  const unsigned int n = args->N;
+  for (unsigned int i = 0; i < n; ++i) {
+    if (args->valid[i] != -1) continue;
+    Vec3 o, d;
+    ReadRay(args->ray, n, i, &o, &d);
+    double t = 0.0;
+    if (Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(args->ray, n, i),
+                  RTCRayN_tfar(args->ray, n, i), &t, nullptr)) {
+      RTCRayN_tfar(args->ray, n, i) = -std::numeric_limits<float>::infinity();
+    }
+  }
+}
+
+template <typename Kind>
+bool AttachUser(RTCDevice device, RTCScene scene, const InflatedPieces* pieces) {
+  const size_t count = Kind::Items(*pieces).size();
+  if (count == 0) return true;
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  if (geom == nullptr) return false;
+  void* data = const_cast<InflatedPieces*>(pieces);  // Embree's API takes void*; read only
+  rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned int>(count));
+  rtcSetGeometryUserData(geom, data);
+  rtcSetGeometryBoundsFunction(geom, &BoundsCallback<Kind>, data);
+  rtcSetGeometryIntersectFunction(geom, &IntersectCallback<Kind>);
+  rtcSetGeometryOccludedFunction(geom, &OccludedCallback<Kind>);
+  rtcCommitGeometry(geom);
+  rtcAttachGeometry(scene, geom);
+  rtcReleaseGeometry(geom);
+  return true;
 }
 
 }  // namespace
@@ -126,9 +229,11 @@ bool IsClosedConsistent(const TriangleMesh& mesh) {
   return !directed.empty();
 }
 
-bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, double radius,
-                    bool two_sided, InflatedCounts* counts) {
+bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMesh& mesh,
+                    double radius, double extent, bool two_sided, bool full_capsules,
+                    InflatedCounts* counts) {
   *counts = {};
+  RTCScene scene = scene_owner->get();
   // Offset faces: unshared vertices, 3 per triangle.
   std::vector<int32_t> live;
   std::vector<Vec3> normals;
@@ -171,7 +276,9 @@ bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, 
     counts->triangles = static_cast<int64_t>(tri_count);
   }
 
-  const auto edges = UniqueEdges(mesh);
+  const InflatedPieces* pieces = scene_owner->Keep(
+      BuildInflatedPieces(mesh, radius, extent, two_sided, full_capsules));
+  const auto& edges = pieces->capsules;
   if (!edges.empty()) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
     if (geom == nullptr) return false;
@@ -181,9 +288,9 @@ bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, 
         geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(uint32_t), edges.size()));
     // Without flags, consecutive segments are treated as one curve and clipped against each
     // other; zero flags make every segment an independent capsule with spherical ends
-    // (NOTES-deps.md). Those ends are the vertex balls of the Minkowski sum (a vertex without
-    // an edge gets a sphere below), so no sphere geometry is needed: a ball at a vertex lies inside
-    // the capsule of any incident edge (tested by PassingAConvexCornerIsDecidedByTheVertexAlone).
+    // (NOTES-deps.md). Those ends are the vertex balls of the Minkowski sum, so a vertex with a
+    // capsule edge needs no sphere or patch (tested by
+    // PassingAConvexCornerIsDecidedByTheVertexAlone).
     auto* flags = static_cast<uint8_t*>(rtcSetNewGeometryBuffer(
         geom, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, sizeof(uint8_t), edges.size()));
     if (vertices == nullptr || indices == nullptr || flags == nullptr) {
@@ -202,33 +309,30 @@ bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, 
     counts->capsules = static_cast<int64_t>(edges.size());
   }
 
-  // A face whose three indices coincide is a point with no edge: its ball needs a sphere.
-  std::vector<char> in_edge(mesh.vertices.size(), 0);
-  for (const auto& [a, b] : edges) in_edge[a] = in_edge[b] = 1;
-  std::vector<int32_t> isolated;
-  for (const Face& t : mesh.faces) {
-    if (!in_edge[t[0]]) {
-      isolated.push_back(t[0]);
-      in_edge[t[0]] = 1;
-    }
-  }
-  if (!isolated.empty()) {
+  const auto& spheres = pieces->spheres;
+  if (!spheres.empty()) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     if (geom == nullptr) return false;
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), isolated.size()));
+        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), spheres.size()));
     if (vertices == nullptr) {
       rtcReleaseGeometry(geom);
       return false;
     }
-    for (size_t i = 0; i < isolated.size(); ++i) {
-      PutFloat4(vertices + 4 * i, mesh.vertices[isolated[i]], radius);
+    for (size_t i = 0; i < spheres.size(); ++i) {
+      PutFloat4(vertices + 4 * i, mesh.vertices[spheres[i]], radius);
     }
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene, geom);
     rtcReleaseGeometry(geom);
-    counts->spheres = static_cast<int64_t>(isolated.size());
+    counts->spheres = static_cast<int64_t>(spheres.size());
   }
+  if (!AttachUser<StripKind>(device, scene, pieces)) return false;
+  if (!AttachUser<PatchKind>(device, scene, pieces)) return false;
+  counts->strips = static_cast<int64_t>(pieces->strips.size());
+  counts->patches = static_cast<int64_t>(pieces->patches.size());
+  counts->culled_edges = pieces->culled_edges;
+  counts->culled_vertices = pieces->culled_vertices;
   return true;
 }
 

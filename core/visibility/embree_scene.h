@@ -8,12 +8,14 @@
 
 #include <embree3/rtcore.h>
 
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "core/mesh/triangle_mesh.h"
+#include "core/visibility/inflated_pieces.h"
 
 namespace sp::visibility_internal {
 
@@ -36,7 +38,8 @@ class EmbreeDevice {
   std::string first_error_;
 };
 
-// RAII for a committed scene.
+// RAII for a committed scene, and the owner of the data its user geometries point to (released
+// after the scene: members are destroyed after the destructor's body).
 class EmbreeScene {
  public:
   explicit EmbreeScene(RTCDevice device) : scene_(rtcNewScene(device)) {}
@@ -47,8 +50,15 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
   RTCScene get() const { return scene_; }
 
+  // Keeps `pieces` alive as long as the scene; returns a stable pointer to it.
+  const InflatedPieces* Keep(InflatedPieces pieces) {
+    pieces_ = std::make_unique<InflatedPieces>(std::move(pieces));
+    return pieces_.get();
+  }
+
  private:
   RTCScene scene_;
+  std::unique_ptr<InflatedPieces> pieces_;
 };
 
 // Checks indices and coordinates: InvalidArgument naming the face or vertex.
@@ -61,16 +71,23 @@ bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& 
 struct InflatedCounts {
   int64_t triangles = 0;
   int64_t capsules = 0;
-  int64_t spheres = 0;  // only for vertices of point-like faces (all three indices equal)
+  int64_t spheres = 0;  // vertices of point-like faces and vertices whose cone is not a cap
+  int64_t strips = 0;
+  int64_t patches = 0;
+  int64_t culled_edges = 0;
+  int64_t culled_vertices = 0;
 };
 
-// Attaches the boundary pieces of the Minkowski sum of the surface with a ball of `radius` > 0:
-// the faces offset by +radius * n (and by -radius * n when `two_sided`) and one capsule per
-// unique edge (round linear curve segment, flags 0 so each is an independent capsule whose
-// spherical ends are the vertex balls), and a sphere for each vertex that has no edge (faces whose
-// three indices coincide). Returns false on allocation failure.
-bool AttachInflated(RTCDevice device, RTCScene scene, const TriangleMesh& mesh, double radius,
-                    bool two_sided, InflatedCounts* counts);
+// Attaches the boundary pieces of the Minkowski sum of the surface with a ball of `radius` > 0
+// (inflated_pieces.h): the faces offset by +radius * n (and by -radius * n when `two_sided`),
+// native capsules (round linear curve segments, flags 0 so each is an independent capsule whose
+// spherical ends are the vertex balls), native sphere points, and the strips and patches as user
+// geometries whose data `scene` keeps. With `full_capsules`, one capsule per unique edge instead
+// of strips and patches (the earlier construction). `extent` is the oracle's E. Returns false on
+// allocation failure.
+bool AttachInflated(RTCDevice device, EmbreeScene* scene, const TriangleMesh& mesh,
+                    double radius, double extent, bool two_sided, bool full_capsules,
+                    InflatedCounts* counts);
 
 // True if every undirected edge has exactly two faces that traverse it in opposite directions.
 bool IsClosedConsistent(const TriangleMesh& mesh);

@@ -1,0 +1,352 @@
+#include "core/visibility/inflated_pieces.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <tuple>
+
+#include "core/common/status_macros.h"
+
+namespace sp::visibility_internal {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// One face's use of an undirected edge (lo < hi).
+struct EdgeUse {
+  int32_t lo, hi;
+  int32_t face;
+  bool forward;  // the face traverses lo -> hi
+};
+
+// Unit vector in the plane of a face, perpendicular to the edge direction k (unit), pointing
+// from the edge into the face (towards its third vertex c). Zero if the face is degenerate.
+Vec3 InFaceDirection(const Vec3& a, const Vec3& k, const Vec3& c) {
+  const Vec3 ac = c - a;
+  return Normalized(ac - k * Dot(ac, k));
+}
+
+Vec3 PerpendicularPart(const Vec3& v, const Vec3& k) { return Normalized(v - k * Dot(v, k)); }
+
+// Roots of A t^2 + 2 B t + C = 0 in increasing order; false if none (or A == 0). The stable
+// form avoids cancellation when one root is near zero (rays start next to the surface).
+bool Roots(double A, double B, double C, double* t0, double* t1) {
+  if (!(A > 0.0)) return false;
+  const double disc = B * B - A * C;
+  if (!(disc >= 0.0)) return false;
+  const double q = -(B + std::copysign(std::sqrt(disc), B));
+  if (q == 0.0) {
+    *t0 = *t1 = 0.0;  // B = 0 and disc = 0: tangent at t = 0
+    return true;
+  }
+  *t0 = q / A;
+  *t1 = C / q;
+  if (*t0 > *t1) std::swap(*t0, *t1);
+  return true;
+}
+
+// Per-axis range of the arc u(phi) = cos(phi) m + sin(phi) w, |phi| <= alpha (m, w orthonormal).
+void ArcRange(const Vec3& m, const Vec3& w, double alpha, Vec3* lo, Vec3* hi) {
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
+  for (int i = 0; i < 3; ++i) {
+    const double e0 = m[i] * ca - w[i] * sa, e1 = m[i] * ca + w[i] * sa;
+    const double radius = std::hypot(m[i], w[i]);
+    // The maximum of m_i cos(phi) + w_i sin(phi) is at phi = atan2(w_i, m_i), the minimum
+    // half a turn away; inside the arc they are the extremes, else the arc's ends are.
+    const double at_max = std::atan2(w[i], m[i]);
+    const double at_min = std::atan2(-w[i], -m[i]);
+    (*hi)[i] = std::fabs(at_max) <= alpha ? radius : std::max(e0, e1);
+    (*lo)[i] = std::fabs(at_min) <= alpha ? -radius : std::min(e0, e1);
+  }
+}
+
+// Cone of a vertex: the unit vectors u with u . e_j <= 0 for every incident edge direction e_j
+// (the directions from v in which v is the closest point of the surface). Adds the pieces that
+// cover it to `out`.
+void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face_normal_sum,
+                     bool two_sided, InflatedPieces* out) {
+  const double margin = out->margin_rad;
+  if (static_cast<int>(edges.size()) > kMaxPatchValence) {
+    out->spheres.push_back(v);
+    return;
+  }
+  // Extreme rays of a pointed polyhedral cone lie on two of its facet planes u . e_i = 0,
+  // u . e_j = 0: the cross products of pairs of edges that satisfy every constraint. 1e-9 only
+  // absorbs round-off (true extreme rays satisfy the constraints exactly).
+  constexpr double kConstraintSlack = 1e-9;
+  std::vector<Vec3> rays;
+  for (size_t i = 0; i < edges.size(); ++i) {
+    for (size_t j = i + 1; j < edges.size(); ++j) {
+      const Vec3 w = Cross(edges[i], edges[j]);
+      const double len = Norm(w);
+      if (!(len > 1e-12)) continue;
+      for (const Vec3& s : {w / len, -(w / len)}) {
+        bool inside = true;
+        for (const Vec3& e : edges) {
+          if (Dot(s, e) > kConstraintSlack) {
+            inside = false;
+            break;
+          }
+        }
+        if (inside) rays.push_back(s);
+      }
+    }
+  }
+  const Vec3 n = Normalized(face_normal_sum);
+  auto add_patch = [&](const Vec3& axis, double half_angle) {
+    out->patches.push_back({v, axis, std::cos(half_angle)});
+  };
+  if (rays.empty()) {
+    // Empty cone (a saddle or a concave corner): no point of the boundary has v as its closest
+    // point, so no piece is needed. Nearly flat vertices still get a cap of the margin's size
+    // around the normal: the offset faces around them meet at float precision.
+    double tilt = 0.0;
+    for (const Vec3& e : edges) tilt = std::max(tilt, std::fabs(Dot(e, n)));
+    if (SquaredNorm(n) > 0.0 && tilt <= std::sin(margin)) {
+      add_patch(n, margin);
+      if (two_sided) add_patch(-n, margin);
+    } else {
+      ++out->culled_vertices;
+    }
+    return;
+  }
+  Vec3 sum;
+  for (const Vec3& s : rays) sum += s;
+  if (Norm(sum) > 1e-3 * static_cast<double>(rays.size())) {
+    const Vec3 axis = Normalized(sum);
+    double spread = 0.0;
+    for (const Vec3& s : rays) spread = std::max(spread, AngleBetween(axis, s));
+    // A spherical cap narrower than a hemisphere is convex, so holding the extreme rays it holds
+    // the whole cone.
+    if (spread + margin <= kMaxPatchCapRad) {
+      add_patch(axis, spread + margin);
+      return;
+    }
+  }
+  // Both s and -s in the cone: every edge is perpendicular to s (a flat vertex) and the cone is
+  // the line through s. One-sided, only the outward side is outside the part.
+  const Vec3 s0 = rays[0];
+  bool line = true;
+  for (const Vec3& s : rays) line = line && std::fabs(Dot(s, s0)) >= 1.0 - 1e-9;
+  if (line) {
+    if (two_sided) {
+      add_patch(s0, margin);
+      add_patch(-s0, margin);
+      return;
+    }
+    const double side = Dot(s0, n);
+    if (std::fabs(side) >= 0.5) {
+      add_patch(side > 0 ? s0 : -s0, margin);
+      return;
+    }
+  }
+  out->spheres.push_back(v);
+}
+
+}  // namespace
+
+InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent,
+                                   bool two_sided, bool full_capsules) {
+  SP_CHECK(radius > 0.0);
+  InflatedPieces out;
+  out.radius = radius;
+  out.vertices = mesh.vertices;
+  // Float round-off of the offset faces' vertices is about FLT_EPSILON * E; the margin makes
+  // neighbouring pieces overlap by radius * margin, 100 times that (and at least 1e-3 rad).
+  out.margin_rad = std::clamp(100.0 * FLT_EPSILON * extent / radius, 1e-3, 0.25);
+  const double margin = out.margin_rad;
+
+  std::vector<EdgeUse> uses;
+  uses.reserve(mesh.faces.size() * 3);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Face& t = mesh.faces[f];
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = t[k], b = t[(k + 1) % 3];
+      if (a == b) continue;
+      uses.push_back({std::min(a, b), std::max(a, b), static_cast<int32_t>(f), a < b});
+    }
+  }
+  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
+    return std::tie(x.lo, x.hi, x.face) < std::tie(y.lo, y.hi, y.face);
+  });
+
+  const size_t vertex_count = mesh.vertices.size();
+  std::vector<char> has_capsule(vertex_count, 0), has_edge(vertex_count, 0);
+  std::vector<std::pair<int32_t, int32_t>> edges;  // unique, for the vertex cones
+  for (size_t i = 0; i < uses.size();) {
+    size_t j = i;
+    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+    const int32_t lo = uses[i].lo, hi = uses[i].hi;
+    edges.emplace_back(lo, hi);
+    has_edge[lo] = has_edge[hi] = 1;
+    auto capsule = [&] {
+      out.capsules.emplace_back(lo, hi);
+      has_capsule[lo] = has_capsule[hi] = 1;
+    };
+    const Vec3 &a = mesh.vertices[lo], &b = mesh.vertices[hi];
+    const Vec3 k = Normalized(b - a);
+    bool done = full_capsules || j - i != 2 || SquaredNorm(k) == 0.0;
+    if (done) {
+      capsule();
+    } else {
+      const int32_t f1 = uses[i].face, f2 = uses[i + 1].face;
+      Vec3 n1 = FaceNormal(mesh, f1), n2 = FaceNormal(mesh, f2);
+      auto third = [&](int32_t f) {
+        const Face& t = mesh.faces[f];
+        for (int c = 0; c < 3; ++c) {
+          if (t[c] != lo && t[c] != hi) return mesh.vertices[t[c]];
+        }
+        return a;  // repeated index: the face is degenerate and rejected below
+      };
+      const Vec3 t1 = InFaceDirection(a, k, third(f1)), t2 = InFaceDirection(a, k, third(f2));
+      // Faces traversing the edge the same way (possible only in two-sided scenes) describe the
+      // same two half-planes; flip one normal so n1 + n2 bisects a side.
+      if (uses[i].forward == uses[i + 1].forward) n2 = -n2;
+      const Vec3 bisector = PerpendicularPart(n1 + n2, k);
+      if (SquaredNorm(n1) == 0.0 || SquaredNorm(n2) == 0.0 || SquaredNorm(t1) == 0.0 ||
+          SquaredNorm(t2) == 0.0 || SquaredNorm(n1 + n2) < 1e-12 || SquaredNorm(bisector) == 0.0) {
+        capsule();
+      } else {
+        // The normal wedge {u perpendicular to k : u . t1 <= 0, u . t2 <= 0} spans n1 .. n2 on
+        // the side -(t1 + t2) points to; theta is its angle.
+        const double theta = AngleBetween(n1, n2);
+        const bool convex = Dot(-(t1 + t2), n1 + n2) > 0.0;
+        const double half = 0.5 * theta + margin;
+        if (2.0 * half > kMaxStripWedgeRad) {
+          capsule();
+        } else {
+          const Vec3 wedge_side = convex ? bisector : -bisector;
+          bool any = false;
+          // One-sided, the side -(n1 + n2) is inside the part: its points are never the first
+          // boundary point of a ray from outside.
+          if (two_sided || convex) {
+            out.strips.push_back({lo, hi, wedge_side, std::cos(half)});
+            any = true;
+          }
+          // The other side has no normal wedge; its offset faces cross each other, overlapping
+          // by about radius * theta / 2. When that is not well above float round-off a thin
+          // strip covers the crossing.
+          if ((two_sided || !convex) && theta <= 4.0 * margin) {
+            out.strips.push_back({lo, hi, -wedge_side, std::cos(half)});
+            any = true;
+          }
+          if (!any) ++out.culled_edges;
+        }
+      }
+    }
+    i = j;
+  }
+
+  // Vertices: a native capsule's spherical end already is the whole ball.
+  std::vector<int32_t> offsets(vertex_count + 1, 0);
+  for (const auto& [lo, hi] : edges) {
+    ++offsets[lo + 1];
+    ++offsets[hi + 1];
+  }
+  for (size_t v = 0; v < vertex_count; ++v) offsets[v + 1] += offsets[v];
+  std::vector<int32_t> neighbours(offsets.back());
+  {
+    std::vector<int32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (const auto& [lo, hi] : edges) {
+      neighbours[fill[lo]++] = hi;
+      neighbours[fill[hi]++] = lo;
+    }
+  }
+  std::vector<Vec3> normal_sum(vertex_count);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Vec3 scaled = FaceNormalScaled(mesh, static_cast<int32_t>(f));
+    for (int k = 0; k < 3; ++k) normal_sum[mesh.faces[f][k]] += scaled;
+  }
+  std::vector<char> referenced(vertex_count, 0);
+  for (const Face& t : mesh.faces) referenced[t[0]] = referenced[t[1]] = referenced[t[2]] = 1;
+  std::vector<Vec3> directions;
+  for (size_t v = 0; v < vertex_count; ++v) {
+    if (!referenced[v] || has_capsule[v]) continue;
+    if (!has_edge[v]) {  // a point-like face (all three indices equal)
+      out.spheres.push_back(static_cast<int32_t>(v));
+      continue;
+    }
+    directions.clear();
+    for (int32_t k = offsets[v]; k < offsets[v + 1]; ++k) {
+      directions.push_back(Normalized(mesh.vertices[neighbours[k]] - mesh.vertices[v]));
+    }
+    AddVertexPieces(static_cast<int32_t>(v), directions, normal_sum[v], two_sided, &out);
+  }
+  return out;
+}
+
+bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3& o,
+                    const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal) {
+  const Vec3& a = pieces.vertices[strip.a];
+  const Vec3 k = pieces.vertices[strip.b] - a;
+  const double len2 = SquaredNorm(k);
+  const Vec3 p = o - a;
+  const double pk = Dot(p, k) / len2, dk = Dot(d, k) / len2;
+  const Vec3 p_perp = p - k * pk, d_perp = d - k * dk;
+  const double rho = pieces.radius;
+  double roots[2];
+  if (!Roots(SquaredNorm(d_perp), Dot(p_perp, d_perp), SquaredNorm(p_perp) - rho * rho, &roots[0],
+             &roots[1])) {
+    return false;
+  }
+  for (double t : roots) {
+    if (!(t >= t_near && t <= t_far)) continue;
+    const double s = pk + t * dk;
+    if (!(s >= 0.0 && s <= 1.0)) continue;
+    const Vec3 radial = p_perp + d_perp * t;
+    if (Dot(radial, strip.axis) < strip.cos_limit * Norm(radial)) continue;
+    *t_hit = t;
+    if (normal != nullptr) *normal = radial;
+    return true;
+  }
+  return false;
+}
+
+bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3& o,
+                    const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal) {
+  const Vec3 p = o - pieces.vertices[patch.v];
+  const double rho = pieces.radius;
+  double roots[2];
+  if (!Roots(SquaredNorm(d), Dot(p, d), SquaredNorm(p) - rho * rho, &roots[0], &roots[1])) {
+    return false;
+  }
+  for (double t : roots) {
+    if (!(t >= t_near && t <= t_far)) continue;
+    const Vec3 radial = p + d * t;
+    if (Dot(radial, patch.axis) < patch.cos_limit * Norm(radial)) continue;
+    *t_hit = t;
+    if (normal != nullptr) *normal = radial;
+    return true;
+  }
+  return false;
+}
+
+void StripBounds(const InflatedPieces& pieces, const Strip& strip, Vec3* lo, Vec3* hi) {
+  const Vec3 &a = pieces.vertices[strip.a], &b = pieces.vertices[strip.b];
+  const Vec3 k = Normalized(b - a);
+  const Vec3 w = Cross(k, strip.axis);
+  const double alpha = std::acos(std::clamp(strip.cos_limit, -1.0, 1.0));
+  Vec3 arc_lo, arc_hi;
+  ArcRange(strip.axis, w, alpha, &arc_lo, &arc_hi);
+  for (int i = 0; i < 3; ++i) {
+    (*lo)[i] = std::min(a[i], b[i]) + pieces.radius * arc_lo[i];
+    (*hi)[i] = std::max(a[i], b[i]) + pieces.radius * arc_hi[i];
+  }
+}
+
+void PatchBounds(const InflatedPieces& pieces, const Patch& patch, Vec3* lo, Vec3* hi) {
+  const Vec3& v = pieces.vertices[patch.v];
+  const double beta = std::acos(std::clamp(patch.cos_limit, -1.0, 1.0));
+  for (int i = 0; i < 3; ++i) {
+    // Angle between the axis and +e_i (resp. -e_i): within beta the cap reaches +-1 on axis i,
+    // else its nearest point is beta closer.
+    const double to_plus = std::acos(std::clamp(patch.axis[i], -1.0, 1.0));
+    const double to_minus = kPi - to_plus;
+    const double up = to_plus <= beta ? 1.0 : std::cos(to_plus - beta);
+    const double down = to_minus <= beta ? -1.0 : -std::cos(to_minus - beta);
+    (*lo)[i] = v[i] + pieces.radius * down;
+    (*hi)[i] = v[i] + pieces.radius * up;
+  }
+}
+
+}  // namespace sp::visibility_internal
