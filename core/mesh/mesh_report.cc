@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <unordered_map>
+#include <utility>
 
 namespace sp {
 namespace {
@@ -15,24 +15,56 @@ uint64_t EdgeKey(int32_t a, int32_t b) {
 }
 
 struct EdgeUse {
+  uint64_t key;
   int32_t face;
   bool forward;  // traversed lo -> hi
+  bool operator<(const EdgeUse& o) const { return key != o.key ? key < o.key : face < o.face; }
 };
 
-// Undirected edge -> the valid faces that use it, in face order.
-std::unordered_map<uint64_t, std::vector<EdgeUse>> BuildEdgeMap(const TriangleMesh& mesh,
-                                                                const std::vector<bool>& valid) {
-  std::unordered_map<uint64_t, std::vector<EdgeUse>> edges;
-  edges.reserve(mesh.faces.size() * 2);
+// Undirected edges of the valid faces as one sorted array (a hash map of vectors cost seconds at
+// a million faces): the uses of an edge are contiguous and in face order, and
+// group_of[3 f + k] is the first use of the k-th edge face f had when the table was built (-1
+// for invalid faces).
+struct EdgeTable {
+  std::vector<EdgeUse> uses;
+  std::vector<int64_t> group_begin;  // per use: the first use of its edge
+  std::vector<int64_t> group_end;    // per use: one past the last use of its edge
+  std::vector<int64_t> group_of;     // 3 #F
+};
+
+EdgeTable BuildEdgeTable(const TriangleMesh& mesh, const std::vector<bool>& valid) {
+  EdgeTable table;
+  table.uses.reserve(mesh.faces.size() * 3);
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     if (!valid[f]) continue;
     const Face& t = mesh.faces[f];
     for (int k = 0; k < 3; ++k) {
       const int32_t a = t[k], b = t[(k + 1) % 3];
-      edges[EdgeKey(a, b)].push_back({static_cast<int32_t>(f), a < b});
+      table.uses.push_back({EdgeKey(a, b), static_cast<int32_t>(f), a < b});
     }
   }
-  return edges;
+  std::sort(table.uses.begin(), table.uses.end());
+  const int64_t n = static_cast<int64_t>(table.uses.size());
+  table.group_begin.resize(n);
+  table.group_end.resize(n);
+  table.group_of.assign(mesh.faces.size() * 3, -1);
+  for (int64_t begin = 0; begin < n;) {
+    int64_t end = begin + 1;
+    while (end < n && table.uses[end].key == table.uses[begin].key) ++end;
+    for (int64_t i = begin; i < end; ++i) {
+      table.group_begin[i] = begin;
+      table.group_end[i] = end;
+    }
+    begin = end;
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    const EdgeUse& u = table.uses[i];
+    const Face& t = mesh.faces[u.face];
+    for (int k = 0; k < 3; ++k) {
+      if (EdgeKey(t[k], t[(k + 1) % 3]) == u.key) table.group_of[3 * static_cast<size_t>(u.face) + k] = table.group_begin[i];
+    }
+  }
+  return table;
 }
 
 double SignedVolume(const TriangleMesh& mesh, const std::vector<bool>& valid) {
@@ -72,8 +104,9 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
   r.bbox_diagonal = Norm(r.bbox_max - r.bbox_min);
   const double min_area = kDegenerateRelativeArea * r.bbox_diagonal * r.bbox_diagonal;
 
-  // Degenerate and duplicate faces.
-  std::unordered_map<uint64_t, std::vector<int32_t>> by_min_edge;
+  // Degenerate and duplicate faces: among faces with the same vertex set, the first is kept.
+  std::vector<std::pair<Face, int32_t>> sorted_faces;
+  sorted_faces.reserve(mesh.faces.size());
   for (int32_t f = 0; f < r.face_count; ++f) {
     const Face& t = mesh.faces[f];
     const double area = FaceArea(mesh, f);
@@ -84,27 +117,25 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
     r.surface_area += area;
     Face s = t;
     std::sort(s.begin(), s.end());
-    auto& bucket = by_min_edge[EdgeKey(s[0], s[1])];
-    bool duplicate = false;
-    for (int32_t g : bucket) {
-      Face u = mesh.faces[g];
-      std::sort(u.begin(), u.end());
-      if (u == s) duplicate = true;
-    }
-    if (duplicate) {
-      r.duplicate_faces.push_back(f);
-      r.surface_area -= area;
-    } else {
-      bucket.push_back(f);
-    }
+    sorted_faces.push_back({s, f});
   }
+  std::sort(sorted_faces.begin(), sorted_faces.end());
+  for (size_t i = 1; i < sorted_faces.size(); ++i) {
+    if (sorted_faces[i].first != sorted_faces[i - 1].first) continue;
+    const int32_t f = sorted_faces[i].second;
+    r.duplicate_faces.push_back(f);
+    r.surface_area -= FaceArea(mesh, f);
+  }
+  std::sort(r.duplicate_faces.begin(), r.duplicate_faces.end());
   const std::vector<bool> valid = ValidFaceMask(r);
 
-  auto edges = BuildEdgeMap(mesh, valid);
-  for (const auto& [key, uses] : edges) {
-    if (uses.size() == 1) ++r.boundary_edges;
-    if (uses.size() > 2) ++r.non_manifold_edges;
-    if (uses.size() == 2 && uses[0].forward == uses[1].forward) ++r.inconsistent_edges;
+  const EdgeTable edges = BuildEdgeTable(mesh, valid);
+  for (size_t i = 0; i < edges.uses.size(); ++i) {
+    if (edges.group_begin[i] != static_cast<int64_t>(i)) continue;  // once per edge
+    const int64_t count = edges.group_end[i] - edges.group_begin[i];
+    if (count == 1) ++r.boundary_edges;
+    if (count > 2) ++r.non_manifold_edges;
+    if (count == 2 && edges.uses[i].forward == edges.uses[i + 1].forward) ++r.inconsistent_edges;
   }
   r.closed = r.face_count > 0 && r.boundary_edges == 0 && r.non_manifold_edges == 0 &&
              static_cast<int64_t>(r.degenerate_faces.size() + r.duplicate_faces.size()) < r.face_count;
@@ -122,11 +153,19 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
       const Face t = mesh.faces[f];
       for (int k = 0; k < 3; ++k) {
         const int32_t a = t[k], b = t[(k + 1) % 3];
-        const auto& uses = edges[EdgeKey(a, b)];
-        for (const EdgeUse& u : uses) {
+        // By key, not by k: the repair may have reversed f since the table was built.
+        int64_t group = -1;
+        for (int j = 0; j < 3; ++j) {
+          const int64_t g = edges.group_of[3 * static_cast<size_t>(f) + j];
+          if (g >= 0 && edges.uses[g].key == EdgeKey(a, b)) group = g;
+        }
+        if (group < 0) continue;
+        const int64_t group_end = edges.group_end[group];
+        for (int64_t i = group; i < group_end; ++i) {
+          const EdgeUse& u = edges.uses[i];
           if (u.face == f || component[u.face] >= 0) continue;
           component[u.face] = id;
-          if (options.repair && uses.size() == 2) {
+          if (options.repair && group_end - group == 2) {
             // f traverses a -> b; a consistent neighbour traverses b -> a.
             const Face& n = mesh.faces[u.face];
             bool same_direction = false;

@@ -27,15 +27,9 @@ FaceFrame MakeFaceFrame(const TriangleMesh& mesh, const std::vector<bool>& valid
   return frame;
 }
 
-absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const AccessibilityOracle& oracle,
-                                           const std::vector<Vec3>& directions, const StopToken& stop,
-                                           FaceRowCache* cache) {
-  const size_t nf = faces.centroids.size();
-  FaceAssignment out;
-  FaceRowCache local;
-  if (cache == nullptr) cache = &local;
-  // Rows missing from the cache are computed together, so each face's start ball is checked
-  // once for all of them.
+absl::Status FillFaceRows(const FaceFrame& faces, const AccessibilityOracle& oracle,
+                          const std::vector<Vec3>& directions, const StopToken& stop, FaceRowCache* cache,
+                          int64_t* rays) {
   std::vector<Vec3> missing;
   for (const Vec3& d : directions) {
     if (std::find(cache->directions.begin(), cache->directions.end(), d) == cache->directions.end() &&
@@ -43,14 +37,24 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
       missing.push_back(d);
     }
   }
-  if (!missing.empty()) {
-    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows,
-                        PointAccessibility(oracle, faces.centroids, faces.normals, missing, stop, &out.rays));
-    for (size_t k = 0; k < missing.size(); ++k) {
-      cache->directions.push_back(missing[k]);
-      cache->rows.push_back(std::move(rows[k]));
-    }
+  if (missing.empty()) return absl::OkStatus();
+  SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows,
+                      PointAccessibility(oracle, faces.centroids, faces.normals, missing, stop, rays));
+  for (size_t k = 0; k < missing.size(); ++k) {
+    cache->directions.push_back(missing[k]);
+    cache->rows.push_back(std::move(rows[k]));
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const AccessibilityOracle& oracle,
+                                           const std::vector<Vec3>& directions, const StopToken& stop,
+                                           FaceRowCache* cache) {
+  const size_t nf = faces.centroids.size();
+  FaceAssignment out;
+  FaceRowCache local;
+  if (cache == nullptr) cache = &local;
+  SP_RETURN_IF_ERROR(FillFaceRows(faces, oracle, directions, stop, cache, &out.rays));
   std::vector<const std::vector<uint8_t>*> reached;
   for (const Vec3& d : directions) {
     const size_t at = std::find(cache->directions.begin(), cache->directions.end(), d) - cache->directions.begin();

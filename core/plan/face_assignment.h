@@ -40,6 +40,13 @@ struct FaceRowCache {
   std::vector<std::vector<uint8_t>> rows;  // #directions x #F
 };
 
+// Adds to `cache` the rows of the directions it lacks, traced in one pass (each face's start
+// ball checked once for all of them); `*rays` is increased by the rays traced.
+// Errors: InvalidArgument for a zero or non-finite direction; Cancelled/DeadlineExceeded.
+absl::Status FillFaceRows(const FaceFrame& faces, const AccessibilityOracle& oracle,
+                          const std::vector<Vec3>& directions, const StopToken& stop, FaceRowCache* cache,
+                          int64_t* rays);
+
 // Checks every valid face against every direction (#K unit vectors). Ties in N . n go to the
 // lower setup index. With `cache`, rows found there are reused and the new ones are added to it
 // (the answer is the same either way; `rays` counts only the queries made now).

@@ -594,33 +594,32 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   }
 
   // Unrefined answer, exactly on the faces.
-  clock.Begin("assign");
-  FaceAssignment unrefined;
-  FaceRowCache face_rows;
-  if (!chosen.empty()) {
-    SP_ASSIGN_OR_RETURN(unrefined, AssignFaces(ctx.faces, *ctx.oracle, chosen, stop, &face_rows));
-    ctx.rays += unrefined.rays;
-  } else {
-    unrefined.face_setup = plan.face_setup;
-    for (size_t f = 0; f < valid.size(); ++f) {
-      if (!valid[f]) unrefined.face_setup[f] = kInvalidFace;
-    }
-  }
-  clock.End();
-  plan.unrefined_directions = chosen;
-  plan.unrefined_served_quality = unrefined.served_quality;
-  plan.unrefined_coverage = plan.total_area > 0 ? unrefined.assigned_area / plan.total_area : 0.0;
-
-  FaceAssignment final_assignment = unrefined;
-  std::vector<Vec3> final_directions = chosen;
+  // The refinement works on the samples only; its directions are known before any face is
+  // checked, so the exact face rows of the unrefined and the refined directions are traced in one
+  // pass (one start check per face) and both answers are assigned from them.
+  std::vector<Vec3> refined = chosen;
   if (options.refine && !chosen.empty()) {
     clock.Begin("refine");
-    std::vector<Vec3> refined = chosen;
     SwapWithSampledDirections(ctx, refined, service);
     SP_RETURN_IF_ERROR(RefineDirections(ctx, refined, service, stop, clock));
+    clock.End();
+  }
+
+  clock.Begin("assign");
+  FaceAssignment unrefined;
+  FaceAssignment final_assignment;
+  std::vector<Vec3> final_directions = chosen;
+  if (!chosen.empty()) {
+    FaceRowCache face_rows;
+    std::vector<Vec3> all = chosen;
+    for (const Vec3& d : refined) {
+      if (std::find(all.begin(), all.end(), d) == all.end()) all.push_back(d);
+    }
+    SP_RETURN_IF_ERROR(FillFaceRows(ctx.faces, *ctx.oracle, all, stop, &face_rows, &ctx.rays));
+    SP_ASSIGN_OR_RETURN(unrefined, AssignFaces(ctx.faces, *ctx.oracle, chosen, stop, &face_rows));
+    final_assignment = unrefined;
     if (refined != chosen) {
       SP_ASSIGN_OR_RETURN(FaceAssignment candidate, AssignFaces(ctx.faces, *ctx.oracle, refined, stop, &face_rows));
-      ctx.rays += candidate.rays;
       // Keep the refinement only if the exact face-level answer is better and covers no less.
       if (candidate.served_quality > unrefined.served_quality &&
           candidate.assigned_area >= unrefined.assigned_area) {
@@ -628,8 +627,17 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
         final_directions = refined;
       }
     }
-    clock.End();
+  } else {
+    unrefined.face_setup = plan.face_setup;
+    for (size_t f = 0; f < valid.size(); ++f) {
+      if (!valid[f]) unrefined.face_setup[f] = kInvalidFace;
+    }
+    final_assignment = unrefined;
   }
+  clock.End();
+  plan.unrefined_directions = chosen;
+  plan.unrefined_served_quality = unrefined.served_quality;
+  plan.unrefined_coverage = plan.total_area > 0 ? unrefined.assigned_area / plan.total_area : 0.0;
 
   clock.Begin("report");
   plan.face_setup = final_assignment.face_setup;

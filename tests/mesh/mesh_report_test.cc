@@ -1,6 +1,10 @@
 // Validation report and orientation repair.
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <map>
+#include <random>
+#include <set>
 
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/mesh_report.h"
@@ -116,6 +120,88 @@ TEST(MeshReport, OpenAndNonManifoldMeshesAreReported) {
   MeshReport nm = AnalyzeAndOrient(fin);
   EXPECT_EQ(nm.non_manifold_edges, 1);
   EXPECT_FALSE(nm.closed);
+}
+
+// Reference counts with ordered maps, straight from the definitions.
+struct ReferenceCounts {
+  int64_t boundary = 0, non_manifold = 0, inconsistent = 0, components = 0;
+  std::vector<int32_t> duplicates;
+};
+
+ReferenceCounts Reference(const TriangleMesh& mesh) {
+  ReferenceCounts out;
+  std::map<std::array<int32_t, 3>, int32_t> first;
+  std::vector<bool> valid(mesh.faces.size(), true);
+  for (int32_t f = 0; f < static_cast<int32_t>(mesh.faces.size()); ++f) {
+    std::array<int32_t, 3> s = mesh.faces[f];
+    std::sort(s.begin(), s.end());
+    if (!first.emplace(s, f).second) {
+      out.duplicates.push_back(f);
+      valid[f] = false;
+    }
+  }
+  std::map<std::pair<int32_t, int32_t>, std::vector<std::pair<int32_t, bool>>> edges;
+  for (int32_t f = 0; f < static_cast<int32_t>(mesh.faces.size()); ++f) {
+    if (!valid[f]) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int32_t a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
+      edges[std::minmax(a, b)].push_back({f, a < b});
+    }
+  }
+  std::vector<int32_t> parent(mesh.faces.size());
+  for (size_t f = 0; f < parent.size(); ++f) parent[f] = static_cast<int32_t>(f);
+  std::function<int32_t(int32_t)> find = [&](int32_t f) { return parent[f] == f ? f : parent[f] = find(parent[f]); };
+  for (const auto& [key, uses] : edges) {
+    out.boundary += uses.size() == 1;
+    out.non_manifold += uses.size() > 2;
+    out.inconsistent += uses.size() == 2 && uses[0].second == uses[1].second;
+    for (const auto& u : uses) parent[find(u.first)] = find(uses[0].first);
+  }
+  std::set<int32_t> roots;
+  for (size_t f = 0; f < parent.size(); ++f) {
+    if (valid[f]) roots.insert(find(static_cast<int32_t>(f)));
+  }
+  out.components = static_cast<int64_t>(roots.size());
+  return out;
+}
+
+TEST(MeshReport, CountsMatchAMapBasedReferenceOnDamagedSpheres) {
+  auto sphere = MakePart("sphere", {.resolution = 2});
+  ASSERT_TRUE(sphere.ok());
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 30; ++trial) {
+    TriangleMesh mesh = *sphere;
+    std::uniform_int_distribution<size_t> pick(0, mesh.faces.size() - 1);
+    // Flip some faces, duplicate some (in another vertex order), delete some, add a fin.
+    for (int i = 0; i < trial % 7; ++i) {
+      Face& f = mesh.faces[pick(rng)];
+      std::swap(f[1], f[2]);
+    }
+    for (int i = 0; i < trial % 3; ++i) {
+      const Face f = mesh.faces[pick(rng)];
+      mesh.faces.push_back({f[1], f[2], f[0]});
+    }
+    for (int i = 0; i < trial % 4; ++i) mesh.faces.erase(mesh.faces.begin() + static_cast<std::ptrdiff_t>(pick(rng)));
+    if (trial % 5 == 0) {
+      const Face e = mesh.faces[pick(rng)];
+      mesh.vertices.push_back({0, 0, 0});
+      mesh.faces.push_back({e[0], e[1], static_cast<int32_t>(mesh.vertices.size() - 1)});
+    }
+    const ReferenceCounts want = Reference(mesh);
+    TriangleMesh as_read = mesh;
+    const MeshReport r = AnalyzeAndOrient(as_read, {.repair = false});
+    EXPECT_EQ(r.boundary_edges, want.boundary) << trial;
+    EXPECT_EQ(r.non_manifold_edges, want.non_manifold) << trial;
+    EXPECT_EQ(r.inconsistent_edges, want.inconsistent) << trial;
+    EXPECT_EQ(r.connected_components, want.components) << trial;
+    EXPECT_EQ(r.duplicate_faces, want.duplicates) << trial;
+    // After repair the orientable remainder is consistent (a fin's edge is non-manifold and
+    // does not count).
+    TriangleMesh repaired = mesh;
+    AnalyzeAndOrient(repaired);
+    TriangleMesh again = repaired;
+    EXPECT_EQ(AnalyzeAndOrient(again, {.repair = false}).inconsistent_edges, 0) << trial;
+  }
 }
 
 TEST(MeshReport, ComponentsAreCounted) {
