@@ -369,6 +369,90 @@ void SwapWithSampledDirections(const PlanContext& ctx, std::vector<Vec3>& direct
   }
 }
 
+// Single swaps move one direction at a time and stall where the better answer needs two to move
+// together (a box corner pair under an overhang). So: the M sampled directions with the best
+// served quality on their own, and every pair of them in place of every pair of current
+// directions, scored exactly on the samples through the maps; the best pair is kept when Q rises
+// and the served weight does not fall. O(D W + C(K,2) M^2 W). Returns whether it moved.
+bool SwapPairsWithSampledDirections(const PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service) {
+  constexpr size_t kCandidates = 40;
+  const size_t w = ctx.reachable.size();
+  const size_t d = ctx.directions.size();
+  if (directions.size() < 2 || d < 2 || w == 0) return false;
+  // align[j][i]: N_j . n_i where direction j serves reachable sample i, else -1.
+  std::vector<std::vector<float>> align(d, std::vector<float>(w, -1.0f));
+  std::vector<std::pair<double, size_t>> solo(d);
+  for (size_t j = 0; j < d; ++j) {
+    double q = 0.0;
+    for (size_t i = 0; i < w; ++i) {
+      const int32_t s = ctx.reachable[i];
+      if (!ctx.maps[s].Accessible(static_cast<int>(j))) continue;
+      const double a = Dot(ctx.directions[j], ctx.samples.normals[s]);
+      if (a < 0.0) continue;
+      align[j][i] = static_cast<float>(a);
+      q += ctx.samples.weights[s] * a;
+    }
+    solo[j] = {-q, j};
+  }
+  std::sort(solo.begin(), solo.end());
+  const size_t m = std::min(kCandidates, d);
+  const plan_internal::SampleScore current = ScoreSamples(ctx, directions, service);
+  double best_q = current.quality * (1 + 1e-12);
+  double best_cov = current.covered;
+  size_t best_k1 = 0, best_k2 = 0, best_a = 0, best_b = 0;
+  bool found = false;
+  std::vector<double> others(w);
+  for (size_t k1 = 0; k1 < directions.size(); ++k1) {
+    for (size_t k2 = k1 + 1; k2 < directions.size(); ++k2) {
+      for (size_t i = 0; i < w; ++i) {
+        others[i] = -1.0;
+        const Vec3& n = ctx.samples.normals[ctx.reachable[i]];
+        for (size_t o = 0; o < directions.size(); ++o) {
+          if (o != k1 && o != k2 && service.served[o][i]) others[i] = std::max(others[i], Dot(directions[o], n));
+        }
+      }
+      for (size_t x = 0; x < m; ++x) {
+        for (size_t y = x + 1; y < m; ++y) {
+          const std::vector<float>& ax = align[solo[x].second];
+          const std::vector<float>& ay = align[solo[y].second];
+          double q = 0.0, cov = 0.0;
+          for (size_t i = 0; i < w; ++i) {
+            const double a = std::max(others[i], static_cast<double>(std::max(ax[i], ay[i])));
+            if (a < 0.0) continue;
+            const double weight = ctx.samples.weights[ctx.reachable[i]];
+            q += weight * a;
+            cov += weight;
+          }
+          if (q > best_q && cov >= best_cov) {
+            best_q = q;
+            best_cov = cov;
+            best_k1 = k1;
+            best_k2 = k2;
+            best_a = solo[x].second;
+            best_b = solo[y].second;
+            found = true;
+          }
+        }
+      }
+    }
+  }
+  if (!found) return false;
+  // The float alignments only chose the pair; the exact score is recomputed before keeping it.
+  std::vector<Vec3> trial = directions;
+  trial[best_k1] = ctx.directions[best_a];
+  trial[best_k2] = ctx.directions[best_b];
+  SampleService trial_service = service;
+  for (size_t i = 0; i < w; ++i) {
+    trial_service.served[best_k1][i] = ctx.maps[ctx.reachable[i]].Accessible(static_cast<int>(best_a));
+    trial_service.served[best_k2][i] = ctx.maps[ctx.reachable[i]].Accessible(static_cast<int>(best_b));
+  }
+  const plan_internal::SampleScore score = ScoreSamples(ctx, trial, trial_service);
+  if (!(score.quality > current.quality * (1 + 1e-12) && score.covered >= current.covered)) return false;
+  directions = std::move(trial);
+  service = std::move(trial_service);
+  return true;
+}
+
 Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
   const Vec3 u = AnyOrthogonal(d);
   const Vec3 v = Cross(d, u);
@@ -601,6 +685,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   if (options.refine && !chosen.empty()) {
     clock.Begin("refine");
     SwapWithSampledDirections(ctx, refined, service);
+    if (SwapPairsWithSampledDirections(ctx, refined, service)) SwapWithSampledDirections(ctx, refined, service);
     SP_RETURN_IF_ERROR(RefineDirections(ctx, refined, service, stop, clock));
     clock.End();
   }

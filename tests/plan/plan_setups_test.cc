@@ -286,18 +286,30 @@ TEST(PlanSetups, ServedQualityIsCloseToTheBestCandidatePair) {
         if ((*oracle)->Accessible(c, n, candidates[k])) gain[k][f] = FaceArea(mesh.mesh, f) * Dot(candidates[k], n);
       }
     }
-    double best = 0;
+    // The best pair by Q alone, and the best pair that covers at least the plan's area (the
+    // refinement never trades coverage for Q, so that is the like-for-like reference).
+    double best = 0, best_covering = 0;
     for (size_t a = 0; a < candidates.size(); ++a) {
       for (size_t b = a; b < candidates.size(); ++b) {
-        double q = 0;
-        for (int32_t f = 0; f < nf; ++f) q += std::max({0.0, gain[a][f], gain[b][f]});
+        double q = 0, covered = 0;
+        for (int32_t f = 0; f < nf; ++f) {
+          const double g = std::max(gain[a][f], gain[b][f]);
+          if (g < 0) continue;
+          q += g;
+          covered += FaceArea(mesh.mesh, f);
+        }
         best = std::max(best, q);
+        if (covered >= plan.assigned_area * (1 - 1e-9)) best_covering = std::max(best_covering, q);
       }
     }
     const double ratio = plan.served_quality / best;
-    std::printf("[ Q ratio ] %-10s plan Q %.2f, best of %zu-direction pairs %.2f, ratio %.3f\n", part,
-                plan.served_quality, candidates.size(), best, ratio);
+    const double covering_ratio = best_covering > 0 ? plan.served_quality / best_covering : INFINITY;
+    std::printf("[ Q ratio ] %-10s plan Q %.2f (coverage %.3f), best of %zu-direction pairs %.2f, ratio %.3f; "
+                "best pair covering as much %.2f, ratio %.3f\n",
+                part, plan.served_quality, plan.coverage, candidates.size(), best, ratio, best_covering,
+                covering_ratio);
     EXPECT_GT(ratio, 0.9) << part;
+    EXPECT_GT(covering_ratio, 0.97) << part;
   }
 }
 
