@@ -313,6 +313,45 @@ TEST(PlanSetups, ServedQualityIsCloseToTheBestCandidatePair) {
   }
 }
 
+// K = 3 is a recursion heuristic (docs/USAGE.md): compare its Q with the best triple of 120
+// candidate directions, scored exactly on every face.
+TEST(PlanSetups, ThreeSetupsComeCloseToTheBestCandidateTriple) {
+  const std::vector<Vec3> candidates = SphereDirections(120);
+  for (const auto& [part, radius] : std::vector<std::pair<const char*, double>>{{"overhang", 1}, {"pocket_box", 2}}) {
+    const LoadedMesh mesh = PartMesh(part, 1);
+    PlanOptions options = Tool(radius);
+    options.setups = 3;
+    const SetupPlan plan = MustPlan(mesh, options);
+    ASSERT_EQ(plan.setups.size(), 3u);
+    auto oracle = AccessibilityOracle::Build(mesh.mesh, options.tool);
+    ASSERT_TRUE(oracle.ok());
+    const int32_t nf = static_cast<int32_t>(mesh.mesh.faces.size());
+    std::vector<std::vector<double>> gain(candidates.size(), std::vector<double>(nf, 0));
+    for (size_t k = 0; k < candidates.size(); ++k) {
+      for (int32_t f = 0; f < nf; ++f) {
+        const Vec3 c = FaceCentroid(mesh.mesh, f), n = FaceNormal(mesh.mesh, f);
+        if ((*oracle)->Accessible(c, n, candidates[k])) gain[k][f] = std::max(0.0, FaceArea(mesh.mesh, f) * Dot(candidates[k], n));
+      }
+    }
+    double best = 0;
+    std::vector<double> ab(nf);
+    for (size_t a = 0; a < candidates.size(); ++a) {
+      for (size_t b = a + 1; b < candidates.size(); ++b) {
+        for (int32_t f = 0; f < nf; ++f) ab[f] = std::max(gain[a][f], gain[b][f]);
+        for (size_t c = b + 1; c < candidates.size(); ++c) {
+          double q = 0;
+          for (int32_t f = 0; f < nf; ++f) q += std::max(ab[f], gain[c][f]);
+          best = std::max(best, q);
+        }
+      }
+    }
+    const double ratio = plan.served_quality / best;
+    std::printf("[ Q ratio K=3 ] %-10s plan Q %.2f (coverage %.3f), best of %zu-direction triples %.2f, ratio %.3f\n",
+                part, plan.served_quality, plan.coverage, candidates.size(), best, ratio);
+    EXPECT_GT(ratio, 0.85) << part;
+  }
+}
+
 TEST(PlanRender, PlyAndPngAreWrittenForAPlan) {
   const LoadedMesh mesh = PartMesh("pocket_box", 1);
   const SetupPlan plan = MustPlan(mesh, Tool(1));
