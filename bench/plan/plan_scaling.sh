@@ -12,7 +12,7 @@ trap 'rm -rf "$work"' EXIT
 
 parts=()
 for r in 4 5 7; do "$cli" generate sphere "$work/sphere_r$r.ply" --resolution "$r" >/dev/null; parts+=("$work/sphere_r$r.ply:1"); done
-for r in 4 13 29; do "$cli" generate torus "$work/torus_r$r.ply" --resolution "$r" >/dev/null; parts+=("$work/torus_r$r.ply:0.5"); done
+for r in 4 13 48; do "$cli" generate torus "$work/torus_r$r.ply" --resolution "$r" >/dev/null; parts+=("$work/torus_r$r.ply:0.5"); done
 for p in examples/bracket_idler_riser.stl:0.03 examples/block_featuretype.stl:0.05 examples/fandisk.obj:0.02 \
          examples/torus.stl:0.05; do
   parts+=("$p")

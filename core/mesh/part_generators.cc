@@ -183,8 +183,9 @@ std::vector<std::string> PartNames() {
 
 absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions& options) {
   const int res = options.resolution;
-  // The icosphere has 20 * 4^(res + 1) faces, the others grow with res^2.
-  const int max_res = name == "sphere" ? 7 : 32;
+  // The icosphere has 20 * 4^(res + 1) faces, the others grow with res^2 (torus: 576 res^2, so
+  // 48 gives 1.3M faces, like the sphere's 7).
+  const int max_res = name == "sphere" ? 7 : (name == "torus" ? 48 : 32);
   if (res < 1 || res > max_res) {
     return absl::InvalidArgumentError(
         absl::StrCat("resolution ", res, " is outside 1..", max_res, " for '", name, "'"));

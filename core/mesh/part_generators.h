@@ -21,7 +21,7 @@
 namespace sp {
 
 struct PartOptions {
-  int resolution = 2;        // subdivision level: more, smaller triangles (1..7 sphere, 1..32 others)
+  int resolution = 2;        // subdivision level: more, smaller triangles (1..7 sphere, 1..48 torus, 1..32 others)
   double slot_width = 4.0;   // only for "slot"
 };
 

@@ -50,7 +50,8 @@ TEST(PartGenerators, UnknownPartAndBadOptionsAreRejected) {
   EXPECT_FALSE(MakePart("teapot").ok());
   EXPECT_FALSE(MakePart("box", {.resolution = 0}).ok());
   EXPECT_FALSE(MakePart("sphere", {.resolution = 8}).ok());
-  EXPECT_FALSE(MakePart("torus", {.resolution = 33}).ok());
+  EXPECT_FALSE(MakePart("torus", {.resolution = 49}).ok());
+  EXPECT_FALSE(MakePart("box", {.resolution = 33}).ok());
   EXPECT_FALSE(MakePart("slot", {.resolution = 1, .slot_width = 50}).ok());
 }
 
