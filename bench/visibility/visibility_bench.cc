@@ -1,9 +1,12 @@
-// Rays per second of the configuration-space accessibility casts against a plain Embree
-// rtcOccluded1 loop (RayCaster::Occluded) and CGAL's AABB tree over the same rays, and the whole
-// visibility stage (oracle build, maps, cones) on a ~100k-face part. Single-threaded except the
-// stage benchmark, which uses every core through oneTBB.
-//   build/bench/visibility/visibility_bench --benchmark_min_time=0.5
-// Parts: examples/block_featuretype.stl (weld 1e-6, 3476 faces) and a 1M-face torus.
+// Rays per second of the configuration-space accessibility casts — the culled inflated scene
+// (strips and patches) and the earlier all-capsule scene (AccessSceneOptions::full_capsules) —
+// against a plain Embree rtcOccluded1 loop (RayCaster::Occluded) and CGAL's AABB tree over the
+// same rays, and the whole visibility stage (oracle build, maps, cones) on a ~100k-face part.
+// Single-threaded except the stage benchmark, which uses every core through oneTBB.
+//   build/bench/visibility/visibility_bench --benchmark_min_time=0.3
+// Workloads (first argument): 0 = examples/block_featuretype.stl (weld 1e-6, 3476 faces) with
+// r = 0.0625; 1 = a 1M-face torus with r = 0.1 (about one edge length); 2 = the same torus with
+// r = 1 (ten edge lengths). Second argument of the casts: 0 culled scene, 1 full capsules.
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -35,13 +38,9 @@ using Primitive = CGAL::AABB_triangle_primitive<K, Triangles::const_iterator>;
 using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 // A 1/8" ball on the block (inches, 5 x 2.5 x 1.4); on the 1M-face torus (R 20, r 8, edges about
-// 0.1 long) r = 0.1 unless SP_BENCH_TORUS_RADIUS says otherwise: the cost of a configuration-space
-// ray grows with (r / edge length)^2, the number of inflated primitives near its start.
-double RadiusFor(int which) {
-  if (which == 0) return 0.0625;
-  const char* env = std::getenv("SP_BENCH_TORUS_RADIUS");
-  return env != nullptr ? std::atof(env) : 0.1;
-}
+// 0.1 long) r = 0.1 and r = 1: with full capsules the cost of a configuration-space ray grows with
+// (r / edge length)^2, the number of capsules overlapping its start.
+double RadiusFor(int which) { return which == 0 ? 0.0625 : which == 1 ? 0.1 : 1.0; }
 constexpr int kDirections = 32;
 constexpr int kMaxSamples = 4000;
 
@@ -60,11 +59,27 @@ TriangleMesh LoadPart(int which) {
   return Torus(20, 8, 1000, 500);  // 1,000,000 faces
 }
 
+std::unique_ptr<AccessibilityOracle> BuildOracle(const TriangleMesh& mesh, double radius,
+                                                 bool full_capsules, double* seconds) {
+  AccessSceneOptions scene;
+  scene.full_capsules = full_capsules;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{radius, 0, 0}, AccessTolerance{}, scene);
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!oracle.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(oracle.status().message()).c_str());
+    std::exit(1);
+  }
+  return std::move(*oracle);
+}
+
 // Rays of the accessibility stage: from the ball centres of up to kMaxSamples face centroids
 // (every k-th face) along the directions with d . n >= 0.
 struct Workload {
   TriangleMesh mesh;
-  std::unique_ptr<AccessibilityOracle> oracle;
+  std::unique_ptr<AccessibilityOracle> oracle;       // culled scene
+  std::unique_ptr<AccessibilityOracle> full_oracle;  // all capsules (built on demand)
+  double build_s = 0.0, full_build_s = 0.0;
   std::unique_ptr<RayCaster> caster;
   std::unique_ptr<AabbTree> aabb;
   Triangles triangles;
@@ -75,14 +90,14 @@ struct Workload {
   int64_t rays_cast = 0;       // rays of the other samples: what the inflated scene traces
 };
 
-Workload& Get(int which, bool need_aabb) {
+Workload& Get(int which, bool need_aabb, bool need_full = false) {
   static std::map<int, std::unique_ptr<Workload>> cache;
   auto& slot = cache[which];
   if (!slot) {
     slot = std::make_unique<Workload>();
     Workload& w = *slot;
     w.mesh = LoadPart(which);
-    w.oracle = std::move(*AccessibilityOracle::Build(w.mesh, ToolSpec{RadiusFor(which), 0, 0}));
+    w.oracle = BuildOracle(w.mesh, RadiusFor(which), false, &w.build_s);
     w.caster = std::move(*RayCaster::Build(w.mesh));
     w.sphere = SphereDirections(kDirections);
     const int64_t faces = static_cast<int64_t>(w.mesh.faces.size());
@@ -104,6 +119,9 @@ Workload& Get(int which, bool need_aabb) {
     }
     w.first_ray.push_back(static_cast<int>(w.origins.size()));
   }
+  if (need_full && !slot->full_oracle) {
+    slot->full_oracle = BuildOracle(slot->mesh, RadiusFor(which), true, &slot->full_build_s);
+  }
   if (need_aabb && !slot->aabb) {
     Workload& w = *slot;
     for (size_t f = 0; f < w.mesh.faces.size(); ++f) {
@@ -121,34 +139,44 @@ Workload& Get(int which, bool need_aabb) {
   return *slot;
 }
 
-void Report(benchmark::State& state, const Workload& w, int64_t blocked) {
+void Report(benchmark::State& state, const Workload& w, int64_t blocked,
+            const AccessibilityOracle* oracle = nullptr) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(w.origins.size()));
   state.counters["rays"] = static_cast<double>(w.origins.size());
   state.counters["blocked"] = static_cast<double>(blocked);
   state.counters["faces"] = static_cast<double>(w.mesh.faces.size());
   state.counters["start_blocked"] = static_cast<double>(w.start_blocked);
   state.counters["rays_cast"] = static_cast<double>(w.rays_cast);
-  state.counters["inflated_prims"] = static_cast<double>(
-      w.oracle->stats().triangles + w.oracle->stats().capsules);
+  if (oracle != nullptr) {
+    const AccessSceneStats& s = oracle->stats();
+    state.counters["capsules"] = static_cast<double>(s.capsules);
+    state.counters["strips"] = static_cast<double>(s.strips);
+    state.counters["patches"] = static_cast<double>(s.patches);
+    state.counters["culled_edges"] = static_cast<double>(s.culled_edges);
+    state.counters["build_s"] = oracle == w.oracle.get() ? w.build_s : w.full_build_s;
+  }
 }
 
 // The accessibility stage's own query: start check + one rtcOccluded1M stream per sample
-// against the part inflated by r (offset faces, capsules, spheres).
+// against the part inflated by r (second argument: 0 culled scene, 1 full capsules).
 void BM_ConfigSpaceCasts(benchmark::State& state) {
-  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  const bool full = state.range(1) != 0;
+  Workload& w = Get(static_cast<int>(state.range(0)), false, full);
+  const AccessibilityOracle* oracle = full ? w.full_oracle.get() : w.oracle.get();
   std::vector<uint8_t> out(kDirections);
   int64_t blocked = 0;
   for (auto _ : state) {
     blocked = 0;
     for (size_t s = 0; s + 1 < w.first_ray.size(); ++s) {
       const int begin = w.first_ray[s], count = w.first_ray[s + 1] - begin;
-      w.oracle->AccessibleDirections(w.points[s], w.normals[s], w.directions.data() + begin,
-                                     count, out.data());
+      oracle->AccessibleDirections(w.points[s], w.normals[s], w.directions.data() + begin, count,
+                                   out.data());
       for (int k = 0; k < count; ++k) blocked += out[k] == 0;
     }
     benchmark::DoNotOptimize(blocked);
   }
-  Report(state, w, blocked);
+  Report(state, w, blocked, oracle);
+
 }
 
 // The start check alone (one point query per sample), to split the cost above.
@@ -210,8 +238,11 @@ void BM_CgalAabbDoIntersect(benchmark::State& state) {
 }
 
 // The whole visibility stage on a ~100k-face torus with r = 1, D directions, every core:
-// oracle build, face-centroid samples, maps, cones.
+// oracle build, face-centroid samples, maps, cones. Arguments: D, refinement levels, scene
+// (0 culled, 1 full capsules).
 void BM_VisibilityStage100k(benchmark::State& state) {
+  AccessSceneOptions scene;
+  scene.full_capsules = state.range(2) != 0;
   const TriangleMesh mesh = Torus(20, 8, 400, 125);  // 100,000 faces
   VisibilityMapOptions options;
   options.directions = static_cast<int>(state.range(0));
@@ -220,7 +251,7 @@ void BM_VisibilityStage100k(benchmark::State& state) {
   int64_t rays = 0, nowhere = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{1.0, 0, 0});
+    auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{1.0, 0, 0}, AccessTolerance{}, scene);
     const auto t1 = std::chrono::steady_clock::now();
     const SurfaceSamples samples = *SampleSurface(mesh, {});
     const DirectionSet directions(options.directions, options.refine_neighbours);
@@ -246,14 +277,17 @@ void BM_VisibilityStage100k(benchmark::State& state) {
   state.counters["nowhere"] = static_cast<double>(nowhere);
 }
 
-BENCHMARK(BM_ConfigSpaceCasts)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_StartCheck)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ConfigSpaceSingleRays)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PlainEmbreeOccluded)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CgalAabbDoIntersect)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ConfigSpaceCasts)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StartCheck)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ConfigSpaceSingleRays)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlainEmbreeOccluded)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CgalAabbDoIntersect)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VisibilityStage100k)
-    ->Args({128, 0})
-    ->Args({256, 2})
+    ->Args({128, 0, 0})
+    ->Args({128, 0, 1})
+    ->Args({256, 2, 0})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -94,7 +94,7 @@ void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face
   }
   const Vec3 n = Normalized(face_normal_sum);
   auto add_patch = [&](const Vec3& axis, double half_angle) {
-    out->patches.push_back({v, axis, std::cos(half_angle)});
+    out->patches.push_back({v, axis, std::cos(half_angle), out->vertices[v]});
   };
   if (rays.empty()) {
     // Empty cone (a saddle or a concave corner): no point of the boundary has v as its closest
@@ -153,7 +153,7 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
   out.vertices = mesh.vertices;
   // Float round-off of the offset faces' vertices is about FLT_EPSILON * E; the margin makes
   // neighbouring pieces overlap by radius * margin, 100 times that (and at least 1e-3 rad).
-  out.margin_rad = std::clamp(100.0 * FLT_EPSILON * extent / radius, 1e-3, 0.25);
+  out.margin_rad = std::clamp(16.0 * FLT_EPSILON * extent / radius, 1e-3, 0.25);
   const double margin = out.margin_rad;
 
   std::vector<EdgeUse> uses;
@@ -220,14 +220,14 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
           // One-sided, the side -(n1 + n2) is inside the part: its points are never the first
           // boundary point of a ray from outside.
           if (two_sided || convex) {
-            out.strips.push_back({lo, hi, wedge_side, std::cos(half)});
+            out.strips.push_back({lo, hi, wedge_side, std::cos(half), a, b - a});
             any = true;
           }
-          // The other side has no normal wedge; its offset faces cross each other, overlapping
-          // by about radius * theta / 2. When that is not well above float round-off a thin
-          // strip covers the crossing.
-          if ((two_sided || !convex) && theta <= 4.0 * margin) {
-            out.strips.push_back({lo, hi, -wedge_side, std::cos(half)});
+          // The other side has no normal wedge; its offset faces cross each other, each
+          // reaching about radius * theta / 2 past the crossing. When that is less than the
+          // overlap radius * margin the strips give elsewhere, a thin strip covers the crossing.
+          if ((two_sided || !convex) && theta <= 2.0 * margin) {
+            out.strips.push_back({lo, hi, -wedge_side, std::cos(half), a, b - a});
             any = true;
           }
           if (!any) ++out.culled_edges;
@@ -277,18 +277,18 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
 
 bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3& o,
                     const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal) {
-  const Vec3& a = pieces.vertices[strip.a];
-  const Vec3 k = pieces.vertices[strip.b] - a;
+  const Vec3& a = strip.origin;
+  const Vec3& k = strip.edge;
   const double len2 = SquaredNorm(k);
   const Vec3 p = o - a;
   const double pk = Dot(p, k) / len2, dk = Dot(d, k) / len2;
   const Vec3 p_perp = p - k * pk, d_perp = d - k * dk;
   const double rho = pieces.radius;
+  const double B = Dot(p_perp, d_perp), C = SquaredNorm(p_perp) - rho * rho;
+  // Outside the cylinder and moving away from its axis: both roots are negative.
+  if (C > 0.0 && B >= 0.0 && t_near >= 0.0) return false;
   double roots[2];
-  if (!Roots(SquaredNorm(d_perp), Dot(p_perp, d_perp), SquaredNorm(p_perp) - rho * rho, &roots[0],
-             &roots[1])) {
-    return false;
-  }
+  if (!Roots(SquaredNorm(d_perp), B, C, &roots[0], &roots[1])) return false;
   for (double t : roots) {
     if (!(t >= t_near && t <= t_far)) continue;
     const double s = pk + t * dk;
@@ -304,12 +304,12 @@ bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3
 
 bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3& o,
                     const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal) {
-  const Vec3 p = o - pieces.vertices[patch.v];
+  const Vec3 p = o - patch.centre;
   const double rho = pieces.radius;
+  const double B = Dot(p, d), C = SquaredNorm(p) - rho * rho;
+  if (C > 0.0 && B >= 0.0 && t_near >= 0.0) return false;  // outside and moving away
   double roots[2];
-  if (!Roots(SquaredNorm(d), Dot(p, d), SquaredNorm(p) - rho * rho, &roots[0], &roots[1])) {
-    return false;
-  }
+  if (!Roots(SquaredNorm(d), B, C, &roots[0], &roots[1])) return false;
   for (double t : roots) {
     if (!(t >= t_near && t <= t_far)) continue;
     const Vec3 radial = p + d * t;

@@ -39,6 +39,9 @@ struct Strip {
   int32_t b = 0;
   Vec3 axis;
   double cos_limit = 1.0;
+  // Copies of vertices[a] and vertices[b] - vertices[a]: the ray loop reads one record.
+  Vec3 origin;
+  Vec3 edge;
 };
 
 // Points v + rho u with |u| = 1 and u . axis >= cos_limit (axis a unit vector).
@@ -46,6 +49,7 @@ struct Patch {
   int32_t v = 0;
   Vec3 axis;
   double cos_limit = 1.0;
+  Vec3 centre;  // copy of vertices[v]
 };
 
 struct InflatedPieces {

@@ -455,7 +455,7 @@ TEST(InflatedPieces, StripIsHitAtTheFarRootAndMissedOutsideItsWedge) {
   InflatedPieces pieces;
   pieces.radius = 1.0;
   pieces.vertices = {{0, 0, 0}, {10, 0, 0}};
-  const visibility_internal::Strip strip{0, 1, {0, 0, 1}, std::cos(0.3)};
+  const visibility_internal::Strip strip{0, 1, {0, 0, 1}, std::cos(0.3), {0, 0, 0}, {10, 0, 0}};
   double t = 0;
   // Upwards from below the axis: enters at z = -1 (outside the wedge), leaves at z = +1 (inside).
   EXPECT_TRUE(visibility_internal::IntersectStrip(pieces, strip, {5, 0, -3}, {0, 0, 1}, 0, 100, &t,
@@ -469,7 +469,7 @@ TEST(InflatedPieces, StripIsHitAtTheFarRootAndMissedOutsideItsWedge) {
                                                    &t, nullptr));
   EXPECT_FALSE(visibility_internal::IntersectStrip(pieces, strip, {10.5, 0, -3}, {0, 0, 1}, 0,
                                                    100, &t, nullptr));
-  const visibility_internal::Patch patch{0, {0, 0, 1}, std::cos(0.3)};
+  const visibility_internal::Patch patch{0, {0, 0, 1}, std::cos(0.3), {0, 0, 0}};
   EXPECT_TRUE(visibility_internal::IntersectPatch(pieces, patch, {0, 0, -3}, {0, 0, 1}, 0, 100,
                                                   &t, nullptr));
   EXPECT_NEAR(t, 4.0, 1e-12);
