@@ -71,19 +71,20 @@ void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face
     return;
   }
   // Extreme rays of a pointed polyhedral cone lie on two of its facet planes u . e_i = 0,
-  // u . e_j = 0: the cross products of pairs of edges that satisfy every constraint. 1e-9 only
-  // absorbs round-off (true extreme rays satisfy the constraints exactly).
-  constexpr double kConstraintSlack = 1e-9;
+  // u . e_j = 0: the cross products of pairs of edges that satisfy every constraint. The slack
+  // only absorbs round-off, which grows as the pair gets closer to parallel (true extreme rays
+  // satisfy the constraints exactly; accepting a few more rays only widens the cap).
   std::vector<Vec3> rays;
   for (size_t i = 0; i < edges.size(); ++i) {
     for (size_t j = i + 1; j < edges.size(); ++j) {
       const Vec3 w = Cross(edges[i], edges[j]);
       const double len = Norm(w);
       if (!(len > 1e-12)) continue;
+      const double slack = 1e-9 + 1e-14 / len;
       for (const Vec3& s : {w / len, -(w / len)}) {
         bool inside = true;
         for (const Vec3& e : edges) {
-          if (Dot(s, e) > kConstraintSlack) {
+          if (Dot(s, e) > slack) {
             inside = false;
             break;
           }
@@ -123,11 +124,22 @@ void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face
       return;
     }
   }
-  // Both s and -s in the cone: every edge is perpendicular to s (a flat vertex) and the cone is
-  // the line through s. One-sided, only the outward side is outside the part.
+  // Both s and -s in the cone: every edge is perpendicular to s (a flat vertex). The cone is the
+  // line through s only if the edges surround the vertex in that plane (no angular gap of pi or
+  // more); otherwise it also holds in-plane directions that no pair of edges yields, and the
+  // vertex gets a sphere. One-sided, only the outward side of the line is outside the part.
   const Vec3 s0 = rays[0];
   bool line = true;
   for (const Vec3& s : rays) line = line && std::fabs(Dot(s, s0)) >= 1.0 - 1e-9;
+  if (line) {
+    const Vec3 x_axis = AnyOrthogonal(s0), y_axis = Cross(s0, x_axis);
+    std::vector<double> angles;
+    for (const Vec3& e : edges) angles.push_back(std::atan2(Dot(e, y_axis), Dot(e, x_axis)));
+    std::sort(angles.begin(), angles.end());
+    double gap = angles.front() + 2.0 * kPi - angles.back();
+    for (size_t i = 1; i < angles.size(); ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
+    line = gap < kPi - 1e-6;
+  }
   if (line) {
     if (two_sided) {
       add_patch(s0, margin);
