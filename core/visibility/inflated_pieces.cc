@@ -164,7 +164,8 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
   out.radius = radius;
   out.vertices = mesh.vertices;
   // Float round-off of the offset faces' vertices is about FLT_EPSILON * E; the margin makes
-  // neighbouring pieces overlap by radius * margin, 100 times that (and at least 1e-3 rad).
+  // neighbouring pieces overlap by radius * margin, 16 times that (and at least 1e-3 rad).
+  // With no margin the seam test (culled_scene_test.cc) finds leaking rays.
   out.margin_rad = std::clamp(16.0 * FLT_EPSILON * extent / radius, 1e-3, 0.25);
   const double margin = out.margin_rad;
 
