@@ -2,9 +2,12 @@
 // and random convex duals, and the sweep on the planner's real instances for
 // examples/block_featuretype.stl (bench/mhp/data, dumped once from the MHP calls of
 // SolveTwoSetups: the visibility duals, a bisection step with mixed duals, and the
-// all-hemisphere fallback). Run:
+// all-hemisphere fallback), and single circles carrying 40..100 general-dual normals (the
+// exact on-circle branch and bound). Run:
 //   build/bench/mhp/mhp_bench --benchmark_min_time=0.01
-// Complexity fits (BigO) are printed per family; see docs/PERFORMANCE.md, "MHP sweep".
+// Complexity fits (BigO) are printed per family; see docs/PERFORMANCE.md, "MHP sweep". The brute
+// force at m = 500 and 1000 runs once (about a minute at m = 1000).
+#include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -74,6 +77,7 @@ void BM_Planner(benchmark::State& state, const char* name, bool hemisphere) {
     return;
   }
   double objective = 0.0;
+  bool proven = false;
   for (auto _ : state) {
     auto s = SolveMhpSweep(in);
     if (!s.ok()) {
@@ -81,8 +85,10 @@ void BM_Planner(benchmark::State& state, const char* name, bool hemisphere) {
       return;
     }
     objective = s->feasible ? s->objective : -1.0;
+    proven = s->proven_optimal;
   }
   state.counters["E"] = objective;  // -1: infeasible
+  state.counters["proven"] = proven ? 1.0 : 0.0;
   state.counters["m"] = static_cast<double>(in.normals.size());
 }
 BENCHMARK_CAPTURE(BM_Planner, block_visibility_duals, "block_featuretype_visibility_duals.json",
@@ -114,12 +120,104 @@ BENCHMARK_TEMPLATE(BM_Mhp, false, false)
 BENCHMARK_TEMPLATE(BM_Mhp, false, true)
     ->Name("Brute/hemisphere")->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK_TEMPLATE(BM_Mhp, false, true)
+    ->Name("Brute/hemisphere/once")->Arg(500)->Arg(1000)->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_Mhp, true, false)
     ->Name("Sweep/convex")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
     ->Unit(benchmark::kMillisecond)->Complexity();
 BENCHMARK_TEMPLATE(BM_Mhp, true, true)
     ->Name("Brute/convex")->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK_TEMPLATE(BM_Mhp, true, true)
+    ->Name("Brute/convex/once")->Arg(500)->Arg(1000)->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+// One great circle (z = 0) carrying k normals whose duals are general polygons, the case the
+// on-circle branch and bound exists for (the brute force refuses k > 20):
+//   lunes:    H(n) ∩ H(g) with g in the plane at +-(0.3..1.3) rad from n (tests/mhp's planar
+//             reference family); nothing is ever forced;
+//   wide:     H(n) cut by one or two planes tilted at random by up to ~0.3 rad (3D), plus 4
+//             random off-circle normals;
+//   labelled: square caps around +z or -z, labels interleaved (the one feasible split is far
+//             from separable; propagation finds it);
+//   prism:    a k-facet prism with two caps of weight k / 4 (hemisphere duals) and facet duals
+//             H(n) ∩ H(rot(n, +0.4)) ∩ H(rot(n, -0.4)) (a star-like non-convex side wall).
+enum class CircleKind { kLunes, kWide, kLabelled, kPrism };
+
+MhpInstance MakeCircle(CircleKind kind, int k) {
+  std::mt19937_64 rng(9000 + k + 1000 * static_cast<int>(kind));
+  std::uniform_real_distribution<double> uni(0.0, 2 * M_PI), wd(0.2, 2.0), bd(0.3, 1.3);
+  auto in_plane = [](double a) { return Vec3{std::cos(a), std::sin(a), 0.0}; };
+  MhpInstance in;
+  for (int u = 0; u < k; ++u) {
+    const double a = kind == CircleKind::kPrism ? 2 * M_PI * u / k + 0.1 : uni(rng);
+    const Vec3 n = in_plane(a);
+    in.normals.push_back(n);
+    in.weights.push_back(kind == CircleKind::kPrism ? 1.0 : wd(rng));
+    std::vector<Vec3> hs = {n};
+    switch (kind) {
+      case CircleKind::kLunes:
+        hs.push_back(in_plane(a + (rng() % 2 ? bd(rng) : -bd(rng))));
+        break;
+      case CircleKind::kWide:
+        hs.push_back(Normalized(n + RandomUnit(rng) * 0.3));
+        if (rng() % 2) hs.push_back(Normalized(n + RandomUnit(rng) * 0.3));
+        break;
+      case CircleKind::kLabelled: {
+        const Vec3 c{0, 0, u % 2 == 0 ? 1.0 : -1.0};
+        const Vec3 e1 = AnyOrthogonal(c), e2 = Cross(c, e1);
+        hs.clear();
+        for (int q = 0; q < 4; ++q) {
+          hs.push_back(c + (e1 * std::cos(q * M_PI / 2) + e2 * std::sin(q * M_PI / 2)) * -0.5);
+        }
+        break;
+      }
+      case CircleKind::kPrism:
+        hs.push_back(in_plane(a + 0.4));
+        hs.push_back(in_plane(a - 0.4));
+        break;
+    }
+    in.duals.push_back(SphericalPolygon::FromHalfspaces(hs));
+  }
+  if (kind == CircleKind::kLabelled) {  // interleave the labels in index and angle order
+    std::shuffle(in.duals.begin(), in.duals.end(), rng);
+  }
+  if (kind == CircleKind::kWide || kind == CircleKind::kPrism) {
+    const int extra = kind == CircleKind::kWide ? 4 : 2;
+    for (int e = 0; e < extra; ++e) {
+      const Vec3 n = kind == CircleKind::kWide ? RandomUnit(rng) : Vec3{0, 0, e == 0 ? 1.0 : -1.0};
+      in.normals.push_back(n);
+      in.weights.push_back(kind == CircleKind::kWide ? wd(rng) : k / 4.0);
+      in.duals.push_back(SphericalPolygon::Hemisphere(n));
+    }
+  }
+  return in;
+}
+
+void BM_Circle(benchmark::State& state, CircleKind kind) {
+  const MhpInstance in = MakeCircle(kind, static_cast<int>(state.range(0)));
+  MhpSolution last;
+  for (auto _ : state) {
+    auto s = SolveMhpSweep(in);
+    if (!s.ok()) {
+      state.SkipWithError(std::string(s.status().message()).c_str());
+      return;
+    }
+    last = *std::move(s);
+  }
+  state.counters["E"] = last.feasible ? last.objective : -1.0;
+  state.counters["nodes"] = static_cast<double>(last.stats.branch_nodes);
+  state.counters["proven"] = last.proven_optimal ? 1.0 : 0.0;
+}
+BENCHMARK_CAPTURE(BM_Circle, lunes, CircleKind::kLunes)->Arg(30)->Arg(60)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, wide, CircleKind::kWide)->Arg(30)->Arg(60)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, labelled, CircleKind::kLabelled)->Arg(60)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, prism, CircleKind::kPrism)->Arg(40)->Arg(60)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sp

@@ -80,7 +80,7 @@ struct MhpOptions {
   // general-dual normals on one circle at worst, so this caps its nodes per solve (all circles
   // together): once reached, the remaining searches stop, their circles count in
   // stats.truncated_circles and MhpSolution::proven_optimal is false. Must be >= 0.
-  int64_t max_branch_nodes = 20'000'000;
+  int64_t max_branch_nodes = 1'000'000;
 };
 
 // InvalidArgument naming the field and index ("normals[3]: zero vector", "weights[2]: negative",

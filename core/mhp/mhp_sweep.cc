@@ -291,6 +291,12 @@ class CircleEvaluator {
     std::array<SphericalPolygon, 2> c;
     std::array<Vec3, 2> t;
     std::vector<size_t> free;  // positions into units_ of the unassigned general units
+    // Per free unit (aligned with `free`): c[s] ∩ its dual; per hemisphere-dual unit (aligned
+    // with hemi_): whether it fits side s. Valid for side s when fresh[s]: a child changes one
+    // side only, so it inherits the other side's intersections (half the polygon work).
+    std::vector<std::array<SphericalPolygon, 2>> inter;
+    std::vector<std::array<bool, 2>> hemi_fits;
+    std::array<bool, 2> fresh = {false, false};
   };
 
   // assigned_ is not undone on backtracking: on every root-to-leaf path each general unit is
@@ -317,19 +323,21 @@ class CircleEvaluator {
     double bound = Support(node.c[0], node.t[0]) + Support(node.c[1], node.t[1]);
     double scale = Norm(node.t[0]) + Norm(node.t[1]);
     prefer_.clear();
+    gap_.clear();
     for (size_t q = 0; q < node.free.size(); ++q) {
       const size_t p = node.free[q];
-      const double a = Support(inter_[q][0], W(p));
-      const double b = Support(inter_[q][1], W(p));
+      const double a = Support(node.inter[q][0], W(p));
+      const double b = Support(node.inter[q][1], W(p));
       bound += std::max(a, b);
       scale += merged_.weight[units_[p]];
       prefer_.push_back(a >= b ? 0 : 1);
+      gap_.push_back(std::fabs(a - b));
     }
-    for (size_t p : hemi_) {
-      const Vec3& n = merged_.dirs[units_[p]];
+    for (size_t h = 0; h < hemi_.size(); ++h) {
+      const size_t p = hemi_[h];
       double term = -std::numeric_limits<double>::infinity();
       for (int s = 0; s < 2; ++s) {
-        if (!node.c[s].Clip(n).IsEmpty()) term = std::max(term, Support(node.c[s], W(p)));
+        if (node.hemi_fits[h][s]) term = std::max(term, Support(node.c[s], W(p)));
       }
       bound += term;
       scale += merged_.weight[units_[p]];
@@ -349,17 +357,21 @@ class CircleEvaluator {
                          /*sorted=*/false);
       return absl::OkStatus();
     }
-    // Branch on the heaviest unassigned unit (it moves the bounds most), on the side its
-    // support term prefers first (finds good incumbents early).
+    // Branch on the unit whose support terms differ most between the sides (weight breaks
+    // ties): its other side is the likelier to be cut at once, and committing it shrinks a side
+    // intersection, which tightens every bound below. The preferred side goes first, so good
+    // incumbents come early.
     size_t pick = 0;
     for (size_t q = 1; q < node.free.size(); ++q) {
-      if (merged_.weight[units_[node.free[q]]] > merged_.weight[units_[node.free[pick]]]) pick = q;
+      const double gap_q = gap_[q], gap_pick = gap_[pick];
+      const double w_q = merged_.weight[units_[node.free[q]]];
+      const double w_pick = merged_.weight[units_[node.free[pick]]];
+      if (gap_q > gap_pick || (gap_q == gap_pick && w_q > w_pick)) pick = q;
     }
     const int first = prefer_[pick];
-    std::array<SphericalPolygon, 2> pick_inter = inter_[pick];  // inter_ is reused by children
     for (int side : {first, 1 - first}) {
       Node child = node;
-      Assign(&child, pick, side, pick_inter[side]);
+      Assign(&child, pick, side, node.inter[pick][side]);
       SP_RETURN_IF_ERROR(Search(std::move(child)));
       if (budget_hit_) break;
     }
@@ -373,35 +385,48 @@ class CircleEvaluator {
     node->c[side] = std::move(side_dual);
     node->t[side] += W(p);
     node->free.erase(node->free.begin() + static_cast<std::ptrdiff_t>(q));
+    if (q < node->inter.size()) {
+      node->inter.erase(node->inter.begin() + static_cast<std::ptrdiff_t>(q));
+    }
+    node->fresh[side] = false;
   }
 
   // Unit propagation: a free unit whose dual misses one side's intersection must join the other
   // side (intersections only shrink below this node); one that misses both cuts the node, and so
   // does a hemisphere-dual unit that fits neither side. Repeated until nothing is forced. On
-  // true, inter_[q] = {c1 ∩ dual, c2 ∩ dual} of node->free[q], both non-empty.
+  // true, node->inter and node->hemi_fits are valid for both sides, every inter non-empty.
   bool Propagate(Node* node) {
-    for (bool changed = true; changed;) {
-      changed = false;
-      inter_.clear();
+    node->inter.resize(node->free.size());
+    node->hemi_fits.resize(hemi_.size());
+    while (!node->fresh[0] || !node->fresh[1]) {
+      const std::array<bool, 2> redo = {!node->fresh[0], !node->fresh[1]};
+      node->fresh = {true, true};  // Assign clears a side it changes: another pass
       for (size_t q = 0; q < node->free.size();) {
         const SphericalPolygon& dual = merged_.duals[units_[node->free[q]]];
-        std::array<SphericalPolygon, 2> x = {node->c[0].Intersect(dual),
-                                             node->c[1].Intersect(dual)};
+        std::array<SphericalPolygon, 2>& x = node->inter[q];
+        for (int s = 0; s < 2; ++s) {
+          if (redo[s]) x[s] = node->c[s].Intersect(dual);
+        }
         if (x[0].IsEmpty() && x[1].IsEmpty()) return false;
         if (x[0].IsEmpty() || x[1].IsEmpty()) {
           const int side = x[0].IsEmpty() ? 1 : 0;
-          Assign(node, q, side, std::move(x[side]));
+          // Not redone in this pass, x[side] predates any unit forced to `side` earlier in it.
+          SphericalPolygon side_dual =
+              redo[side] ? std::move(x[side]) : node->c[side].Intersect(dual);
+          if (side_dual.IsEmpty()) return false;
+          Assign(node, q, side, std::move(side_dual));
           ++stats_->forced;
-          changed = true;  // the intersections already in inter_ are now stale
           continue;
         }
-        inter_.push_back(std::move(x));
         ++q;
       }
-    }
-    for (size_t p : hemi_) {
-      const Vec3& n = merged_.dirs[units_[p]];
-      if (node->c[0].Clip(n).IsEmpty() && node->c[1].Clip(n).IsEmpty()) return false;
+      for (size_t h = 0; h < hemi_.size(); ++h) {
+        const Vec3& n = merged_.dirs[units_[hemi_[h]]];
+        for (int s = 0; s < 2; ++s) {
+          if (redo[s]) node->hemi_fits[h][s] = !node->c[s].Clip(n).IsEmpty();
+        }
+        if (!node->hemi_fits[h][0] && !node->hemi_fits[h][1]) return false;
+      }
     }
     return true;
   }
@@ -574,8 +599,8 @@ class CircleEvaluator {
   std::array<SphericalPolygon, 2> root_;  // RootDual's cache
   std::array<bool, 2> root_ready_ = {false, false};
   std::vector<int> assigned_;  // per position: 0 side 1, 1 side 2, -1 not (yet) assigned
-  std::vector<std::array<SphericalPolygon, 2>> inter_;  // Propagate's output, per free unit
   std::vector<int> prefer_;                             // per free unit: side tried first
+  std::vector<double> gap_;                             // per free unit: |a_u - b_u|
   bool budget_hit_ = false;    // max_branch_nodes reached during this circle's search
 };
 
