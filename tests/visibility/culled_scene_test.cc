@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "core/mesh/load_mesh.h"
 #include "core/mesh/part_generators.h"
 #include "core/sampling/sphere_directions.h"
 #include "core/visibility/accessibility_oracle.h"
@@ -207,6 +208,44 @@ INSTANTIATE_TEST_SUITE_P(Parts, CulledSceneOnFineParts, ::testing::Values(0, 1, 
                          [](const ::testing::TestParamInfo<int>& info) {
                            return MakeFineCase(info.param).name;
                          });
+
+// Real parts with sharp edges (capsules), fillets (strips) and concave features (culled edges):
+// the example meshes, with tools of about 1 % and 4 % of their size.
+TEST(CulledScene, ExamplePartsAgreeWithFullCapsulesAndBruteForce) {
+  for (const std::string name : {"block_featuretype.stl", "fandisk.obj"}) {
+    SCOPED_TRACE(name);
+    LoadOptions options;
+    options.weld.relative_tolerance = 1e-6;
+    auto loaded = LoadMeshFile(std::string(SP_SOURCE_DIR) + "/examples/" + name, options);
+    ASSERT_TRUE(loaded.ok()) << loaded.status();
+    const TriangleMesh& mesh = loaded->mesh;
+    Vec3 lo = mesh.vertices[0], hi = lo;
+    for (const Vec3& v : mesh.vertices) {
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], v[k]);
+        hi[k] = std::max(hi[k], v[k]);
+      }
+    }
+    const double size = Norm(hi - lo);
+    const int stride = std::max<int>(1, static_cast<int>(mesh.faces.size()) / 80);
+    const auto queries = CentroidQueries(mesh, stride, 24);
+    for (const double fraction : {0.01, 0.04}) {
+      SCOPED_TRACE(fraction);
+      const ToolSpec tool{fraction * size, 0, 0};
+      auto culled = MustBuild(mesh, tool, false);
+      ASSERT_NE(culled, nullptr);
+      EXPECT_GT(culled->stats().strips, 0);
+      Tally tally;
+      CompareScenes(mesh, tool, queries, 9, &tally);
+      const std::string key = name.substr(0, 5) + "_" + std::to_string(static_cast<int>(fraction * 100));
+      RecordProperty(key + "_compared", std::to_string(tally.compared));
+      RecordProperty(key + "_brute", std::to_string(tally.brute_checked));
+      RecordProperty(key + "_accessible", std::to_string(tally.accessible));
+      RecordProperty(key + "_disagreements", std::to_string(tally.disagreements));
+      ExpectAgreement(tally);
+    }
+  }
+}
 
 TEST(CulledScene, ClosedSmoothPartsHaveNoCapsulesAndConcaveEdgesAreCulled) {
   auto torus = MustBuild(Torus(20, 8, 96, 32), ToolSpec{5.0, 0, 0}, false);
