@@ -42,6 +42,8 @@ TEST(MhpCli, BoxJsonIsOneObjectWithEveryIndexOnce) {
     ASSERT_EQ(r.exit_code, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_TRUE(j["feasible"].get<bool>());
+    EXPECT_TRUE(j["proven_optimal"].get<bool>());
+    EXPECT_EQ(j["stats"]["truncated_circles"].get<int>(), 0);
     EXPECT_NEAR(j["objective"].get<double>(), 2 * std::sqrt(3.0), 1e-9);
     std::vector<int> seen(6, 0);
     for (const auto& s : j["setups"]) {
