@@ -102,6 +102,28 @@ TEST(MhpCircle, FourteenToTwentyNormalsAllWithPolygonDualsMatchBruteForce) {
   EXPECT_GT(feasible, 2);
 }
 
+TEST(MhpCircle, RandomConvexDualsOnOneCircleMatchBruteForce) {
+  // A mix of hemispheres, WideDual and narrower tilted 3..6-gons: many side intersections
+  // empty, so propagation forces and cuts often.
+  std::mt19937_64 rng(616);
+  int feasible = 0, trials = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int k = 6 + trial % 11;
+    MhpInstance in = EquatorInstance(rng, k, static_cast<int>(rng() % 4));
+    for (const Vec3& n : in.normals) {
+      const int kind = static_cast<int>(rng() % 4);
+      in.duals.push_back(kind == 0   ? SphericalPolygon::Hemisphere(n)
+                         : kind == 1 ? testing_util::RandomConvexDual(rng, n)
+                                     : WideDual(rng, n));
+    }
+    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k));
+    if (HasFatalFailure()) return;
+    feasible += SolveMhpSweep(in)->feasible ? 1 : 0;
+    ++trials;
+  }
+  EXPECT_GT(feasible, trials / 10);
+}
+
 TEST(MhpCircle, EightToTwelvePolygonDualNormalsOnOneCircleMatchBruteForce) {
   std::mt19937_64 rng(77);
   int feasible = 0;
