@@ -52,7 +52,7 @@ struct MhpStats {
   int64_t forced = 0;               // on-circle units forced to a side by an empty intersection
   int64_t assignments = 0;          // (circle, on-circle assignment) splits considered
   int64_t evaluated = 0;            // splits whose side optima were computed
-  int64_t pruned = 0;               // splits or branches skipped by the weight bound
+  int64_t pruned = 0;               // splits or search nodes cut by an upper bound
 };
 
 struct MhpSide {
@@ -79,7 +79,9 @@ struct MhpOptions {
   // normals need only their separable assignments. The search is exponential in the number of
   // general-dual normals on one circle at worst, so this caps its nodes per solve (all circles
   // together): once reached, the remaining searches stop, their circles count in
-  // stats.truncated_circles and MhpSolution::proven_optimal is false. Must be >= 0.
+  // stats.truncated_circles and MhpSolution::proven_optimal is false. Must be >= 0 (else
+  // InvalidArgument). A node costs about 100-250 us at 40-60 general-dual normals, so the
+  // default bounds a pathological solve to a few minutes; the StopToken applies as well.
   int64_t max_branch_nodes = 1'000'000;
 };
 
@@ -91,7 +93,10 @@ absl::Status ValidateMhpInstance(const MhpInstance& instance);
 // comparisons) and a sliding window over the sorted normals whose side sums and dual
 // intersections are kept in two-stack aggregates, so each circle costs O(1) aggregate updates
 // (O(e) polygon work for duals with e edges). O(m^2 log m) for hemisphere duals.
-// Errors: ValidateMhpInstance's, Cancelled / DeadlineExceeded from `stop`.
+// On-circle assignments: separable ones first, then (for general duals) the exact branch and
+// bound of docs/MHP.md, exponential in the general-dual normals of one circle at worst.
+// Errors: ValidateMhpInstance's, InvalidArgument for a negative options.max_branch_nodes,
+// Cancelled / DeadlineExceeded from `stop`.
 absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const StopToken& stop = {},
                                           const MhpOptions& options = {});
 
