@@ -210,7 +210,7 @@ void BM_Circle(benchmark::State& state, CircleKind kind) {
   state.counters["nodes"] = static_cast<double>(last.stats.branch_nodes);
   state.counters["proven"] = last.proven_optimal ? 1.0 : 0.0;
 }
-BENCHMARK_CAPTURE(BM_Circle, lunes, CircleKind::kLunes)->Arg(30)->Arg(60)
+BENCHMARK_CAPTURE(BM_Circle, lunes, CircleKind::kLunes)->Arg(30)->Arg(60)->Arg(100)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Circle, wide, CircleKind::kWide)->Arg(30)->Arg(60)
     ->Unit(benchmark::kMillisecond);

@@ -80,9 +80,11 @@ struct MhpOptions {
   // general-dual normals on one circle at worst, so this caps its nodes per solve (all circles
   // together): once reached, the remaining searches stop, their circles count in
   // stats.truncated_circles and MhpSolution::proven_optimal is false. Must be >= 0 (else
-  // InvalidArgument). A node costs about 100-250 us at 40-60 general-dual normals, so the
-  // default bounds a pathological solve to a few minutes; the StopToken applies as well.
-  int64_t max_branch_nodes = 1'000'000;
+  // InvalidArgument). A node costs O(k) polygon intersections for k general-dual normals on
+  // the circle: about 100-250 us at k = 40-60, 0.4 ms at k = 100, so the default bounds a
+  // pathological solve to under a minute at k <= 60 and a few minutes at k = 100-200 (the
+  // StopToken applies as well).
+  int64_t max_branch_nodes = 200'000;
 };
 
 // InvalidArgument naming the field and index ("normals[3]: zero vector", "weights[2]: negative",
