@@ -278,6 +278,12 @@ absl::StatusOr<TwoSetups> SolveTwoSetups(PlanContext& ctx, const std::vector<int
   } else {
     out.feasible = true;
   }
+  if (!solution->proven_optimal) {
+    // Only a circle carrying very many general-dual normals exhausts the on-circle node budget.
+    absl::StrAppend(&out.note, out.note.empty() ? "" : "; ",
+                    "the MHP on-circle search ran out of its node budget: this split is the best found, "
+                    "not proven optimal (docs/MHP.md)");
+  }
   out.objective = solution->objective;
   for (int side = 0; side < 2; ++side) out.directions[side] = solution->sides[side].direction;
   out.clusters.resize(instance.normals.size());
