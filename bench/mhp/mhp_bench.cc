@@ -28,6 +28,48 @@ Vec3 RandomUnit(std::mt19937_64& rng) {
   }
 }
 
+// Duals clipped by one obstacle shared by every normal (the machine table: no tool direction
+// below z = 0): hemisphere(n) with the half-space z >= 0, a lune, so every dual is a general
+// polygon while large instances stay feasible (a family narrower than hemispheres on random
+// normals, like the 5-gons below, is infeasible at large m and lets the brute force stop early).
+MhpInstance MakeTableInstance(int m) {
+  std::mt19937_64 rng(777 + m);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  MhpInstance in;
+  for (int i = 0; i < m; ++i) {
+    const Vec3 n = RandomUnit(rng);
+    in.normals.push_back(n);
+    in.weights.push_back(0.5 + uni(rng));
+    in.duals.push_back(SphericalPolygon::FromHalfspaces({n, Vec3{0, 0, 1}}));
+  }
+  return in;
+}
+
+template <bool kBrute>
+void BM_Table(benchmark::State& state) {
+  const MhpInstance in = MakeTableInstance(static_cast<int>(state.range(0)));
+  double objective = 0.0;
+  for (auto _ : state) {
+    auto s = kBrute ? SolveMhpBruteForce(in) : SolveMhpSweep(in);
+    if (!s.ok()) {
+      state.SkipWithError(std::string(s.status().message()).c_str());
+      return;
+    }
+    objective = s->feasible ? s->objective : -1.0;
+  }
+  state.counters["E"] = objective;  // -1: infeasible
+  state.SetComplexityN(state.range(0));
+}
+BENCHMARK_TEMPLATE(BM_Table, false)
+    ->Name("Sweep/table")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
+    ->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK_TEMPLATE(BM_Table, true)
+    ->Name("Brute/table")->Arg(50)->Arg(100)->Arg(200)
+    ->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK_TEMPLATE(BM_Table, true)
+    ->Name("Brute/table/once")->Arg(500)->Arg(1000)->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
 MhpInstance MakeInstance(int m, bool convex_duals) {
   std::mt19937_64 rng(4242 + m);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
