@@ -31,6 +31,25 @@ using mhp_internal::MergedInstance;
 
 namespace {
 
+// A monotone stand-in for atan2(y, x) in [0, 4) (no trigonometry): only pre-sorts, the exact
+// comparison decides.
+double PseudoAngle(double x, double y) {
+  const double s = std::fabs(x) + std::fabs(y);
+  if (!(s > 0.0)) return 0.0;
+  if (y >= 0) return x >= 0 ? y / s : 1.0 - x / s;
+  return x < 0 ? 2.0 - y / s : 3.0 + x / s;
+}
+
+struct KeyedNormal {
+  int cls;
+  double key;
+  int index;
+  bool operator<(const KeyedNormal& o) const {
+    if (cls != o.cls) return cls < o.cls;
+    return key != o.key ? key < o.key : index < o.index;
+  }
+};
+
 struct Ray {
   std::vector<int> members;  // unique-direction indices with this angle about the pivot
   Vec3 sum;
@@ -46,6 +65,17 @@ struct Ray {
 class WindowAggregate {
  public:
   explicit WindowAggregate(const std::vector<Ray>* rays) : rays_(rays) {}
+
+  // Empties the window for the next pivot, keeping the buffers: freeing and regrowing them per
+  // pivot made glibc return pages to the kernel and fault them back in (16 % of the time).
+  void Reset() {
+    front_.clear();
+    front_ready_ = 0;
+    back_.clear();
+    back_ready_ = 0;
+    back_sum_ = Vec3{};
+    back_dual_ = SphericalPolygon();
+  }
 
   bool empty() const { return front_.empty() && back_.empty(); }
   void Push(int index) {
@@ -636,6 +666,9 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
   std::vector<int> order;
   std::vector<int> on_circle;
   std::vector<int> cls(u);
+  std::vector<KeyedNormal> keyed;
+  std::vector<Ray> rays;
+  WindowAggregate up(&rays), down(&rays);
   for (int a = 0; a < u; ++a) {
     SP_RETURN_IF_ERROR(stop.Check());
     const Vec3& pa = merged.dirs[a];
@@ -657,13 +690,33 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
     }
     const Vec3& ref = merged.dirs[order[0]];
     for (int j : order) cls[j] = AngleClass(pa, ref, merged.dirs[j]);
-    std::sort(order.begin(), order.end(), [&](int x, int y) {
+    auto exact_less = [&](int x, int y) {
       if (cls[x] != cls[y]) return cls[x] < cls[y];
       if (cls[x] == 0 || cls[x] == 2) return x < y;  // same ray: keep index order
       const int o = OrientationSign(pa, merged.dirs[x], merged.dirs[y]);
       return o != 0 ? o > 0 : x < y;
-    });
-    std::vector<Ray> rays;
+    };
+    // Sorted by a floating-point angle first, then by insertion with the exact comparison: the
+    // result is exactly the exact order whatever the rounding, and only near-ties cost more than
+    // the one exact comparison per neighbour pair (sorting with exact comparisons throughout was
+    // a third of the sweep's time).
+    {
+      const Vec3 v = Cross(pa, ref);
+      const Vec3 w = Cross(v, pa);
+      keyed.clear();
+      for (int j : order) {
+        keyed.push_back({cls[j], PseudoAngle(Dot(merged.dirs[j], w), Dot(merged.dirs[j], v)), j});
+      }
+      std::sort(keyed.begin(), keyed.end());
+      for (size_t i = 0; i < keyed.size(); ++i) order[i] = keyed[i].index;
+      for (size_t i = 1; i < order.size(); ++i) {
+        const int x = order[i];
+        size_t k = i;
+        for (; k > 0 && exact_less(x, order[k - 1]); --k) order[k] = order[k - 1];
+        order[k] = x;
+      }
+    }
+    rays.clear();  // keeps its buffer across pivots (see WindowAggregate::Reset)
     for (size_t i = 0; i < order.size(); ++i) {
       const int j = order[i];
       const bool same_ray =
@@ -679,7 +732,8 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
     }
     const int g = static_cast<int>(rays.size());
     auto rep = [&](int index) -> const Vec3& { return merged.dirs[rays[index % g].members[0]]; };
-    WindowAggregate up(&rays), down(&rays);
+    up.Reset();
+    down.Reset();
     int up_end = 1;    // up window = [s + 1, up_end)
     int down_end = 0;  // next index to push into the down window
     const int pivot_min = ap >= 0 ? std::min(a, ap) : a;
