@@ -561,6 +561,12 @@ class CircleEvaluator {
         ++stats_->pruned;
         continue;
       }
+      // Every assignment only adds constraints to the node's two side intersections: when one
+      // of them is already empty (most circles of an infeasible instance), none is feasible.
+      if ((base != nullptr ? (*base)[0] : RootDual(0)).IsEmpty() ||
+          (base != nullptr ? (*base)[1] : RootDual(1)).IsEmpty()) {
+        break;
+      }
       ++stats_->evaluated;
       FlagsOf(set, candidates[scored_[r].index], &flags_);
       const std::vector<uint8_t>& flags = flags_;
