@@ -5,63 +5,35 @@
 #include <deque>
 #include <utility>
 
+#include "core/mesh/edge_uses.h"
+
 namespace sp {
 namespace {
 
-uint64_t EdgeKey(int32_t a, int32_t b) {
-  const uint32_t lo = static_cast<uint32_t>(std::min(a, b));
-  const uint32_t hi = static_cast<uint32_t>(std::max(a, b));
-  return (static_cast<uint64_t>(lo) << 32) | hi;
-}
-
-struct EdgeUse {
-  uint64_t key;
-  int32_t face;
-  bool forward;  // traversed lo -> hi
-  bool operator<(const EdgeUse& o) const { return key != o.key ? key < o.key : face < o.face; }
-};
-
-// Undirected edges of the valid faces as one sorted array (a hash map of vectors cost seconds at
-// a million faces): the uses of an edge are contiguous and in face order, and
-// group_of[3 f + k] is the first use of the k-th edge face f had when the table was built (-1
-// for invalid faces).
+// The uses of the valid faces' edges, and group_of[3 f + k] = the first use of the k-th edge
+// face f had when the table was built (-1 for invalid faces).
 struct EdgeTable {
   std::vector<EdgeUse> uses;
-  std::vector<int64_t> group_begin;  // per use: the first use of its edge
-  std::vector<int64_t> group_end;    // per use: one past the last use of its edge
-  std::vector<int64_t> group_of;     // 3 #F
+  std::vector<int64_t> group_of;  // 3 #F
 };
+
+bool SameEdge(const EdgeUse& u, int32_t a, int32_t b) {
+  return u.lo == std::min(a, b) && u.hi == std::max(a, b);
+}
 
 EdgeTable BuildEdgeTable(const TriangleMesh& mesh, const std::vector<bool>& valid) {
   EdgeTable table;
-  table.uses.reserve(mesh.faces.size() * 3);
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (!valid[f]) continue;
-    const Face& t = mesh.faces[f];
-    for (int k = 0; k < 3; ++k) {
-      const int32_t a = t[k], b = t[(k + 1) % 3];
-      table.uses.push_back({EdgeKey(a, b), static_cast<int32_t>(f), a < b});
-    }
-  }
-  std::sort(table.uses.begin(), table.uses.end());
-  const int64_t n = static_cast<int64_t>(table.uses.size());
-  table.group_begin.resize(n);
-  table.group_end.resize(n);
+  table.uses = SortedEdgeUses(mesh, valid);
   table.group_of.assign(mesh.faces.size() * 3, -1);
-  for (int64_t begin = 0; begin < n;) {
-    int64_t end = begin + 1;
-    while (end < n && table.uses[end].key == table.uses[begin].key) ++end;
-    for (int64_t i = begin; i < end; ++i) {
-      table.group_begin[i] = begin;
-      table.group_end[i] = end;
-    }
-    begin = end;
-  }
-  for (int64_t i = 0; i < n; ++i) {
-    const EdgeUse& u = table.uses[i];
-    const Face& t = mesh.faces[u.face];
-    for (int k = 0; k < 3; ++k) {
-      if (EdgeKey(t[k], t[(k + 1) % 3]) == u.key) table.group_of[3 * static_cast<size_t>(u.face) + k] = table.group_begin[i];
+  for (size_t begin = 0, end = 0; begin < table.uses.size(); begin = end) {
+    end = EdgeGroupEnd(table.uses, begin);
+    for (size_t i = begin; i < end; ++i) {
+      const Face& t = mesh.faces[table.uses[i].face];
+      for (int k = 0; k < 3; ++k) {
+        if (SameEdge(table.uses[i], t[k], t[(k + 1) % 3])) {
+          table.group_of[3 * static_cast<size_t>(table.uses[i].face) + k] = static_cast<int64_t>(begin);
+        }
+      }
     }
   }
   return table;
@@ -130,12 +102,12 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
   const std::vector<bool> valid = ValidFaceMask(r);
 
   const EdgeTable edges = BuildEdgeTable(mesh, valid);
-  for (size_t i = 0; i < edges.uses.size(); ++i) {
-    if (edges.group_begin[i] != static_cast<int64_t>(i)) continue;  // once per edge
-    const int64_t count = edges.group_end[i] - edges.group_begin[i];
+  for (size_t begin = 0, end = 0; begin < edges.uses.size(); begin = end) {
+    end = EdgeGroupEnd(edges.uses, begin);
+    const size_t count = end - begin;
     if (count == 1) ++r.boundary_edges;
     if (count > 2) ++r.non_manifold_edges;
-    if (count == 2 && edges.uses[i].forward == edges.uses[i + 1].forward) ++r.inconsistent_edges;
+    if (count == 2 && edges.uses[begin].forward == edges.uses[begin + 1].forward) ++r.inconsistent_edges;
   }
   r.closed = r.face_count > 0 && r.boundary_edges == 0 && r.non_manifold_edges == 0 &&
              static_cast<int64_t>(r.degenerate_faces.size() + r.duplicate_faces.size()) < r.face_count;
@@ -157,15 +129,15 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
         int64_t group = -1;
         for (int j = 0; j < 3; ++j) {
           const int64_t g = edges.group_of[3 * static_cast<size_t>(f) + j];
-          if (g >= 0 && edges.uses[g].key == EdgeKey(a, b)) group = g;
+          if (g >= 0 && SameEdge(edges.uses[g], a, b)) group = g;
         }
         if (group < 0) continue;
-        const int64_t group_end = edges.group_end[group];
-        for (int64_t i = group; i < group_end; ++i) {
+        const size_t group_end = EdgeGroupEnd(edges.uses, static_cast<size_t>(group));
+        for (size_t i = static_cast<size_t>(group); i < group_end; ++i) {
           const EdgeUse& u = edges.uses[i];
           if (u.face == f || component[u.face] >= 0) continue;
           component[u.face] = id;
-          if (options.repair && group_end - group == 2) {
+          if (options.repair && group_end - static_cast<size_t>(group) == 2) {
             // f traverses a -> b; a consistent neighbour traverses b -> a.
             const Face& n = mesh.faces[u.face];
             bool same_direction = false;

@@ -1,43 +1,21 @@
 #include "core/plan/plan_context.h"
 
-#include <atomic>
-
-#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
+#include "core/visibility/face_access.h"
 
 namespace sp::plan_internal {
 
 absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx,
                                                                const std::vector<Vec3>& directions,
                                                                const StopToken& stop) {
-  const size_t n = ctx.reachable.size();
-  std::vector<std::vector<uint8_t>> rows(directions.size(), std::vector<uint8_t>(n, 0));
-  std::atomic<int64_t> cast{0};
-  SP_RETURN_IF_ERROR(ParallelForChunks(n, 256, stop, [&](size_t begin, size_t end) {
-    int64_t local = 0;
-    std::vector<Vec3> facing;
-    std::vector<size_t> index;
-    std::vector<uint8_t> reached;
-    for (size_t i = begin; i != end; ++i) {
-      const int32_t s = ctx.reachable[i];
-      facing.clear();
-      index.clear();
-      for (size_t k = 0; k < directions.size(); ++k) {
-        if (Dot(directions[k], ctx.samples.normals[s]) < 0.0) continue;
-        facing.push_back(directions[k]);
-        index.push_back(k);
-      }
-      if (facing.empty()) continue;
-      reached.resize(facing.size());
-      ctx.oracle->AccessibleDirections(ctx.samples.points[s], ctx.samples.normals[s], facing.data(),
-                                       static_cast<int64_t>(facing.size()), reached.data());
-      local += static_cast<int64_t>(facing.size());
-      for (size_t j = 0; j < facing.size(); ++j) rows[index[j]][i] = reached[j];
-    }
-    cast += local;
-  }));
-  ctx.rays += cast.load();
-  return rows;
+  std::vector<Vec3> points, normals;
+  points.reserve(ctx.reachable.size());
+  normals.reserve(ctx.reachable.size());
+  for (int32_t s : ctx.reachable) {
+    points.push_back(ctx.samples.points[s]);
+    normals.push_back(ctx.samples.normals[s]);
+  }
+  return PointAccessibility(*ctx.oracle, points, normals, directions, stop, &ctx.rays);
 }
 
 absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
@@ -296,20 +297,31 @@ absl::StatusOr<TwoSetups> SolveTwoSetups(PlanContext& ctx, const std::vector<int
   return out;
 }
 
+// Per reachable sample, the best N . n among the directions other than `skip_a` and `skip_b`
+// that serve it (-1: none does).
+std::vector<double> AlignmentFromOthers(const PlanContext& ctx, const std::vector<Vec3>& directions,
+                                        const SampleService& service, size_t skip_a, size_t skip_b) {
+  std::vector<double> best(ctx.reachable.size(), -1.0);
+  for (size_t i = 0; i < best.size(); ++i) {
+    const Vec3& n = ctx.samples.normals[ctx.reachable[i]];
+    for (size_t o = 0; o < directions.size(); ++o) {
+      if (o != skip_a && o != skip_b && service.served[o][i]) best[i] = std::max(best[i], Dot(directions[o], n));
+    }
+  }
+  return best;
+}
+
 // The reachable samples served worst by `directions`: those no direction serves, or else the
 // worst-aligned 30% by weight (seed section 6 recurses on the region left over).
 std::vector<int32_t> WorstServedSamples(const PlanContext& ctx, const std::vector<Vec3>& directions,
                                         const SampleService& service) {
   std::vector<int32_t> unserved;
   std::vector<std::pair<double, int32_t>> alignment;
+  const std::vector<double> best = AlignmentFromOthers(ctx, directions, service, SIZE_MAX, SIZE_MAX);
   for (size_t i = 0; i < ctx.reachable.size(); ++i) {
     const int32_t s = ctx.reachable[i];
-    double best = -1.0;
-    for (size_t k = 0; k < directions.size(); ++k) {
-      if (service.served[k][i]) best = std::max(best, Dot(directions[k], ctx.samples.normals[s]));
-    }
-    if (best < 0.0) unserved.push_back(s);
-    alignment.push_back({best, s});
+    if (best[i] < 0.0) unserved.push_back(s);
+    alignment.push_back({best[i], s});
   }
   if (!unserved.empty()) return unserved;
   std::sort(alignment.begin(), alignment.end());
@@ -338,13 +350,7 @@ void SwapWithSampledDirections(const PlanContext& ctx, std::vector<Vec3>& direct
     bool improved = false;
     for (size_t k = 0; k < directions.size(); ++k) {
       // Best alignment each sample gets from the other directions (-1: none serves it).
-      std::vector<double> others(w, -1.0);
-      for (size_t i = 0; i < w; ++i) {
-        const Vec3& n = ctx.samples.normals[ctx.reachable[i]];
-        for (size_t o = 0; o < directions.size(); ++o) {
-          if (o != k && service.served[o][i]) others[i] = std::max(others[i], Dot(directions[o], n));
-        }
-      }
+      const std::vector<double> others = AlignmentFromOthers(ctx, directions, service, k, k);
       double best_q = current.quality * (1 + 1e-12);
       double best_cov = current.covered;
       int64_t best_j = -1;
@@ -407,16 +413,9 @@ bool SwapPairsWithSampledDirections(const PlanContext& ctx, std::vector<Vec3>& d
   double best_cov = current.covered;
   size_t best_k1 = 0, best_k2 = 0, best_a = 0, best_b = 0;
   bool found = false;
-  std::vector<double> others(w);
   for (size_t k1 = 0; k1 < directions.size(); ++k1) {
     for (size_t k2 = k1 + 1; k2 < directions.size(); ++k2) {
-      for (size_t i = 0; i < w; ++i) {
-        others[i] = -1.0;
-        const Vec3& n = ctx.samples.normals[ctx.reachable[i]];
-        for (size_t o = 0; o < directions.size(); ++o) {
-          if (o != k1 && o != k2 && service.served[o][i]) others[i] = std::max(others[i], Dot(directions[o], n));
-        }
-      }
+      const std::vector<double> others = AlignmentFromOthers(ctx, directions, service, k1, k2);
       for (size_t x = 0; x < m; ++x) {
         for (size_t y = x + 1; y < m; ++y) {
           const std::vector<float>& ax = align[solo[x].second];

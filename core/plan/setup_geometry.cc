@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/mesh/edge_uses.h"
+
 namespace sp {
 
 std::array<double, 9> RotationToPlusZ(const Vec3& d) {
@@ -65,34 +67,18 @@ Vec3 Rotate(const std::array<double, 9>& r, const Vec3& v) {
 std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
                                              const std::vector<int32_t>& face_setup, int32_t setup_count) {
   const int32_t nf = static_cast<int32_t>(mesh.faces.size());
-  // One sorted list of (undirected edge, face) for all setups: a hash map per setup cost seconds
-  // at a million faces. Faces of the same setup on one edge are joined (non-manifold edges too).
-  struct EdgeFace {
-    uint64_t key;
-    int32_t face;
-    bool operator<(const EdgeFace& o) const { return key != o.key ? key < o.key : face < o.face; }
-  };
-  std::vector<EdgeFace> edges;
-  edges.reserve(3 * static_cast<size_t>(nf));
-  for (int32_t f = 0; f < nf; ++f) {
-    if (face_setup[f] < 0 || face_setup[f] >= setup_count) continue;
-    for (int k = 0; k < 3; ++k) {
-      const uint32_t a = static_cast<uint32_t>(mesh.faces[f][k]);
-      const uint32_t b = static_cast<uint32_t>(mesh.faces[f][(k + 1) % 3]);
-      if (a == b) continue;
-      edges.push_back({(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), f});
-    }
-  }
-  std::sort(edges.begin(), edges.end());
+  // Faces of the same setup on one edge are joined (non-manifold edges too).
+  std::vector<bool> in_setup(nf);
+  for (int32_t f = 0; f < nf; ++f) in_setup[f] = face_setup[f] >= 0 && face_setup[f] < setup_count;
+  const std::vector<EdgeUse> edges = SortedEdgeUses(mesh, in_setup);
   std::vector<int32_t> parent(nf);
   for (int32_t f = 0; f < nf; ++f) parent[f] = f;
   auto find = [&](int32_t f) {
     while (parent[f] != f) f = parent[f] = parent[parent[f]];
     return f;
   };
-  for (size_t begin = 0; begin < edges.size();) {
-    size_t end = begin + 1;
-    while (end < edges.size() && edges[end].key == edges[begin].key) ++end;
+  for (size_t begin = 0, end = 0; begin < edges.size(); begin = end) {
+    end = EdgeGroupEnd(edges, begin);
     for (size_t i = begin + 1; i < end; ++i) {
       for (size_t j = begin; j < i; ++j) {  // join to the first earlier face of the same setup
         if (face_setup[edges[j].face] != face_setup[edges[i].face]) continue;
@@ -101,7 +87,6 @@ std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std
         break;
       }
     }
-    begin = end;
   }
   // Roots are each component's smallest face, so scanning faces in order creates patches in
   // order of their first face and fills each patch's face list in ascending order.

@@ -3,21 +3,14 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
-#include <tuple>
 
 #include "core/common/status_macros.h"
+#include "core/mesh/edge_uses.h"
 
 namespace sp::visibility_internal {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// One face's use of an undirected edge (lo < hi).
-struct EdgeUse {
-  int32_t lo, hi;
-  int32_t face;
-  bool forward;  // the face traverses lo -> hi
-};
 
 // Unit vector in the plane of a face, perpendicular to the edge direction k (unit), pointing
 // from the edge into the face (towards its third vertex c). Zero if the face is degenerate.
@@ -169,26 +162,13 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
   out.margin_rad = std::clamp(16.0 * FLT_EPSILON * extent / radius, 1e-3, 0.25);
   const double margin = out.margin_rad;
 
-  std::vector<EdgeUse> uses;
-  uses.reserve(mesh.faces.size() * 3);
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Face& t = mesh.faces[f];
-    for (int k = 0; k < 3; ++k) {
-      const int32_t a = t[k], b = t[(k + 1) % 3];
-      if (a == b) continue;
-      uses.push_back({std::min(a, b), std::max(a, b), static_cast<int32_t>(f), a < b});
-    }
-  }
-  std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
-    return std::tie(x.lo, x.hi, x.face) < std::tie(y.lo, y.hi, y.face);
-  });
+  const std::vector<EdgeUse> uses = SortedEdgeUses(mesh);
 
   const size_t vertex_count = mesh.vertices.size();
   std::vector<char> has_capsule(vertex_count, 0), has_edge(vertex_count, 0);
   std::vector<std::pair<int32_t, int32_t>> edges;  // unique, for the vertex cones
   for (size_t i = 0; i < uses.size();) {
-    size_t j = i;
-    while (j < uses.size() && uses[j].lo == uses[i].lo && uses[j].hi == uses[i].hi) ++j;
+    const size_t j = EdgeGroupEnd(uses, i);
     const int32_t lo = uses[i].lo, hi = uses[i].hi;
     edges.emplace_back(lo, hi);
     has_edge[lo] = has_edge[hi] = 1;
