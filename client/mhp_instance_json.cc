@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 #include "nlohmann/json.hpp"
 
 namespace sp::cli {
@@ -26,6 +27,17 @@ absl::StatusOr<Vec3> ReadVec3(const json& j, const std::string& field) {
     if (!std::isfinite(v[k])) return absl::InvalidArgumentError(absl::StrCat(field, "[", k, "]: not finite"));
   }
   return v;
+}
+
+// The optional array doc[key], one entry per normal: nullptr when absent or null.
+absl::StatusOr<const json*> OptionalArrayOfLength(const json& doc, const std::string& key, size_t m) {
+  if (!doc.contains(key) || doc[key].is_null()) return nullptr;
+  const json& a = doc[key];
+  if (!a.is_array()) return absl::InvalidArgumentError(key + ": not an array");
+  if (a.size() != m) {
+    return absl::InvalidArgumentError(absl::StrCat(key, ": length ", a.size(), " differs from normals length ", m));
+  }
+  return &a;
 }
 
 }  // namespace
@@ -53,25 +65,17 @@ absl::StatusOr<MhpInstance> ParseMhpInstanceJson(const std::string& text, const 
     instance.normals.push_back(n);
   }
   const size_t m = instance.normals.size();
-  if (doc.contains("weights") && !doc["weights"].is_null()) {
-    const json& w = doc["weights"];
-    if (!w.is_array()) return absl::InvalidArgumentError("weights: not an array");
-    if (w.size() != m) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("weights: length ", w.size(), " differs from normals length ", m));
-    }
+  SP_ASSIGN_OR_RETURN(const json* weights, OptionalArrayOfLength(doc, "weights", m));
+  if (weights != nullptr) {
+    const json& w = *weights;
     for (size_t i = 0; i < m; ++i) {
       if (!w[i].is_number()) return absl::InvalidArgumentError(absl::StrCat("weights[", i, "]: not a number"));
       instance.weights.push_back(w[i].get<double>());
     }
   }
-  if (doc.contains("duals") && !doc["duals"].is_null()) {
-    const json& d = doc["duals"];
-    if (!d.is_array()) return absl::InvalidArgumentError("duals: not an array");
-    if (d.size() != m) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("duals: length ", d.size(), " differs from normals length ", m));
-    }
+  SP_ASSIGN_OR_RETURN(const json* duals, OptionalArrayOfLength(doc, "duals", m));
+  if (duals != nullptr) {
+    const json& d = *duals;
     for (size_t i = 0; i < m; ++i) {
       if (d[i].is_null()) {
         instance.duals.push_back(SphericalPolygon::Hemisphere(instance.normals[i]));

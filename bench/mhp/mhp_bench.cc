@@ -28,58 +28,26 @@ Vec3 RandomUnit(std::mt19937_64& rng) {
   }
 }
 
-// Duals clipped by one obstacle shared by every normal (the machine table: no tool direction
-// below z = 0): hemisphere(n) with the half-space z >= 0, a lune, so every dual is a general
-// polygon while large instances stay feasible (a family narrower than hemispheres on random
-// normals, like the 5-gons below, is infeasible at large m and lets the brute force stop early).
-MhpInstance MakeTableInstance(int m) {
-  std::mt19937_64 rng(777 + m);
+// The random families of the scaling table (docs/PERFORMANCE.md, "MHP sweep"):
+//   kHemisphere: every dual the normal's own hemisphere;
+//   kTable: the hemisphere clipped by one obstacle shared by every normal (the machine table: no
+//     tool direction below z = 0), a lune, so every dual is a general polygon while large
+//     instances stay feasible;
+//   kPentagon: a random 5-gon around n, narrower than its hemisphere, so large instances are
+//     infeasible and the brute force's intersections empty early.
+enum class Duals { kHemisphere, kTable, kPentagon };
+
+MhpInstance MakeInstance(int m, Duals duals) {
+  std::mt19937_64 rng((duals == Duals::kTable ? 777 : 4242) + m);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   MhpInstance in;
   for (int i = 0; i < m; ++i) {
     const Vec3 n = RandomUnit(rng);
     in.normals.push_back(n);
     in.weights.push_back(0.5 + uni(rng));
-    in.duals.push_back(SphericalPolygon::FromHalfspaces({n, Vec3{0, 0, 1}}));
-  }
-  return in;
-}
-
-template <bool kBrute>
-void BM_Table(benchmark::State& state) {
-  const MhpInstance in = MakeTableInstance(static_cast<int>(state.range(0)));
-  double objective = 0.0;
-  for (auto _ : state) {
-    auto s = kBrute ? SolveMhpBruteForce(in) : SolveMhpSweep(in);
-    if (!s.ok()) {
-      state.SkipWithError(std::string(s.status().message()).c_str());
-      return;
-    }
-    objective = s->feasible ? s->objective : -1.0;
-  }
-  state.counters["E"] = objective;  // -1: infeasible
-  state.SetComplexityN(state.range(0));
-}
-BENCHMARK_TEMPLATE(BM_Table, false)
-    ->Name("Sweep/table")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Table, true)
-    ->Name("Brute/table")->Arg(50)->Arg(100)->Arg(200)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Table, true)
-    ->Name("Brute/table/once")->Arg(500)->Arg(1000)->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-
-MhpInstance MakeInstance(int m, bool convex_duals) {
-  std::mt19937_64 rng(4242 + m);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
-  MhpInstance in;
-  for (int i = 0; i < m; ++i) {
-    const Vec3 n = RandomUnit(rng);
-    in.normals.push_back(n);
-    in.weights.push_back(0.5 + uni(rng));
-    if (convex_duals) {
-      // A wide 5-gon around n (visibility-cone-like): duals rarely empty.
+    if (duals == Duals::kTable) {
+      in.duals.push_back(SphericalPolygon::FromHalfspaces({n, Vec3{0, 0, 1}}));
+    } else if (duals == Duals::kPentagon) {
       std::vector<Vec3> hs;
       for (int k = 0; k < 5; ++k) hs.push_back(Normalized(n * 0.8 + RandomUnit(rng) * 0.6));
       in.duals.push_back(SphericalPolygon::FromHalfspaces(hs));
@@ -140,9 +108,9 @@ BENCHMARK_CAPTURE(BM_Planner, block_mixed_duals, "block_featuretype_mixed_duals.
 BENCHMARK_CAPTURE(BM_Planner, block_hemisphere_duals, "block_featuretype_mixed_duals.json", true)
     ->Unit(benchmark::kMillisecond);
 
-template <bool kConvex, bool kBrute>
+template <Duals kDuals, bool kBrute>
 void BM_Mhp(benchmark::State& state) {
-  const MhpInstance in = MakeInstance(static_cast<int>(state.range(0)), kConvex);
+  const MhpInstance in = MakeInstance(static_cast<int>(state.range(0)), kDuals);
   double objective = 0.0;
   for (auto _ : state) {
     auto s = kBrute ? SolveMhpBruteForce(in) : SolveMhpSweep(in);
@@ -156,23 +124,32 @@ void BM_Mhp(benchmark::State& state) {
   state.SetComplexityN(state.range(0));
 }
 
-BENCHMARK_TEMPLATE(BM_Mhp, false, false)
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kHemisphere, false)
     ->Name("Sweep/hemisphere")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
     ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, false, true)
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kHemisphere, true)
     ->Name("Brute/hemisphere")->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, false, true)
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kHemisphere, true)
     ->Name("Brute/hemisphere/once")->Arg(500)->Arg(1000)->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_Mhp, true, false)
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kPentagon, false)
     ->Name("Sweep/convex")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
     ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, true, true)
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kPentagon, true)
     ->Name("Brute/convex")->Arg(50)->Arg(100)->Arg(200)
     ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, true, true)
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kPentagon, true)
     ->Name("Brute/convex/once")->Arg(500)->Arg(1000)->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kTable, false)
+    ->Name("Sweep/table")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
+    ->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kTable, true)
+    ->Name("Brute/table")->Arg(50)->Arg(100)->Arg(200)
+    ->Unit(benchmark::kMillisecond)->Complexity();
+BENCHMARK_TEMPLATE(BM_Mhp, Duals::kTable, true)
+    ->Name("Brute/table/once")->Arg(500)->Arg(1000)->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
 // One great circle (z = 0) carrying k normals whose duals are general polygons, the case the

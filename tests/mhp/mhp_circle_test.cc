@@ -19,6 +19,7 @@ namespace sp {
 namespace {
 
 using testing_util::RandomUnit;
+using testing_util::SquareCap;
 
 // k distinct directions exactly in the plane z = 0 (angles from a 72-step grid, so antipodes
 // occur), in random index order, plus `extra` random normals off the circle.
@@ -45,7 +46,8 @@ SphericalPolygon WideDual(std::mt19937_64& rng, const Vec3& n) {
   return SphericalPolygon::FromHalfspaces(hs);
 }
 
-void ExpectSweepMatchesBrute(const MhpInstance& in, const std::string& label) {
+// `feasible` (may be null) receives whether the instance is feasible.
+void ExpectSweepMatchesBrute(const MhpInstance& in, const std::string& label, bool* feasible = nullptr) {
   auto sweep = SolveMhpSweep(in);
   auto brute = SolveMhpBruteForce(in);
   ASSERT_TRUE(sweep.ok()) << label << ": " << sweep.status();
@@ -53,6 +55,7 @@ void ExpectSweepMatchesBrute(const MhpInstance& in, const std::string& label) {
   ASSERT_EQ(sweep->feasible, brute->feasible) << label;
   EXPECT_EQ(sweep->stats.truncated_circles, 0) << label;
   EXPECT_TRUE(sweep->proven_optimal) << label;
+  if (feasible != nullptr) *feasible = sweep->feasible;
   if (sweep->feasible) {
     EXPECT_NEAR(sweep->objective, brute->objective, 1e-9 * (1 + brute->objective)) << label;
   }
@@ -80,9 +83,10 @@ TEST(MhpCircle, ThirteenToTwentyPolygonDualNormalsOnOneCircleMatchBruteForce) {
       in.duals.push_back(i % 2 == 0 && i < 24 ? WideDual(rng, in.normals[i])
                                               : SphericalPolygon::Hemisphere(in.normals[i]));
     }
-    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k));
+    bool ok = false;
+    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k), &ok);
     if (HasFatalFailure()) return;
-    feasible += SolveMhpSweep(in)->feasible ? 1 : 0;
+    feasible += ok ? 1 : 0;
   }
   EXPECT_GT(feasible, 0);
 }
@@ -95,9 +99,10 @@ TEST(MhpCircle, FourteenToTwentyNormalsAllWithPolygonDualsMatchBruteForce) {
     const int k = trial == 4 ? 20 : 14 + trial;
     MhpInstance in = EquatorInstance(rng, k, static_cast<int>(rng() % 3));
     for (const Vec3& n : in.normals) in.duals.push_back(WideDual(rng, n));
-    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k));
+    bool ok = false;
+    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k), &ok);
     if (HasFatalFailure()) return;
-    feasible += SolveMhpSweep(in)->feasible ? 1 : 0;
+    feasible += ok ? 1 : 0;
   }
   EXPECT_GT(feasible, 2);
 }
@@ -116,9 +121,10 @@ TEST(MhpCircle, RandomConvexDualsOnOneCircleMatchBruteForce) {
                          : kind == 1 ? testing_util::RandomConvexDual(rng, n)
                                      : WideDual(rng, n));
     }
-    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k));
+    bool ok = false;
+    ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k), &ok);
     if (HasFatalFailure()) return;
-    feasible += SolveMhpSweep(in)->feasible ? 1 : 0;
+    feasible += ok ? 1 : 0;
     ++trials;
   }
   EXPECT_GT(feasible, trials / 10);
@@ -397,21 +403,9 @@ TEST(MhpCircle, TwentyFiveToSixtyLuneDualNormalsOnOneCircleMatchThePlanarReferen
   }
 }
 
-// A square cap of directions around c (half-spaces c - 0.5 u_k): the caps around +z and -z are
-// disjoint, so a side holds normals of one label only.
-SphericalPolygon Cap(const Vec3& c) {
-  std::vector<Vec3> hs;
-  const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
-  for (int k = 0; k < 4; ++k) {
-    const double a = k * M_PI / 2;
-    hs.push_back(c + (u * std::cos(a) + v * std::sin(a)) * -0.5);
-  }
-  return SphericalPolygon::FromHalfspaces(hs);
-}
-
-// k normals on z = 0 with labels up / down (both present) and duals Cap(+-z). The one feasible
+// k normals on z = 0 with labels up / down (both present) and duals SquareCap(+-z). The one feasible
 // split (up to swapping sides) puts each label on its own side; its value is
-// h_Cap(+z)(t_up) + h_Cap(-z)(t_down). Interleaved labels make it far from separable.
+// h_SquareCap(+z)(t_up) + h_SquareCap(-z)(t_down). Interleaved labels make it far from separable.
 struct LabelledCircle {
   MhpInstance instance;
   double optimum = 0.0;
@@ -428,11 +422,11 @@ LabelledCircle RandomLabelledCircle(std::mt19937_64& rng, int k) {
     const Vec3 n{std::cos(a), std::sin(a), 0.0};
     lc.instance.normals.push_back(n);
     lc.instance.weights.push_back(wd(rng));
-    lc.instance.duals.push_back(Cap(label == 0 ? up : down));
+    lc.instance.duals.push_back(SquareCap(label == 0 ? up : down));
     t[label] += n * lc.instance.weights.back();
   }
   for (int s = 0; s < 2; ++s) {
-    const SphericalPolygon cap = Cap(s == 0 ? up : down);
+    const SphericalPolygon cap = SquareCap(s == 0 ? up : down);
     lc.optimum += Dot(*cap.ClosestPoint(t[s]), t[s]);
   }
   return lc;

@@ -327,17 +327,8 @@ TEST(MhpSweep, OnCircleNormalsMayTakeANonSeparableAssignment) {
   // {y, -y} beside -z: not separable by any line within the circle.
   MhpInstance in;
   in.normals = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}};
-  auto cap = [](const Vec3& c) {
-    std::vector<Vec3> hs;
-    const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
-    for (int k = 0; k < 4; ++k) {
-      const double a = k * M_PI / 2;
-      hs.push_back(c + (u * std::cos(a) + v * std::sin(a)) * -0.5);
-    }
-    return SphericalPolygon::FromHalfspaces(hs);
-  };
-  const Vec3 up{0, 0, 1}, down{0, 0, -1};
-  in.duals = {cap(up), cap(down), cap(up), cap(up), cap(down), cap(down)};
+  const SphericalPolygon up = testing_util::SquareCap({0, 0, 1}), down = testing_util::SquareCap({0, 0, -1});
+  in.duals = {up, down, up, up, down, down};
   auto s = SolveMhpSweep(in);
   auto b = SolveMhpBruteForce(in);
   ASSERT_TRUE(s.ok() && b.ok());

@@ -31,6 +31,18 @@ inline SphericalPolygon RandomConvexDual(std::mt19937_64& rng, const Vec3& n) {
   return SphericalPolygon::FromHalfspaces(hs);
 }
 
+// A square cap of directions around the unit c (half-spaces c - 0.5 u_k for four unit u_k
+// perpendicular to c): the caps around +z and -z are disjoint.
+inline SphericalPolygon SquareCap(const Vec3& c) {
+  std::vector<Vec3> hs;
+  const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
+  for (int k = 0; k < 4; ++k) {
+    const double a = k * M_PI / 2;
+    hs.push_back(c + (u * std::cos(a) + v * std::sin(a)) * -0.5);
+  }
+  return SphericalPolygon::FromHalfspaces(hs);
+}
+
 }  // namespace sp::testing_util
 
 #endif  // SETUP_PLANNER_TESTS_MHP_MHP_TEST_UTIL_H_
