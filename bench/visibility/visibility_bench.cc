@@ -1,12 +1,15 @@
-// Rays per second of the configuration-space accessibility casts — the culled inflated scene
-// (strips and patches) and the earlier all-capsule scene (AccessSceneOptions::full_capsules) —
-// against a plain Embree rtcOccluded1 loop (RayCaster::Occluded) and CGAL's AABB tree over the
-// same rays, and the whole visibility stage (oracle build, maps, cones) on a ~100k-face part.
-// Single-threaded except the stage benchmark, which uses every core through oneTBB.
+// Rays per second of the configuration-space accessibility queries — the default oracle (culled
+// inflated scene and the tangent-plane test), the culled scene alone, and the earlier all-capsule
+// scene (AccessSceneOptions::full_capsules) — against a plain Embree rtcOccluded1 loop
+// (RayCaster::Occluded) and CGAL's AABB tree over the same rays, two reference loops that bound
+// what any scene of the inflated part can reach (only its offset faces; plain rays started as
+// close to the surface as ours), and the whole visibility stage (oracle build, maps, cones) on a
+// ~100k-face part. Single-threaded except the stage benchmark, which uses every core (oneTBB).
 //   build/bench/visibility/visibility_bench --benchmark_min_time=0.3
 // Workloads (first argument): 0 = examples/block_featuretype.stl (weld 1e-6, 3476 faces) with
 // r = 0.0625; 1 = a 1M-face torus with r = 0.1 (about one edge length); 2 = the same torus with
-// r = 1 (ten edge lengths). Second argument of the casts: 0 culled scene, 1 full capsules.
+// r = 1 (ten edge lengths). Second argument of the casts: 0 default oracle, 1 culled scene
+// without the tangent-plane test, 2 full capsules without it.
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -60,9 +63,8 @@ TriangleMesh LoadPart(int which) {
 }
 
 std::unique_ptr<AccessibilityOracle> BuildOracle(const TriangleMesh& mesh, double radius,
-                                                 bool full_capsules, double* seconds) {
-  AccessSceneOptions scene;
-  scene.full_capsules = full_capsules;
+                                                 const AccessSceneOptions& scene,
+                                                 double* seconds) {
   const auto t0 = std::chrono::steady_clock::now();
   auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{radius, 0, 0}, AccessTolerance{}, scene);
   *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -77,10 +79,13 @@ std::unique_ptr<AccessibilityOracle> BuildOracle(const TriangleMesh& mesh, doubl
 // (every k-th face) along the directions with d . n >= 0.
 struct Workload {
   TriangleMesh mesh;
-  std::unique_ptr<AccessibilityOracle> oracle;       // culled scene
-  std::unique_ptr<AccessibilityOracle> full_oracle;  // all capsules (built on demand)
-  double build_s = 0.0, full_build_s = 0.0;
+  // By the second argument of BM_ConfigSpaceCasts; [0] always, the others on demand.
+  std::unique_ptr<AccessibilityOracle> oracles[3];
+  double build_s[3] = {0, 0, 0};
   std::unique_ptr<RayCaster> caster;
+  std::unique_ptr<RayCaster> offset_caster;  // the offset faces alone (built on demand)
+  std::vector<Vec3> near_origins;            // p + 2 delta n, per ray
+  int64_t hemisphere_samples = 0;            // samples under their own tangent plane
   std::unique_ptr<AabbTree> aabb;
   Triangles triangles;
   std::vector<Vec3> points, normals, origins, directions;
@@ -90,14 +95,22 @@ struct Workload {
   int64_t rays_cast = 0;       // rays of the other samples: what the inflated scene traces
 };
 
-Workload& Get(int which, bool need_aabb, bool need_full = false) {
+AccessSceneOptions SceneFor(int scene) {
+  AccessSceneOptions options;
+  options.support_plane_culling = scene == 0;
+  options.full_capsules = scene == 2;
+  return options;
+}
+
+Workload& Get(int which, bool need_aabb, int scene = 0) {
   static std::map<int, std::unique_ptr<Workload>> cache;
   auto& slot = cache[which];
   if (!slot) {
     slot = std::make_unique<Workload>();
     Workload& w = *slot;
     w.mesh = LoadPart(which);
-    w.oracle = BuildOracle(w.mesh, RadiusFor(which), false, &w.build_s);
+    w.oracles[0] = BuildOracle(w.mesh, RadiusFor(which), SceneFor(0), &w.build_s[0]);
+    const AccessibilityOracle& oracle = *w.oracles[0];
     w.caster = std::move(*RayCaster::Build(w.mesh));
     w.sphere = SphereDirections(kDirections);
     const int64_t faces = static_cast<int64_t>(w.mesh.faces.size());
@@ -108,19 +121,22 @@ Workload& Get(int which, bool need_aabb, bool need_full = false) {
       w.first_ray.push_back(static_cast<int>(w.origins.size()));
       w.points.push_back(FaceCentroid(w.mesh, f));
       w.normals.push_back(n);
-      const bool clear = w.oracle->StartClear(w.points.back(), n);
+      const bool clear = oracle.StartClear(w.points.back(), n);
       w.start_blocked += !clear;
+      w.hemisphere_samples += oracle.BelowTangentPlane(w.points.back(), n);
       for (const Vec3& d : w.sphere) {
         if (Dot(d, n) < 0) continue;
-        w.origins.push_back(w.points.back() + n * w.oracle->centre_offset());
+        w.origins.push_back(w.points.back() + n * oracle.centre_offset());
+        w.near_origins.push_back(w.points.back() + n * (2.0 * oracle.tolerance()));
         w.directions.push_back(d);
         w.rays_cast += clear;
       }
     }
     w.first_ray.push_back(static_cast<int>(w.origins.size()));
   }
-  if (need_full && !slot->full_oracle) {
-    slot->full_oracle = BuildOracle(slot->mesh, RadiusFor(which), true, &slot->full_build_s);
+  if (scene > 0 && !slot->oracles[scene]) {
+    slot->oracles[scene] =
+        BuildOracle(slot->mesh, RadiusFor(which), SceneFor(scene), &slot->build_s[scene]);
   }
   if (need_aabb && !slot->aabb) {
     Workload& w = *slot;
@@ -153,16 +169,22 @@ void Report(benchmark::State& state, const Workload& w, int64_t blocked,
     state.counters["strips"] = static_cast<double>(s.strips);
     state.counters["patches"] = static_cast<double>(s.patches);
     state.counters["culled_edges"] = static_cast<double>(s.culled_edges);
-    state.counters["build_s"] = oracle == w.oracle.get() ? w.build_s : w.full_build_s;
+    for (int k = 0; k < 3; ++k) {
+      if (oracle == w.oracles[k].get()) state.counters["build_s"] = w.build_s[k];
+    }
+    if (oracle == w.oracles[0].get()) {
+      state.counters["hemisphere_samples"] = static_cast<double>(w.hemisphere_samples);
+    }
   }
 }
 
-// The accessibility stage's own query: start check + one rtcOccluded1M stream per sample
-// against the part inflated by r (second argument: 0 culled scene, 1 full capsules).
+// The accessibility stage's own query: tangent-plane test, start check and one rtcOccluded1M
+// stream per sample against the part inflated by r (second argument: 0 default oracle, 1 culled
+// scene without the tangent-plane test, 2 full capsules without it).
 void BM_ConfigSpaceCasts(benchmark::State& state) {
-  const bool full = state.range(1) != 0;
-  Workload& w = Get(static_cast<int>(state.range(0)), false, full);
-  const AccessibilityOracle* oracle = full ? w.full_oracle.get() : w.oracle.get();
+  const int scene = static_cast<int>(state.range(1));
+  Workload& w = Get(static_cast<int>(state.range(0)), false, scene);
+  const AccessibilityOracle* oracle = w.oracles[scene].get();
   std::vector<uint8_t> out(kDirections);
   int64_t blocked = 0;
   for (auto _ : state) {
@@ -185,7 +207,7 @@ void BM_StartCheck(benchmark::State& state) {
   int64_t clear = 0;
   for (auto _ : state) {
     clear = 0;
-    for (size_t s = 0; s < w.points.size(); ++s) clear += w.oracle->StartClear(w.points[s], w.normals[s]);
+    for (size_t s = 0; s < w.points.size(); ++s) clear += w.oracles[0]->StartClear(w.points[s], w.normals[s]);
     benchmark::DoNotOptimize(clear);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(w.points.size()));
@@ -199,7 +221,7 @@ void BM_ConfigSpaceSingleRays(benchmark::State& state) {
     blocked = 0;
     for (size_t s = 0; s + 1 < w.first_ray.size(); ++s) {
       for (int r = w.first_ray[s]; r < w.first_ray[s + 1]; ++r) {
-        blocked += !w.oracle->Accessible(w.points[s], w.normals[s], w.directions[r]);
+        blocked += !w.oracles[0]->Accessible(w.points[s], w.normals[s], w.directions[r]);
       }
     }
     benchmark::DoNotOptimize(blocked);
@@ -215,6 +237,50 @@ void BM_PlainEmbreeOccluded(benchmark::State& state) {
     blocked = 0;
     for (size_t r = 0; r < w.origins.size(); ++r) {
       blocked += w.caster->Occluded(w.origins[r], w.directions[r]);
+    }
+    benchmark::DoNotOptimize(blocked);
+  }
+  Report(state, w, blocked);
+}
+
+// Reference (not a correct scene): the same rays against the offset faces alone, unshared
+// vertices as in the inflated scene, no start check. Every exact scene of the inflated part
+// holds these faces, so no such scene traces faster than this.
+void BM_OffsetFacesOnly(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  if (!w.offset_caster) {
+    TriangleMesh offset;
+    const double rho = w.oracles[0]->clearance_radius();
+    for (size_t f = 0; f < w.mesh.faces.size(); ++f) {
+      const Vec3 n = FaceNormal(w.mesh, static_cast<int32_t>(f));
+      if (SquaredNorm(n) == 0) continue;
+      const int32_t base = static_cast<int32_t>(offset.vertices.size());
+      for (int k = 0; k < 3; ++k) offset.vertices.push_back(w.mesh.vertices[w.mesh.faces[f][k]] + n * rho);
+      offset.faces.push_back({base, base + 1, base + 2});
+    }
+    w.offset_caster = std::move(*RayCaster::Build(offset));
+  }
+  int64_t blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (size_t r = 0; r < w.origins.size(); ++r) {
+      blocked += w.offset_caster->Occluded(w.origins[r], w.directions[r]);
+    }
+    benchmark::DoNotOptimize(blocked);
+  }
+  Report(state, w, blocked);
+}
+
+// Reference: plain Embree with the same directions from p + 2 delta n, as close to the plain
+// surface as the configuration-space rays start to the inflated one (the plain loop above
+// starts r above the surface, where the BVH is sparser).
+void BM_PlainEmbreeNearSurface(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  int64_t blocked = 0;
+  for (auto _ : state) {
+    blocked = 0;
+    for (size_t r = 0; r < w.near_origins.size(); ++r) {
+      blocked += w.caster->Occluded(w.near_origins[r], w.directions[r]);
     }
     benchmark::DoNotOptimize(blocked);
   }
@@ -239,10 +305,9 @@ void BM_CgalAabbDoIntersect(benchmark::State& state) {
 
 // The whole visibility stage on a ~100k-face torus with r = 1, D directions, every core:
 // oracle build, face-centroid samples, maps, cones. Arguments: D, refinement levels, scene
-// (0 culled, 1 full capsules).
+// (as for the casts: 0 default, 1 culled scene only, 2 full capsules).
 void BM_VisibilityStage100k(benchmark::State& state) {
-  AccessSceneOptions scene;
-  scene.full_capsules = state.range(2) != 0;
+  const AccessSceneOptions scene = SceneFor(static_cast<int>(state.range(2)));
   const TriangleMesh mesh = Torus(20, 8, 400, 125);  // 100,000 faces
   VisibilityMapOptions options;
   options.directions = static_cast<int>(state.range(0));
@@ -278,15 +343,18 @@ void BM_VisibilityStage100k(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ConfigSpaceCasts)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StartCheck)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ConfigSpaceSingleRays)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainEmbreeOccluded)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OffsetFacesOnly)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlainEmbreeNearSurface)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CgalAabbDoIntersect)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VisibilityStage100k)
     ->Args({128, 0, 0})
     ->Args({128, 0, 1})
+    ->Args({128, 0, 2})
     ->Args({256, 2, 0})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)

@@ -13,6 +13,7 @@
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/visibility/embree_scene.h"
+#include "core/visibility/support_plane.h"
 
 namespace sp {
 
@@ -80,6 +81,12 @@ struct AccessibilityOracle::Impl {
   std::unique_ptr<EmbreeScene> plain;   // triangles: point queries, and rays when r_s = 0
   std::unique_ptr<EmbreeScene> tool_scene;    // inflated by r_s (null when r_s = 0)
   std::unique_ptr<EmbreeScene> holder_scene;  // inflated by R_s (null without a holder)
+  std::unique_ptr<visibility_internal::VertexBoxTree> vertex_tree;  // null: no culling
+
+  // n unit. See BelowTangentPlane().
+  bool BelowPlane(const Vec3& point, const Vec3& n) const {
+    return vertex_tree != nullptr && vertex_tree->AllBelow(point, n, offset - clearance);
+  }
 
   RTCScene ToolScene() const { return tool_scene ? tool_scene->get() : plain->get(); }
   RTCScene HolderScene() const { return holder_scene ? holder_scene->get() : plain->get(); }
@@ -214,6 +221,9 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     impl->holder_clearance =
         impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
     impl->stats.two_sided = !visibility_internal::IsClosedConsistent(mesh);
+    if (scene.support_plane_culling) {
+      impl->vertex_tree = std::make_unique<visibility_internal::VertexBoxTree>(mesh);
+    }
 
     RTCDevice device = impl->device.get();
     impl->plain = std::make_unique<EmbreeScene>(device);
@@ -264,7 +274,15 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
 
 bool AccessibilityOracle::StartClear(const Vec3& point, const Vec3& normal) const {
   if (!IsFinite(point) || !IsFinite(normal)) return false;
-  return !impl_->Overlaps(point + Normalized(normal) * impl_->offset, impl_->clearance);
+  const Vec3 n = Normalized(normal);
+  if (impl_->BelowPlane(point, n)) return true;
+  return !impl_->Overlaps(point + n * impl_->offset, impl_->clearance);
+}
+
+bool AccessibilityOracle::BelowTangentPlane(const Vec3& point, const Vec3& normal) const {
+  const Vec3 n = Normalized(normal);
+  if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return false;
+  return impl_->BelowPlane(point, n);
 }
 
 bool AccessibilityOracle::Accessible(const Vec3& point, const Vec3& normal,
@@ -281,6 +299,16 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   const Vec3 n = Normalized(normal);
   if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return;
   const Vec3 centre = point + n * impl_->offset;
+  if (impl_->BelowPlane(point, n)) {
+    // The ball centre moves at height >= offset over a part that stays below offset - r_s.
+    for (int64_t i = 0; i < count; ++i) {
+      const Vec3 d = Normalized(directions[i]);
+      if (SquaredNorm(d) == 0.0 || !IsFinite(d) || Dot(d, n) < 0.0) continue;
+      if (impl_->HasHolder() && !impl_->HolderClear(centre, d)) continue;
+      out[i] = 1;
+    }
+    return;
+  }
   if (impl_->Overlaps(centre, impl_->clearance)) return;  // accessible from nowhere
   const float t_far = impl_->tool.length > 0.0 ? static_cast<float>(impl_->tool.length) : kInfinity;
 

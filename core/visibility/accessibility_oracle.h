@@ -58,6 +58,10 @@ struct AccessSceneOptions {
   // One native capsule per unique edge and nothing else (the earlier construction, whose cost per
   // ray grows with (r / edge length)^2): kept so tests and benchmarks can compare the two.
   bool full_capsules = false;
+  // Before casting, test whether the whole part lies below the sample's tangent plane (within
+  // delta; support_plane.h): such a sample is accessible from its whole hemisphere without a
+  // ray. Exact, so it changes no answer; off only to measure the casts themselves.
+  bool support_plane_culling = true;
 };
 
 // Counts of the tool scene's pieces (the scene inflated by r_s).
@@ -102,6 +106,12 @@ class AccessibilityOracle {
   // The t = 0 ball at p + centre_offset() n keeps clearance r_s from every triangle. False means
   // "accessible from nowhere". Thread-safe.
   bool StartClear(const Vec3& point, const Vec3& normal) const;
+
+  // Every triangle lies at most centre_offset() - r_s (less a round-off margin) above the plane
+  // through `point` with normal `normal`: then the start is clear and every direction d with
+  // d . n >= 0 is accessible (a holder is still checked per direction), and no ray is needed.
+  // Always false when the oracle was built with support_plane_culling off. Thread-safe.
+  bool BelowTangentPlane(const Vec3& point, const Vec3& normal) const;
 
   // The definition above for one direction. A zero or non-finite direction is not accessible.
   // Thread-safe; about one ray (two with a holder) plus one point query.

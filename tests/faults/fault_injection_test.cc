@@ -254,6 +254,9 @@ TEST(Faults, SigtermUnderLoadDrainsAndExitsZero) {
   const std::string server_binary = std::string(SP_BINARY_DIR) + "/server/setup-planner-server";
   const std::string log_path = std::string(SP_BINARY_DIR) + "/test_scratch/sigterm_server.log";
   std::filesystem::create_directories(std::string(SP_BINARY_DIR) + "/test_scratch");
+  // A log left by an earlier run would give its stale port before the child truncates the file,
+  // and the SIGTERM would reach a server that has not installed its handler yet.
+  std::filesystem::remove(log_path);
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {

@@ -1,5 +1,5 @@
 sp_test(visibility_test
-  SOURCES accessibility_oracle_test.cc culled_scene_test.cc visibility_cone_test.cc ray_caster_test.cc
+  SOURCES accessibility_oracle_test.cc culled_scene_test.cc support_plane_test.cc visibility_cone_test.cc ray_caster_test.cc
   DEPS core_visibility core_sampling core_mesh TBB::tbb)
 sp_test(visibility_cli_test
   SOURCES visibility_cli_test.cc

@@ -25,10 +25,13 @@ using testing::Verdict;
 using visibility_internal::BuildInflatedPieces;
 using visibility_internal::InflatedPieces;
 
+// The culled scene with the default tangent-plane test, or the full-capsule scene without it
+// (the earlier construction, every answer from a cast).
 std::unique_ptr<AccessibilityOracle> MustBuild(const TriangleMesh& mesh, const ToolSpec& tool,
                                                bool full_capsules) {
   AccessSceneOptions scene;
   scene.full_capsules = full_capsules;
+  scene.support_plane_culling = !full_capsules;
   auto oracle = AccessibilityOracle::Build(mesh, tool, AccessTolerance{}, scene);
   EXPECT_TRUE(oracle.ok()) << oracle.status();
   return oracle.ok() ? std::move(*oracle) : nullptr;
