@@ -1,4 +1,4 @@
-// Private to core/visibility (never included outside this folder): the Embree device with its
+// Private to core/visibility (included only here and by its tests): the Embree device with its
 // error callback, and builders for the scenes of accessibility_oracle.cc and ray_caster.cc.
 // Embree reports errors through the device callback instead of exceptions (rtcore_device.h:
 // rtcSetDeviceErrorFunction); the callback records the first message so Build() can return it
