@@ -86,6 +86,7 @@ struct Workload {
   std::unique_ptr<RayCaster> offset_caster;  // the offset faces alone (built on demand)
   std::vector<Vec3> near_origins;            // p + 2 delta n, per ray
   int64_t hemisphere_samples = 0;            // samples under their own tangent plane
+  std::vector<char> settled;                 // per ray: its sample is under its tangent plane
   std::unique_ptr<AabbTree> aabb;
   Triangles triangles;
   std::vector<Vec3> points, normals, origins, directions;
@@ -123,12 +124,14 @@ Workload& Get(int which, bool need_aabb, int scene = 0) {
       w.normals.push_back(n);
       const bool clear = oracle.StartClear(w.points.back(), n);
       w.start_blocked += !clear;
-      w.hemisphere_samples += oracle.BelowTangentPlane(w.points.back(), n);
+      const bool settled = oracle.BelowTangentPlane(w.points.back(), n);
+      w.hemisphere_samples += settled;
       for (const Vec3& d : w.sphere) {
         if (Dot(d, n) < 0) continue;
         w.origins.push_back(w.points.back() + n * oracle.centre_offset());
         w.near_origins.push_back(w.points.back() + n * (2.0 * oracle.tolerance()));
         w.directions.push_back(d);
+        w.settled.push_back(settled);
         w.rays_cast += clear;
       }
     }
@@ -213,6 +216,21 @@ void BM_StartCheck(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(w.points.size()));
 }
 
+// The tangent-plane test alone (support_plane.h), once per sample.
+void BM_TangentPlaneTest(benchmark::State& state) {
+  Workload& w = Get(static_cast<int>(state.range(0)), false);
+  int64_t settled = 0;
+  for (auto _ : state) {
+    settled = 0;
+    for (size_t s = 0; s < w.points.size(); ++s) {
+      settled += w.oracles[0]->BelowTangentPlane(w.points[s], w.normals[s]);
+    }
+    benchmark::DoNotOptimize(settled);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(w.points.size()));
+  state.counters["settled"] = static_cast<double>(settled);
+}
+
 // The same rays, one Accessible() call each (rtcOccluded1 + point query per ray).
 void BM_ConfigSpaceSingleRays(benchmark::State& state) {
   Workload& w = Get(static_cast<int>(state.range(0)), false);
@@ -245,8 +263,11 @@ void BM_PlainEmbreeOccluded(benchmark::State& state) {
 
 // Reference (not a correct scene): the same rays against the offset faces alone, unshared
 // vertices as in the inflated scene, no start check. Every exact scene of the inflated part
-// holds these faces, so no such scene traces faster than this.
+// holds these faces, so no such scene traces faster than this. Second argument 1: only the
+// rays the default oracle casts (samples not under their tangent plane); rays/s still counts
+// every ray, as for the default oracle.
 void BM_OffsetFacesOnly(benchmark::State& state) {
+  const bool skip_settled = state.range(1) != 0;
   Workload& w = Get(static_cast<int>(state.range(0)), false);
   if (!w.offset_caster) {
     TriangleMesh offset;
@@ -264,6 +285,7 @@ void BM_OffsetFacesOnly(benchmark::State& state) {
   for (auto _ : state) {
     blocked = 0;
     for (size_t r = 0; r < w.origins.size(); ++r) {
+      if (skip_settled && w.settled[r]) continue;
       blocked += w.offset_caster->Occluded(w.origins[r], w.directions[r]);
     }
     benchmark::DoNotOptimize(blocked);
@@ -346,9 +368,10 @@ BENCHMARK(BM_ConfigSpaceCasts)
     ->ArgsProduct({{0, 1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StartCheck)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TangentPlaneTest)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ConfigSpaceSingleRays)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainEmbreeOccluded)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_OffsetFacesOnly)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OffsetFacesOnly)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainEmbreeNearSurface)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CgalAabbDoIntersect)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VisibilityStage100k)

@@ -20,30 +20,51 @@
 namespace sp::visibility_internal {
 
 // A bounding-box hierarchy over the vertices that the faces reference (unreferenced vertices are
-// not part of the surface). Immutable after construction; queries are thread-safe.
+// not part of the surface), and the extreme vertex in each of kExtremeDirections fixed
+// directions. Immutable after construction; queries are thread-safe.
 class VertexBoxTree {
  public:
-  explicit VertexBoxTree(const TriangleMesh& mesh);
+  // A query that would open more than `leaf_budget` leaves answers false ("not shown"): the
+  // caller then casts its rays, so the answer of the oracle is the same either way, and the
+  // cost of a query stays bounded on parts with a long, nearly flat support (a large dome).
+  explicit VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget = kDefaultLeafBudget);
+  static constexpr int64_t kDefaultLeafBudget = 256;
 
   // True if every referenced vertex v has (v - p) . n <= tau as computed in double, with a
   // margin of 1e-12 times the coordinate scale subtracted from tau so that round-off in the dot
-  // products can only make the answer "no". An empty mesh gives true.
+  // products can only make the answer "no", and this is shown within the leaf budget. An empty
+  // mesh gives true.
   bool AllBelow(const Vec3& p, const Vec3& n, double tau) const;
 
   int64_t point_count() const { return static_cast<int64_t>(points_.size()); }
 
  private:
+  // Two bounds on the vertices of a node: the box [lo, hi], and a slab about `centre` of
+  // half-thickness `half_thickness` along the unit `axis` (the mean vertex normal) and radius
+  // `radius` across it. A tangent plane is nearly parallel to the surface patches it touches,
+  // where the slab is far tighter than the box's corner.
   struct Node {
     Vec3 lo, hi;
+    Vec3 centre, axis;
+    double half_thickness = 0.0, radius = 0.0;
     int32_t begin = 0;   // leaves: first point; inner nodes: unused
     int32_t count = 0;   // leaves: number of points; inner nodes: 0
     int32_t right = 0;   // inner nodes: index of the second child (the first is this + 1)
   };
-  int32_t Build(int32_t begin, int32_t end);
+  int32_t Build(int32_t begin, int32_t end, std::vector<Vec3>* normals);
+  // An upper bound on (v - p) . n over the node's vertices (the box's alone once it is <= limit).
+  double NodeHeight(const Node& node, const Vec3& p, const Vec3& n, double limit) const;
+
+  // The vertex farthest along each of a fixed set of directions: a plane that misses the part
+  // usually has one of them above it (the top face over a pocket floor, the far side of a torus
+  // over its inner equator), which answers "no" in a few dot products before the tree walk.
+  static constexpr int kExtremeDirections = 70;
+  std::vector<Vec3> extremes_;
 
   std::vector<Vec3> points_;  // reordered so that every leaf holds a contiguous range
   std::vector<Node> nodes_;
   double scale_ = 0.0;        // largest absolute coordinate
+  int64_t leaf_budget_;
 };
 
 }  // namespace sp::visibility_internal

@@ -80,11 +80,12 @@ TriangleMesh RandomCloud(int vertices, std::mt19937_64& rng) {
 TEST(VertexBoxTree, AgreesWithEveryVertexLoopOnRandomClouds) {
   std::mt19937_64 rng(20261213);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int64_t compared = 0, below = 0;
+  int64_t compared = 0, below = 0, budget_refusals = 0;
   for (const int size : {1, 3, 8, 9, 17, 100, 1000, 6000}) {
     SCOPED_TRACE(size);
     const TriangleMesh mesh = RandomCloud(size, rng);
-    const VertexBoxTree tree(mesh);
+    const VertexBoxTree tree(mesh, /*leaf_budget=*/int64_t{1} << 40);
+    const VertexBoxTree budgeted(mesh, /*leaf_budget=*/2);
     for (int q = 0; q < 300; ++q) {
       // Planes through a vertex, through random points, along the axes (ties on the flat
       // cluster) and tilted a hair off them.
@@ -101,12 +102,17 @@ TEST(VertexBoxTree, AgreesWithEveryVertexLoopOnRandomClouds) {
         const bool want = AllBelowReference(mesh, p, n, tau);
         ASSERT_EQ(tree.AllBelow(p, n, tau), want)
             << "query " << q << " tau - top " << tau - top;
+        // A tight budget may only turn "yes" into "not shown".
+        const bool quick = budgeted.AllBelow(p, n, tau);
+        ASSERT_TRUE(!quick || want) << "query " << q;
+        budget_refusals += want && !quick;
         ++compared;
         below += want;
       }
     }
   }
-  // Both answers are common, so the comparison is not vacuous.
+  // Both answers are common, so the comparison is not vacuous; the budget of 2 leaves bites.
+  EXPECT_GT(budget_refusals, 0);
   EXPECT_GT(below, compared / 5);
   EXPECT_LT(below, compared - compared / 5);
 }
