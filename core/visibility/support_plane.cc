@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include <tbb/parallel_invoke.h>
 
 #include "core/sampling/sphere_directions.h"
 
@@ -9,6 +12,14 @@ namespace sp::visibility_internal {
 namespace {
 
 constexpr int32_t kLeafSize = 8;
+constexpr int32_t kExactSlabPoints = 4096;
+
+// Nodes of the subtree over `count` points (median splits down to leaves of kLeafSize): the
+// layout is fixed in advance, so both halves can be built in parallel into their own slots.
+int64_t NodeCount(int64_t count) {
+  if (count <= kLeafSize) return 1;
+  return 1 + NodeCount(count / 2) + NodeCount(count - count / 2);
+}
 
 // Largest value of (x - p) . n over the box [lo, hi].
 double BoxHeight(const Vec3& lo, const Vec3& hi, const Vec3& p, const Vec3& n) {
@@ -21,8 +32,7 @@ double BoxHeight(const Vec3& lo, const Vec3& hi, const Vec3& p, const Vec3& n) {
 
 VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget)
     : leaf_budget_(leaf_budget) {
-  // Area-weighted vertex normals; zero marks an unreferenced vertex (a referenced one with a
-  // zero sum still gets a valid, only looser, slab).
+  // Area-weighted vertex normals, for the slab axes (a zero sum only makes a slab looser).
   std::vector<Vec3> vertex_normals(mesh.vertices.size());
   std::vector<char> referenced(mesh.vertices.size(), 0);
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -32,75 +42,120 @@ VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget)
       vertex_normals[mesh.faces[f][k]] += scaled;
     }
   }
-  std::vector<Vec3> normals;
+  std::vector<Item> items;
+  items.reserve(mesh.vertices.size());
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     if (!referenced[v]) continue;
-    points_.push_back(mesh.vertices[v]);
-    normals.push_back(Normalized(vertex_normals[v]));
+    items.push_back({mesh.vertices[v], Normalized(vertex_normals[v])});
     for (int i = 0; i < 3; ++i) scale_ = std::max(scale_, std::fabs(mesh.vertices[v][i]));
   }
-  if (points_.empty()) return;
-  nodes_.reserve(2 * points_.size() / kLeafSize + 2);
-  Build(0, static_cast<int32_t>(points_.size()), &normals);
-  // The six axis directions and a near-uniform set of the others.
+  if (items.empty()) return;
+  nodes_.resize(static_cast<size_t>(NodeCount(static_cast<int64_t>(items.size()))));
+  Vec3 lo = items[0].point, hi = lo;
+  for (const Item& item : items) {
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], item.point[k]);
+      hi[k] = std::max(hi[k], item.point[k]);
+    }
+  }
+  Build(0, 0, static_cast<int32_t>(items.size()), lo, hi, &items);
+  points_.reserve(items.size());
+  for (const Item& item : items) points_.push_back(item.point);
+  // The six axis directions and a near-uniform set of the others, in one pass over the points.
   std::vector<Vec3> directions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (const Vec3& d : SphereDirections(kExtremeDirections - 6)) directions.push_back(d);
-  for (const Vec3& d : directions) {
-    const Vec3* best = &points_[0];
-    for (const Vec3& v : points_) {
-      if (Dot(v, d) > Dot(*best, d)) best = &v;
+  std::vector<double> best(directions.size(), -std::numeric_limits<double>::infinity());
+  extremes_.assign(directions.size(), points_[0]);
+  for (const Vec3& v : points_) {
+    for (size_t k = 0; k < directions.size(); ++k) {
+      const double h = Dot(v, directions[k]);
+      if (h > best[k]) {
+        best[k] = h;
+        extremes_[k] = v;
+      }
     }
-    extremes_.push_back(*best);
   }
 }
 
-int32_t VertexBoxTree::Build(int32_t begin, int32_t end, std::vector<Vec3>* normals) {
-  const int32_t index = static_cast<int32_t>(nodes_.size());
-  nodes_.emplace_back();
-  Vec3 lo = points_[begin], hi = points_[begin], normal_sum;
-  for (int32_t i = begin; i < end; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], points_[i][k]);
-      hi[k] = std::max(hi[k], points_[i][k]);
-    }
-    normal_sum += (*normals)[i];
-  }
+void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi,
+                          std::vector<Item>* items) {
   Node& node = nodes_[index];
-  node.lo = lo;
-  node.hi = hi;
-  node.centre = (lo + hi) * 0.5;
-  node.axis = SquaredNorm(normal_sum) > 0.0 ? Normalized(normal_sum) : Vec3{0, 0, 1};
-  for (int32_t i = begin; i < end; ++i) {
-    const Vec3 offset = points_[i] - node.centre;
-    const double along = Dot(offset, node.axis);
-    node.half_thickness = std::max(node.half_thickness, std::fabs(along));
-    node.radius = std::max(node.radius, Norm(offset - node.axis * along));
-  }
+  const auto first = items->begin() + begin, last = items->begin() + end;
+  auto exact_bounds = [&] {
+    Vec3 normal_sum;
+    node.lo = node.hi = first->point;
+    for (auto it = first; it != last; ++it) {
+      for (int k = 0; k < 3; ++k) {
+        node.lo[k] = std::min(node.lo[k], it->point[k]);
+        node.hi[k] = std::max(node.hi[k], it->point[k]);
+      }
+      normal_sum += it->normal;
+    }
+    node.centre = (node.lo + node.hi) * 0.5;
+    node.axis = SquaredNorm(normal_sum) > 0.0 ? Normalized(normal_sum) : Vec3{0, 0, 1};
+    for (auto it = first; it != last; ++it) {
+      const Vec3 offset = it->point - node.centre;
+      const double along = Dot(offset, node.axis);
+      node.half_thickness = std::max(node.half_thickness, std::fabs(along));
+      node.radius = std::max(node.radius, Norm(offset - node.axis * along));
+    }
+  };
   if (end - begin <= kLeafSize) {
-    nodes_[index].begin = begin;
-    nodes_[index].count = end - begin;
-    return index;
+    exact_bounds();
+    node.begin = begin;
+    node.count = end - begin;
+    return;
   }
-  // Median split on the longest axis: balanced, so the depth stays below 64 for any size that
-  // fits an int32_t.
+  // Median split on the longest axis of [lo, hi] (a box that holds the points: the parent's,
+  // cut at its median), balanced, so the depth stays below 64 for any int32_t size.
   const Vec3 size = hi - lo;
   const int axis = size.x >= size.y && size.x >= size.z ? 0 : (size.y >= size.z ? 1 : 2);
   const int32_t mid = begin + (end - begin) / 2;
-  std::vector<int32_t> order(end - begin);
-  for (int32_t i = begin; i < end; ++i) order[i - begin] = i;
-  std::nth_element(order.begin(), order.begin() + (mid - begin), order.end(),
-                   [&](int32_t a, int32_t b) { return points_[a][axis] < points_[b][axis]; });
-  std::vector<Vec3> points(order.size()), moved_normals(order.size());
-  for (size_t i = 0; i < order.size(); ++i) {
-    points[i] = points_[order[i]];
-    moved_normals[i] = (*normals)[order[i]];
+  std::nth_element(first, items->begin() + mid, last,
+                   [axis](const Item& a, const Item& b) { return a.point[axis] < b.point[axis]; });
+  const double cut = (*items)[mid].point[axis];
+  Vec3 left_hi = hi, right_lo = lo;
+  left_hi[axis] = cut;
+  right_lo[axis] = cut;
+  const int32_t left = index + 1;
+  const int32_t right = left + static_cast<int32_t>(NodeCount(mid - begin));
+  node.right = right;
+  auto build_left = [&] { Build(left, begin, mid, lo, left_hi, items); };
+  auto build_right = [&] { Build(right, mid, end, right_lo, hi, items); };
+  if (end - begin >= (1 << 16)) {
+    tbb::parallel_invoke(build_left, build_right);
+  } else {
+    build_left();
+    build_right();
   }
-  std::copy(points.begin(), points.end(), points_.begin() + begin);
-  std::copy(moved_normals.begin(), moved_normals.end(), normals->begin() + begin);
-  Build(begin, mid, normals);
-  const int32_t right = Build(mid, end, normals);
-  nodes_[index].right = right;
-  return index;
+  // Nodes of up to kExactSlabPoints points (where tangent planes come close, so tightness pays):
+  // exact bounds from their points. Larger ones: the union of the children's boxes, and a slab
+  // about the mean of their axes that holds both children's slabs (valid, looser).
+  if (end - begin <= kExactSlabPoints) {
+    exact_bounds();
+    return;
+  }
+  const Node &a = nodes_[left], &b = nodes_[right];
+  for (int k = 0; k < 3; ++k) {
+    node.lo[k] = std::min(a.lo[k], b.lo[k]);
+    node.hi[k] = std::max(a.hi[k], b.hi[k]);
+  }
+  node.centre = (node.lo + node.hi) * 0.5;
+  const Vec3 axis_sum = a.axis * static_cast<double>(mid - begin) + b.axis * static_cast<double>(end - mid);
+  node.axis = SquaredNorm(axis_sum) > 0.0 ? Normalized(axis_sum) : Vec3{0, 0, 1};
+  for (const Node* child : {&a, &b}) {
+    const Vec3 offset = child->centre - node.centre;
+    const double along = Dot(offset, node.axis);
+    const double cos_tilt = std::min(1.0, std::fabs(Dot(child->axis, node.axis)));
+    const double sin_tilt = std::sqrt(std::max(0.0, 1.0 - cos_tilt * cos_tilt));
+    // A point of the child is offset + a u + w (|a| <= t, |w| <= R, w across u): along the
+    // parent's axis at most |along| + t cos + R sin, across it at most |offset across| + t sin + R.
+    node.half_thickness = std::max(node.half_thickness, std::fabs(along) +
+                                                            child->half_thickness * cos_tilt +
+                                                            child->radius * sin_tilt);
+    node.radius = std::max(node.radius, Norm(offset - node.axis * along) +
+                                            child->half_thickness * sin_tilt + child->radius);
+  }
 }
 
 double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n,

@@ -51,7 +51,11 @@ class VertexBoxTree {
     int32_t count = 0;   // leaves: number of points; inner nodes: 0
     int32_t right = 0;   // inner nodes: index of the second child (the first is this + 1)
   };
-  int32_t Build(int32_t begin, int32_t end, std::vector<Vec3>* normals);
+  struct Item {
+    Vec3 point, normal;
+  };
+  // Fills nodes_[index] and its subtree over items [begin, end), whose points lie in [lo, hi].
+  void Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi, std::vector<Item>* items);
   // An upper bound on (v - p) . n over the node's vertices (the box's alone once it is <= limit).
   double NodeHeight(const Node& node, const Vec3& p, const Vec3& n, double limit) const;
 
