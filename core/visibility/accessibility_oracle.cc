@@ -274,9 +274,8 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
 
 bool AccessibilityOracle::StartClear(const Vec3& point, const Vec3& normal) const {
   if (!IsFinite(point) || !IsFinite(normal)) return false;
-  const Vec3 n = Normalized(normal);
-  if (impl_->BelowPlane(point, n)) return true;
-  return !impl_->Overlaps(point + n * impl_->offset, impl_->clearance);
+  // No tangent-plane test here: one point query costs less than the test's tree walk.
+  return !impl_->Overlaps(point + Normalized(normal) * impl_->offset, impl_->clearance);
 }
 
 bool AccessibilityOracle::BelowTangentPlane(const Vec3& point, const Vec3& normal) const {
@@ -299,7 +298,10 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   const Vec3 n = Normalized(normal);
   if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return;
   const Vec3 centre = point + n * impl_->offset;
-  if (impl_->BelowPlane(point, n)) {
+  // The test costs about as much as a few rays (a tree walk of ~200 nodes when it succeeds), so
+  // it runs only for calls with enough directions to pay for it.
+  constexpr int64_t kMinDirectionsForPlaneTest = 4;
+  if (count >= kMinDirectionsForPlaneTest && impl_->BelowPlane(point, n)) {
     // The ball centre moves at height >= offset over a part that stays below offset - r_s.
     for (int64_t i = 0; i < count; ++i) {
       const Vec3 d = Normalized(directions[i]);

@@ -18,6 +18,9 @@
 // admit are not rejected for being a hair too tight. For r = 0 this is a ray from p + delta n
 // that must not cross any triangle.
 //
+// Culling: a sample whose tangent plane has the whole part below it (within delta) is accessible
+// from its whole hemisphere and casts nothing (support_plane.h; exact, so answers do not change).
+//
 // Construction: a ray from c along d is cast against the part inflated by r_s: offset faces, and
 // on edges and vertices only the pieces of cylinders and spheres that can be the first boundary
 // point a ray from outside meets (strips over the edges' normal wedges, patches over the
@@ -60,7 +63,8 @@ struct AccessSceneOptions {
   bool full_capsules = false;
   // Before casting, test whether the whole part lies below the sample's tangent plane (within
   // delta; support_plane.h): such a sample is accessible from its whole hemisphere without a
-  // ray. Exact, so it changes no answer; off only to measure the casts themselves.
+  // ray. Exact, so it changes no answer; off only to measure the casts themselves. Used by
+  // AccessibleDirections calls with 4 or more directions (fewer rays cost less than the test).
   bool support_plane_culling = true;
 };
 
@@ -80,8 +84,8 @@ class AccessibilityOracle {
  public:
   // Builds the scenes for `mesh` (#V vertices, #F faces) and `tool`. The oracle keeps no
   // reference to `mesh`. Cost: O(#F log #F) time; memory linear in #F (a double copy of the
-  // mesh, the plain triangles, 1 or 2 offset triangles per face, a strip or capsule per edge
-  // and a patch per smooth vertex).
+  // mesh, the plain triangles, 1 or 2 offset triangles per face, a strip or capsule per edge,
+  // a patch per smooth vertex, and the tangent-plane test's tree of about 80 bytes per vertex).
   // Errors: InvalidArgument for an empty mesh, bad indices or coordinates (naming the face or
   // vertex), or a bad tool (negative / non-finite radius or length, a holder without a length);
   // Internal if Embree fails; Cancelled/DeadlineExceeded from `stop`.
