@@ -32,35 +32,27 @@ double BoxHeight(const Vec3& lo, const Vec3& hi, const Vec3& p, const Vec3& n) {
 
 VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget)
     : leaf_budget_(leaf_budget) {
-  // Area-weighted vertex normals, for the slab axes (a zero sum only makes a slab looser).
-  std::vector<Vec3> vertex_normals(mesh.vertices.size());
   std::vector<char> referenced(mesh.vertices.size(), 0);
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Vec3 scaled = FaceNormalScaled(mesh, static_cast<int32_t>(f));
-    for (int k = 0; k < 3; ++k) {
-      referenced[mesh.faces[f][k]] = 1;
-      vertex_normals[mesh.faces[f][k]] += scaled;
-    }
+  for (const Face& f : mesh.faces) {
+    for (int k = 0; k < 3; ++k) referenced[f[k]] = 1;
   }
-  std::vector<Item> items;
-  items.reserve(mesh.vertices.size());
+  size_t count = 0;
+  for (char r : referenced) count += r != 0;
+  if (count == 0) return;
+  points_.reserve(count);
+  Vec3 lo = mesh.vertices[mesh.faces[0][0]], hi = lo;
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     if (!referenced[v]) continue;
-    items.push_back({mesh.vertices[v], Normalized(vertex_normals[v])});
-    for (int i = 0; i < 3; ++i) scale_ = std::max(scale_, std::fabs(mesh.vertices[v][i]));
-  }
-  if (items.empty()) return;
-  nodes_.resize(static_cast<size_t>(NodeCount(static_cast<int64_t>(items.size()))));
-  Vec3 lo = items[0].point, hi = lo;
-  for (const Item& item : items) {
+    const Vec3& x = mesh.vertices[v];
+    points_.push_back(x);
     for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], item.point[k]);
-      hi[k] = std::max(hi[k], item.point[k]);
+      lo[k] = std::min(lo[k], x[k]);
+      hi[k] = std::max(hi[k], x[k]);
+      scale_ = std::max(scale_, std::fabs(x[k]));
     }
   }
-  Build(0, 0, static_cast<int32_t>(items.size()), lo, hi, &items);
-  points_.reserve(items.size());
-  for (const Item& item : items) points_.push_back(item.point);
+  nodes_.resize(static_cast<size_t>(NodeCount(static_cast<int64_t>(points_.size()))));
+  Build(0, 0, static_cast<int32_t>(points_.size()), lo, hi);
   // The six axis directions and a near-uniform set of the others, in one pass over the points.
   std::vector<Vec3> directions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (const Vec3& d : SphereDirections(kExtremeDirections - 6)) directions.push_back(d);
@@ -77,31 +69,40 @@ VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget)
   }
 }
 
-void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi,
-                          std::vector<Item>* items) {
+void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi) {
   Node& node = nodes_[index];
-  const auto first = items->begin() + begin, last = items->begin() + end;
-  auto exact_bounds = [&] {
-    Vec3 normal_sum;
-    node.lo = node.hi = first->point;
+  const auto first = points_.begin() + begin, last = points_.begin() + end;
+  // Exact box, and the exact slab about `axis`.
+  auto exact_bounds = [&](const Vec3& axis) {
+    node.lo = node.hi = *first;
     for (auto it = first; it != last; ++it) {
       for (int k = 0; k < 3; ++k) {
-        node.lo[k] = std::min(node.lo[k], it->point[k]);
-        node.hi[k] = std::max(node.hi[k], it->point[k]);
+        node.lo[k] = std::min(node.lo[k], (*it)[k]);
+        node.hi[k] = std::max(node.hi[k], (*it)[k]);
       }
-      normal_sum += it->normal;
     }
     node.centre = (node.lo + node.hi) * 0.5;
-    node.axis = SquaredNorm(normal_sum) > 0.0 ? Normalized(normal_sum) : Vec3{0, 0, 1};
+    node.axis = axis;
+    node.half_thickness = node.radius = 0.0;
     for (auto it = first; it != last; ++it) {
-      const Vec3 offset = it->point - node.centre;
+      const Vec3 offset = *it - node.centre;
       const double along = Dot(offset, node.axis);
       node.half_thickness = std::max(node.half_thickness, std::fabs(along));
       node.radius = std::max(node.radius, Norm(offset - node.axis * along));
     }
   };
   if (end - begin <= kLeafSize) {
-    exact_bounds();
+    // The patch's normal, estimated as the sum of the fan of cross products about the first
+    // point, each turned to agree with the running sum (the point order is arbitrary). Any
+    // unit axis gives valid bounds; a good one gives tight ones.
+    Vec3 sum;
+    for (auto it = first + 1; it + 1 < last; ++it) {
+      for (auto jt = it + 1; jt < last; ++jt) {
+        const Vec3 c = Cross(*it - *first, *jt - *first);
+        sum += Dot(c, sum) >= 0.0 ? c : -c;
+      }
+    }
+    exact_bounds(SquaredNorm(sum) > 0.0 ? Normalized(sum) : Vec3{0, 0, 1});
     node.begin = begin;
     node.count = end - begin;
     return;
@@ -111,38 +112,41 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   const Vec3 size = hi - lo;
   const int axis = size.x >= size.y && size.x >= size.z ? 0 : (size.y >= size.z ? 1 : 2);
   const int32_t mid = begin + (end - begin) / 2;
-  std::nth_element(first, items->begin() + mid, last,
-                   [axis](const Item& a, const Item& b) { return a.point[axis] < b.point[axis]; });
-  const double cut = (*items)[mid].point[axis];
+  std::nth_element(first, points_.begin() + mid, last,
+                   [axis](const Vec3& a, const Vec3& b) { return a[axis] < b[axis]; });
+  const double cut = points_[mid][axis];
   Vec3 left_hi = hi, right_lo = lo;
   left_hi[axis] = cut;
   right_lo[axis] = cut;
   const int32_t left = index + 1;
   const int32_t right = left + static_cast<int32_t>(NodeCount(mid - begin));
   node.right = right;
-  auto build_left = [&] { Build(left, begin, mid, lo, left_hi, items); };
-  auto build_right = [&] { Build(right, mid, end, right_lo, hi, items); };
+  auto build_left = [&] { Build(left, begin, mid, lo, left_hi); };
+  auto build_right = [&] { Build(right, mid, end, right_lo, hi); };
   if (end - begin >= (1 << 16)) {
     tbb::parallel_invoke(build_left, build_right);
   } else {
     build_left();
     build_right();
   }
+  const Node &a = nodes_[left], &b = nodes_[right];
+  // The children's axes, sign-aligned and weighted by size (a slab bound ignores the sign).
+  const Vec3 b_axis = Dot(a.axis, b.axis) >= 0.0 ? b.axis : -b.axis;
+  const Vec3 axis_sum = a.axis * static_cast<double>(mid - begin) + b_axis * static_cast<double>(end - mid);
+  const Vec3 node_axis = SquaredNorm(axis_sum) > 0.0 ? Normalized(axis_sum) : Vec3{0, 0, 1};
   // Nodes of up to kExactSlabPoints points (where tangent planes come close, so tightness pays):
   // exact bounds from their points. Larger ones: the union of the children's boxes, and a slab
-  // about the mean of their axes that holds both children's slabs (valid, looser).
+  // that holds both children's slabs (valid, looser).
   if (end - begin <= kExactSlabPoints) {
-    exact_bounds();
+    exact_bounds(node_axis);
     return;
   }
-  const Node &a = nodes_[left], &b = nodes_[right];
   for (int k = 0; k < 3; ++k) {
     node.lo[k] = std::min(a.lo[k], b.lo[k]);
     node.hi[k] = std::max(a.hi[k], b.hi[k]);
   }
   node.centre = (node.lo + node.hi) * 0.5;
-  const Vec3 axis_sum = a.axis * static_cast<double>(mid - begin) + b.axis * static_cast<double>(end - mid);
-  node.axis = SquaredNorm(axis_sum) > 0.0 ? Normalized(axis_sum) : Vec3{0, 0, 1};
+  node.axis = node_axis;
   for (const Node* child : {&a, &b}) {
     const Vec3 offset = child->centre - node.centre;
     const double along = Dot(offset, node.axis);

@@ -40,7 +40,7 @@ class VertexBoxTree {
 
  private:
   // Two bounds on the vertices of a node: the box [lo, hi], and a slab about `centre` of
-  // half-thickness `half_thickness` along the unit `axis` (the mean vertex normal) and radius
+  // half-thickness `half_thickness` along the unit `axis` (the patch's normal) and radius
   // `radius` across it. A tangent plane is nearly parallel to the surface patches it touches,
   // where the slab is far tighter than the box's corner.
   struct Node {
@@ -51,11 +51,8 @@ class VertexBoxTree {
     int32_t count = 0;   // leaves: number of points; inner nodes: 0
     int32_t right = 0;   // inner nodes: index of the second child (the first is this + 1)
   };
-  struct Item {
-    Vec3 point, normal;
-  };
-  // Fills nodes_[index] and its subtree over items [begin, end), whose points lie in [lo, hi].
-  void Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi, std::vector<Item>* items);
+  // Fills nodes_[index] and its subtree over points_[begin, end), which lie in [lo, hi].
+  void Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi);
   // An upper bound on (v - p) . n over the node's vertices (the box's alone once it is <= limit).
   double NodeHeight(const Node& node, const Vec3& p, const Vec3& n, double limit) const;
 
