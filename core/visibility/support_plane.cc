@@ -167,7 +167,8 @@ double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n,
   const double box = BoxHeight(node.lo, node.hi, p, n);
   if (box <= limit) return box;  // the cheaper bound already decides
   const double along = Dot(node.axis, n);
-  const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
+  // |n| need not be 1: the part of n across the axis has length sqrt(|n|^2 - along^2).
+  const double across = std::sqrt(std::max(0.0, SquaredNorm(n) - along * along));
   const double slab =
       Dot(node.centre - p, n) + node.half_thickness * std::fabs(along) + node.radius * across;
   return std::min(box, slab);

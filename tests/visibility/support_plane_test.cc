@@ -94,6 +94,7 @@ TEST(VertexBoxTree, AgreesWithEveryVertexLoopOnRandomClouds) {
       Vec3 n = RandomUnit(rng);
       if (q % 4 == 1) n = {0, 0, q % 8 == 1 ? 1.0 : -1.0};
       if (q % 4 == 2) n = Normalized({1e-13 * u(rng), 1e-13 * u(rng), 1.0});
+      if (q % 13 == 5) n = n * 3.5;  // heights are (v - p) . n for any n, unit or not
       if (q % 11 == 0) p = {0, 0, 2.5};
       const double top = MaxHeight(mesh, p, n);
       const double scale = 10.0 + Norm(p);
