@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "benchmark/benchmark.h"
 #include "core/mhp/mhp.h"
@@ -108,12 +109,11 @@ BENCHMARK_CAPTURE(BM_Planner, block_mixed_duals, "block_featuretype_mixed_duals.
 BENCHMARK_CAPTURE(BM_Planner, block_hemisphere_duals, "block_featuretype_mixed_duals.json", true)
     ->Unit(benchmark::kMillisecond);
 
-template <Duals kDuals, bool kBrute>
-void BM_Mhp(benchmark::State& state) {
-  const MhpInstance in = MakeInstance(static_cast<int>(state.range(0)), kDuals);
+void BM_Mhp(benchmark::State& state, Duals duals, bool brute) {
+  const MhpInstance in = MakeInstance(static_cast<int>(state.range(0)), duals);
   double objective = 0.0;
   for (auto _ : state) {
-    auto s = kBrute ? SolveMhpBruteForce(in) : SolveMhpSweep(in);
+    auto s = brute ? SolveMhpBruteForce(in) : SolveMhpSweep(in);
     if (!s.ok()) {
       state.SkipWithError(std::string(s.status().message()).c_str());
       return;
@@ -124,33 +124,23 @@ void BM_Mhp(benchmark::State& state) {
   state.SetComplexityN(state.range(0));
 }
 
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kHemisphere, false)
-    ->Name("Sweep/hemisphere")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kHemisphere, true)
-    ->Name("Brute/hemisphere")->Arg(50)->Arg(100)->Arg(200)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kHemisphere, true)
-    ->Name("Brute/hemisphere/once")->Arg(500)->Arg(1000)->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kPentagon, false)
-    ->Name("Sweep/convex")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kPentagon, true)
-    ->Name("Brute/convex")->Arg(50)->Arg(100)->Arg(200)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kPentagon, true)
-    ->Name("Brute/convex/once")->Arg(500)->Arg(1000)->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kTable, false)
-    ->Name("Sweep/table")->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kTable, true)
-    ->Name("Brute/table")->Arg(50)->Arg(100)->Arg(200)
-    ->Unit(benchmark::kMillisecond)->Complexity();
-BENCHMARK_TEMPLATE(BM_Mhp, Duals::kTable, true)
-    ->Name("Brute/table/once")->Arg(500)->Arg(1000)->Iterations(1)
-    ->Unit(benchmark::kMillisecond);
+// Per dual family: Sweep/<family> over m = 50..2000, Brute/<family> over m = 50..200 and
+// Brute/<family>/once at m = 500 and 1000 (one iteration: tens of seconds each).
+const bool kMhpFamiliesRegistered = [] {
+  for (const auto& [family, duals] : {std::pair{"hemisphere", Duals::kHemisphere},
+                                      std::pair{"convex", Duals::kPentagon},
+                                      std::pair{"table", Duals::kTable}}) {
+    const std::string name(family);
+    benchmark::RegisterBenchmark(("Sweep/" + name).c_str(), BM_Mhp, duals, false)
+        ->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
+        ->Unit(benchmark::kMillisecond)->Complexity();
+    benchmark::RegisterBenchmark(("Brute/" + name).c_str(), BM_Mhp, duals, true)
+        ->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Complexity();
+    benchmark::RegisterBenchmark(("Brute/" + name + "/once").c_str(), BM_Mhp, duals, true)
+        ->Arg(500)->Arg(1000)->Iterations(1)->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
 
 // One great circle (z = 0) carrying k normals whose duals are general polygons, the case the
 // on-circle branch and bound exists for (the brute force refuses k > 20):

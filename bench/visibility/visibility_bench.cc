@@ -16,6 +16,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -85,8 +86,7 @@ struct Workload {
   std::unique_ptr<RayCaster> caster;
   std::unique_ptr<RayCaster> offset_caster;  // the offset faces alone (built on demand)
   std::vector<Vec3> near_origins;            // p + 2 delta n, per ray
-  int64_t hemisphere_samples = 0;            // samples under their own tangent plane
-  std::vector<char> settled;                 // per ray: its sample is under its tangent plane
+  std::vector<char> settled;                 // per sample: under its own tangent plane
   std::unique_ptr<AabbTree> aabb;
   Triangles triangles;
   std::vector<Vec3> points, normals, origins, directions;
@@ -124,14 +124,12 @@ Workload& Get(int which, bool need_aabb, int scene = 0) {
       w.normals.push_back(n);
       const bool clear = oracle.StartClear(w.points.back(), n);
       w.start_blocked += !clear;
-      const bool settled = oracle.BelowTangentPlane(w.points.back(), n);
-      w.hemisphere_samples += settled;
+      w.settled.push_back(oracle.BelowTangentPlane(w.points.back(), n));
       for (const Vec3& d : w.sphere) {
         if (Dot(d, n) < 0) continue;
         w.origins.push_back(w.points.back() + n * oracle.centre_offset());
         w.near_origins.push_back(w.points.back() + n * (2.0 * oracle.tolerance()));
         w.directions.push_back(d);
-        w.settled.push_back(settled);
         w.rays_cast += clear;
       }
     }
@@ -176,7 +174,8 @@ void Report(benchmark::State& state, const Workload& w, int64_t blocked,
       if (oracle == w.oracles[k].get()) state.counters["build_s"] = w.build_s[k];
     }
     if (oracle == w.oracles[0].get()) {
-      state.counters["hemisphere_samples"] = static_cast<double>(w.hemisphere_samples);
+      state.counters["hemisphere_samples"] =
+          static_cast<double>(std::count(w.settled.begin(), w.settled.end(), 1));
     }
   }
 }
@@ -201,7 +200,6 @@ void BM_ConfigSpaceCasts(benchmark::State& state) {
     benchmark::DoNotOptimize(blocked);
   }
   Report(state, w, blocked, oracle);
-
 }
 
 // The start check alone (one point query per sample), to split the cost above.
@@ -247,18 +245,28 @@ void BM_ConfigSpaceSingleRays(benchmark::State& state) {
   Report(state, w, blocked);
 }
 
-// Plain Embree: rtcOccluded1 from the same origins along the same directions, plain triangles.
-void BM_PlainEmbreeOccluded(benchmark::State& state) {
-  Workload& w = Get(static_cast<int>(state.range(0)), false);
+// The loop of the plain-triangle references: rtcOccluded1 (RayCaster::Occluded) per ray from
+// `origins` along the workload's directions, skipping the rays of settled samples if asked.
+void TimeOccluded(benchmark::State& state, const Workload& w, const RayCaster& caster,
+                  const std::vector<Vec3>& origins, bool skip_settled) {
   int64_t blocked = 0;
   for (auto _ : state) {
     blocked = 0;
-    for (size_t r = 0; r < w.origins.size(); ++r) {
-      blocked += w.caster->Occluded(w.origins[r], w.directions[r]);
+    for (size_t s = 0; s + 1 < w.first_ray.size(); ++s) {
+      if (skip_settled && w.settled[s]) continue;
+      for (int r = w.first_ray[s]; r < w.first_ray[s + 1]; ++r) {
+        blocked += caster.Occluded(origins[r], w.directions[r]);
+      }
     }
     benchmark::DoNotOptimize(blocked);
   }
   Report(state, w, blocked);
+}
+
+// Plain Embree: rtcOccluded1 from the same origins along the same directions, plain triangles.
+void BM_PlainEmbreeOccluded(benchmark::State& state) {
+  const Workload& w = Get(static_cast<int>(state.range(0)), false);
+  TimeOccluded(state, w, *w.caster, w.origins, false);
 }
 
 // Reference (not a correct scene): the same rays against the offset faces alone, unshared
@@ -281,32 +289,15 @@ void BM_OffsetFacesOnly(benchmark::State& state) {
     }
     w.offset_caster = std::move(*RayCaster::Build(offset));
   }
-  int64_t blocked = 0;
-  for (auto _ : state) {
-    blocked = 0;
-    for (size_t r = 0; r < w.origins.size(); ++r) {
-      if (skip_settled && w.settled[r]) continue;
-      blocked += w.offset_caster->Occluded(w.origins[r], w.directions[r]);
-    }
-    benchmark::DoNotOptimize(blocked);
-  }
-  Report(state, w, blocked);
+  TimeOccluded(state, w, *w.offset_caster, w.origins, skip_settled);
 }
 
 // Reference: plain Embree with the same directions from p + 2 delta n, as close to the plain
 // surface as the configuration-space rays start to the inflated one (the plain loop above
 // starts r above the surface, where the BVH is sparser).
 void BM_PlainEmbreeNearSurface(benchmark::State& state) {
-  Workload& w = Get(static_cast<int>(state.range(0)), false);
-  int64_t blocked = 0;
-  for (auto _ : state) {
-    blocked = 0;
-    for (size_t r = 0; r < w.near_origins.size(); ++r) {
-      blocked += w.caster->Occluded(w.near_origins[r], w.directions[r]);
-    }
-    benchmark::DoNotOptimize(blocked);
-  }
-  Report(state, w, blocked);
+  const Workload& w = Get(static_cast<int>(state.range(0)), false);
+  TimeOccluded(state, w, *w.caster, w.near_origins, false);
 }
 
 // CGAL AABB tree (GPL, bench only): do_intersect with the same rays, plain triangles.

@@ -552,6 +552,12 @@ class CircleEvaluator {
       });
     }
     stats_->assignments += static_cast<int64_t>(scored_.size());
+    // The side intersections every candidate adds to; looked at only once a candidate survives
+    // the bound (RootDual is computed on first use).
+    auto side_base = [&](int side) -> const SphericalPolygon& {
+      return base != nullptr ? (*base)[side] : RootDual(side);
+    };
+    int base_empty = -1;  // not known yet
     for (size_t r = 0; r < scored_.size(); ++r) {
       if (best_->feasible && scored_[r].bound <= best_->objective) {
         if (sorted) {
@@ -563,10 +569,8 @@ class CircleEvaluator {
       }
       // Every assignment only adds constraints to the node's two side intersections: when one
       // of them is already empty (most circles of an infeasible instance), none is feasible.
-      if ((base != nullptr ? (*base)[0] : RootDual(0)).IsEmpty() ||
-          (base != nullptr ? (*base)[1] : RootDual(1)).IsEmpty()) {
-        break;
-      }
+      if (base_empty < 0) base_empty = side_base(0).IsEmpty() || side_base(1).IsEmpty() ? 1 : 0;
+      if (base_empty != 0) break;
       ++stats_->evaluated;
       FlagsOf(set, candidates[scored_[r].index], &flags_);
       const std::vector<uint8_t>& flags = flags_;
@@ -574,7 +578,7 @@ class CircleEvaluator {
       Vec3 n[2];
       bool feasible = true;
       for (int side = 0; side < 2 && feasible; ++side) {
-        SphericalPolygon c = base != nullptr ? (*base)[side] : RootDual(side);
+        SphericalPolygon c = side_base(side);
         for (size_t q = 0; q < set.size() && !c.IsEmpty(); ++q) {
           if ((flags[q] != 0) != (side == 0)) continue;
           const int j = units_[set[q]];

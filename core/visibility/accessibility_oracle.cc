@@ -298,16 +298,23 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   const Vec3 n = Normalized(normal);
   if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return;
   const Vec3 centre = point + n * impl_->offset;
+  // Directions the definition considers at all: non-zero, finite and d . n >= 0 (unit d out).
+  auto facing = [&](int64_t i, Vec3* d) {
+    *d = Normalized(directions[i]);
+    return SquaredNorm(*d) != 0.0 && IsFinite(*d) && Dot(*d, n) >= 0.0;
+  };
+  // The tool is clear along d; a holder, if any, decides.
+  auto accept = [&](int64_t i, const Vec3& d) {
+    out[i] = !impl_->HasHolder() || impl_->HolderClear(centre, d) ? 1 : 0;
+  };
   // The test costs about as much as a few rays (a tree walk of ~200 nodes when it succeeds), so
   // it runs only for calls with enough directions to pay for it.
   constexpr int64_t kMinDirectionsForPlaneTest = 4;
   if (count >= kMinDirectionsForPlaneTest && impl_->BelowPlane(point, n)) {
     // The ball centre moves at height >= offset over a part that stays below offset - r_s.
+    Vec3 d;
     for (int64_t i = 0; i < count; ++i) {
-      const Vec3 d = Normalized(directions[i]);
-      if (SquaredNorm(d) == 0.0 || !IsFinite(d) || Dot(d, n) < 0.0) continue;
-      if (impl_->HasHolder() && !impl_->HolderClear(centre, d)) continue;
-      out[i] = 1;
+      if (facing(i, &d)) accept(i, d);
     }
     return;
   }
@@ -324,9 +331,9 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   int64_t i = 0;
   while (i < count) {
     int m = 0;
+    Vec3 d;
     for (; i < count && m < kChunk; ++i) {
-      const Vec3 d = Normalized(directions[i]);
-      if (SquaredNorm(d) == 0.0 || !IsFinite(d) || Dot(d, n) < 0.0) continue;
+      if (!facing(i, &d)) continue;
       rays[m] = MakeRay(centre, d, 0.0f, t_far);
       slots[m] = i;
       units[m] = d;
@@ -339,9 +346,7 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
       rtcOccluded1M(impl_->ToolScene(), &context, rays, m, sizeof(RTCRay));
     }
     for (int k = 0; k < m; ++k) {
-      if (rays[k].tfar == -kInfinity) continue;  // blocked
-      if (impl_->HasHolder() && !impl_->HolderClear(centre, units[k])) continue;
-      out[slots[k]] = 1;
+      if (rays[k].tfar != -kInfinity) accept(slots[k], units[k]);  // -inf: blocked
     }
   }
 }
