@@ -44,8 +44,12 @@ using AabbTree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 // A 1/8" ball on the block (inches, 5 x 2.5 x 1.4); on the 1M-face torus (R 20, r 8, edges about
 // 0.1 long) r = 0.1 and r = 1: with full capsules the cost of a configuration-space ray grows with
 // (r / edge length)^2, the number of capsules overlapping its start.
-double RadiusFor(int which) { return which == 0 ? 0.0625 : which == 1 ? 0.1 : 1.0; }
-constexpr int kDirections = 32;
+// Workloads 3 and 4 are 1 and 2 with the visibility map's default D = 256 directions (128 per
+// hemisphere) instead of 32: the per-sample costs (tangent-plane test, start check) weigh 8x
+// less against the rays, as in the stage itself.
+double RadiusFor(int which) { return which == 0 ? 0.0625 : which == 1 || which == 3 ? 0.1 : 1.0; }
+int DirectionsFor(int which) { return which >= 3 ? 256 : 32; }
+constexpr int kMaxDirections = 256;
 constexpr int kMaxSamples = 4000;
 
 TriangleMesh LoadPart(int which) {
@@ -113,7 +117,7 @@ Workload& Get(int which, bool need_aabb, int scene = 0) {
     w.oracles[0] = BuildOracle(w.mesh, RadiusFor(which), SceneFor(0), &w.build_s[0]);
     const AccessibilityOracle& oracle = *w.oracles[0];
     w.caster = std::move(*RayCaster::Build(w.mesh));
-    w.sphere = SphereDirections(kDirections);
+    w.sphere = SphereDirections(DirectionsFor(which));
     const int64_t faces = static_cast<int64_t>(w.mesh.faces.size());
     const int64_t stride = std::max<int64_t>(1, faces / kMaxSamples);
     for (int64_t f = 0; f < faces; f += stride) {
@@ -187,7 +191,7 @@ void BM_ConfigSpaceCasts(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(1));
   Workload& w = Get(static_cast<int>(state.range(0)), false, scene);
   const AccessibilityOracle* oracle = w.oracles[scene].get();
-  std::vector<uint8_t> out(kDirections);
+  std::vector<uint8_t> out(kMaxDirections);
   int64_t blocked = 0;
   for (auto _ : state) {
     blocked = 0;
@@ -357,13 +361,14 @@ void BM_VisibilityStage100k(benchmark::State& state) {
 
 BENCHMARK(BM_ConfigSpaceCasts)
     ->ArgsProduct({{0, 1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StartCheck)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TangentPlaneTest)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ConfigSpaceSingleRays)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PlainEmbreeOccluded)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_OffsetFacesOnly)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PlainEmbreeNearSurface)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlainEmbreeOccluded)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OffsetFacesOnly)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlainEmbreeNearSurface)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CgalAabbDoIntersect)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VisibilityStage100k)
     ->Args({128, 0, 0})

@@ -28,6 +28,35 @@ double BoxHeight(const Vec3& lo, const Vec3& hi, const Vec3& p, const Vec3& n) {
   return h;
 }
 
+// Solves the n x n system a x = b (row-major a, overwritten) by elimination with partial
+// pivoting; false if a pivot is tiny against the largest diagonal entry (ill-conditioned).
+template <int N>
+bool SolveSmall(double (&a)[N][N], double (&b)[N], double (&x)[N]) {
+  double diag = 0.0;
+  for (int i = 0; i < N; ++i) diag = std::max(diag, std::fabs(a[i][i]));
+  if (!(diag > 0.0)) return false;
+  for (int col = 0; col < N; ++col) {
+    int pivot = col;
+    for (int row = col + 1; row < N; ++row) {
+      if (std::fabs(a[row][col]) > std::fabs(a[pivot][col])) pivot = row;
+    }
+    if (!(std::fabs(a[pivot][col]) > 1e-10 * diag)) return false;
+    std::swap(a[pivot], a[col]);
+    std::swap(b[pivot], b[col]);
+    for (int row = col + 1; row < N; ++row) {
+      const double f = a[row][col] / a[col][col];
+      for (int k = col; k < N; ++k) a[row][k] -= f * a[col][k];
+      b[row] -= f * b[col];
+    }
+  }
+  for (int row = N - 1; row >= 0; --row) {
+    double sum = b[row];
+    for (int k = row + 1; k < N; ++k) sum -= a[row][k] * x[k];
+    x[row] = sum / a[row][row];
+  }
+  return true;
+}
+
 }  // namespace
 
 VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget)
@@ -103,6 +132,7 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
       }
     }
     exact_bounds(SquaredNorm(sum) > 0.0 ? Normalized(sum) : Vec3{0, 0, 1});
+    FitCap(node, begin, end);
     node.begin = begin;
     node.count = end - begin;
     return;
@@ -139,6 +169,7 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   // that holds both children's slabs (valid, looser).
   if (end - begin <= kExactSlabPoints) {
     exact_bounds(node_axis);
+    FitCap(node, begin, end);
     return;
   }
   for (int k = 0; k < 3; ++k) {
@@ -162,6 +193,70 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   }
 }
 
+int64_t VertexBoxTree::capped_node_count() const {
+  return std::count_if(nodes_.begin(), nodes_.end(),
+                       [](const Node& node) { return node.cap_extent >= 0.0; });
+}
+
+void VertexBoxTree::FitCap(Node& node, int32_t begin, int32_t end) const {
+  node.cap_extent = -1.0;
+  if (end - begin < 6 || !(node.radius > 0.0)) return;
+  const Vec3& a = node.axis;
+  const Vec3 pick = std::fabs(a.x) <= std::fabs(a.y) && std::fabs(a.x) <= std::fabs(a.z)
+                        ? Vec3{1, 0, 0}
+                        : (std::fabs(a.y) <= std::fabs(a.z) ? Vec3{0, 1, 0} : Vec3{0, 0, 1});
+  node.e1 = Normalized(Cross(a, pick));
+  node.e2 = Cross(a, node.e1);
+  // Least squares for Z = c0 + B . W - W^T K' W in coordinates scaled by 1/radius (for the
+  // conditioning of the normal equations); then b = B and K = K' / radius.
+  const double s = 1.0 / node.radius;
+  double m[6][6] = {}, rhs[6] = {};
+  for (int32_t i = begin; i < end; ++i) {
+    const Vec3 o = points_[i] - node.centre;
+    const double x = Dot(o, node.e1) * s, y = Dot(o, node.e2) * s, z = Dot(o, a) * s;
+    const double phi[6] = {1.0, x, y, -x * x, -2.0 * x * y, -y * y};
+    for (int r = 0; r < 6; ++r) {
+      rhs[r] += phi[r] * z;
+      for (int c = r; c < 6; ++c) m[r][c] += phi[r] * phi[c];
+    }
+  }
+  for (int r = 1; r < 6; ++r) {
+    for (int c = 0; c < r; ++c) m[r][c] = m[c][r];
+  }
+  double theta[6];
+  if (!SolveSmall(m, rhs, theta)) return;
+  // K made positive definite: its eigenvalues raised to a floor (any positive definite K gives
+  // a valid cap, since cap_top and cap_extent are then taken from the points themselves).
+  const double kxx = theta[3] * s, kxy = theta[4] * s, kyy = theta[5] * s;
+  const double angle = 0.5 * std::atan2(2.0 * kxy, kxx - kyy);
+  const double c = std::cos(angle), t = std::sin(angle);
+  const double floor = 1e-6 * s;
+  const double l1 = std::max(kxx * c * c + 2.0 * kxy * c * t + kyy * t * t, floor);
+  const double l2 = std::max(kxx * t * t - 2.0 * kxy * c * t + kyy * c * c, floor);
+  const double k[3] = {l1 * c * c + l2 * t * t, (l1 - l2) * c * t, l1 * t * t + l2 * c * c};
+  const double b[2] = {theta[1], theta[2]};
+  if (!(std::fabs(b[0]) + std::fabs(b[1]) <= 1.0)) return;  // axis far from the patch normal
+  double top = -std::numeric_limits<double>::infinity(), extent = 0.0;
+  for (int32_t i = begin; i < end; ++i) {
+    const Vec3 o = points_[i] - node.centre;
+    const double x = Dot(o, node.e1), y = Dot(o, node.e2), z = Dot(o, a);
+    const double q = k[0] * x * x + 2.0 * k[1] * x * y + k[2] * y * y;
+    top = std::max(top, z - b[0] * x - b[1] * y + q);
+    extent = std::max(extent, q);
+  }
+  // A cap whose sag exceeds the node's size is no gentle patch; its terms would also be large
+  // against the round-off margins of AllBelow().
+  if (!(extent <= node.radius) || !(std::fabs(top) <= 2.0 * node.radius)) return;
+  const double inv = 1.0 / (l1 * l2);
+  node.cap_kinv[0] = k[2] * inv;
+  node.cap_kinv[1] = -k[1] * inv;
+  node.cap_kinv[2] = k[0] * inv;
+  node.cap_b[0] = b[0];
+  node.cap_b[1] = b[1];
+  node.cap_top = top;
+  node.cap_extent = extent;
+}
+
 double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n,
                                  double limit) const {
   const double box = BoxHeight(node.lo, node.hi, p, n);
@@ -169,9 +264,20 @@ double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n,
   const double along = Dot(node.axis, n);
   // |n| need not be 1: the part of n across the axis has length sqrt(|n|^2 - along^2).
   const double across = std::sqrt(std::max(0.0, SquaredNorm(n) - along * along));
-  const double slab =
-      Dot(node.centre - p, n) + node.half_thickness * std::fabs(along) + node.radius * across;
-  return std::min(box, slab);
+  const double base = Dot(node.centre - p, n);
+  const double slab = base + node.half_thickness * std::fabs(along) + node.radius * across;
+  if (slab <= limit || node.cap_extent < 0.0 || !(along > 0.0)) return std::min(box, slab);
+  // n = along * axis + g (g across): over the cap, (v - centre) . n <= along * (cap_top +
+  // q . w - w^T K w) with q = g / along + b, whose largest value over w^T K w <= extent is
+  // |u|^2 / 4 for |u| = sqrt(q^T K^-1 q) <= 2 sqrt(extent), else |u| sqrt(extent) - extent.
+  const double q0 = Dot(node.e1, n) / along + node.cap_b[0];
+  const double q1 = Dot(node.e2, n) / along + node.cap_b[1];
+  const double u2 = node.cap_kinv[0] * q0 * q0 + 2.0 * node.cap_kinv[1] * q0 * q1 +
+                    node.cap_kinv[2] * q1 * q1;
+  const double u = std::sqrt(std::max(0.0, u2)), root = std::sqrt(node.cap_extent);
+  const double rise = u <= 2.0 * root ? 0.25 * u2 : u * root - node.cap_extent;
+  const double cap = base + along * (node.cap_top + rise);
+  return std::min({box, slab, cap});
 }
 
 bool VertexBoxTree::AllBelow(const Vec3& p, const Vec3& n, double tau) const {

@@ -37,24 +37,40 @@ class VertexBoxTree {
   bool AllBelow(const Vec3& p, const Vec3& n, double tau) const;
 
   int64_t point_count() const { return static_cast<int64_t>(points_.size()); }
+  // Nodes that carry a cap (for tests: the curved-surface comparisons must exercise them).
+  int64_t capped_node_count() const;
 
  private:
   // Two bounds on the vertices of a node: the box [lo, hi], and a slab about `centre` of
   // half-thickness `half_thickness` along the unit `axis` (the patch's normal) and radius
   // `radius` across it. A tangent plane is nearly parallel to the surface patches it touches,
   // where the slab is far tighter than the box's corner.
+  //
+  // Nodes of up to a few thousand points also carry a cap: in the frame (axis, e1, e2) about
+  // `centre`, with w the offset across the axis and z the height along it, every point has
+  // z <= cap_top + b . w - w^T K w and w^T K w <= cap_extent for a positive definite K fitted to
+  // the patch (cap_kinv holds K^-1). A tangent plane tilted against a curved patch passes above
+  // its rim by about the patch's sag, which the slab counts as thickness and the cap does not.
   struct Node {
     Vec3 lo, hi;
     Vec3 centre, axis;
     double half_thickness = 0.0, radius = 0.0;
+    Vec3 e1, e2;
+    double cap_top = 0.0, cap_extent = -1.0;  // cap_extent < 0: no cap
+    double cap_b[2] = {0.0, 0.0};
+    double cap_kinv[3] = {0.0, 0.0, 0.0};  // K^-1 as (xx, xy, yy)
     int32_t begin = 0;   // leaves: first point; inner nodes: unused
     int32_t count = 0;   // leaves: number of points; inner nodes: 0
     int32_t right = 0;   // inner nodes: index of the second child (the first is this + 1)
   };
   // Fills nodes_[index] and its subtree over points_[begin, end), which lie in [lo, hi].
   void Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi);
-  // An upper bound on (v - p) . n over the node's vertices (the box's alone once it is <= limit).
+  // An upper bound on (v - p) . n over the node's vertices (the box's alone once it is <= limit,
+  // the slab's once that is).
   double NodeHeight(const Node& node, const Vec3& p, const Vec3& n, double limit) const;
+  // Fits and stores the cap of `node` over points_[begin, end) (leaves it off when the fit is
+  // ill-conditioned or the patch is not a gentle one).
+  void FitCap(Node& node, int32_t begin, int32_t end) const;
 
   // The vertex farthest along each of a fixed set of directions: a plane that misses the part
   // usually has one of them above it (the top face over a pocket floor, the far side of a torus

@@ -5,5 +5,5 @@ sp_test(mhp_test
 # The CLI test runs the real binary.
 sp_test(mhp_cli_test
   SOURCES mhp_cli_test.cc
-  DEPS nlohmann_json::nlohmann_json)
+  DEPS core_mesh nlohmann_json::nlohmann_json)
 add_dependencies(mhp_cli_test setup-planner)

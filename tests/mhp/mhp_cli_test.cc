@@ -9,6 +9,7 @@
 
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/mesh/test_files.h"
 
 namespace {
 
@@ -18,18 +19,20 @@ struct Result {
 };
 
 Result RunMhpCli(const std::string& instance_text, const std::string& flags) {
-  const std::string dir = ::testing::TempDir();
-  const std::string path = dir + "/mhp_instance.json";
+  // ctest runs the cases of this file as parallel processes: each writes in its own scratch
+  // directory (per process), or one could read another's instance.
+  const std::string path = sp::testing::ScratchPath("mhp_instance.json");
+  const std::string err_path = sp::testing::ScratchPath("mhp_stderr.txt");
   std::ofstream(path) << instance_text;
   const std::string cmd = std::string(SP_BINARY_DIR) + "/client/setup-planner mhp " + path + " " +
-                          flags + " 2>" + dir + "/mhp_stderr.txt";
+                          flags + " 2>" + err_path;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
   size_t n;
   while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
   const int status = pclose(pipe);
-  std::ifstream err(dir + "/mhp_stderr.txt");
+  std::ifstream err(err_path);
   std::string err_text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
   return {WEXITSTATUS(status), out + err_text};
 }

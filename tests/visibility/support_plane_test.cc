@@ -118,6 +118,76 @@ TEST(VertexBoxTree, AgreesWithEveryVertexLoopOnRandomClouds) {
   EXPECT_LT(below, compared - compared / 5);
 }
 
+// Point sets of curved surfaces, where nodes carry caps (support_plane.h) and tangent planes come
+// within round-off of many vertices at once: spheres, an ellipsoid (two curvatures), a torus
+// (saddles inside), a cylinder (flat along its axis), a bumpy sphere and a saddle height field.
+std::vector<std::pair<std::string, TriangleMesh>> CurvedSurfaces(std::mt19937_64& rng) {
+  std::vector<std::pair<std::string, TriangleMesh>> out;
+  out.emplace_back("sphere", Icosphere(3.0, 4));
+  TriangleMesh ellipsoid = Icosphere(1.0, 4);
+  for (Vec3& v : ellipsoid.vertices) v = {5.0 * v.x, 2.0 * v.y, 0.7 * v.z};
+  out.emplace_back("ellipsoid", ellipsoid);
+  out.emplace_back("torus", Torus(20, 8, 120, 60));
+  std::vector<std::pair<double, double>> profile;
+  for (int k = 0; k <= 40; ++k) profile.emplace_back(2.0, k * 0.25);
+  out.emplace_back("cylinder", Lathe(profile, 90));
+  std::uniform_real_distribution<double> bump(-1e-3, 1e-3);
+  TriangleMesh bumpy = Icosphere(1.0, 4);
+  for (Vec3& v : bumpy.vertices) v = v * (1.0 + bump(rng));
+  out.emplace_back("bumpy_sphere", bumpy);
+  TriangleMesh saddle;
+  for (int j = 0; j < 40; ++j) {
+    for (int i = 0; i < 40; ++i) {
+      const double x = (i - 19.5) * 0.1, y = (j - 19.5) * 0.1;
+      saddle.vertices.push_back({x, y, 0.3 * x * x - 0.1 * y * y + 0.05 * x * y});
+    }
+  }
+  for (int j = 0; j + 1 < 40; ++j) {
+    for (int i = 0; i + 1 < 40; ++i) {
+      const int32_t v = j * 40 + i;
+      saddle.faces.push_back({v, v + 1, v + 41});
+      saddle.faces.push_back({v, v + 41, v + 40});
+    }
+  }
+  out.emplace_back("saddle", saddle);
+  return out;
+}
+
+TEST(VertexBoxTree, AgreesWithEveryVertexLoopOnCurvedSurfaces) {
+  std::mt19937_64 rng(1213);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const auto& [name, mesh] : CurvedSurfaces(rng)) {
+    SCOPED_TRACE(name);
+    const VertexBoxTree tree(mesh, /*leaf_budget=*/int64_t{1} << 40);
+    EXPECT_GT(tree.capped_node_count(), 0);
+    int64_t compared = 0, below = 0;
+    for (int q = 0; q < 400; ++q) {
+      // Tangent planes at face centroids (the oracle's queries), some tilted by a hair or a
+      // little, some through a vertex, some with a normal of another length.
+      const Face& f = mesh.faces[(q * 7919) % mesh.faces.size()];
+      const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+      Vec3 p = q % 5 == 4 ? a : (a + b + c) / 3.0;
+      Vec3 n = Normalized(Cross(b - a, c - a));
+      if (q % 4 == 1) n = Normalized(n + Vec3{u(rng), u(rng), u(rng)} * 1e-3);
+      if (q % 4 == 2) n = Normalized(n + Vec3{u(rng), u(rng), u(rng)} * 3e-2);
+      if (q % 9 == 3) n = -n;
+      if (q % 7 == 6) n = n * 0.25;
+      const double top = MaxHeight(mesh, p, n);
+      const double scale = 25.0;
+      for (const double tau : {top - 1e-3, top - 1e-7, top, top + 1e-12 * scale,
+                               top + 2e-12 * scale, top + 1e-9, top + 1e-6, top + 1e-3}) {
+        const bool want = AllBelowReference(mesh, p, n, tau);
+        ASSERT_EQ(tree.AllBelow(p, n, tau), want)
+            << "query " << q << " tau - top " << tau - top;
+        ++compared;
+        below += want;
+      }
+    }
+    EXPECT_GT(below, compared / 5);
+    EXPECT_LT(below, compared - compared / 5);
+  }
+}
+
 TEST(VertexBoxTree, FlatDegenerateAndNonFiniteInputs) {
   TriangleMesh flat;  // a 30 x 30 grid on z = 0
   for (int j = 0; j < 30; ++j) {
