@@ -1,15 +1,16 @@
 // Rays per second of the configuration-space accessibility queries — the default oracle (culled
 // inflated scene and the tangent-plane test), the culled scene alone, and the earlier all-capsule
 // scene (AccessSceneOptions::full_capsules) — against a plain Embree rtcOccluded1 loop
-// (RayCaster::Occluded) and CGAL's AABB tree over the same rays, two reference loops that bound
-// what any scene of the inflated part can reach (only its offset faces; plain rays started as
-// close to the surface as ours), and the whole visibility stage (oracle build, maps, cones) on a
+// (RayCaster::Occluded) and CGAL's AABB tree over the same rays, two reference loops that show
+// where the cost lies (the inflated part's offset faces alone; plain rays started as close to the
+// surface as ours), and the whole visibility stage (oracle build, maps, cones) on a
 // ~100k-face part. Single-threaded except the stage benchmark, which uses every core (oneTBB).
 //   build/bench/visibility/visibility_bench --benchmark_min_time=0.3
 // Workloads (first argument): 0 = examples/block_featuretype.stl (weld 1e-6, 3476 faces) with
 // r = 0.0625; 1 = a 1M-face torus with r = 0.1 (about one edge length); 2 = the same torus with
-// r = 1 (ten edge lengths). Second argument of the casts: 0 default oracle, 1 culled scene
-// without the tangent-plane test, 2 full capsules without it.
+// r = 1 (ten edge lengths); 3 and 4 = 1 and 2 with 256 directions instead of 32. Second
+// argument of the casts: 0 default oracle, 1 culled scene without the tangent-plane test, 2 full
+// capsules without it.
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -369,7 +370,7 @@ BENCHMARK(BM_ConfigSpaceSingleRays)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMi
 BENCHMARK(BM_PlainEmbreeOccluded)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OffsetFacesOnly)->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlainEmbreeNearSurface)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CgalAabbDoIntersect)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CgalAabbDoIntersect)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VisibilityStage100k)
     ->Args({128, 0, 0})
     ->Args({128, 0, 1})

@@ -307,7 +307,7 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   auto accept = [&](int64_t i, const Vec3& d) {
     out[i] = !impl_->HasHolder() || impl_->HolderClear(centre, d) ? 1 : 0;
   };
-  // The test costs about as much as a few rays (a tree walk of ~200 nodes when it succeeds), so
+  // The test costs about as much as a few rays (~150 node bounds when it succeeds), so
   // it runs only for calls with enough directions to pay for it.
   constexpr int64_t kMinDirectionsForPlaneTest = 4;
   if (count >= kMinDirectionsForPlaneTest && impl_->BelowPlane(point, n)) {
