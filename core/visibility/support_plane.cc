@@ -225,14 +225,15 @@ void VertexBoxTree::FitCap(Node& node, int32_t begin, int32_t end) const {
   }
   double theta[6];
   if (!SolveSmall(m, rhs, theta)) return;
-  // K made positive definite: its eigenvalues raised to a floor (any positive definite K gives
-  // a valid cap, since cap_top and cap_extent are then taken from the points themselves).
+  // K made positive definite and well conditioned: its eigenvalues clamped to [1e-6, 1] /
+  // radius. Any positive definite K gives a valid cap, since cap_top and cap_extent are then
+  // taken from the points themselves; a curvature above 1 / radius is no gentle patch anyway.
   const double kxx = theta[3] * s, kxy = theta[4] * s, kyy = theta[5] * s;
   const double angle = 0.5 * std::atan2(2.0 * kxy, kxx - kyy);
   const double c = std::cos(angle), t = std::sin(angle);
   const double floor = 1e-6 * s;
-  const double l1 = std::max(kxx * c * c + 2.0 * kxy * c * t + kyy * t * t, floor);
-  const double l2 = std::max(kxx * t * t - 2.0 * kxy * c * t + kyy * c * c, floor);
+  const double l1 = std::clamp(kxx * c * c + 2.0 * kxy * c * t + kyy * t * t, floor, s);
+  const double l2 = std::clamp(kxx * t * t - 2.0 * kxy * c * t + kyy * c * c, floor, s);
   const double k[3] = {l1 * c * c + l2 * t * t, (l1 - l2) * c * t, l1 * t * t + l2 * c * c};
   const double b[2] = {theta[1], theta[2]};
   if (!(std::fabs(b[0]) + std::fabs(b[1]) <= 1.0)) return;  // axis far from the patch normal
@@ -247,10 +248,10 @@ void VertexBoxTree::FitCap(Node& node, int32_t begin, int32_t end) const {
   // A cap whose sag exceeds the node's size is no gentle patch; its terms would also be large
   // against the round-off margins of AllBelow().
   if (!(extent <= node.radius) || !(std::fabs(top) <= 2.0 * node.radius)) return;
-  const double inv = 1.0 / (l1 * l2);
-  node.cap_kinv[0] = k[2] * inv;
-  node.cap_kinv[1] = -k[1] * inv;
-  node.cap_kinv[2] = k[0] * inv;
+  // K^-1 from the same eigenvectors and eigenvalues.
+  node.cap_kinv[0] = c * c / l1 + t * t / l2;
+  node.cap_kinv[1] = (1.0 / l1 - 1.0 / l2) * c * t;
+  node.cap_kinv[2] = t * t / l1 + c * c / l2;
   node.cap_b[0] = b[0];
   node.cap_b[1] = b[1];
   node.cap_top = top;
@@ -272,8 +273,10 @@ double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n,
   // |u|^2 / 4 for |u| = sqrt(q^T K^-1 q) <= 2 sqrt(extent), else |u| sqrt(extent) - extent.
   const double q0 = Dot(node.e1, n) / along + node.cap_b[0];
   const double q1 = Dot(node.e2, n) / along + node.cap_b[1];
-  const double u2 = node.cap_kinv[0] * q0 * q0 + 2.0 * node.cap_kinv[1] * q0 * q1 +
-                    node.cap_kinv[2] * q1 * q1;
+  // Raised by 1e-6 relative: K and K^-1 are rounded separately, and with eigenvalues up to 1e6
+  // apart their product differs from the identity by up to about 1e-10 along the flat axis.
+  const double u2 = (node.cap_kinv[0] * q0 * q0 + 2.0 * node.cap_kinv[1] * q0 * q1 +
+                     node.cap_kinv[2] * q1 * q1) * (1.0 + 1e-6);
   const double u = std::sqrt(std::max(0.0, u2)), root = std::sqrt(node.cap_extent);
   const double rise = u <= 2.0 * root ? 0.25 * u2 : u * root - node.cap_extent;
   const double cap = base + along * (node.cap_top + rise);
