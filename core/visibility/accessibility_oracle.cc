@@ -307,8 +307,8 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   auto accept = [&](int64_t i, const Vec3& d) {
     out[i] = !impl_->HasHolder() || impl_->HolderClear(centre, d) ? 1 : 0;
   };
-  // The test costs about as much as a few rays (~150 node bounds when it succeeds), so
-  // it runs only for calls with enough directions to pay for it.
+  // The test costs about as much as a few rays when it succeeds (BM_TangentPlaneTest), so it
+  // runs only for calls with enough directions to pay for it.
   constexpr int64_t kMinDirectionsForPlaneTest = 4;
   if (count >= kMinDirectionsForPlaneTest && impl_->BelowPlane(point, n)) {
     // The ball centre moves at height >= offset over a part that stays below offset - r_s.

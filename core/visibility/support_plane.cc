@@ -101,7 +101,7 @@ VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget)
 void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi) {
   Node& node = nodes_[index];
   const auto first = points_.begin() + begin, last = points_.begin() + end;
-  // Exact box, and the exact slab about `axis`.
+  // Exact box, the exact slab about `axis`, and the cap.
   auto exact_bounds = [&](const Vec3& axis) {
     node.lo = node.hi = *first;
     for (auto it = first; it != last; ++it) {
@@ -119,6 +119,7 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
       node.half_thickness = std::max(node.half_thickness, std::fabs(along));
       node.radius = std::max(node.radius, Norm(offset - node.axis * along));
     }
+    FitCap(node, begin, end);
   };
   if (end - begin <= kLeafSize) {
     // The patch's normal, estimated as the sum of the fan of cross products about the first
@@ -132,7 +133,6 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
       }
     }
     exact_bounds(SquaredNorm(sum) > 0.0 ? Normalized(sum) : Vec3{0, 0, 1});
-    FitCap(node, begin, end);
     node.begin = begin;
     node.count = end - begin;
     return;
@@ -169,7 +169,6 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   // that holds both children's slabs (valid, looser).
   if (end - begin <= kExactSlabPoints) {
     exact_bounds(node_axis);
-    FitCap(node, begin, end);
     return;
   }
   for (int k = 0; k < 3; ++k) {

@@ -1,5 +1,6 @@
-// Private to core/visibility (no Embree here; tests use it directly): decides whether the whole
-// part lies below a plane, which settles a sample's accessibility without casting a ray.
+// Private to core/visibility (no Embree here; its tests and benchmark use it directly): decides
+// whether the whole part lies below a plane, which settles a sample's accessibility without
+// casting a ray.
 //
 // Why: if every vertex of the mesh is at most tau above the plane through p with normal n, so is
 // every point of every triangle (a linear function on a triangle peaks at a vertex). A tool

@@ -340,7 +340,7 @@ TEST(TangentPlaneTest, KnownFacesOfPocketAndTorus) {
   }
   const Vec3 centre = (lo + hi) * 0.5;
   EXPECT_TRUE(box_oracle->BelowTangentPlane({centre.x, centre.y, lo.z}, {0, 0, -1}));  // bottom
-  // The pocket floor: the face hit first by a ray straight down the middle of the part.
+  // The pocket floor: every upward face strictly between the bottom and the top.
   int pocket_faces = 0;
   for (size_t f = 0; f < box.faces.size(); ++f) {
     const Vec3 n = FaceNormal(box, static_cast<int32_t>(f));
