@@ -78,13 +78,13 @@ absl::Status Run(const Args& args, std::ostream& out) {
   }
   out << args.positional()[0] << ": " << faces << " faces, tool radius " << tool.radius
       << (tool.length > 0 ? absl::StrCat(", length ", tool.length) : "")
-      << (tool.holder_radius > 0 ? absl::StrCat(", holder radius ", tool.holder_radius) : "")
-      << ", tolerance " << oracle->tolerance() << "\n";
+      << (tool.holder_radius > 0 ? absl::StrCat(", holder radius ", tool.holder_radius) : "") << ", tolerance "
+      << oracle->tolerance() << "\n";
   for (size_t k = 0; k < directions.size(); ++k) {
     int64_t count = 0;
     for (uint8_t a : rows[k]) count += a;
-    out << "  direction " << k << " (" << directions[k].x << ", " << directions[k].y << ", "
-        << directions[k].z << "): " << count << " of " << faces << " faces accessible\n";
+    out << "  direction " << k << " (" << directions[k].x << ", " << directions[k].y << ", " << directions[k].z
+        << "): " << count << " of " << faces << " faces accessible\n";
   }
   out << "face";
   for (size_t k = 0; k < directions.size(); ++k) out << " d" << k;
@@ -100,8 +100,8 @@ absl::Status Run(const Args& args, std::ostream& out) {
 }  // namespace
 
 int RunAccess(const CommandArgs& argv) {
-  auto args = Args::Parse(
-      argv, {{"tool-radius", "tool-length", "holder-radius", "direction", "weld-tolerance"}, {"json"}});
+  auto args =
+      Args::Parse(argv, {{"tool-radius", "tool-length", "holder-radius", "direction", "weld-tolerance"}, {"json"}});
   if (!args.ok()) return ReportError("access", args.status());
   const absl::Status status = Run(*args, std::cout);
   return status.ok() ? 0 : ReportError("access", status);

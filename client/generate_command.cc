@@ -13,8 +13,8 @@ int RunGenerate(const CommandArgs& argv) {
   auto args = Args::Parse(argv, {{"resolution", "slot-width"}, {}});
   if (!args.ok()) return ReportError("generate", args.status());
   if (args->positional().size() != 2) {
-    return ReportError("generate", absl::InvalidArgumentError(
-                                       "expected PART OUT_FILE; parts: " + absl::StrJoin(PartNames(), ", ")));
+    return ReportError(
+        "generate", absl::InvalidArgumentError("expected PART OUT_FILE; parts: " + absl::StrJoin(PartNames(), ", ")));
   }
   PartOptions options;
   auto res = args->GetInt("resolution", options.resolution);

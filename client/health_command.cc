@@ -13,9 +13,8 @@ int RunHealth(const CommandArgs& argv) {
   auto args = Args::Parse(argv, {{"server", "service", "timeout"}, {}});
   if (!args.ok()) return ReportError("health", args.status());
   if (!args->positional().empty() || !args->Has("server")) {
-    return ReportError("health", absl::InvalidArgumentError(
-                                     "usage: setup-planner health --server HOST:PORT "
-                                     "[--service NAME] [--timeout S]"));
+    return ReportError("health", absl::InvalidArgumentError("usage: setup-planner health --server HOST:PORT "
+                                                            "[--service NAME] [--timeout S]"));
   }
   auto timeout = args->GetDouble("timeout", 5.0);
   if (!timeout.ok()) return ReportError("health", timeout.status());

@@ -44,11 +44,11 @@ namespace {
 void PrintReport(const std::string& path, const LoadedMesh& loaded) {
   const MeshReport& r = loaded.report;
   std::printf("%s\n", path.c_str());
-  std::printf("  vertices %lld, faces %lld (from %lld points, %lld polygons)\n",
-              static_cast<long long>(r.vertex_count), static_cast<long long>(r.face_count),
-              static_cast<long long>(loaded.input_points), static_cast<long long>(loaded.polygons));
-  std::printf("  bounding box  [%g, %g, %g] .. [%g, %g, %g]  (diagonal %g)\n", r.bbox_min.x,
-              r.bbox_min.y, r.bbox_min.z, r.bbox_max.x, r.bbox_max.y, r.bbox_max.z, r.bbox_diagonal);
+  std::printf("  vertices %lld, faces %lld (from %lld points, %lld polygons)\n", static_cast<long long>(r.vertex_count),
+              static_cast<long long>(r.face_count), static_cast<long long>(loaded.input_points),
+              static_cast<long long>(loaded.polygons));
+  std::printf("  bounding box  [%g, %g, %g] .. [%g, %g, %g]  (diagonal %g)\n", r.bbox_min.x, r.bbox_min.y, r.bbox_min.z,
+              r.bbox_max.x, r.bbox_max.y, r.bbox_max.z, r.bbox_diagonal);
   std::printf("  surface area  %.6g\n", r.surface_area);
   std::printf("  signed volume %.6g\n", r.signed_volume);
   std::printf("  closed        %s\n", r.closed ? "yes" : "no");
@@ -56,8 +56,7 @@ void PrintReport(const std::string& path, const LoadedMesh& loaded) {
   std::printf("  boundary edges %lld, non-manifold edges %lld, inconsistently oriented edges %lld\n",
               static_cast<long long>(r.boundary_edges), static_cast<long long>(r.non_manifold_edges),
               static_cast<long long>(r.inconsistent_edges));
-  std::printf("  degenerate faces %zu, duplicate faces %zu\n", r.degenerate_faces.size(),
-              r.duplicate_faces.size());
+  std::printf("  degenerate faces %zu, duplicate faces %zu\n", r.degenerate_faces.size(), r.duplicate_faces.size());
   if (r.faces_reoriented > 0) {
     std::printf("  repaired: %lld faces reversed to agree with their neighbours\n",
                 static_cast<long long>(r.faces_reoriented));

@@ -38,11 +38,15 @@ json SolutionJson(const MhpSolution& s) {
     }
   }
   const MhpStats& st = s.stats;
-  out["stats"] = {{"input_normals", st.input_normals},   {"unique_normals", st.unique_normals},
-                  {"circles", st.circles},               {"degenerate_circles", st.degenerate_circles},
-                  {"truncated_circles", st.truncated_circles}, {"branch_nodes", st.branch_nodes},
+  out["stats"] = {{"input_normals", st.input_normals},
+                  {"unique_normals", st.unique_normals},
+                  {"circles", st.circles},
+                  {"degenerate_circles", st.degenerate_circles},
+                  {"truncated_circles", st.truncated_circles},
+                  {"branch_nodes", st.branch_nodes},
                   {"assignments", st.assignments},
-                  {"evaluated", st.evaluated},           {"pruned", st.pruned}};
+                  {"evaluated", st.evaluated},
+                  {"pruned", st.pruned}};
   return out;
 }
 
@@ -56,8 +60,8 @@ int RunMhp(const CommandArgs& argv) {
   }
   const std::string algorithm = args->Get("algorithm", "sweep");
   if (algorithm != "sweep" && algorithm != "brute") {
-    return ReportError("mhp", absl::InvalidArgumentError(
-                                  "--algorithm: expected sweep or brute, got '" + algorithm + "'"));
+    return ReportError("mhp",
+                       absl::InvalidArgumentError("--algorithm: expected sweep or brute, got '" + algorithm + "'"));
   }
   const std::string& path = args->positional()[0];
   std::ifstream file(path, std::ios::binary);
@@ -73,9 +77,8 @@ int RunMhp(const CommandArgs& argv) {
     return 0;
   }
   const MhpSolution& s = *solution;
-  std::printf("%s: %zu normals (%lld distinct), algorithm %s\n", path.c_str(),
-              instance->normals.size(), static_cast<long long>(s.stats.unique_normals),
-              algorithm.c_str());
+  std::printf("%s: %zu normals (%lld distinct), algorithm %s\n", path.c_str(), instance->normals.size(),
+              static_cast<long long>(s.stats.unique_normals), algorithm.c_str());
   if (!s.feasible) {
     std::printf("  infeasible: %s\n", s.reason.c_str());
     return 0;
@@ -83,8 +86,8 @@ int RunMhp(const CommandArgs& argv) {
   std::printf("  objective E = %.12g\n", s.objective);
   for (int k = 0; k < 2; ++k) {
     const MhpSide& side = s.sides[k];
-    std::printf("  setup %d: direction [%.9f, %.9f, %.9f], %zu normals\n", k + 1, side.direction.x,
-                side.direction.y, side.direction.z, side.members.size());
+    std::printf("  setup %d: direction [%.9f, %.9f, %.9f], %zu normals\n", k + 1, side.direction.x, side.direction.y,
+                side.direction.z, side.members.size());
   }
   std::printf("  circles %lld (degenerate %lld, truncated %lld), splits evaluated %lld, pruned %lld\n",
               static_cast<long long>(s.stats.circles), static_cast<long long>(s.stats.degenerate_circles),

@@ -96,10 +96,10 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 }  // namespace
 
 int RunPlan(const CommandArgs& argv) {
-  const OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method",
-                         "directions", "samples", "seed", "stepover", "algorithm", "weld-tolerance", "json", "ply",
-                         "png", "server", "timeout"},
-                        {"no-refine"}};
+  const OptionSpec spec{
+      {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
+       "seed", "stepover", "algorithm", "weld-tolerance", "json", "ply", "png", "server", "timeout"},
+      {"no-refine"}};
   auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("plan", args.status());
   if (args->positional().size() != 1) {
@@ -115,8 +115,7 @@ int RunPlan(const CommandArgs& argv) {
   // A negative timeout was silently "no deadline"; it is a mistake (docs/ERRORS.md).
   if (*timeout < 0) {
     return ReportError("plan", absl::InvalidArgumentError(absl::StrCat(
-                                   "--timeout: ", *timeout,
-                                   " must be a finite number of seconds >= 0 (0 = none)")));
+                                   "--timeout: ", *timeout, " must be a finite number of seconds >= 0 (0 = none)")));
   }
   LoadOptions load;
   load.weld.relative_tolerance = *weld;

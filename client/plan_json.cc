@@ -47,8 +47,10 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
   nlohmann::json timings = nlohmann::json::object();
   for (const StageTiming& t : plan.stats.timings) timings[t.stage] = t.seconds;
   nlohmann::json out = {
-      {"tool", {{"radius", options.tool.radius}, {"length", options.tool.length},
-                {"holder_radius", options.tool.holder_radius}}},
+      {"tool",
+       {{"radius", options.tool.radius},
+        {"length", options.tool.length},
+        {"holder_radius", options.tool.holder_radius}}},
       {"setups", setups},
       {"face_setup", plan.face_setup},
       {"objective", plan.objective},
@@ -58,17 +60,19 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
       {"coverage", plan.coverage},
       {"unreachable_area", plan.unreachable_area},
       {"unreachable_faces", plan.unreachable_faces},
-      {"unrefined", {{"directions", VecList(plan.unrefined_directions)},
-                     {"served_quality", plan.unrefined_served_quality},
-                     {"coverage", plan.unrefined_coverage}}},
+      {"unrefined",
+       {{"directions", VecList(plan.unrefined_directions)},
+        {"served_quality", plan.unrefined_served_quality},
+        {"coverage", plan.unrefined_coverage}}},
       {"mhp", {{"feasible", plan.mhp_feasible}, {"note", plan.mhp_note}, {"clusters", clusters}}},
-      {"stats", {{"faces", plan.stats.faces},
-                 {"valid_faces", plan.stats.valid_faces},
-                 {"samples", plan.stats.samples},
-                 {"clusters", plan.stats.clusters},
-                 {"directions", plan.stats.directions},
-                 {"rays", plan.stats.rays},
-                 {"timings_s", timings}}},
+      {"stats",
+       {{"faces", plan.stats.faces},
+        {"valid_faces", plan.stats.valid_faces},
+        {"samples", plan.stats.samples},
+        {"clusters", plan.stats.clusters},
+        {"directions", plan.stats.directions},
+        {"rays", plan.stats.rays},
+        {"timings_s", timings}}},
   };
   if (options.stepover > 0) {
     out["stepover"] = options.stepover;

@@ -45,8 +45,8 @@ absl::Status WithAddress(const std::string& address, absl::Status status) {
 }  // namespace
 
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
-                                        const LoadOptions& load, const PlanOptions& options,
-                                        Progress* progress, double timeout_seconds) {
+                                        const LoadOptions& load, const PlanOptions& options, Progress* progress,
+                                        double timeout_seconds) {
   SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(mesh_path));
   SP_ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(mesh_path));
   v1::PlanRequest request;
@@ -92,8 +92,7 @@ absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::s
   grpc::health::v1::HealthCheckRequest request;
   request.set_service(service);
   grpc::health::v1::HealthCheckResponse response;
-  SP_RETURN_IF_ERROR(
-      WithAddress(address, server::FromGrpcStatus(stub->Check(&context, request, &response))));
+  SP_RETURN_IF_ERROR(WithAddress(address, server::FromGrpcStatus(stub->Check(&context, request, &response))));
   return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
 }
 

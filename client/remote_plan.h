@@ -24,14 +24,13 @@ namespace sp::cli {
 // code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy,
 // DeadlineExceeded, Unavailable when nothing answers at `address`).
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
-                                        const LoadOptions& load, const PlanOptions& options,
-                                        Progress* progress, double timeout_seconds);
+                                        const LoadOptions& load, const PlanOptions& options, Progress* progress,
+                                        double timeout_seconds);
 
 // The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole
 // server): "SERVING", "NOT_SERVING", "UNKNOWN"; or the call's error (Unavailable, NotFound for an
 // unknown service, DeadlineExceeded).
-absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service,
-                                        double timeout_seconds);
+absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service, double timeout_seconds);
 
 }  // namespace sp::cli
 

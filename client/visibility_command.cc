@@ -70,8 +70,7 @@ absl::Status Run(const Args& args, std::ostream& out) {
     j["face"] = face;
     j["point"] = Json(point);
     j["normal"] = Json(normal);
-    j["tool"] = {{"radius", tool.radius}, {"length", tool.length},
-                 {"holder_radius", tool.holder_radius}};
+    j["tool"] = {{"radius", tool.radius}, {"length", tool.length}, {"holder_radius", tool.holder_radius}};
     j["tolerance"] = oracle->tolerance();
     j["start_clear"] = map.start_clear;
     j["accessible_from_nowhere"] = cone.accessible_from_nowhere;
@@ -99,20 +98,17 @@ absl::Status Run(const Args& args, std::ostream& out) {
     out << j.dump() << "\n";
     return absl::OkStatus();
   }
-  out << args.positional()[0] << " face " << face << " centroid (" << point.x << ", " << point.y
-      << ", " << point.z << ") normal (" << normal.x << ", " << normal.y << ", " << normal.z
-      << ")\n";
+  out << args.positional()[0] << " face " << face << " centroid (" << point.x << ", " << point.y << ", " << point.z
+      << ") normal (" << normal.x << ", " << normal.y << ", " << normal.z << ")\n";
   out << "  tool radius " << tool.radius << ", tolerance " << oracle->tolerance() << "\n";
   if (!map.start_clear) {
     out << "  the ball at the face overlaps the part (a corner tighter than the tool): "
            "accessible from nowhere\n";
     return absl::OkStatus();
   }
-  out << "  visibility map: " << base_accessible << " of " << directions.size()
-      << " directions accessible";
+  out << "  visibility map: " << base_accessible << " of " << directions.size() << " directions accessible";
   if (!map.refined_directions.empty()) {
-    out << " (+" << map.AccessibleCount() - base_accessible << " of "
-        << map.refined_directions.size() << " refined)";
+    out << " (+" << map.AccessibleCount() - base_accessible << " of " << map.refined_directions.size() << " refined)";
   }
   out << "\n";
   if (cone.accessible_from_nowhere) {
@@ -120,17 +116,17 @@ absl::Status Run(const Args& args, std::ostream& out) {
     return absl::OkStatus();
   }
   out << "  cone: axis (" << cone.axis.x << ", " << cone.axis.y << ", " << cone.axis.z << "), "
-      << cone.region.halfspaces().size() << " half-spaces, holds " << inside << " of "
-      << base_accessible << " accessible directions\n";
+      << cone.region.halfspaces().size() << " half-spaces, holds " << inside << " of " << base_accessible
+      << " accessible directions\n";
   return absl::OkStatus();
 }
 
 }  // namespace
 
 int RunVisibility(const CommandArgs& argv) {
-  auto args = Args::Parse(argv, {{"tool-radius", "tool-length", "holder-radius", "face",
-                                  "directions", "refine", "weld-tolerance"},
-                                 {"json"}});
+  auto args = Args::Parse(
+      argv,
+      {{"tool-radius", "tool-length", "holder-radius", "face", "directions", "refine", "weld-tolerance"}, {"json"}});
   if (!args.ok()) return ReportError("visibility", args.status());
   const absl::Status status = Run(*args, std::cout);
   return status.ok() ? 0 : ReportError("visibility", status);

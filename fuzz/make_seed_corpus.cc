@@ -58,15 +58,12 @@ int main(int argc, char** argv) {
       return 1;
     }
     ok &= Write(out + "/stl_ascii", part + ".stl", sp::SerializeStl(*mesh, sp::StlEncoding::kAscii));
-    ok &= Write(out + "/stl_binary", part + ".body",
-                sp::SerializeStl(*mesh, sp::StlEncoding::kBinary).substr(84));
+    ok &= Write(out + "/stl_binary", part + ".body", sp::SerializeStl(*mesh, sp::StlEncoding::kBinary).substr(84));
     ok &= Write(out + "/obj", part + ".obj", sp::SerializeObj(*mesh));
     ok &= Write(out + "/off", part + ".off", sp::SerializeOff(*mesh));
     ok &= Write(out + "/ply", part + "_ascii.ply", sp::SerializePly(*mesh, sp::PlyEncoding::kAscii));
-    ok &= Write(out + "/ply", part + "_le.ply",
-                sp::SerializePly(*mesh, sp::PlyEncoding::kBinaryLittleEndian));
-    ok &= Write(out + "/ply", part + "_be.ply",
-                sp::SerializePly(*mesh, sp::PlyEncoding::kBinaryBigEndian));
+    ok &= Write(out + "/ply", part + "_le.ply", sp::SerializePly(*mesh, sp::PlyEncoding::kBinaryLittleEndian));
+    ok &= Write(out + "/ply", part + "_be.ply", sp::SerializePly(*mesh, sp::PlyEncoding::kBinaryBigEndian));
     ok &= Write(out + "/mhp_json", part + "_6.json", MhpJson(*mesh, 6, false));
     ok &= Write(out + "/mhp_json", part + "_6_duals.json", MhpJson(*mesh, 6, true));
     ok &= Write(out + "/mhp_json", part + "_40.json", MhpJson(*mesh, 40, false));

@@ -20,8 +20,7 @@ void FuzzPlanRequest(const uint8_t* data, size_t size) {
   const int64_t announced = server::RequestFaceCount(request.mesh());
   absl::StatusOr<LoadOptions> load = server::LoadOptionsFromProto(request.load());
   if (!load.ok()) return;
-  absl::StatusOr<PlanOptions> options =
-      server::PlanOptionsFromProto(request.tool(), request.options());
+  absl::StatusOr<PlanOptions> options = server::PlanOptionsFromProto(request.tool(), request.options());
   if (!options.ok()) return;
   absl::StatusOr<LoadedMesh> mesh = server::LoadRequestMesh(request.mesh(), *load, kMaxFaces);
   if (!mesh.ok()) {

@@ -3,6 +3,7 @@
 # scripts/test.sh, CI and docker/Dockerfile. Idempotent: a fast no-op when everything is present.
 #   scripts/install-deps.sh            build + test dependencies
 #   scripts/install-deps.sh --runtime  only the shared libraries the binaries need at run time
+#   (see below for --container, --browser and --freecad)
 set -euo pipefail
 
 build_packages=(
@@ -13,18 +14,38 @@ build_packages=(
   libabsl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libpng-dev zlib1g-dev
+  libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-modeling-data-dev libocct-foundation-dev
+  lib3mf-dev
   python3 python3-grpcio python3-protobuf
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 runtime_packages=(
   libembree3-3 libtbb12 libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623
   libc-ares2 libre2-9 libssl3
   libgmp10 libmpfr6 libpng16-16 zlib1g ca-certificates
+  libocct-data-exchange-7.6 libocct-modeling-algorithms-7.6 libocct-modeling-data-7.6 libocct-foundation-7.6
+  lib3mf1
 )
+# Extra groups, each for one kind of test that .ci/run adds (a flag each, combinable):
+#   --container  buildah + debootstrap (scripts/container-test.sh)
+#   --browser    headless Chromium + Node (tests of the HTML plan page)
+#   --freecad    headless FreeCAD and its Python gRPC (tests of the FreeCAD CAM add-on)
+container_packages=(buildah debootstrap)
+browser_packages=(chromium nodejs)
+freecad_packages=(freecad-python3 python3-grpcio python3-protobuf xvfb)
 
-packages=("${build_packages[@]}")
-if [[ "${1:-}" == "--runtime" ]]; then
-  packages=("${runtime_packages[@]}")
+packages=()
+for arg in "$@"; do
+  case "$arg" in
+    --runtime) packages+=("${runtime_packages[@]}") ;;
+    --container) packages+=("${container_packages[@]}") ;;
+    --browser) packages+=("${browser_packages[@]}") ;;
+    --freecad) packages+=("${freecad_packages[@]}") ;;
+    *) echo "install-deps: unknown option $arg" >&2; exit 2 ;;
+  esac
+done
+if [[ $# -eq 0 ]]; then
+  packages=("${build_packages[@]}")
 fi
 
 missing=()

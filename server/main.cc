@@ -53,26 +53,23 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (config.service.worker_threads < 0 || !(grace_seconds >= 0.0)) {
-    std::fprintf(stderr,
-                 "setup-planner-server: --workers and --shutdown-grace-seconds must be >= 0\n");
+    std::fprintf(stderr, "setup-planner-server: --workers and --shutdown-grace-seconds must be >= 0\n");
     return 2;
   }
 
   auto server = sp::server::RunningServer::Start(config, sp::server::ProductionBackend());
   if (!server.ok()) {
-    std::fprintf(stderr, "setup-planner-server: %s\n",
-                 std::string(server.status().message()).c_str());
+    std::fprintf(stderr, "setup-planner-server: %s\n", std::string(server.status().message()).c_str());
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
   }
-  const int workers = config.service.worker_threads > 0 ? config.service.worker_threads
-                                                        : sp::server::WorkerPool::DefaultSize();
+  const int workers =
+      config.service.worker_threads > 0 ? config.service.worker_threads : sp::server::WorkerPool::DefaultSize();
   // Tests and scripts read the port from this line.
   std::fprintf(stderr,
                "setup-planner-server: listening on port %d (max message %d MiB, max concurrent "
                "%d, max faces %lld, %d workers)\n",
-               (*server)->port(), absl::GetFlag(FLAGS_max_message_mb),
-               config.service.max_concurrent, static_cast<long long>(config.service.max_faces),
-               workers);
+               (*server)->port(), absl::GetFlag(FLAGS_max_message_mb), config.service.max_concurrent,
+               static_cast<long long>(config.service.max_faces), workers);
 
   int signal_number = 0;
   sigwait(&signals, &signal_number);

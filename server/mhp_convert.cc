@@ -23,8 +23,7 @@ absl::StatusOr<MhpInstance> MhpInstanceFromProto(const v1::MhpRequest& request) 
       const Vec3 h = FromProto(request.duals(i).halfspaces(k));
       // FromHalfspaces treats non-finite input as a programming error (SP_CHECK).
       if (!IsFinite(h)) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("duals[", i, "].halfspaces[", k, "]: not finite"));
+        return absl::InvalidArgumentError(absl::StrCat("duals[", i, "].halfspaces[", k, "]: not finite"));
       }
       halfspaces.push_back(h);
     }

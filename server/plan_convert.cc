@@ -26,8 +26,7 @@ std::vector<T> ToVector(const Repeated& values) {
 template <size_t N, typename Repeated>
 absl::Status ToArray(const Repeated& values, const std::string& field, std::array<double, N>* out) {
   if (values.size() != static_cast<int>(N)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, " has ", values.size(), " values, expected ", N));
+    return absl::InvalidArgumentError(absl::StrCat(field, " has ", values.size(), " values, expected ", N));
   }
   for (size_t i = 0; i < N; ++i) (*out)[i] = values[static_cast<int>(i)];
   return absl::OkStatus();
@@ -60,8 +59,7 @@ absl::StatusOr<MeshFormat> MeshFormatFromProto(int format, const char* field) {
     case v1::MESH_FORMAT_OFF:
       return MeshFormat::kOff;
     case v1::MESH_FORMAT_UNSPECIFIED:
-      return absl::InvalidArgumentError(
-          absl::StrCat(field, ": the file format is not set (STL, OBJ, PLY or OFF)"));
+      return absl::InvalidArgumentError(absl::StrCat(field, ": the file format is not set (STL, OBJ, PLY or OFF)"));
     default:
       return absl::InvalidArgumentError(absl::StrCat(field, ": unknown file format ", format));
   }
@@ -75,8 +73,8 @@ void LoadOptionsToProto(const LoadOptions& options, v1::LoadOptions* out) {
 absl::StatusOr<LoadOptions> LoadOptionsFromProto(const v1::LoadOptions& options) {
   const double tolerance = options.weld_relative_tolerance();
   if (!std::isfinite(tolerance) || tolerance < 0.0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "load.weld_relative_tolerance: ", tolerance, " is not a finite value >= 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("load.weld_relative_tolerance: ", tolerance, " is not a finite value >= 0"));
   }
   LoadOptions out;
   out.weld.relative_tolerance = tolerance;
@@ -89,13 +87,11 @@ int64_t RequestFaceCount(const v1::Mesh& mesh) {
   return -1;
 }
 
-absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load,
-                                           int64_t max_faces) {
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces) {
   LoadOptions options = load;
   auto too_many = [max_faces](int64_t faces) {
-    return absl::InvalidArgumentError(absl::StrCat("mesh: ", faces,
-                                                   " faces exceed this server's limit of ",
-                                                   max_faces, " (--max-faces)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("mesh: ", faces, " faces exceed this server's limit of ", max_faces, " (--max-faces)"));
   };
   switch (mesh.source_case()) {
     case v1::Mesh::kArrays: {
@@ -106,8 +102,8 @@ absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptio
         return absl::InvalidArgumentError("mesh.arrays.indices: the mesh has no triangle");
       }
       // The core loader takes std::vector; the copy is small next to the welding it does.
-      return LoadMeshArrays(ToVector<double>(arrays.coordinates()),
-                            ToVector<int64_t>(arrays.indices()), "mesh.arrays", options);
+      return LoadMeshArrays(ToVector<double>(arrays.coordinates()), ToVector<int64_t>(arrays.indices()), "mesh.arrays",
+                            options);
     }
     case v1::Mesh::kFile: {
       const v1::MeshFile& file = mesh.file();
@@ -118,8 +114,7 @@ absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptio
       // A triangle costs at most three points (STL) and one polygon, so this bounds the reader
       // before it allocates for a hostile header.
       if (max_faces > 0) options.limits.max_elements = 3 * max_faces;
-      const std::string name =
-          file.name().empty() ? std::string("mesh.file") : absl::StrCat("mesh.file ", file.name());
+      const std::string name = file.name().empty() ? std::string("mesh.file") : absl::StrCat("mesh.file ", file.name());
       SP_ASSIGN_OR_RETURN(LoadedMesh loaded, LoadMeshBytes(file.data(), format, name, options));
       const int64_t faces = static_cast<int64_t>(loaded.mesh.faces.size());
       if (max_faces > 0 && faces > max_faces) return too_many(faces);
@@ -137,20 +132,18 @@ void PlanOptionsToProto(const PlanOptions& options, v1::Tool* tool, v1::PlanOpti
   tool->set_holder_radius(options.tool.holder_radius);
   out->set_setups(options.setups);
   out->set_clusters(options.clusters);
-  out->set_cluster_method(options.cluster_method == ClusterMethod::kGeodesicGrid
-                              ? v1::CLUSTER_METHOD_GEODESIC_GRID
-                              : v1::CLUSTER_METHOD_K_MEANS);
+  out->set_cluster_method(options.cluster_method == ClusterMethod::kGeodesicGrid ? v1::CLUSTER_METHOD_GEODESIC_GRID
+                                                                                 : v1::CLUSTER_METHOD_K_MEANS);
   out->set_directions(options.directions);
   out->set_samples(options.samples);
   out->set_seed(options.seed);
   out->set_stepover(options.stepover);
   out->set_refine(options.refine);
   out->set_algorithm(options.algorithm == MhpAlgorithm::kBruteForce ? v1::MHP_ALGORITHM_BRUTE_FORCE
-                                                                     : v1::MHP_ALGORITHM_SWEEP);
+                                                                    : v1::MHP_ALGORITHM_SWEEP);
 }
 
-absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool,
-                                                 const v1::PlanOptions& options) {
+absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool, const v1::PlanOptions& options) {
   PlanOptions out;
   out.tool.radius = tool.radius();
   out.tool.length = tool.length();
@@ -183,8 +176,7 @@ absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool,
       out.algorithm = MhpAlgorithm::kBruteForce;
       break;
     default:
-      return absl::InvalidArgumentError(
-          absl::StrCat("options.algorithm: unknown value ", options.algorithm()));
+      return absl::InvalidArgumentError(absl::StrCat("options.algorithm: unknown value ", options.algorithm()));
   }
   return out;
 }
@@ -208,16 +200,14 @@ void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out) {
     }
   }
   out->mutable_face_setup()->Add(plan.face_setup.begin(), plan.face_setup.end());
-  out->mutable_face_scallop_height()->Add(plan.face_scallop_height.begin(),
-                                          plan.face_scallop_height.end());
+  out->mutable_face_scallop_height()->Add(plan.face_scallop_height.begin(), plan.face_scallop_height.end());
   out->set_objective(plan.objective);
   out->set_served_quality(plan.served_quality);
   out->set_total_area(plan.total_area);
   out->set_assigned_area(plan.assigned_area);
   out->set_coverage(plan.coverage);
   out->set_unreachable_area(plan.unreachable_area);
-  out->mutable_unreachable_faces()->Add(plan.unreachable_faces.begin(),
-                                        plan.unreachable_faces.end());
+  out->mutable_unreachable_faces()->Add(plan.unreachable_faces.begin(), plan.unreachable_faces.end());
   for (const Vec3& d : plan.unrefined_directions) Vec3ToProto(d, out->add_unrefined_directions());
   out->set_unrefined_served_quality(plan.unrefined_served_quality);
   out->set_unrefined_coverage(plan.unrefined_coverage);

@@ -32,8 +32,7 @@ absl::StatusOr<LoadOptions> LoadOptionsFromProto(const v1::LoadOptions& options)
 // count before anything large is allocated: more is InvalidArgument naming "mesh". Other errors are
 // InvalidArgument from the core loader, prefixed with "mesh.arrays" or "mesh.file" (or the file
 // name the client gave).
-absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load,
-                                           int64_t max_faces);
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces);
 // Face count of the request's mesh without parsing it: exact for arrays, -1 for file bytes.
 int64_t RequestFaceCount(const v1::Mesh& mesh);
 
@@ -42,8 +41,7 @@ int64_t RequestFaceCount(const v1::Mesh& mesh);
 // nothing gets the CLI's defaults. Range checks stay in ValidatePlanOptions; only enum values the
 // core cannot represent are rejected here (InvalidArgument naming "options.<field>").
 void PlanOptionsToProto(const PlanOptions& options, v1::Tool* tool, v1::PlanOptions* out);
-absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool,
-                                                 const v1::PlanOptions& options);
+absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool, const v1::PlanOptions& options);
 
 void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out);
 // InvalidArgument naming the field when a fixed-size field has the wrong length (e.g.

@@ -28,8 +28,7 @@ void ApplyDeadline(const grpc::CallbackServerContext& context, const StopToken& 
   if (deadline == std::chrono::system_clock::time_point::max()) return;
   const auto remaining = deadline - std::chrono::system_clock::now();
   if (remaining > std::chrono::hours(24 * 365)) return;
-  stop.SetDeadline(SteadyClock::now() +
-                   std::chrono::duration_cast<SteadyClock::duration>(remaining));
+  stop.SetDeadline(SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(remaining));
 }
 
 double MillisecondsSince(SteadyClock::time_point start) {
@@ -66,10 +65,9 @@ struct RequestRecord {
 };
 
 std::string LogLine(const RequestRecord& r, const absl::Status& status) {
-  std::string line = absl::StrFormat("%s peer=%s bytes=%d faces=%d status=%s ms=%.1f", r.method,
-                                     r.peer, r.request_bytes, r.faces,
-                                     absl::StatusCodeToString(status.code()),
-                                     MillisecondsSince(r.start));
+  std::string line =
+      absl::StrFormat("%s peer=%s bytes=%d faces=%d status=%s ms=%.1f", r.method, r.peer, r.request_bytes, r.faces,
+                      absl::StatusCodeToString(status.code()), MillisecondsSince(r.start));
   if (!status.ok()) absl::StrAppend(&line, " message=\"", status.message(), "\"");
   return line;
 }
@@ -79,8 +77,7 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
  public:
   using Work = std::function<absl::Status(const StopToken&, RequestRecord*)>;
 
-  UnaryReactor(PlannerService* service, grpc::CallbackServerContext* context, const char* method,
-               Work work)
+  UnaryReactor(PlannerService* service, grpc::CallbackServerContext* context, const char* method, Work work)
       : service_(service), work_(std::move(work)) {
     record_.method = method;
     record_.peer = context->peer();
@@ -119,8 +116,7 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
 // coalesces into the newest fraction, so a slow reader costs one queued event per stage at most.
 class StreamReactor final : public grpc::ServerWriteReactor<v1::PlanEvent>, public Progress {
  public:
-  StreamReactor(PlannerService* service, grpc::CallbackServerContext* context,
-                const v1::PlanRequest* request)
+  StreamReactor(PlannerService* service, grpc::CallbackServerContext* context, const v1::PlanRequest* request)
       : service_(service), request_(request) {
     record_.method = "StreamPlan";
     record_.peer = context->peer();
@@ -141,16 +137,14 @@ class StreamReactor final : public grpc::ServerWriteReactor<v1::PlanEvent>, publ
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (broken_) return;
-      if (!pending_.empty() && pending_.back().has_progress() &&
-          pending_.back().progress().stage() == stage) {
+      if (!pending_.empty() && pending_.back().has_progress() && pending_.back().progress().stage() == stage) {
         v1::PlanProgress* p = pending_.back().mutable_progress();
         p->set_fraction(std::max(p->fraction(), fraction));
       } else {
         const bool same_as_sent = last_stage_ == stage;
         v1::PlanEvent event;
         event.mutable_progress()->set_stage(stage);
-        event.mutable_progress()->set_fraction(same_as_sent ? std::max(last_fraction_, fraction)
-                                                            : fraction);
+        event.mutable_progress()->set_fraction(same_as_sent ? std::max(last_fraction_, fraction) : fraction);
         pending_.push_back(std::move(event));
       }
       last_stage_ = stage;
@@ -257,8 +251,8 @@ PlannerService::PlannerService(PlannerBackend backend, ServiceOptions options)
     : backend_(std::move(backend)), options_(std::move(options)) {
   SP_CHECK(backend_.plan != nullptr && backend_.validate != nullptr);
   SP_CHECK(options_.max_concurrent >= 1);
-  pool_ = std::make_unique<WorkerPool>(
-      options_.worker_threads > 0 ? options_.worker_threads : WorkerPool::DefaultSize());
+  pool_ =
+      std::make_unique<WorkerPool>(options_.worker_threads > 0 ? options_.worker_threads : WorkerPool::DefaultSize());
 }
 
 PlannerService::~PlannerService() = default;
@@ -282,9 +276,8 @@ void PlannerService::Log(const std::string& line) const {
   }
 }
 
-absl::Status PlannerService::RunPlan(const v1::PlanRequest& request, const StopToken& stop,
-                                     Progress* progress, v1::PlanResponse* response,
-                                     int64_t* faces) const {
+absl::Status PlannerService::RunPlan(const v1::PlanRequest& request, const StopToken& stop, Progress* progress,
+                                     v1::PlanResponse* response, int64_t* faces) const {
   *faces = RequestFaceCount(request.mesh());
   SP_ASSIGN_OR_RETURN(LoadOptions load, LoadOptionsFromProto(request.load()));
   SP_ASSIGN_OR_RETURN(PlanOptions options, PlanOptionsFromProto(request.tool(), request.options()));
@@ -300,8 +293,7 @@ absl::Status PlannerService::RunPlan(const v1::PlanRequest& request, const StopT
   return absl::OkStatus();
 }
 
-grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* context,
-                                               const v1::PlanRequest* request,
+grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* context, const v1::PlanRequest* request,
                                                v1::PlanResponse* response) {
   return new UnaryReactor(this, context, "Plan",
                           [this, request, response](const StopToken& stop, RequestRecord* record) {
@@ -310,23 +302,21 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* cont
                           });
 }
 
-grpc::ServerWriteReactor<v1::PlanEvent>* PlannerService::StreamPlan(
-    grpc::CallbackServerContext* context, const v1::PlanRequest* request) {
+grpc::ServerWriteReactor<v1::PlanEvent>* PlannerService::StreamPlan(grpc::CallbackServerContext* context,
+                                                                    const v1::PlanRequest* request) {
   return new StreamReactor(this, context, request);
 }
 
-grpc::ServerUnaryReactor* PlannerService::SolveMhp(grpc::CallbackServerContext* context,
-                                                   const v1::MhpRequest* request,
+grpc::ServerUnaryReactor* PlannerService::SolveMhp(grpc::CallbackServerContext* context, const v1::MhpRequest* request,
                                                    v1::MhpResponse* response) {
-  return new UnaryReactor(
-      this, context, "SolveMhp",
-      [this, request, response](const StopToken& stop, RequestRecord* record) {
-        record->request_bytes = static_cast<int64_t>(request->ByteSizeLong());
-        if (!backend_.solve_mhp) {
-          return absl::UnimplementedError("SolveMhp: this server was built without the solver");
-        }
-        return backend_.solve_mhp(*request, stop, response);
-      });
+  return new UnaryReactor(this, context, "SolveMhp",
+                          [this, request, response](const StopToken& stop, RequestRecord* record) {
+                            record->request_bytes = static_cast<int64_t>(request->ByteSizeLong());
+                            if (!backend_.solve_mhp) {
+                              return absl::UnimplementedError("SolveMhp: this server was built without the solver");
+                            }
+                            return backend_.solve_mhp(*request, stop, response);
+                          });
 }
 
 }  // namespace sp::server

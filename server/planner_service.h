@@ -28,12 +28,9 @@ struct PlannerBackend {
   // ValidatePlanOptions: InvalidArgument naming the option.
   std::function<absl::Status(const PlanOptions&, const LoadedMesh&)> validate;
   // PlanSetups: must poll `stop` and return its status when it trips; `progress` may be null.
-  std::function<absl::StatusOr<SetupPlan>(const LoadedMesh&, const PlanOptions&,
-                                          const StopToken&, Progress*)>
-      plan;
+  std::function<absl::StatusOr<SetupPlan>(const LoadedMesh&, const PlanOptions&, const StopToken&, Progress*)> plan;
   // The bare MHP solver with its proto conversion (null: SolveMhp is UNIMPLEMENTED).
-  std::function<absl::Status(const setupplanner::v1::MhpRequest&, const StopToken&,
-                             setupplanner::v1::MhpResponse*)>
+  std::function<absl::Status(const setupplanner::v1::MhpRequest&, const StopToken&, setupplanner::v1::MhpResponse*)>
       solve_mhp;
 };
 
@@ -55,14 +52,11 @@ class PlannerService final : public setupplanner::v1::SetupPlanner::CallbackServ
   // Destroy only after the grpc::Server that serves it has shut down.
   ~PlannerService() override;
 
-  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* context,
-                                 const setupplanner::v1::PlanRequest* request,
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* context, const setupplanner::v1::PlanRequest* request,
                                  setupplanner::v1::PlanResponse* response) override;
   grpc::ServerWriteReactor<setupplanner::v1::PlanEvent>* StreamPlan(
-      grpc::CallbackServerContext* context,
-      const setupplanner::v1::PlanRequest* request) override;
-  grpc::ServerUnaryReactor* SolveMhp(grpc::CallbackServerContext* context,
-                                     const setupplanner::v1::MhpRequest* request,
+      grpc::CallbackServerContext* context, const setupplanner::v1::PlanRequest* request) override;
+  grpc::ServerUnaryReactor* SolveMhp(grpc::CallbackServerContext* context, const setupplanner::v1::MhpRequest* request,
                                      setupplanner::v1::MhpResponse* response) override;
 
   const ServiceOptions& options() const { return options_; }
@@ -81,9 +75,8 @@ class PlannerService final : public setupplanner::v1::SetupPlanner::CallbackServ
   const PlannerBackend& backend() const { return backend_; }
   void Log(const std::string& line) const;
   // Decodes, validates and plans one request; `faces` receives the mesh's face count once known.
-  absl::Status RunPlan(const setupplanner::v1::PlanRequest& request, const StopToken& stop,
-                       Progress* progress, setupplanner::v1::PlanResponse* response,
-                       int64_t* faces) const;
+  absl::Status RunPlan(const setupplanner::v1::PlanRequest& request, const StopToken& stop, Progress* progress,
+                       setupplanner::v1::PlanResponse* response, int64_t* faces) const;
 
  private:
   PlannerBackend backend_;

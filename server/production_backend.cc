@@ -10,8 +10,7 @@ namespace {
 
 namespace v1 = ::setupplanner::v1;
 
-absl::Status SolveMhpRequest(const v1::MhpRequest& request, const StopToken& stop,
-                             v1::MhpResponse* response) {
+absl::Status SolveMhpRequest(const v1::MhpRequest& request, const StopToken& stop, v1::MhpResponse* response) {
   SP_ASSIGN_OR_RETURN(MhpInstance instance, MhpInstanceFromProto(request));
   SP_RETURN_IF_ERROR(ValidateMhpInstance(instance));
   absl::StatusOr<MhpSolution> solution;
@@ -38,8 +37,9 @@ PlannerBackend ProductionBackend() {
   backend.validate = [](const PlanOptions& options, const LoadedMesh& mesh) {
     return ValidatePlanOptions(options, mesh);
   };
-  backend.plan = [](const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop,
-                    Progress* progress) { return PlanSetups(mesh, options, stop, progress); };
+  backend.plan = [](const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop, Progress* progress) {
+    return PlanSetups(mesh, options, stop, progress);
+  };
   backend.solve_mhp = SolveMhpRequest;
   return backend;
 }

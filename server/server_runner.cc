@@ -12,20 +12,18 @@
 namespace sp::server {
 
 absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(const ServerConfig& config,
-                                                                     PlannerBackend backend) {
+                                                                    PlannerBackend backend) {
   // gRPC takes an int and protobuf cannot parse beyond 2 GiB.
-  if (config.max_message_bytes < 1 ||
-      config.max_message_bytes > std::numeric_limits<int32_t>::max()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_message_bytes: ", config.max_message_bytes, " is outside 1 .. 2^31 - 1"));
+  if (config.max_message_bytes < 1 || config.max_message_bytes > std::numeric_limits<int32_t>::max()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_message_bytes: ", config.max_message_bytes, " is outside 1 .. 2^31 - 1"));
   }
   if (config.service.max_concurrent < 1) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "max_concurrent: ", config.service.max_concurrent, " must be at least 1"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_concurrent: ", config.service.max_concurrent, " must be at least 1"));
   }
   if (config.service.max_faces < 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_faces: ", config.service.max_faces, " must be >= 0"));
+    return absl::InvalidArgumentError(absl::StrCat("max_faces: ", config.service.max_faces, " must be >= 0"));
   }
   if (!backend.plan || !backend.validate) {
     return absl::InvalidArgumentError("backend: plan and validate must be set");

@@ -30,8 +30,7 @@ class RunningServer {
  public:
   // InvalidArgument naming the field for a bad config; Unavailable when the address cannot be
   // bound.
-  static absl::StatusOr<std::unique_ptr<RunningServer>> Start(const ServerConfig& config,
-                                                               PlannerBackend backend);
+  static absl::StatusOr<std::unique_ptr<RunningServer>> Start(const ServerConfig& config, PlannerBackend backend);
   // Shuts down (grace 0) if still running.
   ~RunningServer();
 

@@ -73,8 +73,9 @@ int main(int argc, char** argv) {
   const int resolution = std::atoi(Flag(argc, argv, "resolution", "2").c_str());
   const std::string workers = Flag(argc, argv, "workers", "2");
   if (server.empty() || clients < 1 || max_concurrent < 1 || !(seconds > 0) || seconds > 3600) {
-    std::fprintf(stderr, "usage: sp_load --server BINARY [--clients N] [--max-concurrent N] "
-                         "[--seconds S (<= 3600)] [--part NAME] [--resolution R] [--workers W]\n");
+    std::fprintf(stderr,
+                 "usage: sp_load --server BINARY [--clients N] [--max-concurrent N] "
+                 "[--seconds S (<= 3600)] [--part NAME] [--resolution R] [--workers W]\n");
     return 2;
   }
   sp::PartOptions part_options;
@@ -100,8 +101,8 @@ int main(int argc, char** argv) {
   if (pid < 0) return 1;
   if (pid == 0) {
     if (std::freopen(log_path.c_str(), "w", stderr) == nullptr) std::_Exit(127);
-    ::execl(server.c_str(), server.c_str(), "--listen=127.0.0.1:0", limit.c_str(),
-            worker_flag.c_str(), static_cast<char*>(nullptr));
+    ::execl(server.c_str(), server.c_str(), "--listen=127.0.0.1:0", limit.c_str(), worker_flag.c_str(),
+            static_cast<char*>(nullptr));
     std::_Exit(127);
   }
   int port = 0;
@@ -124,16 +125,15 @@ int main(int argc, char** argv) {
   std::map<std::string, int64_t> errors;
   std::atomic<int64_t> ok{0}, exhausted{0};
   const auto start = Clock::now();
-  const auto end = start + std::chrono::duration_cast<Clock::duration>(
-                               std::chrono::duration<double>(seconds));
+  const auto end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
   std::vector<std::thread> threads;
   for (int c = 0; c < clients; ++c) {
     threads.emplace_back([&] {
       // One channel per client: N independent connections, as N client processes would have.
       grpc::ChannelArguments args;
       args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-      auto stub = v1::SetupPlanner::NewStub(
-          grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
+      auto stub =
+          v1::SetupPlanner::NewStub(grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
       while (Clock::now() < end) {
         grpc::ClientContext context;
         context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
@@ -181,12 +181,11 @@ int main(int argc, char** argv) {
     for (size_t i = a; i < b; ++i) s += static_cast<double>(v[i]);
     return b > a ? s / static_cast<double>(b - a) / 1024.0 : 0.0;
   };
-  std::printf("part %s r%d (%zu faces), %d clients, max_concurrent %d, workers %s, %.1f s\n",
-              part.c_str(), resolution, mesh->faces.size(), clients, max_concurrent,
-              workers.c_str(), elapsed);
-  std::printf("ok %lld (%.2f plans/s), resource_exhausted %lld, errors %lld\n",
-              static_cast<long long>(ok.load()), static_cast<double>(ok.load()) / elapsed,
-              static_cast<long long>(exhausted.load()), static_cast<long long>(error_count));
+  std::printf("part %s r%d (%zu faces), %d clients, max_concurrent %d, workers %s, %.1f s\n", part.c_str(), resolution,
+              mesh->faces.size(), clients, max_concurrent, workers.c_str(), elapsed);
+  std::printf("ok %lld (%.2f plans/s), resource_exhausted %lld, errors %lld\n", static_cast<long long>(ok.load()),
+              static_cast<double>(ok.load()) / elapsed, static_cast<long long>(exhausted.load()),
+              static_cast<long long>(error_count));
   std::printf("latency of ok calls: p50 %.1f ms, p99 %.1f ms\n", Percentile(latencies_ms, 0.5),
               Percentile(latencies_ms, 0.99));
   std::printf("server RSS: peak %.1f MiB, mean first third %.1f MiB, mean last third %.1f MiB\n",

@@ -66,9 +66,7 @@ MhpInstance LoadPlannerInstance(const std::string& name, bool hemisphere) {
   const nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, false);
   MhpInstance in;
   if (doc.is_discarded()) return in;
-  auto vec = [](const nlohmann::json& v) {
-    return Vec3{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
-  };
+  auto vec = [](const nlohmann::json& v) { return Vec3{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()}; };
   for (const auto& n : doc["normals"]) in.normals.push_back(vec(n));
   for (const auto& w : doc["weights"]) in.weights.push_back(w.get<double>());
   if (!hemisphere) {
@@ -102,8 +100,8 @@ void BM_Planner(benchmark::State& state, const char* name, bool hemisphere) {
   state.counters["proven"] = proven ? 1.0 : 0.0;
   state.counters["m"] = static_cast<double>(in.normals.size());
 }
-BENCHMARK_CAPTURE(BM_Planner, block_visibility_duals, "block_featuretype_visibility_duals.json",
-                  false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Planner, block_visibility_duals, "block_featuretype_visibility_duals.json", false)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Planner, block_mixed_duals, "block_featuretype_mixed_duals.json", false)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Planner, block_hemisphere_duals, "block_featuretype_mixed_duals.json", true)
@@ -128,16 +126,28 @@ void BM_Mhp(benchmark::State& state, Duals duals, bool brute) {
 // Brute/<family>/once at m = 500 and 1000 (one iteration: tens of seconds each).
 const bool kMhpFamiliesRegistered = [] {
   for (const auto& [family, duals] : {std::pair{"hemisphere", Duals::kHemisphere},
-                                      std::pair{"convex", Duals::kPentagon},
-                                      std::pair{"table", Duals::kTable}}) {
+                                      std::pair{"convex", Duals::kPentagon}, std::pair{"table", Duals::kTable}}) {
     const std::string name(family);
     benchmark::RegisterBenchmark(("Sweep/" + name).c_str(), BM_Mhp, duals, false)
-        ->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Arg(1000)->Arg(2000)
-        ->Unit(benchmark::kMillisecond)->Complexity();
+        ->Arg(50)
+        ->Arg(100)
+        ->Arg(200)
+        ->Arg(500)
+        ->Arg(1000)
+        ->Arg(2000)
+        ->Unit(benchmark::kMillisecond)
+        ->Complexity();
     benchmark::RegisterBenchmark(("Brute/" + name).c_str(), BM_Mhp, duals, true)
-        ->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Complexity();
+        ->Arg(50)
+        ->Arg(100)
+        ->Arg(200)
+        ->Unit(benchmark::kMillisecond)
+        ->Complexity();
     benchmark::RegisterBenchmark(("Brute/" + name + "/once").c_str(), BM_Mhp, duals, true)
-        ->Arg(500)->Arg(1000)->Iterations(1)->Unit(benchmark::kMillisecond);
+        ->Arg(500)
+        ->Arg(1000)
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
   }
   return true;
 }();
@@ -219,14 +229,10 @@ void BM_Circle(benchmark::State& state, CircleKind kind) {
   state.counters["nodes"] = static_cast<double>(last.stats.branch_nodes);
   state.counters["proven"] = last.proven_optimal ? 1.0 : 0.0;
 }
-BENCHMARK_CAPTURE(BM_Circle, lunes, CircleKind::kLunes)->Arg(30)->Arg(60)->Arg(100)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Circle, wide, CircleKind::kWide)->Arg(30)->Arg(60)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Circle, labelled, CircleKind::kLabelled)->Arg(60)
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Circle, prism, CircleKind::kPrism)->Arg(40)->Arg(60)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, lunes, CircleKind::kLunes)->Arg(30)->Arg(60)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, wide, CircleKind::kWide)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, labelled, CircleKind::kLabelled)->Arg(60)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, prism, CircleKind::kPrism)->Arg(40)->Arg(60)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace sp

@@ -60,8 +60,7 @@ TriangleMesh LoadPart(int part) {
   if (part == 0) {
     LoadOptions options;
     options.weld.relative_tolerance = 1e-6;
-    auto loaded = LoadMeshFile(std::string(SP_SOURCE_DIR) + "/examples/block_featuretype.stl",
-                               options);
+    auto loaded = LoadMeshFile(std::string(SP_SOURCE_DIR) + "/examples/block_featuretype.stl", options);
     if (!loaded.ok()) {
       std::fprintf(stderr, "%s\n", std::string(loaded.status().message()).c_str());
       std::exit(1);
@@ -72,8 +71,7 @@ TriangleMesh LoadPart(int part) {
 }
 
 std::unique_ptr<AccessibilityOracle> BuildOracle(const TriangleMesh& mesh, double radius,
-                                                 const AccessSceneOptions& scene,
-                                                 double* seconds) {
+                                                 const AccessSceneOptions& scene, double* seconds) {
   const auto t0 = std::chrono::steady_clock::now();
   auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{radius, 0, 0}, AccessTolerance{}, scene);
   *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -178,8 +176,7 @@ Workload& Get(int which, bool need_aabb, int scene = 0) {
   return w;
 }
 
-void Report(benchmark::State& state, const Workload& w, int64_t blocked,
-            const AccessibilityOracle* oracle = nullptr) {
+void Report(benchmark::State& state, const Workload& w, int64_t blocked, const AccessibilityOracle* oracle = nullptr) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(w.origins.size()));
   state.counters["rays"] = static_cast<double>(w.origins.size());
   state.counters["blocked"] = static_cast<double>(blocked);
@@ -196,8 +193,7 @@ void Report(benchmark::State& state, const Workload& w, int64_t blocked,
       if (oracle == w.part->oracles[k].get()) state.counters["build_s"] = w.part->build_s[k];
     }
     if (oracle == w.part->oracles[0].get()) {
-      state.counters["hemisphere_samples"] =
-          static_cast<double>(std::count(w.settled.begin(), w.settled.end(), 1));
+      state.counters["hemisphere_samples"] = static_cast<double>(std::count(w.settled.begin(), w.settled.end(), 1));
     }
   }
 }
@@ -215,8 +211,7 @@ void BM_ConfigSpaceCasts(benchmark::State& state) {
     blocked = 0;
     for (size_t s = 0; s + 1 < w.first_ray.size(); ++s) {
       const int begin = w.first_ray[s], count = w.first_ray[s + 1] - begin;
-      oracle->AccessibleDirections(w.points[s], w.normals[s], w.directions.data() + begin, count,
-                                   out.data());
+      oracle->AccessibleDirections(w.points[s], w.normals[s], w.directions.data() + begin, count, out.data());
       for (int k = 0; k < count; ++k) blocked += out[k] == 0;
     }
     benchmark::DoNotOptimize(blocked);
@@ -249,8 +244,7 @@ void BM_StartCheck(benchmark::State& state) {
 void BM_TangentPlaneTest(benchmark::State& state) {
   const Workload& w = Get(static_cast<int>(state.range(0)), false);
   const AccessibilityOracle& oracle = *w.part->oracles[0];
-  TimePerSample(state, w,
-                [&](const Vec3& p, const Vec3& n) { return oracle.BelowTangentPlane(p, n); });
+  TimePerSample(state, w, [&](const Vec3& p, const Vec3& n) { return oracle.BelowTangentPlane(p, n); });
 }
 
 // The tangent-plane test's vertex tree built alone (part of the oracle's build).
@@ -283,8 +277,8 @@ void BM_ConfigSpaceSingleRays(benchmark::State& state) {
 
 // The loop of the plain-triangle references: rtcOccluded1 (RayCaster::Occluded) per ray from
 // `origins` along the workload's directions, skipping the rays of settled samples if asked.
-void TimeOccluded(benchmark::State& state, const Workload& w, const RayCaster& caster,
-                  const std::vector<Vec3>& origins, bool skip_settled) {
+void TimeOccluded(benchmark::State& state, const Workload& w, const RayCaster& caster, const std::vector<Vec3>& origins,
+                  bool skip_settled) {
   int64_t blocked = 0;
   for (auto _ : state) {
     blocked = 0;

@@ -12,15 +12,14 @@
 #define SP_STATUS_CONCAT_(a, b) SP_STATUS_CONCAT_INNER_(a, b)
 
 // Returns from the enclosing function if `expr` (an absl::Status) is not OK.
-#define SP_RETURN_IF_ERROR(expr)                  \
-  do {                                            \
-    const ::absl::Status sp_status_ = (expr);     \
-    if (!sp_status_.ok()) return sp_status_;      \
+#define SP_RETURN_IF_ERROR(expr)              \
+  do {                                        \
+    const ::absl::Status sp_status_ = (expr); \
+    if (!sp_status_.ok()) return sp_status_;  \
   } while (false)
 
 // `lhs` = value of `expr` (an absl::StatusOr<T>), or returns its status.
-#define SP_ASSIGN_OR_RETURN(lhs, expr) \
-  SP_ASSIGN_OR_RETURN_IMPL_(SP_STATUS_CONCAT_(sp_statusor_, __LINE__), lhs, expr)
+#define SP_ASSIGN_OR_RETURN(lhs, expr) SP_ASSIGN_OR_RETURN_IMPL_(SP_STATUS_CONCAT_(sp_statusor_, __LINE__), lhs, expr)
 #define SP_ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
   auto tmp = (expr);                              \
   if (!tmp.ok()) return tmp.status();             \

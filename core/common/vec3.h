@@ -56,13 +56,9 @@ inline Vec3 Normalized(const Vec3& v) {
   const double n = Norm(v);
   return n > 0.0 ? v / n : Vec3{};
 }
-inline bool IsFinite(const Vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
+inline bool IsFinite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 // Angle between two non-zero vectors in radians, robust near 0 and pi (atan2 form).
-inline double AngleBetween(const Vec3& a, const Vec3& b) {
-  return std::atan2(Norm(Cross(a, b)), Dot(a, b));
-}
+inline double AngleBetween(const Vec3& a, const Vec3& b) { return std::atan2(Norm(Cross(a, b)), Dot(a, b)); }
 // Some unit vector orthogonal to the unit vector n.
 inline Vec3 AnyOrthogonal(const Vec3& n) {
   const Vec3 helper = std::fabs(n.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};

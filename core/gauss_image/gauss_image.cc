@@ -101,8 +101,8 @@ std::vector<Vec3> SeedCenters(const DistinctNormals& d, int k, uint64_t seed) {
 // Lloyd iterations with Hamerly's bounds (Euclidean chord distance is monotone in the angle, so
 // nearest-by-chord is nearest-by-angle). Returns the assignment of each distinct normal.
 absl::StatusOr<std::vector<int32_t>> SphericalKMeans(const DistinctNormals& d, std::vector<Vec3>& centers,
-                                                     int max_iterations, bool accelerate,
-                                                     const StopToken& stop, int* iterations) {
+                                                     int max_iterations, bool accelerate, const StopToken& stop,
+                                                     int* iterations) {
   const size_t n = d.normals.size();
   const size_t k = centers.size();
   std::vector<int32_t> assign(n, 0);
@@ -178,12 +178,12 @@ struct GridGraph {
 GridGraph BuildGrid(int level) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   GridGraph g;
-  g.points = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-              {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  std::vector<std::array<int32_t, 3>> faces = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-      {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  g.points = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+              {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<std::array<int32_t, 3>> faces = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                               {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                               {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                               {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (Vec3& p : g.points) p = Normalized(p);
   for (int s = 0; s < level; ++s) {
     std::map<std::pair<int32_t, int32_t>, int32_t> mid;
@@ -248,12 +248,11 @@ int GridLevelFor(int clusters) {
 
 std::vector<Vec3> GeodesicGridPoints(int level) { return BuildGrid(level).points; }
 
-absl::StatusOr<GaussImage> BuildGaussImage(const std::vector<Vec3>& normals,
-                                           const std::vector<double>& weights,
+absl::StatusOr<GaussImage> BuildGaussImage(const std::vector<Vec3>& normals, const std::vector<double>& weights,
                                            const GaussImageOptions& options, const StopToken& stop) {
   if (normals.size() != weights.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("gauss image: ", normals.size(), " normals but ",
-                                                   weights.size(), " weights"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("gauss image: ", normals.size(), " normals but ", weights.size(), " weights"));
   }
   if (options.clusters < 1) {
     return absl::InvalidArgumentError(absl::StrCat("clusters must be >= 1, got ", options.clusters));
@@ -263,8 +262,8 @@ absl::StatusOr<GaussImage> BuildGaussImage(const std::vector<Vec3>& normals,
       return absl::InvalidArgumentError(absl::StrCat("gauss image: sample ", i, " normal is not a unit vector"));
     }
     if (!(weights[i] >= 0.0) || !std::isfinite(weights[i])) {
-      return absl::InvalidArgumentError(absl::StrCat("gauss image: sample ", i, " weight ", weights[i],
-                                                     " is negative or not finite"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("gauss image: sample ", i, " weight ", weights[i], " is negative or not finite"));
     }
   }
   GaussImage image;
@@ -275,9 +274,8 @@ absl::StatusOr<GaussImage> BuildGaussImage(const std::vector<Vec3>& normals,
   if (options.method == GaussImageMethod::kGeodesicGrid) {
     const GridGraph grid = BuildGrid(GridLevelFor(options.clusters));
     cluster_of_distinct.resize(distinct.normals.size());
-    tbb::parallel_for(size_t{0}, distinct.normals.size(), [&](size_t i) {
-      cluster_of_distinct[i] = NearestGridPoint(grid, distinct.normals[i]);
-    });
+    tbb::parallel_for(size_t{0}, distinct.normals.size(),
+                      [&](size_t i) { cluster_of_distinct[i] = NearestGridPoint(grid, distinct.normals[i]); });
     cluster_count = grid.points.size();
   } else if (distinct.normals.size() <= static_cast<size_t>(options.clusters)) {
     cluster_of_distinct.resize(distinct.normals.size());
@@ -285,9 +283,8 @@ absl::StatusOr<GaussImage> BuildGaussImage(const std::vector<Vec3>& normals,
     cluster_count = distinct.normals.size();
   } else {
     std::vector<Vec3> centers = SeedCenters(distinct, options.clusters, options.seed);
-    SP_ASSIGN_OR_RETURN(cluster_of_distinct,
-                        SphericalKMeans(distinct, centers, options.max_iterations,
-                                        options.accelerate, stop, &image.iterations));
+    SP_ASSIGN_OR_RETURN(cluster_of_distinct, SphericalKMeans(distinct, centers, options.max_iterations,
+                                                             options.accelerate, stop, &image.iterations));
     cluster_count = centers.size();
   }
   // Renumber non-empty clusters in order of first appearance among samples; the representative

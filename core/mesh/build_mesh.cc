@@ -37,8 +37,7 @@ std::vector<int32_t> WeldExact(const std::vector<Vec3>& points) {
   std::vector<int32_t> rep(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const Vec3& p = points[i];
-    rep[i] = first.emplace(BitKey{Bits(p.x), Bits(p.y), Bits(p.z)}, static_cast<int32_t>(i))
-                 .first->second;
+    rep[i] = first.emplace(BitKey{Bits(p.x), Bits(p.y), Bits(p.z)}, static_cast<int32_t>(i)).first->second;
   }
   return rep;
 }
@@ -49,8 +48,7 @@ struct CellKey {
 };
 struct CellKeyHash {
   size_t operator()(const CellKey& k) const {
-    return BitKeyHash()(BitKey{static_cast<uint64_t>(k.x), static_cast<uint64_t>(k.y),
-                               static_cast<uint64_t>(k.z)});
+    return BitKeyHash()(BitKey{static_cast<uint64_t>(k.x), static_cast<uint64_t>(k.y), static_cast<uint64_t>(k.z)});
   }
 };
 
@@ -112,8 +110,7 @@ absl::StatusOr<BuiltMesh> BuildTriangleMesh(const PolygonSoup& soup, const WeldO
     }
   }
   const double tol = options.relative_tolerance * Norm(hi - lo);
-  const std::vector<int32_t> rep =
-      tol > 0.0 ? WeldWithin(soup.points, lo, tol) : WeldExact(soup.points);
+  const std::vector<int32_t> rep = tol > 0.0 ? WeldWithin(soup.points, lo, tol) : WeldExact(soup.points);
 
   BuiltMesh out;
   out.input_points = static_cast<int64_t>(soup.points.size());

@@ -21,8 +21,7 @@ absl::StatusOr<LoadedMesh> FinishLoad(const PolygonSoup& soup, const std::string
 
 }  // namespace
 
-absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format,
-                                         const std::string& source_name,
+absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                          const LoadOptions& options) {
   SP_ASSIGN_OR_RETURN(PolygonSoup soup, ParsePolygonSoup(bytes, format, source_name, options.limits));
   return FinishLoad(soup, source_name, options);
@@ -34,24 +33,21 @@ absl::StatusOr<LoadedMesh> LoadMeshFile(const std::string& path, const LoadOptio
   return LoadMeshBytes(bytes, format, path, options);
 }
 
-absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates,
-                                          const std::vector<int64_t>& indices,
-                                          const std::string& source_name,
-                                          const LoadOptions& options) {
+absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates, const std::vector<int64_t>& indices,
+                                          const std::string& source_name, const LoadOptions& options) {
   if (coordinates.size() % 3 != 0) {
-    return absl::InvalidArgumentError(absl::StrCat(source_name, ": vertex coordinate count ",
-                                                   coordinates.size(), " is not a multiple of 3"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(source_name, ": vertex coordinate count ", coordinates.size(), " is not a multiple of 3"));
   }
   if (indices.size() % 3 != 0) {
-    return absl::InvalidArgumentError(absl::StrCat(source_name, ": triangle index count ",
-                                                   indices.size(), " is not a multiple of 3"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(source_name, ": triangle index count ", indices.size(), " is not a multiple of 3"));
   }
   const int64_t nv = static_cast<int64_t>(coordinates.size() / 3);
   const int64_t nf = static_cast<int64_t>(indices.size() / 3);
   if (nv > options.limits.max_elements || nf > options.limits.max_elements) {
     return absl::InvalidArgumentError(absl::StrCat(source_name, ": ", nv, " vertices / ", nf,
-                                                   " triangles exceed the limit of ",
-                                                   options.limits.max_elements));
+                                                   " triangles exceed the limit of ", options.limits.max_elements));
   }
   PolygonSoup soup;
   soup.points.resize(nv);
@@ -71,9 +67,8 @@ absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates
     for (int c = 0; c < 3; ++c) {
       const int64_t v = indices[3 * f + c];
       if (v < 0 || v >= nv) {
-        return absl::InvalidArgumentError(absl::StrCat(source_name, ": triangle ", f,
-                                                       " has vertex index ", v,
-                                                       " out of range (", nv, " vertices)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(source_name, ": triangle ", f, " has vertex index ", v, " out of range (", nv, " vertices)"));
       }
       tri[c] = static_cast<int32_t>(v);
     }

@@ -29,14 +29,11 @@ struct LoadedMesh {
 // Reads, welds, triangulates and analyses. Errors: NotFound (missing file) or InvalidArgument
 // with a message that starts with the file name.
 absl::StatusOr<LoadedMesh> LoadMeshFile(const std::string& path, const LoadOptions& options = {});
-absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format,
-                                         const std::string& source_name,
+absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                          const LoadOptions& options = {});
 // From packed arrays (#V*3 coordinates, #F*3 indices), e.g. from a gRPC request.
-absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates,
-                                          const std::vector<int64_t>& indices,
-                                          const std::string& source_name,
-                                          const LoadOptions& options = {});
+absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates, const std::vector<int64_t>& indices,
+                                          const std::string& source_name, const LoadOptions& options = {});
 
 }  // namespace sp
 

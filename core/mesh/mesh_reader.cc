@@ -1,8 +1,8 @@
 #include "core/mesh/mesh_reader.h"
 
-#include <algorithm>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -61,19 +61,17 @@ absl::Status ParseCoordinate(absl::string_view token, const std::string& where, 
   return absl::OkStatus();
 }
 
-absl::Status CheckCount(int64_t count, const ReadLimits& limits, const std::string& source,
-                        const std::string& what) {
+absl::Status CheckCount(int64_t count, const ReadLimits& limits, const std::string& source, const std::string& what) {
   if (count < 0 || count > limits.max_elements) {
-    return Error(source, absl::StrCat(what, " count ", count, " is outside the accepted range 0..",
-                                      limits.max_elements));
+    return Error(source,
+                 absl::StrCat(what, " count ", count, " is outside the accepted range 0..", limits.max_elements));
   }
   return absl::OkStatus();
 }
 
 // ---------------------------------------------------------------- STL
 
-absl::StatusOr<PolygonSoup> ParseBinaryStl(absl::string_view bytes, uint32_t count,
-                                           const std::string& source) {
+absl::StatusOr<PolygonSoup> ParseBinaryStl(absl::string_view bytes, uint32_t count, const std::string& source) {
   PolygonSoup soup;
   soup.points.reserve(static_cast<size_t>(count) * 3);
   soup.polygon_indices.reserve(static_cast<size_t>(count) * 3);
@@ -133,26 +131,22 @@ absl::StatusOr<PolygonSoup> ParseAsciiStl(absl::string_view bytes, const std::st
     } else if (key == "endfacet") {
       if (!in_facet) return absl::InvalidArgumentError(where + ": 'endfacet' without 'facet'");
       if (loop.size() < 3) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(source, ": facet starting on line ", facet_line, " has ", loop.size(),
-                         " vertices; a polygon needs at least three"));
+        return absl::InvalidArgumentError(absl::StrCat(source, ": facet starting on line ", facet_line, " has ",
+                                                       loop.size(), " vertices; a polygon needs at least three"));
       }
       soup.AddPolygon(loop.data(), loop.data() + loop.size());
       in_facet = false;
     } else {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, ": unexpected '", tok[0], "' in an ASCII STL"));
+      return absl::InvalidArgumentError(absl::StrCat(where, ": unexpected '", tok[0], "' in an ASCII STL"));
     }
   }
   if (in_facet) {
-    return Error(source, absl::StrCat("file ends inside the facet starting on line ", facet_line,
-                                      " (truncated?)"));
+    return Error(source, absl::StrCat("file ends inside the facet starting on line ", facet_line, " (truncated?)"));
   }
   return soup;
 }
 
-absl::StatusOr<PolygonSoup> ParseStl(absl::string_view bytes, const std::string& source,
-                                     const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParseStl(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
   // A binary STL is recognised by its size (84 + 50 n), never by its first word: exporters
   // often start binary headers with "solid".
   if (bytes.size() >= 84) {
@@ -175,16 +169,14 @@ absl::StatusOr<PolygonSoup> ParseStl(absl::string_view bytes, const std::string&
   }
   uint32_t count = 0;
   std::memcpy(&count, bytes.data() + 80, 4);
-  return Error(source,
-               absl::StrCat("truncated or corrupt binary STL: the header announces ", count,
-                            " triangles (", 84 + 50 * static_cast<uint64_t>(count),
-                            " bytes) but the file has ", bytes.size(), " bytes"));
+  return Error(source, absl::StrCat("truncated or corrupt binary STL: the header announces ", count, " triangles (",
+                                    84 + 50 * static_cast<uint64_t>(count), " bytes) but the file has ", bytes.size(),
+                                    " bytes"));
 }
 
 // ---------------------------------------------------------------- OBJ
 
-absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string& source,
-                                     const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
   PolygonSoup soup;
   LineReader lines(bytes);
   absl::string_view line;
@@ -209,21 +201,19 @@ absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string&
         const absl::string_view first = tok[k].substr(0, tok[k].find('/'));
         int64_t index = 0;
         if (!absl::SimpleAtoi(first, &index) || index == 0) {
-          return absl::InvalidArgumentError(
-              absl::StrCat(where, ": face corner '", tok[k], "' is not a vertex index"));
+          return absl::InvalidArgumentError(absl::StrCat(where, ": face corner '", tok[k], "' is not a vertex index"));
         }
         const int64_t n = static_cast<int64_t>(soup.points.size());
         const int64_t zero_based = index > 0 ? index - 1 : n + index;  // negative: relative
         if (zero_based < 0 || zero_based >= n) {
           return absl::InvalidArgumentError(
-              absl::StrCat(where, ": vertex index ", index, " is out of range (", n,
-                           " vertices defined so far)"));
+              absl::StrCat(where, ": vertex index ", index, " is out of range (", n, " vertices defined so far)"));
         }
         poly.push_back(static_cast<int32_t>(zero_based));
       }
       if (poly.size() < 3) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            where, ": face has ", poly.size(), " vertices; a polygon needs at least three"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(where, ": face has ", poly.size(), " vertices; a polygon needs at least three"));
       }
       if (soup.polygon_count() >= limits.max_elements) {
         return absl::InvalidArgumentError(where + ": more faces than the accepted limit");
@@ -237,8 +227,7 @@ absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string&
 
 // ---------------------------------------------------------------- OFF
 
-absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string& source,
-                                     const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
   LineReader lines(bytes);
   absl::string_view line;
   // Data lines with comments removed and blank lines skipped.
@@ -262,8 +251,7 @@ absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string&
   if (tok.empty() && !next_tokens(&tok)) return Error(source, "missing the vertex and face counts");
   int64_t nv = 0, nf = 0;
   if (tok.size() < 2 || !absl::SimpleAtoi(tok[0], &nv) || !absl::SimpleAtoi(tok[1], &nf)) {
-    return Error(source, absl::StrCat("line ", lines.line_number(),
-                                      ": expected 'vertex_count face_count edge_count'"));
+    return Error(source, absl::StrCat("line ", lines.line_number(), ": expected 'vertex_count face_count edge_count'"));
   }
   SP_RETURN_IF_ERROR(CheckCount(nv, limits, source, "vertex"));
   SP_RETURN_IF_ERROR(CheckCount(nf, limits, source, "face"));
@@ -294,15 +282,14 @@ absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string&
           absl::StrCat(where, ": face has ", k, " vertices; a polygon needs at least three"));
     }
     if (static_cast<int64_t>(tok.size()) < 1 + k) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, ": announces ", k, " corners but lists ", tok.size() - 1));
+      return absl::InvalidArgumentError(absl::StrCat(where, ": announces ", k, " corners but lists ", tok.size() - 1));
     }
     poly.clear();
     for (int64_t c = 0; c < k; ++c) {
       int64_t index = 0;
       if (!absl::SimpleAtoi(tok[1 + c], &index) || index < 0 || index >= nv) {
-        return absl::InvalidArgumentError(absl::StrCat(where, ": vertex index '", tok[1 + c],
-                                                       "' is out of range (", nv, " vertices)"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(where, ": vertex index '", tok[1 + c], "' is out of range (", nv, " vertices)"));
       }
       poly.push_back(static_cast<int32_t>(index));
     }
@@ -317,11 +304,11 @@ enum class PlyType { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFloat32, 
 
 bool PlyTypeFromName(absl::string_view name, PlyType* type) {
   static const std::pair<const char*, PlyType> kNames[] = {
-      {"char", PlyType::kInt8},     {"int8", PlyType::kInt8},       {"uchar", PlyType::kUint8},
-      {"uint8", PlyType::kUint8},   {"short", PlyType::kInt16},     {"int16", PlyType::kInt16},
-      {"ushort", PlyType::kUint16}, {"uint16", PlyType::kUint16},   {"int", PlyType::kInt32},
-      {"int32", PlyType::kInt32},   {"uint", PlyType::kUint32},     {"uint32", PlyType::kUint32},
-      {"float", PlyType::kFloat32}, {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
+      {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},       {"uchar", PlyType::kUint8},
+      {"uint8", PlyType::kUint8},    {"short", PlyType::kInt16},     {"int16", PlyType::kInt16},
+      {"ushort", PlyType::kUint16},  {"uint16", PlyType::kUint16},   {"int", PlyType::kInt32},
+      {"int32", PlyType::kInt32},    {"uint", PlyType::kUint32},     {"uint32", PlyType::kUint32},
+      {"float", PlyType::kFloat32},  {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
       {"float64", PlyType::kFloat64}};
   for (const auto& [n, t] : kNames) {
     if (name == n) {
@@ -387,14 +374,48 @@ class PlyValueSource {
     pos_ += size;
     if (big_endian_) std::reverse(raw, raw + size);
     switch (type) {
-      case PlyType::kInt8: *out = static_cast<int8_t>(raw[0]); break;
-      case PlyType::kUint8: *out = raw[0]; break;
-      case PlyType::kInt16: { int16_t v; std::memcpy(&v, raw, 2); *out = v; break; }
-      case PlyType::kUint16: { uint16_t v; std::memcpy(&v, raw, 2); *out = v; break; }
-      case PlyType::kInt32: { int32_t v; std::memcpy(&v, raw, 4); *out = v; break; }
-      case PlyType::kUint32: { uint32_t v; std::memcpy(&v, raw, 4); *out = v; break; }
-      case PlyType::kFloat32: { float v; std::memcpy(&v, raw, 4); *out = v; break; }
-      case PlyType::kFloat64: { double v; std::memcpy(&v, raw, 8); *out = v; break; }
+      case PlyType::kInt8:
+        *out = static_cast<int8_t>(raw[0]);
+        break;
+      case PlyType::kUint8:
+        *out = raw[0];
+        break;
+      case PlyType::kInt16: {
+        int16_t v;
+        std::memcpy(&v, raw, 2);
+        *out = v;
+        break;
+      }
+      case PlyType::kUint16: {
+        uint16_t v;
+        std::memcpy(&v, raw, 2);
+        *out = v;
+        break;
+      }
+      case PlyType::kInt32: {
+        int32_t v;
+        std::memcpy(&v, raw, 4);
+        *out = v;
+        break;
+      }
+      case PlyType::kUint32: {
+        uint32_t v;
+        std::memcpy(&v, raw, 4);
+        *out = v;
+        break;
+      }
+      case PlyType::kFloat32: {
+        float v;
+        std::memcpy(&v, raw, 4);
+        *out = v;
+        break;
+      }
+      case PlyType::kFloat64: {
+        double v;
+        std::memcpy(&v, raw, 8);
+        *out = v;
+        break;
+      }
     }
     return true;
   }
@@ -417,8 +438,7 @@ class PlyValueSource {
   size_t pos_ = 0;
 };
 
-absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string& source,
-                                     const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
   LineReader lines(bytes);
   absl::string_view line;
   if (!lines.Next(&line) || absl::StripAsciiWhitespace(line) != "ply") {
@@ -472,8 +492,8 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
   }
   if (!have_end) return Error(source, "the header has no 'end_header' line");
   if (!have_format) return Error(source, "the header has no 'format' line");
-  PlyValueSource values(bytes.substr(lines.position() > bytes.size() ? bytes.size() : lines.position()),
-                        ascii, big_endian);
+  PlyValueSource values(bytes.substr(lines.position() > bytes.size() ? bytes.size() : lines.position()), ascii,
+                        big_endian);
 
   PolygonSoup soup;
   int64_t vertex_base_count = -1;
@@ -532,8 +552,7 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
           continue;
         }
         // Checked before the conversion: a float count type can hold NaN, infinity or 1e30.
-        if (!(value >= 0.0) || value > static_cast<double>(limits.max_elements) ||
-            value != std::floor(value)) {
+        if (!(value >= 0.0) || value > static_cast<double>(limits.max_elements) || value != std::floor(value)) {
           return absl::InvalidArgumentError(absl::StrCat(where, ": bad list length ", value));
         }
         const int64_t n = static_cast<int64_t>(value);
@@ -545,15 +564,14 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
           if (!is_face || static_cast<int>(k) != face_list) continue;
           const int64_t vertex_count = std::max<int64_t>(vertex_base_count, 0);
           if (item < 0 || item >= static_cast<double>(vertex_count) || item != std::floor(item)) {
-            return absl::InvalidArgumentError(absl::StrCat(source, ": face ", i, ": vertex index ",
-                                                           item, " is out of range (", vertex_count,
-                                                           " vertices)"));
+            return absl::InvalidArgumentError(absl::StrCat(source, ": face ", i, ": vertex index ", item,
+                                                           " is out of range (", vertex_count, " vertices)"));
           }
           poly.push_back(static_cast<int32_t>(item));
         }
         if (is_face && static_cast<int>(k) == face_list && n < 3) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              source, ": face ", i, " has ", n, " vertices; a polygon needs at least three"));
+          return absl::InvalidArgumentError(
+              absl::StrCat(source, ": face ", i, " has ", n, " vertices; a polygon needs at least three"));
         }
       }
       if (is_vertex) soup.points.push_back(v);
@@ -567,10 +585,14 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
 
 const char* MeshFormatName(MeshFormat format) {
   switch (format) {
-    case MeshFormat::kStl: return "stl";
-    case MeshFormat::kObj: return "obj";
-    case MeshFormat::kPly: return "ply";
-    case MeshFormat::kOff: return "off";
+    case MeshFormat::kStl:
+      return "stl";
+    case MeshFormat::kObj:
+      return "obj";
+    case MeshFormat::kPly:
+      return "ply";
+    case MeshFormat::kOff:
+      return "off";
   }
   return "?";
 }
@@ -581,34 +603,35 @@ absl::StatusOr<MeshFormat> MeshFormatFromName(absl::string_view name) {
   if (lower == "obj") return MeshFormat::kObj;
   if (lower == "ply") return MeshFormat::kPly;
   if (lower == "off") return MeshFormat::kOff;
-  return absl::InvalidArgumentError(
-      absl::StrCat("unknown mesh format '", name, "' (expected stl, obj, ply or off)"));
+  return absl::InvalidArgumentError(absl::StrCat("unknown mesh format '", name, "' (expected stl, obj, ply or off)"));
 }
 
 absl::StatusOr<MeshFormat> MeshFormatFromPath(const std::string& path) {
   const size_t dot = path.find_last_of('.');
   const size_t slash = path.find_last_of('/');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ": no file extension (expected .stl, .obj, .ply or .off)"));
+    return absl::InvalidArgumentError(absl::StrCat(path, ": no file extension (expected .stl, .obj, .ply or .off)"));
   }
   auto format = MeshFormatFromName(path.substr(dot + 1));
   if (!format.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": unknown extension '",
-                                                   path.substr(dot), "' (expected .stl, .obj, .ply or .off)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": unknown extension '", path.substr(dot), "' (expected .stl, .obj, .ply or .off)"));
   }
   return format;
 }
 
-absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat format,
-                                             const std::string& source_name,
+absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                              const ReadLimits& limits) {
   if (bytes.empty()) return Error(source_name, "the file is empty");
   switch (format) {
-    case MeshFormat::kStl: return ParseStl(bytes, source_name, limits);
-    case MeshFormat::kObj: return ParseObj(bytes, source_name, limits);
-    case MeshFormat::kPly: return ParsePly(bytes, source_name, limits);
-    case MeshFormat::kOff: return ParseOff(bytes, source_name, limits);
+    case MeshFormat::kStl:
+      return ParseStl(bytes, source_name, limits);
+    case MeshFormat::kObj:
+      return ParseObj(bytes, source_name, limits);
+    case MeshFormat::kPly:
+      return ParsePly(bytes, source_name, limits);
+    case MeshFormat::kOff:
+      return ParseOff(bytes, source_name, limits);
   }
   return Error(source_name, "unknown format");
 }

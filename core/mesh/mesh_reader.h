@@ -30,8 +30,7 @@ struct ReadLimits {
 
 // Parses `bytes` in `format`. `source_name` (a path, or e.g. "request.mesh_file") prefixes
 // every error message.
-absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat format,
-                                             const std::string& source_name,
+absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                              const ReadLimits& limits = {});
 
 // Reads a whole file. NotFound when it does not exist, InvalidArgument when unreadable.

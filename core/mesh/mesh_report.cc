@@ -17,9 +17,7 @@ struct EdgeTable {
   std::vector<int64_t> group_of;  // 3 #F
 };
 
-bool SameEdge(const EdgeUse& u, int32_t a, int32_t b) {
-  return u.lo == std::min(a, b) && u.hi == std::max(a, b);
-}
+bool SameEdge(const EdgeUse& u, int32_t a, int32_t b) { return u.lo == std::min(a, b) && u.hi == std::max(a, b); }
 
 EdgeTable BuildEdgeTable(const TriangleMesh& mesh, const std::vector<bool>& valid) {
   EdgeTable table;

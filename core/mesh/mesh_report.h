@@ -21,14 +21,14 @@ struct MeshReport {
   std::vector<int32_t> degenerate_faces;
   // Faces with the same three vertices as an earlier face (in any order); the earlier one stays.
   std::vector<int32_t> duplicate_faces;
-  int64_t boundary_edges = 0;           // edges of exactly one valid face
-  int64_t non_manifold_edges = 0;       // edges of three or more valid faces
-  int64_t inconsistent_edges = 0;       // two faces traverse the edge the same way (as read)
-  int64_t connected_components = 0;     // edge-connected components of valid faces
-  bool closed = false;                  // no boundary and no non-manifold edge
-  double signed_volume = 0.0;           // after repair; > 0 for a closed outward mesh
-  int64_t faces_reoriented = 0;         // windings reversed to make components consistent
-  bool flipped_outward = false;         // the whole mesh was inverted to face outward
+  int64_t boundary_edges = 0;        // edges of exactly one valid face
+  int64_t non_manifold_edges = 0;    // edges of three or more valid faces
+  int64_t inconsistent_edges = 0;    // two faces traverse the edge the same way (as read)
+  int64_t connected_components = 0;  // edge-connected components of valid faces
+  bool closed = false;               // no boundary and no non-manifold edge
+  double signed_volume = 0.0;        // after repair; > 0 for a closed outward mesh
+  int64_t faces_reoriented = 0;      // windings reversed to make components consistent
+  bool flipped_outward = false;      // the whole mesh was inverted to face outward
 };
 
 inline constexpr double kDegenerateRelativeArea = 1e-14;

@@ -46,8 +46,7 @@ std::string SerializeStl(const TriangleMesh& mesh, StlEncoding encoding) {
   out = "solid setup_planner\n";
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const Vec3 n = FaceNormal(mesh, static_cast<int32_t>(f));
-    absl::StrAppend(&out, "  facet normal ", Num(n.x), " ", Num(n.y), " ", Num(n.z),
-                    "\n    outer loop\n");
+    absl::StrAppend(&out, "  facet normal ", Num(n.x), " ", Num(n.y), " ", Num(n.z), "\n    outer loop\n");
     for (int k = 0; k < 3; ++k) {
       const Vec3& v = mesh.vertices[mesh.faces[f][k]];
       absl::StrAppend(&out, "      vertex ", Num(v.x), " ", Num(v.y), " ", Num(v.z), "\n");
@@ -75,14 +74,14 @@ std::string SerializeOff(const TriangleMesh& mesh) {
 std::string SerializePly(const TriangleMesh& mesh, PlyEncoding encoding,
                          const std::vector<std::array<uint8_t, 3>>& face_colors) {
   const bool colors = face_colors.size() == mesh.faces.size() && !mesh.faces.empty();
-  const char* format = encoding == PlyEncoding::kAscii ? "ascii"
+  const char* format = encoding == PlyEncoding::kAscii                ? "ascii"
                        : encoding == PlyEncoding::kBinaryLittleEndian ? "binary_little_endian"
-                                                                       : "binary_big_endian";
-  std::string out = absl::StrCat("ply\nformat ", format, " 1.0\ncomment setup-planner\nelement vertex ",
-                                 mesh.vertices.size(),
-                                 "\nproperty double x\nproperty double y\nproperty double z\n"
-                                 "element face ", mesh.faces.size(),
-                                 "\nproperty list uchar int vertex_indices\n");
+                                                                      : "binary_big_endian";
+  std::string out =
+      absl::StrCat("ply\nformat ", format, " 1.0\ncomment setup-planner\nelement vertex ", mesh.vertices.size(),
+                   "\nproperty double x\nproperty double y\nproperty double z\n"
+                   "element face ",
+                   mesh.faces.size(), "\nproperty list uchar int vertex_indices\n");
   if (colors) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out += "end_header\n";
   if (encoding == PlyEncoding::kAscii) {
@@ -129,9 +128,12 @@ absl::Status WriteFileBytes(const std::string& path, const std::string& bytes) {
 absl::Status WriteMeshFile(const std::string& path, const TriangleMesh& mesh) {
   SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(path));
   switch (format) {
-    case MeshFormat::kStl: return WriteFileBytes(path, SerializeStl(mesh, StlEncoding::kBinary));
-    case MeshFormat::kObj: return WriteFileBytes(path, SerializeObj(mesh));
-    case MeshFormat::kOff: return WriteFileBytes(path, SerializeOff(mesh));
+    case MeshFormat::kStl:
+      return WriteFileBytes(path, SerializeStl(mesh, StlEncoding::kBinary));
+    case MeshFormat::kObj:
+      return WriteFileBytes(path, SerializeObj(mesh));
+    case MeshFormat::kOff:
+      return WriteFileBytes(path, SerializeOff(mesh));
     case MeshFormat::kPly:
       return WriteFileBytes(path, SerializePly(mesh, PlyEncoding::kBinaryLittleEndian));
   }

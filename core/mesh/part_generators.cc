@@ -34,8 +34,7 @@ double Mid(const std::vector<double>& c, int i) { return 0.5 * (c[i] + c[i + 1])
 
 }  // namespace
 
-TriangleMesh VoxelSolid(const std::vector<double>& xs, const std::vector<double>& ys,
-                        const std::vector<double>& zs,
+TriangleMesh VoxelSolid(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& zs,
                         const std::function<bool(int, int, int)>& solid) {
   const int nx = static_cast<int>(xs.size()) - 1;
   const int ny = static_cast<int>(ys.size()) - 1;
@@ -95,11 +94,11 @@ TriangleMesh VoxelSolid(const std::vector<double>& xs, const std::vector<double>
 TriangleMesh Icosphere(double radius, int subdivisions) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   TriangleMesh mesh;
-  mesh.vertices = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-  mesh.faces = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-                {3, 8, 9},  {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  mesh.vertices = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  mesh.faces = {{0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+                {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (Vec3& v : mesh.vertices) v = Normalized(v);
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<int32_t, int32_t>, int32_t> midpoint;
@@ -177,9 +176,7 @@ TriangleMesh Lathe(const std::vector<std::pair<double, double>>& profile, int se
   return mesh;
 }
 
-std::vector<std::string> PartNames() {
-  return {"box", "pocket_box", "slot", "bowl", "overhang", "sphere", "torus"};
-}
+std::vector<std::string> PartNames() { return {"box", "pocket_box", "slot", "bowl", "overhang", "sphere", "torus"}; }
 
 absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions& options) {
   const int res = options.resolution;
@@ -199,8 +196,8 @@ absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions
     const auto ys = Grid({{10, res}, {30, 2 * res}, {40, res}}, 0);
     const auto zs = Grid({{15, res}, {30, res}}, 0);
     mesh = VoxelSolid(xs, ys, zs, [&](int i, int j, int k) {
-      const bool in_pocket = Mid(xs, i) > 15 && Mid(xs, i) < 45 && Mid(ys, j) > 10 &&
-                             Mid(ys, j) < 30 && Mid(zs, k) > 15;
+      const bool in_pocket =
+          Mid(xs, i) > 15 && Mid(xs, i) < 45 && Mid(ys, j) > 10 && Mid(ys, j) < 30 && Mid(zs, k) > 15;
       return !in_pocket;
     });
   } else if (name == "slot") {
@@ -212,9 +209,8 @@ absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions
     const auto xs = Grid({{a, 2 * res}, {b, res}, {60, 2 * res}}, 0);
     const auto ys = Grid({{40, 2 * res}}, 0);
     const auto zs = Grid({{15, res}, {30, res}}, 0);
-    mesh = VoxelSolid(xs, ys, zs, [&](int i, int, int k) {
-      return !(Mid(xs, i) > a && Mid(xs, i) < b && Mid(zs, k) > 15);
-    });
+    mesh = VoxelSolid(xs, ys, zs,
+                      [&](int i, int, int k) { return !(Mid(xs, i) > a && Mid(xs, i) < b && Mid(zs, k) > 15); });
   } else if (name == "overhang") {
     const auto xs = Grid({{10, res}, {60, 4 * res}}, 0);
     const auto ys = Grid({{40, 2 * res}}, 0);
@@ -241,8 +237,8 @@ absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions
   } else if (name == "torus") {
     mesh = Torus(20, 8, 24 * res, 12 * res);
   } else {
-    return absl::InvalidArgumentError(absl::StrCat("unknown part '", name, "' (expected one of ",
-                                                   absl::StrJoin(PartNames(), ", "), ")"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("unknown part '", name, "' (expected one of ", absl::StrJoin(PartNames(), ", "), ")"));
   }
   AnalyzeAndOrient(mesh);  // generators fix winding by construction-independent repair
   return mesh;

@@ -21,8 +21,8 @@
 namespace sp {
 
 struct PartOptions {
-  int resolution = 2;        // subdivision level: more, smaller triangles (1..7 sphere, 1..48 torus, 1..32 others)
-  double slot_width = 4.0;   // only for "slot"
+  int resolution = 2;       // subdivision level: more, smaller triangles (1..7 sphere, 1..48 torus, 1..32 others)
+  double slot_width = 4.0;  // only for "slot"
 };
 
 std::vector<std::string> PartNames();
@@ -32,8 +32,7 @@ absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions
 // Building blocks, exposed for tests.
 // Rectilinear voxel solid: cell (i, j, k) spans [xs[i], xs[i+1]] x ... and is solid when
 // `solid(i, j, k)`. The boundary squares become two triangles each; corners are shared.
-TriangleMesh VoxelSolid(const std::vector<double>& xs, const std::vector<double>& ys,
-                        const std::vector<double>& zs,
+TriangleMesh VoxelSolid(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& zs,
                         const std::function<bool(int, int, int)>& solid);
 TriangleMesh Icosphere(double radius, int subdivisions);
 TriangleMesh Torus(double major_radius, double minor_radius, int major_segments, int minor_segments);

@@ -25,13 +25,9 @@ inline Vec3 FaceNormalScaled(const TriangleMesh& mesh, int32_t f) {
   const Vec3& a = mesh.vertices[t[0]];
   return Cross(mesh.vertices[t[1]] - a, mesh.vertices[t[2]] - a);
 }
-inline double FaceArea(const TriangleMesh& mesh, int32_t f) {
-  return 0.5 * Norm(FaceNormalScaled(mesh, f));
-}
+inline double FaceArea(const TriangleMesh& mesh, int32_t f) { return 0.5 * Norm(FaceNormalScaled(mesh, f)); }
 // Unit outward normal; zero for a degenerate face.
-inline Vec3 FaceNormal(const TriangleMesh& mesh, int32_t f) {
-  return Normalized(FaceNormalScaled(mesh, f));
-}
+inline Vec3 FaceNormal(const TriangleMesh& mesh, int32_t f) { return Normalized(FaceNormalScaled(mesh, f)); }
 inline Vec3 FaceCentroid(const TriangleMesh& mesh, int32_t f) {
   const Face& t = mesh.faces[f];
   return (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;

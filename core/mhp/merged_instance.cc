@@ -13,12 +13,12 @@ namespace sp {
 absl::Status ValidateMhpInstance(const MhpInstance& instance) {
   const size_t m = instance.normals.size();
   if (!instance.weights.empty() && instance.weights.size() != m) {
-    return absl::InvalidArgumentError(absl::StrCat("weights: length ", instance.weights.size(),
-                                                   " differs from normals length ", m));
+    return absl::InvalidArgumentError(
+        absl::StrCat("weights: length ", instance.weights.size(), " differs from normals length ", m));
   }
   if (!instance.duals.empty() && instance.duals.size() != m) {
-    return absl::InvalidArgumentError(absl::StrCat("duals: length ", instance.duals.size(),
-                                                   " differs from normals length ", m));
+    return absl::InvalidArgumentError(
+        absl::StrCat("duals: length ", instance.duals.size(), " differs from normals length ", m));
   }
   for (size_t i = 0; i < m; ++i) {
     const Vec3& n = instance.normals[i];
@@ -74,8 +74,7 @@ absl::StatusOr<MergedInstance> MergeInstance(const MhpInstance& instance) {
     // unit vector the solvers use. (Normalising rounds, so H(normal) and H(unit) can differ by
     // an ulp; keeping the two apart would cost the separable on-circle search, docs/MHP.md.)
     const Vec3& unit = found < 0 ? n : merged.dirs[found];
-    SphericalPolygon dual = instance.duals.empty() ? SphericalPolygon::Hemisphere(unit)
-                                                   : instance.duals[i];
+    SphericalPolygon dual = instance.duals.empty() ? SphericalPolygon::Hemisphere(unit) : instance.duals[i];
     if (!instance.duals.empty() && !dual.IsEmpty() && dual.halfspaces().size() == 1) {
       // The pole is the normal: the same direction exactly, or (a caller that normalised the
       // normal but not the pole, like the instance JSON reader) normalising to the very same
@@ -107,8 +106,7 @@ absl::StatusOr<MergedInstance> MergeInstance(const MhpInstance& instance) {
     if (merged.duals[j].IsEmpty()) merged.any_empty_dual = true;
     // Exact: a hemisphere keeps its single pole as given (SphericalPolygon's contract).
     const std::vector<Vec3>& hs = merged.duals[j].halfspaces();
-    merged.hemisphere_dual[j] = !merged.duals[j].IsEmpty() && hs.size() == 1 &&
-                                SameDirection(hs[0], merged.dirs[j]);
+    merged.hemisphere_dual[j] = !merged.duals[j].IsEmpty() && hs.size() == 1 && SameDirection(hs[0], merged.dirs[j]);
     for (int k = j + 1; k < u; ++k) {
       if (OppositeDirection(merged.dirs[j], merged.dirs[k])) {
         merged.antipode[j] = k;
@@ -132,16 +130,15 @@ int SideOf(const MergedInstance& merged, int a, int b, int j) {
   return OrientationSign(merged.dirs[a], merged.dirs[b], merged.dirs[j]);
 }
 
-MhpSolution MakeSolution(const MhpInstance& instance, const MergedInstance& merged,
-                         const Best& best, const MhpStats& stats) {
+MhpSolution MakeSolution(const MhpInstance& instance, const MergedInstance& merged, const Best& best,
+                         const MhpStats& stats) {
   MhpSolution solution;
   solution.stats = stats;
   if (!best.feasible) {
     solution.feasible = false;
-    solution.reason = merged.any_empty_dual
-                          ? "some normal's dual (or the intersection of a duplicate group's "
-                            "duals) is empty"
-                          : "no great-circle split has a non-empty dual intersection on both sides";
+    solution.reason = merged.any_empty_dual ? "some normal's dual (or the intersection of a duplicate group's "
+                                              "duals) is empty"
+                                            : "no great-circle split has a non-empty dual intersection on both sides";
     return solution;
   }
   solution.feasible = true;

@@ -58,8 +58,8 @@ bool SideOptimum(const SphericalPolygon& c, const Vec3& t, double* value, Vec3* 
 int SideOf(const MergedInstance& merged, int a, int b, int j);
 
 // Builds the solution (members mapped back to input indices, objective recomputed).
-MhpSolution MakeSolution(const MhpInstance& instance, const MergedInstance& merged,
-                         const Best& best, const MhpStats& stats);
+MhpSolution MakeSolution(const MhpInstance& instance, const MergedInstance& merged, const Best& best,
+                         const MhpStats& stats);
 
 }  // namespace sp::mhp_internal
 

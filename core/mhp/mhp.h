@@ -40,19 +40,19 @@ struct MhpInstance {
 
 struct MhpStats {
   int64_t input_normals = 0;
-  int64_t unique_normals = 0;       // after merging exact duplicate directions
-  int64_t circles = 0;              // distinct candidate great circles examined
-  int64_t degenerate_circles = 0;   // circles carrying 3 or more distinct normals
+  int64_t unique_normals = 0;      // after merging exact duplicate directions
+  int64_t circles = 0;             // distinct candidate great circles examined
+  int64_t degenerate_circles = 0;  // circles carrying 3 or more distinct normals
   // Circles whose on-circle branch and bound was cut short by MhpOptions::max_branch_nodes
   // (every separable assignment of such a circle was still evaluated). 0 = proven optimal.
   int64_t truncated_circles = 0;
-  int64_t separable_circles = 0;    // circles whose >= 4 hemisphere-dual normals took the
-                                    // separable assignments only (docs/MHP.md)
-  int64_t branch_nodes = 0;         // nodes of the on-circle branch and bound
-  int64_t forced = 0;               // on-circle units forced to a side by an empty intersection
-  int64_t assignments = 0;          // (circle, on-circle assignment) splits considered
-  int64_t evaluated = 0;            // splits whose side optima were computed
-  int64_t pruned = 0;               // splits or search nodes cut by an upper bound
+  int64_t separable_circles = 0;  // circles whose >= 4 hemisphere-dual normals took the
+                                  // separable assignments only (docs/MHP.md)
+  int64_t branch_nodes = 0;       // nodes of the on-circle branch and bound
+  int64_t forced = 0;             // on-circle units forced to a side by an empty intersection
+  int64_t assignments = 0;        // (circle, on-circle assignment) splits considered
+  int64_t evaluated = 0;          // splits whose side optima were computed
+  int64_t pruned = 0;             // splits or search nodes cut by an upper bound
 };
 
 struct MhpSide {
@@ -107,8 +107,7 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
 // scratch and its optimum taken from interior, edge and vertex candidates. O(m^3 e) or worse;
 // for tests and `--algorithm brute`. ResourceExhausted when a circle carries more than 20
 // distinct normals (2^20 assignments).
-absl::StatusOr<MhpSolution> SolveMhpBruteForce(const MhpInstance& instance,
-                                               const StopToken& stop = {});
+absl::StatusOr<MhpSolution> SolveMhpBruteForce(const MhpInstance& instance, const StopToken& stop = {});
 
 // E of a given assignment: sum over sides of w_i direction . n_i (normals normalised).
 // Precondition: a valid instance; `sides` cover indices in range.

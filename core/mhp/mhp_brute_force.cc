@@ -23,8 +23,8 @@ constexpr int kMaxBruteOnCircle = 20;
 // enumeration of all 2^k leaves, no pruning (only the intersections along the path are shared,
 // so a leaf costs O(1) intersections instead of O(k)).
 void Enumerate(const MergedInstance& merged, int a, int b, const std::vector<int>& on, size_t i,
-               const SphericalPolygon& c1, const SphericalPolygon& c2, const Vec3& t1,
-               const Vec3& t2, std::vector<uint8_t>* on_side1, Best* best, MhpStats* stats) {
+               const SphericalPolygon& c1, const SphericalPolygon& c2, const Vec3& t1, const Vec3& t2,
+               std::vector<uint8_t>* on_side1, Best* best, MhpStats* stats) {
   if (i == on.size()) {
     ++stats->assignments;
     ++stats->evaluated;
@@ -43,21 +43,20 @@ void Enumerate(const MergedInstance& merged, int a, int b, const std::vector<int
   }
   const int j = on[i];
   (*on_side1)[i] = 1;
-  Enumerate(merged, a, b, on, i + 1, c1.Intersect(merged.duals[j]), c2, t1 + merged.weighted[j],
-            t2, on_side1, best, stats);
+  Enumerate(merged, a, b, on, i + 1, c1.Intersect(merged.duals[j]), c2, t1 + merged.weighted[j], t2, on_side1, best,
+            stats);
   (*on_side1)[i] = 0;
-  Enumerate(merged, a, b, on, i + 1, c1, c2.Intersect(merged.duals[j]), t1,
-            t2 + merged.weighted[j], on_side1, best, stats);
+  Enumerate(merged, a, b, on, i + 1, c1, c2.Intersect(merged.duals[j]), t1, t2 + merged.weighted[j], on_side1, best,
+            stats);
 }
 
 // Tries every assignment of `on` for the circle (a, b) with fixed sides `up` and `down`.
 absl::Status TryCircle(const MergedInstance& merged, int a, int b, const std::vector<int>& up,
-                       const std::vector<int>& down, const std::vector<int>& on, Best* best,
-                       MhpStats* stats) {
+                       const std::vector<int>& down, const std::vector<int>& on, Best* best, MhpStats* stats) {
   if (static_cast<int>(on.size()) > kMaxBruteOnCircle) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "brute force: a great circle carries ", on.size(), " distinct normals (more than ",
-        kMaxBruteOnCircle, "); use the sweep"));
+    return absl::ResourceExhaustedError(absl::StrCat("brute force: a great circle carries ", on.size(),
+                                                     " distinct normals (more than ", kMaxBruteOnCircle,
+                                                     "); use the sweep"));
   }
   ++stats->circles;
   if (on.size() >= 3) ++stats->degenerate_circles;
@@ -79,8 +78,7 @@ absl::Status TryCircle(const MergedInstance& merged, int a, int b, const std::ve
 
 }  // namespace
 
-absl::StatusOr<MhpSolution> SolveMhpBruteForce(const MhpInstance& instance,
-                                               const StopToken& stop) {
+absl::StatusOr<MhpSolution> SolveMhpBruteForce(const MhpInstance& instance, const StopToken& stop) {
   SP_ASSIGN_OR_RETURN(const MergedInstance merged, mhp_internal::MergeInstance(instance));
   MhpStats stats;
   stats.input_normals = static_cast<int64_t>(instance.normals.size());

@@ -11,9 +11,9 @@
 // which is skipped when the bound |t1| + |t2| cannot beat the best E found so far.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cmath>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -95,8 +95,7 @@ class WindowAggregate {
   SphericalPolygon Dual() {
     for (; front_ready_ < front_.size(); ++front_ready_) {
       Entry& e = front_[front_ready_];
-      e.dual = front_ready_ == 0 ? ray(e.index).dual
-                                 : ray(e.index).dual.Intersect(front_[front_ready_ - 1].dual);
+      e.dual = front_ready_ == 0 ? ray(e.index).dual : ray(e.index).dual.Intersect(front_[front_ready_ - 1].dual);
     }
     for (; back_ready_ < back_.size(); ++back_ready_) {
       back_dual_ = back_dual_.Intersect(ray(back_[back_ready_]).dual);
@@ -143,16 +142,14 @@ class WindowAggregate {
 // every completion that does not beat the best E found so far.
 class CircleEvaluator {
  public:
-  CircleEvaluator(const MergedInstance& merged, const MhpOptions& options, Best* best,
-                  MhpStats* stats)
+  CircleEvaluator(const MergedInstance& merged, const MhpOptions& options, Best* best, MhpStats* stats)
       : merged_(merged), options_(options), best_(best), stats_(stats) {}
 
   // `on_circle`: the unique indices on the circle whose pole is dirs[pole_a] x dirs[pole_b]
   // (pole_b = -1: all directions are parallel and any circle through them is meant).
   // `up_sum`, `down_sum`, `up`, `down`: the off-circle parts of sides 1 and 2.
-  absl::Status Evaluate(int pole_a, int pole_b, const std::vector<int>& on_circle,
-                        const Vec3& up_sum, const Vec3& down_sum, WindowAggregate* up,
-                        WindowAggregate* down, const StopToken& stop) {
+  absl::Status Evaluate(int pole_a, int pole_b, const std::vector<int>& on_circle, const Vec3& up_sum,
+                        const Vec3& down_sum, WindowAggregate* up, WindowAggregate* down, const StopToken& stop) {
     ++stats_->circles;
     const size_t k = on_circle.size();
     if (k >= 3) ++stats_->degenerate_circles;
@@ -197,6 +194,7 @@ class CircleEvaluator {
     if (budget_hit_) ++stats_->truncated_circles;
     return absl::OkStatus();
   }
+
  private:
   // orient_[x * k + y] = sign of (u_x x u_y) . pole for on-circle units x, y: their angular
   // order in the circle's plane, exact because the pole is dirs[a] x dirs[b] (Binet-Cauchy, no
@@ -208,8 +206,8 @@ class CircleEvaluator {
     SP_CHECK(pole_b_ >= 0);
     for (size_t x = 0; x < k; ++x) {
       for (size_t y = x + 1; y < k; ++y) {
-        const int o = CrossDotSign(merged_.dirs[units_[x]], merged_.dirs[units_[y]],
-                                   merged_.dirs[pole_a_], merged_.dirs[pole_b_]);
+        const int o = CrossDotSign(merged_.dirs[units_[x]], merged_.dirs[units_[y]], merged_.dirs[pole_a_],
+                                   merged_.dirs[pole_b_]);
         orient_[x * k + y] = static_cast<int8_t>(o);
         orient_[y * k + x] = static_cast<int8_t>(-o);
       }
@@ -224,7 +222,7 @@ class CircleEvaluator {
     if (k < 4) return;
     std::vector<int> cls(k);
     for (size_t y = 0; y < k; ++y) {
-      const int o = orient_[y];  // row of unit 0
+      const int o = orient_[y];                             // row of unit 0
       cls[y] = y == 0 ? 0 : (o > 0 ? 1 : (o < 0 ? 3 : 2));  // 2: the antipode of unit 0
     }
     for (size_t y = 0; y < k; ++y) order_.push_back(y);
@@ -240,11 +238,11 @@ class CircleEvaluator {
   // that line (i and its antipode, if present); O(n) in all, by prefix sums over the angular
   // order. Each candidate carries its side-1 sum; its flags come from FlagsOf. May repeat.
   struct Separable {
-    Vec3 s1;           // sum of weighted normals put on side 1
-    size_t line;       // unit on the line (SIZE_MAX: n <= 3, `ties` is the whole mask)
-    int open_side;     // +1: left of the line on side 1, -1: right
-    uint32_t ties;     // bit 0: unit `line` on side 1, bit 1: its antipode on side 1
-    size_t antipode;   // position of the antipode of `line` in units_, or SIZE_MAX
+    Vec3 s1;          // sum of weighted normals put on side 1
+    size_t line;      // unit on the line (SIZE_MAX: n <= 3, `ties` is the whole mask)
+    int open_side;    // +1: left of the line on side 1, -1: right
+    uint32_t ties;    // bit 0: unit `line` on side 1, bit 1: its antipode on side 1
+    size_t antipode;  // position of the antipode of `line` in units_, or SIZE_MAX
   };
   void SeparableOf(const std::vector<size_t>& set, std::vector<Separable>* out, Vec3* total) {
     out->clear();
@@ -441,8 +439,7 @@ class CircleEvaluator {
         if (x[0].IsEmpty() || x[1].IsEmpty()) {
           const int side = x[0].IsEmpty() ? 1 : 0;
           // Not redone in this pass, x[side] predates any unit forced to `side` earlier in it.
-          SphericalPolygon side_dual =
-              redo[side] ? std::move(x[side]) : node->c[side].Intersect(dual);
+          SphericalPolygon side_dual = redo[side] ? std::move(x[side]) : node->c[side].Intersect(dual);
           if (side_dual.IsEmpty()) return false;
           Assign(node, q, side, std::move(side_dual));
           ++stats_->forced;
@@ -504,8 +501,7 @@ class CircleEvaluator {
     bound_order_.clear();
     for (size_t c = 0; c < bound_candidates_.size(); ++c) {
       const Vec3& s1 = bound_candidates_[c].s1;
-      bound_order_.push_back(
-          {Norm(node.t[0] + s1) + Norm(node.t[1] + total - s1), Vec3{}, Vec3{}, c});
+      bound_order_.push_back({Norm(node.t[0] + s1) + Norm(node.t[1] + total - s1), Vec3{}, Vec3{}, c});
     }
     std::sort(bound_order_.begin(), bound_order_.end(), [](const Scored& x, const Scored& y) {
       return x.bound != y.bound ? x.bound > y.bound : x.index < y.index;
@@ -535,9 +531,8 @@ class CircleEvaluator {
   // vector), so a candidate whose |t1| + |t2| does not beat the best E is skipped; `sorted`:
   // most promising first, so that once the best E reaches the next candidate's bound the rest
   // are pruned at once.
-  void EvaluateCandidates(const std::array<SphericalPolygon, 2>* base, const Vec3& t1_base,
-                          const Vec3& t2_base, const std::vector<size_t>& set,
-                          const std::vector<Separable>& candidates, bool sorted) {
+  void EvaluateCandidates(const std::array<SphericalPolygon, 2>* base, const Vec3& t1_base, const Vec3& t2_base,
+                          const std::vector<size_t>& set, const std::vector<Separable>& candidates, bool sorted) {
     scored_.clear();
     Vec3 total;
     for (size_t p : set) total += W(p);
@@ -585,8 +580,7 @@ class CircleEvaluator {
           // A hemisphere dual is a clip by the unit's own direction.
           c = merged_.hemisphere_dual[j] ? c.Clip(merged_.dirs[j]) : c.Intersect(merged_.duals[j]);
         }
-        feasible = mhp_internal::SideOptimum(c, side == 0 ? scored_[r].t1 : scored_[r].t2,
-                                             &e[side], &n[side]);
+        feasible = mhp_internal::SideOptimum(c, side == 0 ? scored_[r].t1 : scored_[r].t2, &e[side], &n[side]);
       }
       if (!feasible) continue;
       if (!best_->feasible || e[0] + e[1] > best_->objective) {
@@ -639,8 +633,8 @@ class CircleEvaluator {
   std::array<SphericalPolygon, 2> root_;  // RootDual's cache
   std::array<bool, 2> root_ready_ = {false, false};
   std::vector<int> assigned_;  // per position: 0 side 1, 1 side 2, -1 not (yet) assigned
-  std::vector<int> prefer_;                             // per free unit: side tried first
-  std::vector<double> gap_;                             // per free unit: |a_u - b_u|
+  std::vector<int> prefer_;    // per free unit: side tried first
+  std::vector<double> gap_;    // per free unit: |a_u - b_u|
   bool budget_hit_ = false;    // max_branch_nodes reached during this circle's search
 };
 
@@ -659,8 +653,7 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
                                           const MhpOptions& options) {
   SP_ASSIGN_OR_RETURN(const MergedInstance merged, mhp_internal::MergeInstance(instance));
   if (options.max_branch_nodes < 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_branch_nodes: negative (", options.max_branch_nodes, ")"));
+    return absl::InvalidArgumentError(absl::StrCat("max_branch_nodes: negative (", options.max_branch_nodes, ")"));
   }
   MhpStats stats;
   stats.input_normals = static_cast<int64_t>(instance.normals.size());
@@ -693,8 +686,7 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
       // Only a (and its antipode): every circle through a carries everything.
       if (ap < 0 || a < ap) {
         WindowAggregate none_up(nullptr), none_down(nullptr);
-        SP_RETURN_IF_ERROR(evaluator.Evaluate(a, -1, pivot_block, Vec3{}, Vec3{}, &none_up,
-                                              &none_down, stop));
+        SP_RETURN_IF_ERROR(evaluator.Evaluate(a, -1, pivot_block, Vec3{}, Vec3{}, &none_up, &none_down, stop));
       }
       continue;
     }
@@ -729,10 +721,9 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
     rays.clear();  // keeps its buffer across pivots (see WindowAggregate::Reset)
     for (size_t i = 0; i < order.size(); ++i) {
       const int j = order[i];
-      const bool same_ray =
-          !rays.empty() && cls[rays.back().members.front()] == cls[j] &&
-          (cls[j] == 0 || cls[j] == 2 ||
-           OrientationSign(pa, merged.dirs[rays.back().members.front()], merged.dirs[j]) == 0);
+      const bool same_ray = !rays.empty() && cls[rays.back().members.front()] == cls[j] &&
+                            (cls[j] == 0 || cls[j] == 2 ||
+                             OrientationSign(pa, merged.dirs[rays.back().members.front()], merged.dirs[j]) == 0);
       if (!same_ray) rays.push_back({{}, Vec3{}, SphericalPolygon(), j});
       Ray& r = rays.back();
       r.members.push_back(j);
@@ -751,8 +742,7 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
       if (!up.empty() && up.Front() == s) up.Pop();
       up_end = std::max(up_end, s + 1);
       while (up_end < s + g && OrientationSign(pa, rep(s), rep(up_end)) > 0) up.Push(up_end++);
-      const int opposite =
-          (up_end < s + g && OrientationSign(pa, rep(s), rep(up_end)) == 0) ? up_end : -1;
+      const int opposite = (up_end < s + g && OrientationSign(pa, rep(s), rep(up_end)) == 0) ? up_end : -1;
       const int down_begin = opposite >= 0 ? up_end + 1 : up_end;
       while (!down.empty() && down.Front() < down_begin) down.Pop();
       down_end = std::max(down_end, down_begin);
@@ -768,16 +758,14 @@ absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const Sto
         const std::vector<int>& o = rays[opposite % g].members;
         on_circle.insert(on_circle.end(), o.begin(), o.end());
       }
-      SP_RETURN_IF_ERROR(evaluator.Evaluate(a, rays[s].members[0], on_circle, up.Sum(),
-                                            down.Sum(), &up, &down, stop));
+      SP_RETURN_IF_ERROR(evaluator.Evaluate(a, rays[s].members[0], on_circle, up.Sum(), down.Sum(), &up, &down, stop));
     }
   }
   MhpSolution solution = mhp_internal::MakeSolution(instance, merged, best, stats);
   solution.proven_optimal = stats.truncated_circles == 0;
   if (!solution.feasible && !solution.proven_optimal) {
-    solution.reason = absl::StrCat(
-        "no feasible split found before the on-circle search reached max_branch_nodes (",
-        options.max_branch_nodes, "); infeasibility is not proven");
+    solution.reason = absl::StrCat("no feasible split found before the on-circle search reached max_branch_nodes (",
+                                   options.max_branch_nodes, "); infeasibility is not proven");
   }
   return solution;
 }

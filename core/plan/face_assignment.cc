@@ -81,11 +81,10 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
   return out;
 }
 
-absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces,
-                                                      const AccessibilityOracle& oracle,
+absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces, const AccessibilityOracle& oracle,
                                                       const std::vector<int32_t>& face_ids,
-                                                      const std::vector<Vec3>& directions,
-                                                      const StopToken& stop, int64_t* rays) {
+                                                      const std::vector<Vec3>& directions, const StopToken& stop,
+                                                      int64_t* rays) {
   std::vector<uint8_t> reachable(face_ids.size(), 0);
   std::atomic<int64_t> cast{0};
   SP_RETURN_IF_ERROR(ParallelForChunks(face_ids.size(), 16, stop, [&](size_t begin, size_t end) {
@@ -109,8 +108,8 @@ absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces,
       bits.resize(sorted.size());
       for (size_t at = 0, batch = 1; at < sorted.size() && !reachable[i]; at += batch, batch *= 8) {
         const size_t n = std::min(batch, sorted.size() - at);
-        oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], sorted.data() + at,
-                                    static_cast<int64_t>(n), bits.data() + at);
+        oracle.AccessibleDirections(faces.centroids[f], faces.normals[f], sorted.data() + at, static_cast<int64_t>(n),
+                                    bits.data() + at);
         local += static_cast<int64_t>(n);
         for (size_t j = at; j < at + n; ++j) reachable[i] |= bits[j];
       }

@@ -29,7 +29,7 @@ struct FaceAssignment {
   std::vector<int32_t> face_setup;  // #F: setup index, -1 unassigned, -2 invalid
   double served_quality = 0.0;      // Q = sum of area * (N_setup . n) over assigned faces
   double assigned_area = 0.0;
-  int64_t rays = 0;                 // accessibility queries made
+  int64_t rays = 0;  // accessibility queries made
 };
 
 // Exact per-face rows already computed (rows[k][f] for directions[k]), so that a second
@@ -57,11 +57,10 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
 
 // For the faces listed, whether any of `directions` (#D unit vectors) reaches the face centroid.
 // out[i] corresponds to face_ids[i]. Errors: Cancelled/DeadlineExceeded.
-absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces,
-                                                      const AccessibilityOracle& oracle,
+absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces, const AccessibilityOracle& oracle,
                                                       const std::vector<int32_t>& face_ids,
-                                                      const std::vector<Vec3>& directions,
-                                                      const StopToken& stop, int64_t* rays);
+                                                      const std::vector<Vec3>& directions, const StopToken& stop,
+                                                      int64_t* rays);
 
 }  // namespace sp
 

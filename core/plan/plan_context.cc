@@ -5,8 +5,7 @@
 
 namespace sp::plan_internal {
 
-absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx,
-                                                               const std::vector<Vec3>& directions,
+absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx, const std::vector<Vec3>& directions,
                                                                const StopToken& stop) {
   std::vector<Vec3> points, normals;
   points.reserve(ctx.reachable.size());
@@ -18,14 +17,12 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx,
   return PointAccessibility(*ctx.oracle, points, normals, directions, stop, &ctx.rays);
 }
 
-absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction,
-                                                  const StopToken& stop) {
+absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction, const StopToken& stop) {
   SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, std::vector<Vec3>{direction}, stop));
   return std::move(rows[0]);
 }
 
-SampleScore ScoreSamples(const PlanContext& ctx, const std::vector<Vec3>& directions,
-                         const SampleService& service) {
+SampleScore ScoreSamples(const PlanContext& ctx, const std::vector<Vec3>& directions, const SampleService& service) {
   SampleScore score;
   for (size_t i = 0; i < ctx.reachable.size(); ++i) {
     const int32_t s = ctx.reachable[i];

@@ -34,21 +34,18 @@ struct SampleService {
 };
 
 // Accessibility of every reachable sample along `direction` (exact oracle). Errors: from `stop`.
-absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction,
-                                                  const StopToken& stop);
+absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction, const StopToken& stop);
 // The same for several directions at once: rows[k][i] for directions[k]. Each sample's start
 // ball is checked once for all of them (as expensive as a ray on finely tessellated parts).
-absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx,
-                                                               const std::vector<Vec3>& directions,
+absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx, const std::vector<Vec3>& directions,
                                                                const StopToken& stop);
 
 // Sample-level served quality and served weight of a set of directions.
 struct SampleScore {
-  double quality = 0.0;   // sum w * max over serving directions of N . n
-  double covered = 0.0;   // sum w of served samples
+  double quality = 0.0;  // sum w * max over serving directions of N . n
+  double covered = 0.0;  // sum w of served samples
 };
-SampleScore ScoreSamples(const PlanContext& ctx, const std::vector<Vec3>& directions,
-                         const SampleService& service);
+SampleScore ScoreSamples(const PlanContext& ctx, const std::vector<Vec3>& directions, const SampleService& service);
 
 }  // namespace sp::plan_internal
 

@@ -55,8 +55,8 @@ int EffectiveDirections(const PlanOptions& o) { return o.directions > 0 ? o.dire
 
 // Visibility maps and cones of every sample, in chunks so progress can be reported and the stop
 // token is honoured between chunks as well as inside them.
-absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int direction_count,
-                          StageClock& clock, const StopToken& stop) {
+absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int direction_count, StageClock& clock,
+                          const StopToken& stop) {
   const int64_t n = ctx.samples.size();
   const int64_t chunk = std::max<int64_t>(1024, n / 20);
   ctx.cones.clear();
@@ -81,8 +81,7 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
       if (!maps[s].start_clear) continue;
       for (const Vec3& d : directions.directions()) ctx.rays += Dot(d, part.normals[s]) >= 0.0;
     }
-    SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones,
-                        FitVisibilityCones(maps, part, directions, stop));
+    SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones, FitVisibilityCones(maps, part, directions, stop));
     for (auto& c : cones) ctx.cones.push_back(std::move(c));
     for (auto& m : maps) ctx.maps.push_back(std::move(m));
     clock.Report(static_cast<double>(end) / static_cast<double>(n));
@@ -373,7 +372,8 @@ void SwapWithSampledDirections(const PlanContext& ctx, std::vector<Vec3>& direct
       }
       if (best_j < 0) continue;
       directions[k] = ctx.directions[best_j];
-      for (size_t i = 0; i < w; ++i) service.served[k][i] = ctx.maps[ctx.reachable[i]].Accessible(static_cast<int>(best_j));
+      for (size_t i = 0; i < w; ++i)
+        service.served[k][i] = ctx.maps[ctx.reachable[i]].Accessible(static_cast<int>(best_j));
       current = {best_q, best_cov};
       improved = true;
     }
@@ -558,15 +558,22 @@ absl::Status ValidatePlanOptions(const PlanOptions& o, const LoadedMesh& mesh) {
     return bad("tool.radius", absl::StrCat(o.tool.radius, " is more than ", kMaxToolRadiusPerDiagonal,
                                            " times the part's bounding-box diagonal (", diagonal, ")"));
   }
-  if (!std::isfinite(o.tool.length) || o.tool.length < 0) return bad("tool.length", "must be a finite number >= 0 (0 = unlimited)");
-  if (!std::isfinite(o.tool.holder_radius) || o.tool.holder_radius < 0) return bad("tool.holder_radius", "must be a finite number >= 0");
-  if (o.tool.holder_radius > 0 && o.tool.length == 0) return bad("tool.holder_radius", "needs tool.length > 0 (the holder starts at the end of the tool)");
-  if (o.setups < 1 || o.setups > kMaxSetups) return bad("setups", absl::StrCat(o.setups, " is outside 1..", kMaxSetups));
-  if (o.clusters < 0 || o.clusters > kMaxClusters) return bad("clusters", absl::StrCat(o.clusters, " is outside 0..", kMaxClusters, " (0 = default)"));
+  if (!std::isfinite(o.tool.length) || o.tool.length < 0)
+    return bad("tool.length", "must be a finite number >= 0 (0 = unlimited)");
+  if (!std::isfinite(o.tool.holder_radius) || o.tool.holder_radius < 0)
+    return bad("tool.holder_radius", "must be a finite number >= 0");
+  if (o.tool.holder_radius > 0 && o.tool.length == 0)
+    return bad("tool.holder_radius", "needs tool.length > 0 (the holder starts at the end of the tool)");
+  if (o.setups < 1 || o.setups > kMaxSetups)
+    return bad("setups", absl::StrCat(o.setups, " is outside 1..", kMaxSetups));
+  if (o.clusters < 0 || o.clusters > kMaxClusters)
+    return bad("clusters", absl::StrCat(o.clusters, " is outside 0..", kMaxClusters, " (0 = default)"));
   if (o.directions != 0 && (o.directions < kMinDirections || o.directions > kMaxDirections)) {
-    return bad("directions", absl::StrCat(o.directions, " is outside ", kMinDirections, "..", kMaxDirections, " (0 = default)"));
+    return bad("directions",
+               absl::StrCat(o.directions, " is outside ", kMinDirections, "..", kMaxDirections, " (0 = default)"));
   }
-  if (o.samples < 0 || o.samples > kMaxSamples) return bad("samples", absl::StrCat(o.samples, " is outside 0..", kMaxSamples, " (0 = auto)"));
+  if (o.samples < 0 || o.samples > kMaxSamples)
+    return bad("samples", absl::StrCat(o.samples, " is outside 0..", kMaxSamples, " (0 = auto)"));
   if (!std::isfinite(o.stepover) || o.stepover < 0) return bad("stepover", "must be a finite number >= 0");
   if (o.stepover > 0 && o.tool.radius == 0) return bad("stepover", "a scallop height needs tool.radius > 0");
   if (mesh.report.face_count == 0) return absl::InvalidArgumentError("mesh: no faces");
@@ -577,8 +584,8 @@ absl::Status ValidatePlanOptions(const PlanOptions& o, const LoadedMesh& mesh) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions& options,
-                                     const StopToken& stop, Progress* progress) {
+absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions& options, const StopToken& stop,
+                                     Progress* progress) {
   SP_RETURN_IF_ERROR(ValidatePlanOptions(options, loaded));
   SP_RETURN_IF_ERROR(stop.Check());
   SetupPlan plan;
@@ -711,8 +718,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     if (refined != chosen) {
       SP_ASSIGN_OR_RETURN(FaceAssignment candidate, AssignFaces(ctx.faces, *ctx.oracle, refined, stop, &face_rows));
       // Keep the refinement only if the exact face-level answer is better and covers no less.
-      if (candidate.served_quality > unrefined.served_quality &&
-          candidate.assigned_area >= unrefined.assigned_area) {
+      if (candidate.served_quality > unrefined.served_quality && candidate.assigned_area >= unrefined.assigned_area) {
         final_assignment = std::move(candidate);
         final_directions = refined;
       }

@@ -14,8 +14,8 @@
 namespace sp {
 
 // Defaults and limits (docs/USAGE.md explains how the defaults were measured).
-inline constexpr int kDefaultClusters = 64;       // m (docs/PERFORMANCE.md, "Choosing m")
-inline constexpr int kDefaultDirections = 256;    // D
+inline constexpr int kDefaultClusters = 64;         // m (docs/PERFORMANCE.md, "Choosing m")
+inline constexpr int kDefaultDirections = 256;      // D
 inline constexpr int64_t kAutoSampleLimit = 20000;  // W: centroids up to this many faces, else W
 inline constexpr int kMaxSetups = 16;
 inline constexpr int kMaxClusters = 5000;
@@ -31,8 +31,8 @@ absl::Status ValidatePlanOptions(const PlanOptions& options, const LoadedMesh& m
 // Plans options.setups setups for `mesh`. Errors: InvalidArgument (options, or a mesh with no valid
 // face), Cancelled / DeadlineExceeded from `stop`. `progress` may be null. Deterministic for a given
 // mesh, options and seed, whatever the thread count.
-absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& mesh, const PlanOptions& options,
-                                     const StopToken& stop = {}, Progress* progress = nullptr);
+absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop = {},
+                                     Progress* progress = nullptr);
 
 }  // namespace sp
 

@@ -16,9 +16,9 @@ std::array<double, 9> RotationToPlusZ(const Vec3& d) {
   // R = I + [v]x + [v]x^2 / (1 + c).
   const Vec3 v = Cross(d, z);
   const double k = 1.0 / (1.0 + c);
-  return {1 - k * (v.y * v.y + v.z * v.z), -v.z + k * v.x * v.y,           v.y + k * v.x * v.z,
-          v.z + k * v.x * v.y,             1 - k * (v.x * v.x + v.z * v.z), -v.x + k * v.y * v.z,
-          -v.y + k * v.x * v.z,            v.x + k * v.y * v.z,             1 - k * (v.x * v.x + v.y * v.y)};
+  return {1 - k * (v.y * v.y + v.z * v.z), -v.z + k * v.x * v.y, v.y + k * v.x * v.z,  v.z + k * v.x * v.y,
+          1 - k * (v.x * v.x + v.z * v.z), -v.x + k * v.y * v.z, -v.y + k * v.x * v.z, v.x + k * v.y * v.z,
+          1 - k * (v.x * v.x + v.y * v.y)};
 }
 
 std::array<double, 4> QuaternionFromRotation(const std::array<double, 9>& r) {

@@ -19,14 +19,14 @@ enum class MhpAlgorithm { kSweep, kBruteForce };
 
 struct PlanOptions {
   ToolSpec tool;
-  int setups = 2;                 // K >= 1 setup directions
-  int clusters = 0;               // m normal clusters; 0 = the measured default
+  int setups = 2;    // K >= 1 setup directions
+  int clusters = 0;  // m normal clusters; 0 = the measured default
   ClusterMethod cluster_method = ClusterMethod::kKMeans;
-  int directions = 0;             // D sampled directions per visibility map; 0 = default
-  int samples = 0;                // W surface samples; 0 = auto (kAutoSampleLimit in plan_setups.h)
-  uint64_t seed = 1;              // seeds every random choice; same seed, same answer
-  double stepover = 0.0;          // > 0: report scallop heights for this stepover
-  bool refine = true;             // locally refine directions to raise served quality Q
+  int directions = 0;     // D sampled directions per visibility map; 0 = default
+  int samples = 0;        // W surface samples; 0 = auto (kAutoSampleLimit in plan_setups.h)
+  uint64_t seed = 1;      // seeds every random choice; same seed, same answer
+  double stepover = 0.0;  // > 0: report scallop heights for this stepover
+  bool refine = true;     // locally refine directions to raise served quality Q
   MhpAlgorithm algorithm = MhpAlgorithm::kSweep;
 };
 
@@ -37,15 +37,15 @@ struct Patch {
 };
 
 struct Setup {
-  Vec3 direction;                        // unit tool axis, part -> spindle
-  std::array<double, 9> rotation{};      // row-major R with R * direction = +Z
-  std::array<double, 4> quaternion{};    // (w, x, y, z) of the same rotation
+  Vec3 direction;                      // unit tool axis, part -> spindle
+  std::array<double, 9> rotation{};    // row-major R with R * direction = +Z
+  std::array<double, 4> quaternion{};  // (w, x, y, z) of the same rotation
   int64_t face_count = 0;
   double area = 0.0;
-  double mean_angle = 0.0;               // area-weighted angle between face normals and direction
+  double mean_angle = 0.0;  // area-weighted angle between face normals and direction
   double max_angle = 0.0;
-  double max_scallop_height = 0.0;       // with stepover > 0
-  std::vector<Patch> patches;            // largest first
+  double max_scallop_height = 0.0;  // with stepover > 0
+  std::vector<Patch> patches;       // largest first
 };
 
 // One weighted normal of the Gaussian image handed to MHP, with the setup it was given.
@@ -80,8 +80,8 @@ struct SetupPlan {
   std::vector<int32_t> face_setup;
   // #F with stepover > 0, else empty: scallop height of each assigned face (0 otherwise).
   std::vector<double> face_scallop_height;
-  double objective = 0.0;         // E of the paper for the clusters and directions chosen
-  double served_quality = 0.0;    // Q = sum over faces of area * max_{setups reaching it} N.n
+  double objective = 0.0;       // E of the paper for the clusters and directions chosen
+  double served_quality = 0.0;  // Q = sum over faces of area * max_{setups reaching it} N.n
   double total_area = 0.0;
   double assigned_area = 0.0;
   double coverage = 0.0;          // assigned_area / total_area
@@ -91,8 +91,8 @@ struct SetupPlan {
   std::vector<Vec3> unrefined_directions;
   double unrefined_served_quality = 0.0;
   double unrefined_coverage = 0.0;
-  bool mhp_feasible = true;       // false: no split had non-empty duals (see mhp_note)
-  std::string mhp_note;           // why, and what the planner did instead
+  bool mhp_feasible = true;  // false: no split had non-empty duals (see mhp_note)
+  std::string mhp_note;      // why, and what the planner did instead
   std::vector<GaussCluster> clusters;
   PlanStats stats;
 };

@@ -148,8 +148,8 @@ void DrawPanel(Canvas& canvas, const RayCaster& caster, const TriangleMesh& mesh
 }  // namespace
 
 Rgb SetupColor(int32_t setup) {
-  static constexpr Rgb kPalette[] = {{66, 133, 244}, {234, 120, 36},  {52, 168, 83},  {171, 71, 188},
-                                     {0, 172, 193},  {244, 180, 0},   {121, 85, 72},  {233, 30, 99}};
+  static constexpr Rgb kPalette[] = {{66, 133, 244}, {234, 120, 36}, {52, 168, 83}, {171, 71, 188},
+                                     {0, 172, 193},  {244, 180, 0},  {121, 85, 72}, {233, 30, 99}};
   if (setup == kUnassignedFace) return {219, 40, 40};
   if (setup < 0) return {120, 120, 120};
   return kPalette[setup % 8];
@@ -163,8 +163,8 @@ std::vector<Rgb> FaceColors(const SetupPlan& plan) {
 
 absl::Status WritePlanPly(const std::string& path, const TriangleMesh& mesh, const SetupPlan& plan) {
   if (plan.face_setup.size() != mesh.faces.size()) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": the plan has ", plan.face_setup.size(),
-                                                   " faces but the mesh ", mesh.faces.size()));
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": the plan has ", plan.face_setup.size(), " faces but the mesh ", mesh.faces.size()));
   }
   return WriteFileBytes(path, SerializePly(mesh, PlyEncoding::kBinaryLittleEndian, FaceColors(plan)));
 }

@@ -30,7 +30,7 @@ std::vector<Rgb> FaceColors(const SetupPlan& plan);
 absl::Status WritePlanPly(const std::string& path, const TriangleMesh& mesh, const SetupPlan& plan);
 
 struct RenderOptions {
-  int panel_width = 640;   // pixels per view
+  int panel_width = 640;  // pixels per view
   int panel_height = 520;
 };
 
@@ -44,8 +44,7 @@ struct Image {
 // Two views side by side, each looking at the part along (roughly) one setup direction, tilted
 // so that direction's arrow is visible; faces are Lambert-shaded in their setup colour, arrows
 // from the part's centre show every setup direction, and a legend names the colours.
-absl::StatusOr<Image> RenderPlan(const TriangleMesh& mesh, const SetupPlan& plan,
-                                 const RenderOptions& options = {});
+absl::StatusOr<Image> RenderPlan(const TriangleMesh& mesh, const SetupPlan& plan, const RenderOptions& options = {});
 absl::Status WritePng(const std::string& path, const Image& image);
 
 }  // namespace sp

@@ -12,25 +12,19 @@ namespace {
 
 // Uniform double in [0, 1) from the top 53 bits: std::uniform_real_distribution is not specified
 // bit-for-bit across standard libraries, this is, so samples match on every platform.
-double UnitDouble(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-}
+double UnitDouble(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); }
 
 }  // namespace
 
-absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh,
-                                             const std::vector<bool>& valid_faces,
-                                             const SamplingOptions& options,
-                                             const StopToken& stop) {
+absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std::vector<bool>& valid_faces,
+                                             const SamplingOptions& options, const StopToken& stop) {
   const int64_t face_count = static_cast<int64_t>(mesh.faces.size());
   if (!valid_faces.empty() && static_cast<int64_t>(valid_faces.size()) != face_count) {
-    return absl::InvalidArgumentError(absl::StrCat("valid_faces has ", valid_faces.size(),
-                                                   " entries but the mesh has ", face_count,
-                                                   " faces"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("valid_faces has ", valid_faces.size(), " entries but the mesh has ", face_count, " faces"));
   }
   if (options.samples < 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("SamplingOptions.samples is ", options.samples, "; expected >= 0"));
+    return absl::InvalidArgumentError(absl::StrCat("SamplingOptions.samples is ", options.samples, "; expected >= 0"));
   }
   const int64_t vertex_count = static_cast<int64_t>(mesh.vertices.size());
   std::vector<int32_t> usable;
@@ -39,8 +33,8 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh,
     for (int k = 0; k < 3; ++k) {
       const int32_t v = mesh.faces[f][k];
       if (v < 0 || v >= vertex_count) {
-        return absl::InvalidArgumentError(absl::StrCat("face ", f, " has vertex index ", v,
-                                                       " outside 0..", vertex_count - 1));
+        return absl::InvalidArgumentError(
+            absl::StrCat("face ", f, " has vertex index ", v, " outside 0..", vertex_count - 1));
       }
     }
     if (!valid_faces.empty() && !valid_faces[f]) continue;
@@ -78,8 +72,8 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh,
   for (int64_t s = 0; s < options.samples; ++s) {
     if ((s & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
     const double u = UnitDouble(rng) * total;
-    size_t slot = static_cast<size_t>(
-        std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin() - 1);
+    size_t slot =
+        static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin() - 1);
     slot = std::min(slot, usable.size() - 1);
     // Uniform point on the triangle by the square-root warp (Osada et al. 2002).
     const double r1 = std::sqrt(UnitDouble(rng));
@@ -90,8 +84,7 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh,
     const Vec3& c = mesh.vertices[t[2]];
     draws.push_back({slot, s, a * (1.0 - r1) + b * (r1 * (1.0 - r2)) + c * (r1 * r2)});
   }
-  std::stable_sort(draws.begin(), draws.end(),
-                   [](const Draw& x, const Draw& y) { return x.face_slot < y.face_slot; });
+  std::stable_sort(draws.begin(), draws.end(), [](const Draw& x, const Draw& y) { return x.face_slot < y.face_slot; });
   const double weight = total / static_cast<double>(options.samples);
   for (const Draw& d : draws) {
     out.points.push_back(d.point);

@@ -25,10 +25,10 @@ struct SamplingOptions {
 
 // Structure of arrays, all of length #S (number of samples).
 struct SurfaceSamples {
-  std::vector<Vec3> points;    // #S positions on the surface (mesh units)
-  std::vector<Vec3> normals;   // #S outward unit normals of the sample's face
-  std::vector<int32_t> faces;  // #S index of the face each sample lies on
-  std::vector<double> weights; // #S area represented by the sample (sums to the valid area)
+  std::vector<Vec3> points;     // #S positions on the surface (mesh units)
+  std::vector<Vec3> normals;    // #S outward unit normals of the sample's face
+  std::vector<int32_t> faces;   // #S index of the face each sample lies on
+  std::vector<double> weights;  // #S area represented by the sample (sums to the valid area)
 
   int64_t size() const { return static_cast<int64_t>(points.size()); }
 };
@@ -41,10 +41,8 @@ struct SurfaceSamples {
 // so results are deterministic for a seed.
 // Errors: InvalidArgument if valid_faces has the wrong length, a face index is out of range,
 // or options.samples < 0; Cancelled/DeadlineExceeded from `stop`.
-absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh,
-                                             const std::vector<bool>& valid_faces,
-                                             const SamplingOptions& options = {},
-                                             const StopToken& stop = {});
+absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std::vector<bool>& valid_faces,
+                                             const SamplingOptions& options = {}, const StopToken& stop = {});
 
 }  // namespace sp
 

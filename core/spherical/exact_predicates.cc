@@ -2,12 +2,12 @@
 // down; NOTES-deps: ~10 s and ~1 GB per CGAL translation unit).
 #include "core/spherical/exact_predicates.h"
 
-#include <cmath>
-#include <limits>
-
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Interval_nt.h>
+
+#include <cmath>
+#include <limits>
 
 #include "core/spherical/expansion_sign.h"
 
@@ -31,10 +31,9 @@ int OrientationSign(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double bc_y = b.z * c.x - b.x * c.z;
   const double bc_z = b.x * c.y - b.y * c.x;
   const double det = a.x * bc_x + a.y * bc_y + a.z * bc_z;
-  const double permanent =
-      std::fabs(a.x) * (std::fabs(b.y * c.z) + std::fabs(b.z * c.y)) +
-      std::fabs(a.y) * (std::fabs(b.z * c.x) + std::fabs(b.x * c.z)) +
-      std::fabs(a.z) * (std::fabs(b.x * c.y) + std::fabs(b.y * c.x));
+  const double permanent = std::fabs(a.x) * (std::fabs(b.y * c.z) + std::fabs(b.z * c.y)) +
+                           std::fabs(a.y) * (std::fabs(b.z * c.x) + std::fabs(b.x * c.z)) +
+                           std::fabs(a.z) * (std::fabs(b.x * c.y) + std::fabs(b.y * c.x));
   constexpr double kRel = 8.0 * std::numeric_limits<double>::epsilon();
   // The lower cut keeps underflow (where the relative bound fails) on the exact path.
   if (std::fabs(det) > kRel * permanent && permanent > 1e-200) return det > 0 ? 1 : -1;
@@ -71,9 +70,7 @@ int CrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   {
     CGAL::Protect_FPU_rounding<true> guard;
     using I = CGAL::Interval_nt<false>;
-    auto dot = [](const Vec3& u, const Vec3& v) -> I {
-      return I(u.x) * I(v.x) + I(u.y) * I(v.y) + I(u.z) * I(v.z);
-    };
+    auto dot = [](const Vec3& u, const Vec3& v) -> I { return I(u.x) * I(v.x) + I(u.y) * I(v.y) + I(u.z) * I(v.z); };
     const I value = dot(a, c) * dot(b, d) - dot(a, d) * dot(b, c);
     const CGAL::Uncertain<CGAL::Sign> s = CGAL::sign(value);
     if (CGAL::is_certain(s)) return ToInt(CGAL::get_certain(s));

@@ -24,13 +24,9 @@ int CrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 bool AreParallel(const Vec3& a, const Vec3& b);
 
 // Non-zero vectors pointing in exactly the same direction.
-inline bool SameDirection(const Vec3& a, const Vec3& b) {
-  return AreParallel(a, b) && DotSign(a, b) > 0;
-}
+inline bool SameDirection(const Vec3& a, const Vec3& b) { return AreParallel(a, b) && DotSign(a, b) > 0; }
 // Non-zero vectors pointing in exactly opposite directions.
-inline bool OppositeDirection(const Vec3& a, const Vec3& b) {
-  return AreParallel(a, b) && DotSign(a, b) < 0;
-}
+inline bool OppositeDirection(const Vec3& a, const Vec3& b) { return AreParallel(a, b) && DotSign(a, b) < 0; }
 
 }  // namespace sp
 

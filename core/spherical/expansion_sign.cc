@@ -112,8 +112,7 @@ bool ExpansionDotSign(const Vec3& a, const Vec3& b, int* sign) {
   return true;
 }
 
-bool ExpansionCrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                           int* sign) {
+bool ExpansionCrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, int* sign) {
   if (!InRange(a) || !InRange(b) || !InRange(c) || !InRange(d)) return false;
   // (a x b) . (c x d) = sum over i < j of M_ij(a, b) M_ij(c, d) (Binet-Cauchy).
   Expansion value;
@@ -132,8 +131,7 @@ bool ExpansionCrossDotSign(const Vec3& a, const Vec3& b, const Vec3& c, const Ve
 
 bool ExpansionCrossIsZero(const Vec3& a, const Vec3& b, bool* zero) {
   if (!InRange(a) || !InRange(b)) return false;
-  *zero = Minor(a, b, 1, 2).Sign() == 0 && Minor(a, b, 2, 0).Sign() == 0 &&
-          Minor(a, b, 0, 1).Sign() == 0;
+  *zero = Minor(a, b, 1, 2).Sign() == 0 && Minor(a, b, 2, 0).Sign() == 0 && Minor(a, b, 0, 1).Sign() == 0;
   return true;
 }
 

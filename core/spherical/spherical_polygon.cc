@@ -57,8 +57,7 @@ std::vector<SymbolicVertex> EnumerateVertices(const std::vector<Vec3>& h) {
         bool duplicate = false;
         for (const SymbolicVertex& w : vertices) {
           // Same line (w lies on both planes of v) and same direction.
-          if (OrientationSign(h[v.p], h[v.q], h[w.p]) == 0 &&
-              OrientationSign(h[v.p], h[v.q], h[w.q]) == 0 &&
+          if (OrientationSign(h[v.p], h[v.q], h[w.p]) == 0 && OrientationSign(h[v.p], h[v.q], h[w.q]) == 0 &&
               CrossDotSign(h[v.p], h[v.q], h[w.p], h[w.q]) > 0) {
             duplicate = true;
             break;
@@ -224,8 +223,7 @@ SphericalPolygon SphericalPolygon::Analyze(std::vector<Vec3> normals) {
       const Vec3& hg = h[facets[g]];
       if (AreParallel(hf, hg)) continue;
       for (const SymbolicVertex& v : vertices) {
-        if (VanishesAt(h, v, hf) && VanishesAt(h, v, hg) &&
-            CrossDotSign(hf, hg, h[v.p], h[v.q]) > 0) {
+        if (VanishesAt(h, v, hf) && VanishesAt(h, v, hg) && CrossDotSign(hf, hg, h[v.p], h[v.q]) > 0) {
           next[f] = g;
           break;
         }
@@ -295,9 +293,8 @@ SphericalPolygon SphericalPolygon::Intersect(const SphericalPolygon& other) cons
   if (kind_ == Kind::kSphere) return other;
   if (other.kind_ == Kind::kSphere) return *this;
   // Clip the proper polygon (if any) by the other's constraints: O(k) per constraint.
-  const bool this_first = kind_ == Kind::kProper &&
-                          (other.kind_ != Kind::kProper ||
-                           halfspaces_.size() >= other.halfspaces_.size());
+  const bool this_first =
+      kind_ == Kind::kProper && (other.kind_ != Kind::kProper || halfspaces_.size() >= other.halfspaces_.size());
   const SphericalPolygon& base = this_first ? *this : other;
   const SphericalPolygon& cut = this_first ? other : *this;
   if (base.kind_ != Kind::kProper) {
@@ -363,8 +360,7 @@ std::optional<Vec3> SphericalPolygon::ClosestPoint(const Vec3& target) const {
     for (int i = 0; i < k; ++i) {
       const Vec3& prev = e[(i + k - 1) % k];
       const Vec3& next = e[(i + 1) % k];
-      if (!zero_target && !AreParallel(e[i], target) &&
-          CrossDotSign(e[i], target, e[i], prev) >= 0 &&
+      if (!zero_target && !AreParallel(e[i], target) && CrossDotSign(e[i], target, e[i], prev) >= 0 &&
           CrossDotSign(e[i], target, e[i], next) >= 0) {
         consider(Cross(Cross(e[i], target), e[i]));
       }

@@ -78,9 +78,9 @@ struct AccessibilityOracle::Impl {
   AccessSceneStats stats;
   TriangleMesh mesh;  // double-precision copy for the point-query callback
   EmbreeDevice device;
-  std::unique_ptr<EmbreeScene> plain;   // triangles: point queries, and rays when r_s = 0
-  std::unique_ptr<EmbreeScene> tool_scene;    // inflated by r_s (null when r_s = 0)
-  std::unique_ptr<EmbreeScene> holder_scene;  // inflated by R_s (null without a holder)
+  std::unique_ptr<EmbreeScene> plain;                               // triangles: point queries, and rays when r_s = 0
+  std::unique_ptr<EmbreeScene> tool_scene;                          // inflated by r_s (null when r_s = 0)
+  std::unique_ptr<EmbreeScene> holder_scene;                        // inflated by R_s (null without a holder)
   std::unique_ptr<visibility_internal::VertexBoxTree> vertex_tree;  // null: no culling
 
   // n unit. See BelowTangentPlane().
@@ -109,8 +109,7 @@ struct PointQueryData {
 bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
   auto* data = static_cast<PointQueryData*>(args->userPtr);
   const Face& t = data->mesh->faces[args->primID];
-  const double d2 = SquaredDistanceToTriangle(data->q, data->mesh->vertices[t[0]],
-                                              data->mesh->vertices[t[1]],
+  const double d2 = SquaredDistanceToTriangle(data->q, data->mesh->vertices[t[0]], data->mesh->vertices[t[1]],
                                               data->mesh->vertices[t[2]]);
   if (d2 < data->radius2) {
     data->found = true;
@@ -159,36 +158,35 @@ double AccessibilityOracle::holder_clearance_radius() const { return impl_->hold
 double AccessibilityOracle::centre_offset() const { return impl_->offset; }
 const AccessSceneStats& AccessibilityOracle::stats() const { return impl_->stats; }
 
-absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
-    const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
-    const StopToken& stop) {
+absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(const TriangleMesh& mesh,
+                                                                                const ToolSpec& tool,
+                                                                                const AccessTolerance& tolerance,
+                                                                                const StopToken& stop) {
   return Build(mesh, tool, tolerance, AccessSceneOptions{}, stop);
 }
 
-absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
-    const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
-    const AccessSceneOptions& scene, const StopToken& stop) {
+absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(const TriangleMesh& mesh,
+                                                                                const ToolSpec& tool,
+                                                                                const AccessTolerance& tolerance,
+                                                                                const AccessSceneOptions& scene,
+                                                                                const StopToken& stop) {
   auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!finite_nonneg(tool.radius)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("tool.radius is ", tool.radius, "; expected a finite value >= 0"));
+    return absl::InvalidArgumentError(absl::StrCat("tool.radius is ", tool.radius, "; expected a finite value >= 0"));
   }
   if (!finite_nonneg(tool.length)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("tool.length is ", tool.length, "; expected a finite value >= 0"));
+    return absl::InvalidArgumentError(absl::StrCat("tool.length is ", tool.length, "; expected a finite value >= 0"));
   }
   if (!finite_nonneg(tool.holder_radius)) {
-    return absl::InvalidArgumentError(absl::StrCat("tool.holder_radius is ", tool.holder_radius,
-                                                   "; expected a finite value >= 0"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("tool.holder_radius is ", tool.holder_radius, "; expected a finite value >= 0"));
   }
   if (tool.holder_radius > 0.0 && tool.length == 0.0) {
-    return absl::InvalidArgumentError(
-        "tool.holder_radius > 0 needs tool.length > 0 (the holder starts at the length)");
+    return absl::InvalidArgumentError("tool.holder_radius > 0 needs tool.length > 0 (the holder starts at the length)");
   }
   if (!finite_nonneg(tolerance.relative_to_radius) || !finite_nonneg(tolerance.relative_to_extent) ||
       !finite_nonneg(tolerance.absolute) || tolerance.relative_to_radius >= 1.0) {
-    return absl::InvalidArgumentError(
-        "AccessTolerance: every field must be finite and >= 0, relative_to_radius < 1");
+    return absl::InvalidArgumentError("AccessTolerance: every field must be finite and >= 0, relative_to_radius < 1");
   }
   if (mesh.faces.empty()) return absl::InvalidArgumentError("the mesh has no faces");
   SP_RETURN_IF_ERROR(visibility_internal::ValidateMesh(mesh));
@@ -209,8 +207,8 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
       }
     }
     const double extent = std::max(Norm(hi - lo), max_abs);
-    impl->delta = std::max({tolerance.relative_to_radius * tool.radius,
-                            tolerance.relative_to_extent * extent, tolerance.absolute});
+    impl->delta = std::max(
+        {tolerance.relative_to_radius * tool.radius, tolerance.relative_to_extent * extent, tolerance.absolute});
     if (!(impl->delta > 0.0)) {
       // A single point or all-zero tolerances: keep a positive offset so rays never start on
       // their own face.
@@ -218,8 +216,7 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     }
     impl->clearance = std::max(tool.radius - impl->delta, 0.0);
     impl->offset = std::max(tool.radius, impl->delta);
-    impl->holder_clearance =
-        impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
+    impl->holder_clearance = impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
     impl->stats.two_sided = !visibility_internal::IsClosedConsistent(mesh);
     if (scene.support_plane_culling) {
       impl->vertex_tree = std::make_unique<visibility_internal::VertexBoxTree>(mesh);
@@ -238,12 +235,10 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     auto inflated = [&](double radius, std::unique_ptr<EmbreeScene>* out,
                         visibility_internal::InflatedCounts* counts) -> absl::Status {
       *out = std::make_unique<EmbreeScene>(device);
-      if (!visibility_internal::AttachInflated(device, out->get(), mesh, radius, extent,
-                                               impl->stats.two_sided, scene.full_capsules,
-                                               counts)) {
+      if (!visibility_internal::AttachInflated(device, out->get(), mesh, radius, extent, impl->stats.two_sided,
+                                               scene.full_capsules, counts)) {
         SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: inflated scene"));
-        return absl::ResourceExhaustedError(
-            "AccessibilityOracle: could not allocate the inflated scene");
+        return absl::ResourceExhaustedError("AccessibilityOracle: could not allocate the inflated scene");
       }
       rtcCommitScene((*out)->get());
       return impl->device.TakeError("AccessibilityOracle: inflated scene commit");
@@ -284,16 +279,14 @@ bool AccessibilityOracle::BelowTangentPlane(const Vec3& point, const Vec3& norma
   return impl_->BelowPlane(point, n);
 }
 
-bool AccessibilityOracle::Accessible(const Vec3& point, const Vec3& normal,
-                                     const Vec3& direction) const {
+bool AccessibilityOracle::Accessible(const Vec3& point, const Vec3& normal, const Vec3& direction) const {
   uint8_t out = 0;
   AccessibleDirections(point, normal, &direction, 1, &out);
   return out != 0;
 }
 
-void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& normal,
-                                               const Vec3* directions, int64_t count,
-                                               uint8_t* out) const {
+void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions,
+                                               int64_t count, uint8_t* out) const {
   std::fill(out, out + count, uint8_t{0});
   const Vec3 n = Normalized(normal);
   if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return;
@@ -351,8 +344,7 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   }
 }
 
-absl::Status AccessibilityOracle::AccessibleBatch(const std::vector<AccessQuery>& queries,
-                                                  std::vector<uint8_t>* out,
+absl::Status AccessibilityOracle::AccessibleBatch(const std::vector<AccessQuery>& queries, std::vector<uint8_t>* out,
                                                   const StopToken& stop) const {
   out->assign(queries.size(), 0);
   return ParallelForChunks(queries.size(), 512, stop, [&](size_t begin, size_t end) {

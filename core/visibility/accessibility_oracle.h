@@ -70,14 +70,14 @@ struct AccessSceneOptions {
 
 // Counts of the tool scene's pieces (the scene inflated by r_s).
 struct AccessSceneStats {
-  int64_t triangles = 0;  // offset triangles (plain triangles when r = 0)
-  int64_t capsules = 0;   // native capsules: sharp, boundary and non-manifold edges
-  int64_t spheres = 0;    // native spheres: point-like faces, vertices whose cone is not a cap
-  int64_t strips = 0;     // cylinder strips over the normal wedges of smooth manifold edges
-  int64_t patches = 0;    // sphere caps over the normal cones of vertices without capsules
+  int64_t triangles = 0;        // offset triangles (plain triangles when r = 0)
+  int64_t capsules = 0;         // native capsules: sharp, boundary and non-manifold edges
+  int64_t spheres = 0;          // native spheres: point-like faces, vertices whose cone is not a cap
+  int64_t strips = 0;           // cylinder strips over the normal wedges of smooth manifold edges
+  int64_t patches = 0;          // sphere caps over the normal cones of vertices without capsules
   int64_t culled_edges = 0;     // concave edges of closed parts: no piece needed
   int64_t culled_vertices = 0;  // vertices with an empty normal cone: no piece needed
-  bool two_sided = false;  // offsets on both sides (the mesh is not closed and consistent)
+  bool two_sided = false;       // offsets on both sides (the mesh is not closed and consistent)
 };
 
 class AccessibilityOracle {
@@ -89,13 +89,14 @@ class AccessibilityOracle {
   // Errors: InvalidArgument for an empty mesh, bad indices or coordinates (naming the face or
   // vertex), or a bad tool (negative / non-finite radius or length, a holder without a length);
   // Internal if Embree fails; Cancelled/DeadlineExceeded from `stop`.
-  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(
-      const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance = {},
-      const StopToken& stop = {});
+  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(const TriangleMesh& mesh, const ToolSpec& tool,
+                                                                    const AccessTolerance& tolerance = {},
+                                                                    const StopToken& stop = {});
   // The same with a choice of scene construction (the answers agree; only the cost differs).
-  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(
-      const TriangleMesh& mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
-      const AccessSceneOptions& scene, const StopToken& stop = {});
+  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(const TriangleMesh& mesh, const ToolSpec& tool,
+                                                                    const AccessTolerance& tolerance,
+                                                                    const AccessSceneOptions& scene,
+                                                                    const StopToken& stop = {});
   ~AccessibilityOracle();
   AccessibilityOracle(const AccessibilityOracle&) = delete;
   AccessibilityOracle& operator=(const AccessibilityOracle&) = delete;
@@ -123,8 +124,8 @@ class AccessibilityOracle {
 
   // out[i] = Accessible(point, normal, directions[i]) for i < count, with the start checked once
   // and the rays traced as one stream (rtcOccluded1M). `out` holds `count` bytes. Thread-safe.
-  void AccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions,
-                            int64_t count, uint8_t* out) const;
+  void AccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions, int64_t count,
+                            uint8_t* out) const;
 
   // out[i] = Accessible(queries[i]...) computed in parallel with oneTBB; the result does not
   // depend on scheduling. Errors: Cancelled/DeadlineExceeded from `stop` (out is then partial).

@@ -11,8 +11,7 @@
 
 namespace sp {
 
-ClusterDual ComputeClusterDual(const std::vector<VisibilityCone>& cones,
-                               const std::vector<int32_t>& members) {
+ClusterDual ComputeClusterDual(const std::vector<VisibilityCone>& cones, const std::vector<int32_t>& members) {
   ClusterDual dual;
   for (int32_t m : members) {
     SP_CHECK(m >= 0 && static_cast<size_t>(m) < cones.size());
@@ -31,15 +30,15 @@ ClusterDual ComputeClusterDual(const std::vector<VisibilityCone>& cones,
   return dual;
 }
 
-absl::StatusOr<std::vector<ClusterDual>> ComputeClusterDuals(
-    const std::vector<VisibilityCone>& cones, const std::vector<std::vector<int32_t>>& clusters,
-    const StopToken& stop) {
+absl::StatusOr<std::vector<ClusterDual>> ComputeClusterDuals(const std::vector<VisibilityCone>& cones,
+                                                             const std::vector<std::vector<int32_t>>& clusters,
+                                                             const StopToken& stop) {
   for (size_t c = 0; c < clusters.size(); ++c) {
     for (size_t k = 0; k < clusters[c].size(); ++k) {
       const int32_t m = clusters[c][k];
       if (m < 0 || static_cast<size_t>(m) >= cones.size()) {
-        return absl::InvalidArgumentError(absl::StrCat("cluster ", c, " member ", k, " is sample ",
-                                                       m, ", outside 0..", cones.size() - 1));
+        return absl::InvalidArgumentError(
+            absl::StrCat("cluster ", c, " member ", k, " is sample ", m, ", outside 0..", cones.size() - 1));
       }
     }
   }

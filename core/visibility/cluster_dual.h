@@ -30,15 +30,14 @@ struct ClusterDual {
 // given order; a member whose cone would empty the running intersection is recorded as
 // conflicting and skipped, so the planner can move exactly those samples to another cluster.
 // Precondition: every member index is in range (SP_CHECK). Thread-safe.
-ClusterDual ComputeClusterDual(const std::vector<VisibilityCone>& cones,
-                               const std::vector<int32_t>& members);
+ClusterDual ComputeClusterDual(const std::vector<VisibilityCone>& cones, const std::vector<int32_t>& members);
 
 // Duals of many clusters in parallel (oneTBB), element i for clusters[i].
 // Errors: InvalidArgument naming the cluster and member index out of range; Cancelled /
 // DeadlineExceeded from `stop`.
-absl::StatusOr<std::vector<ClusterDual>> ComputeClusterDuals(
-    const std::vector<VisibilityCone>& cones, const std::vector<std::vector<int32_t>>& clusters,
-    const StopToken& stop = {});
+absl::StatusOr<std::vector<ClusterDual>> ComputeClusterDuals(const std::vector<VisibilityCone>& cones,
+                                                             const std::vector<std::vector<int32_t>>& clusters,
+                                                             const StopToken& stop = {});
 
 }  // namespace sp
 

@@ -24,15 +24,15 @@ void EmbreeDevice::OnError(void* user, RTCError code, const char* message) {
   auto* self = static_cast<EmbreeDevice*>(user);
   std::lock_guard<std::mutex> lock(self->mutex_);
   if (self->first_error_.empty()) {
-    self->first_error_ = absl::StrCat("Embree error ", static_cast<int>(code), ": ",
-                                      message != nullptr ? message : "(no message)");
+    self->first_error_ =
+        absl::StrCat("Embree error ", static_cast<int>(code), ": ", message != nullptr ? message : "(no message)");
   }
 }
 
 absl::Status EmbreeDevice::TakeError(const std::string& what) {
   if (device_ == nullptr) {
-    return absl::InternalError(absl::StrCat(what, ": rtcNewDevice failed (error ",
-                                            static_cast<int>(rtcGetDeviceError(nullptr)), ")"));
+    return absl::InternalError(
+        absl::StrCat(what, ": rtcNewDevice failed (error ", static_cast<int>(rtcGetDeviceError(nullptr)), ")"));
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (first_error_.empty()) return absl::OkStatus();
@@ -53,8 +53,8 @@ absl::Status ValidateMesh(const TriangleMesh& mesh) {
     for (int k = 0; k < 3; ++k) {
       const int32_t v = mesh.faces[f][k];
       if (v < 0 || v >= vertex_count) {
-        return absl::InvalidArgumentError(absl::StrCat("face ", f, " has vertex index ", v,
-                                                       " outside 0..", vertex_count - 1));
+        return absl::InvalidArgumentError(
+            absl::StrCat("face ", f, " has vertex index ", v, " outside 0..", vertex_count - 1));
       }
     }
   }
@@ -64,11 +64,11 @@ absl::Status ValidateMesh(const TriangleMesh& mesh) {
 bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (geom == nullptr) return false;
-  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-      std::max<size_t>(mesh.vertices.size(), 1)));
-  auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), mesh.faces.size()));
+  auto* vertices =
+      static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                  std::max<size_t>(mesh.vertices.size(), 1)));
+  auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(uint32_t), mesh.faces.size()));
   if (vertices == nullptr || indices == nullptr) {
     rtcReleaseGeometry(geom);
     return false;
@@ -98,23 +98,19 @@ void PutFloat4(float* out, const Vec3& p, double radius) {
 // RTCOccludedFunctionN) for strips and patches; `Kind` selects the piece type.
 struct StripKind {
   static const std::vector<Strip>& Items(const InflatedPieces& p) { return p.strips; }
-  static bool Hit(const InflatedPieces& p, const Strip& s, const Vec3& o, const Vec3& d,
-                  double t0, double t1, double* t, Vec3* n) {
+  static bool Hit(const InflatedPieces& p, const Strip& s, const Vec3& o, const Vec3& d, double t0, double t1,
+                  double* t, Vec3* n) {
     return IntersectStrip(p, s, o, d, t0, t1, t, n);
   }
-  static void Bounds(const InflatedPieces& p, const Strip& s, Vec3* lo, Vec3* hi) {
-    StripBounds(p, s, lo, hi);
-  }
+  static void Bounds(const InflatedPieces& p, const Strip& s, Vec3* lo, Vec3* hi) { StripBounds(p, s, lo, hi); }
 };
 struct PatchKind {
   static const std::vector<Patch>& Items(const InflatedPieces& p) { return p.patches; }
-  static bool Hit(const InflatedPieces& p, const Patch& s, const Vec3& o, const Vec3& d,
-                  double t0, double t1, double* t, Vec3* n) {
+  static bool Hit(const InflatedPieces& p, const Patch& s, const Vec3& o, const Vec3& d, double t0, double t1,
+                  double* t, Vec3* n) {
     return IntersectPatch(p, s, o, d, t0, t1, t, n);
   }
-  static void Bounds(const InflatedPieces& p, const Patch& s, Vec3* lo, Vec3* hi) {
-    PatchBounds(p, s, lo, hi);
-  }
+  static void Bounds(const InflatedPieces& p, const Patch& s, Vec3* lo, Vec3* hi) { PatchBounds(p, s, lo, hi); }
 };
 
 template <typename Kind>
@@ -159,8 +155,7 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
     Vec3 o, d, normal;
     ReadRay(ray, n, i, &o, &d);
     double t = 0.0;
-    if (!Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), &t,
-                   &normal)) {
+    if (!Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), &t, &normal)) {
       continue;
     }
     RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
@@ -185,8 +180,7 @@ void OccludedCallback(const RTCOccludedFunctionNArguments* args) {
     Vec3 o, d;
     ReadRay(args->ray, n, i, &o, &d);
     double t = 0.0;
-    if (Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(args->ray, n, i),
-                  RTCRayN_tfar(args->ray, n, i), &t, nullptr)) {
+    if (Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(args->ray, n, i), RTCRayN_tfar(args->ray, n, i), &t, nullptr)) {
       RTCRayN_tfar(args->ray, n, i) = -std::numeric_limits<float>::infinity();
     }
   }
@@ -229,9 +223,8 @@ bool IsClosedConsistent(const TriangleMesh& mesh) {
   return !directed.empty();
 }
 
-bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMesh& mesh,
-                    double radius, double extent, bool two_sided, bool full_capsules,
-                    InflatedCounts* counts) {
+bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMesh& mesh, double radius, double extent,
+                    bool two_sided, bool full_capsules, InflatedCounts* counts) {
   *counts = {};
   RTCScene scene = scene_owner->get();
   // Offset faces: unshared vertices, 3 per triangle.
@@ -248,10 +241,10 @@ bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMe
   if (tri_count > 0) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     if (geom == nullptr) return false;
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * tri_count));
-    auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), tri_count));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * tri_count));
+    auto* indices = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), tri_count));
     if (vertices == nullptr || indices == nullptr) {
       rtcReleaseGeometry(geom);
       return false;
@@ -276,23 +269,22 @@ bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMe
     counts->triangles = static_cast<int64_t>(tri_count);
   }
 
-  const InflatedPieces* pieces = scene_owner->Keep(
-      BuildInflatedPieces(mesh, radius, extent, two_sided, full_capsules));
+  const InflatedPieces* pieces = scene_owner->Keep(BuildInflatedPieces(mesh, radius, extent, two_sided, full_capsules));
   const auto& edges = pieces->capsules;
   if (!edges.empty()) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
     if (geom == nullptr) return false;
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 2 * edges.size()));
-    auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(uint32_t), edges.size()));
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                                 4 * sizeof(float), 2 * edges.size()));
+    auto* indices = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(uint32_t), edges.size()));
     // Without flags, consecutive segments are treated as one curve and clipped against each
     // other; zero flags make every segment an independent capsule with spherical ends
     // (NOTES-deps.md). Those ends are the vertex balls of the Minkowski sum, so a vertex with a
     // capsule edge needs no sphere or patch (tested by
     // PassingAConvexCornerIsDecidedByTheVertexAlone).
-    auto* flags = static_cast<uint8_t*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, sizeof(uint8_t), edges.size()));
+    auto* flags = static_cast<uint8_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, sizeof(uint8_t), edges.size()));
     if (vertices == nullptr || indices == nullptr || flags == nullptr) {
       rtcReleaseGeometry(geom);
       return false;
@@ -313,8 +305,8 @@ bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMe
   if (!spheres.empty()) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     if (geom == nullptr) return false;
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), spheres.size()));
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), spheres.size()));
     if (vertices == nullptr) {
       rtcReleaseGeometry(geom);
       return false;

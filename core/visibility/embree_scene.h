@@ -85,9 +85,8 @@ struct InflatedCounts {
 // geometries whose data `scene` keeps. With `full_capsules`, one capsule per unique edge instead
 // of strips and patches (the earlier construction). `extent` is the oracle's E. Returns false on
 // allocation failure.
-bool AttachInflated(RTCDevice device, EmbreeScene* scene, const TriangleMesh& mesh,
-                    double radius, double extent, bool two_sided, bool full_capsules,
-                    InflatedCounts* counts);
+bool AttachInflated(RTCDevice device, EmbreeScene* scene, const TriangleMesh& mesh, double radius, double extent,
+                    bool two_sided, bool full_capsules, InflatedCounts* counts);
 
 // True if every undirected edge has exactly two faces that traverse it in opposite directions.
 bool IsClosedConsistent(const TriangleMesh& mesh);

@@ -8,17 +8,18 @@
 
 namespace sp {
 
-absl::StatusOr<std::vector<std::vector<uint8_t>>> PointAccessibility(
-    const AccessibilityOracle& oracle, const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-    const std::vector<Vec3>& directions, const StopToken& stop, int64_t* rays) {
+absl::StatusOr<std::vector<std::vector<uint8_t>>> PointAccessibility(const AccessibilityOracle& oracle,
+                                                                     const std::vector<Vec3>& points,
+                                                                     const std::vector<Vec3>& normals,
+                                                                     const std::vector<Vec3>& directions,
+                                                                     const StopToken& stop, int64_t* rays) {
   for (size_t k = 0; k < directions.size(); ++k) {
     if (!IsFinite(directions[k]) || SquaredNorm(directions[k]) == 0.0) {
       return absl::InvalidArgumentError(absl::StrCat("direction ", k, " is zero or not finite"));
     }
   }
   if (points.size() != normals.size()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(points.size(), " points but ", normals.size(), " normals"));
+    return absl::InvalidArgumentError(absl::StrCat(points.size(), " points but ", normals.size(), " normals"));
   }
   std::vector<Vec3> unit(directions.size());
   for (size_t k = 0; k < directions.size(); ++k) unit[k] = Normalized(directions[k]);
@@ -52,9 +53,10 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> PointAccessibility(
   return rows;
 }
 
-absl::StatusOr<std::vector<std::vector<uint8_t>>> FaceAccessibility(
-    const AccessibilityOracle& oracle, const TriangleMesh& mesh, const std::vector<Vec3>& directions,
-    const StopToken& stop) {
+absl::StatusOr<std::vector<std::vector<uint8_t>>> FaceAccessibility(const AccessibilityOracle& oracle,
+                                                                    const TriangleMesh& mesh,
+                                                                    const std::vector<Vec3>& directions,
+                                                                    const StopToken& stop) {
   const int32_t faces = static_cast<int32_t>(mesh.faces.size());
   std::vector<Vec3> centroids(faces), normals(faces);
   for (int32_t f = 0; f < faces; ++f) {

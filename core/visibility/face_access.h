@@ -21,9 +21,10 @@ namespace sp {
 // have been built from `mesh`. Parallel over faces (oneTBB), independent of scheduling.
 // Errors: InvalidArgument for a zero or non-finite direction (naming its index);
 // Cancelled / DeadlineExceeded from `stop`.
-absl::StatusOr<std::vector<std::vector<uint8_t>>> FaceAccessibility(
-    const AccessibilityOracle& oracle, const TriangleMesh& mesh, const std::vector<Vec3>& directions,
-    const StopToken& stop = {});
+absl::StatusOr<std::vector<std::vector<uint8_t>>> FaceAccessibility(const AccessibilityOracle& oracle,
+                                                                    const TriangleMesh& mesh,
+                                                                    const std::vector<Vec3>& directions,
+                                                                    const StopToken& stop = {});
 
 // The same for given points and unit normals (#P each; a zero normal gives 0 everywhere):
 // rows[k][p]. Each point's start ball is checked once and its rays to the directions with

@@ -56,8 +56,8 @@ void ArcRange(const Vec3& m, const Vec3& w, double alpha, Vec3* lo, Vec3* hi) {
 // Cone of a vertex: the unit vectors u with u . e_j <= 0 for every incident edge direction e_j
 // (the directions from v in which v is the closest point of the surface). Adds the pieces that
 // cover it to `out`.
-void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face_normal_sum,
-                     bool two_sided, InflatedPieces* out) {
+void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face_normal_sum, bool two_sided,
+                     InflatedPieces* out) {
   const double margin = out->margin_rad;
   if (static_cast<int>(edges.size()) > kMaxPatchValence) {
     out->spheres.push_back(v);
@@ -150,8 +150,8 @@ void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face
 
 }  // namespace
 
-InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent,
-                                   bool two_sided, bool full_capsules) {
+InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent, bool two_sided,
+                                   bool full_capsules) {
   SP_CHECK(radius > 0.0);
   InflatedPieces out;
   out.radius = radius;
@@ -196,8 +196,8 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
       // same two half-planes; flip one normal so n1 + n2 bisects a side.
       if (uses[i].forward == uses[i + 1].forward) n2 = -n2;
       const Vec3 bisector = PerpendicularPart(n1 + n2, k);
-      if (SquaredNorm(n1) == 0.0 || SquaredNorm(n2) == 0.0 || SquaredNorm(t1) == 0.0 ||
-          SquaredNorm(t2) == 0.0 || SquaredNorm(n1 + n2) < 1e-12 || SquaredNorm(bisector) == 0.0) {
+      if (SquaredNorm(n1) == 0.0 || SquaredNorm(n2) == 0.0 || SquaredNorm(t1) == 0.0 || SquaredNorm(t2) == 0.0 ||
+          SquaredNorm(n1 + n2) < 1e-12 || SquaredNorm(bisector) == 0.0) {
         capsule();
       } else {
         // The normal wedge {u perpendicular to k : u . t1 <= 0, u . t2 <= 0} spans n1 .. n2 on
@@ -268,8 +268,8 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
   return out;
 }
 
-bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3& o,
-                    const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal) {
+bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3& o, const Vec3& d, double t_near,
+                    double t_far, double* t_hit, Vec3* normal) {
   const Vec3& a = strip.origin;
   const Vec3& k = strip.edge;
   const double len2 = SquaredNorm(k);
@@ -295,8 +295,8 @@ bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3
   return false;
 }
 
-bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3& o,
-                    const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal) {
+bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3& o, const Vec3& d, double t_near,
+                    double t_far, double* t_hit, Vec3* normal) {
   const Vec3 p = o - patch.centre;
   const double rho = pieces.radius;
   const double B = Dot(p, d), C = SquaredNorm(p) - rho * rho;

@@ -53,11 +53,11 @@ struct Patch {
 };
 
 struct InflatedPieces {
-  double radius = 0.0;          // rho
-  double margin_rad = 0.0;      // angular margin added to every wedge and cone
-  std::vector<Vec3> vertices;   // the mesh's vertices (double), indexed by Strip/Patch
+  double radius = 0.0;                                // rho
+  double margin_rad = 0.0;                            // angular margin added to every wedge and cone
+  std::vector<Vec3> vertices;                         // the mesh's vertices (double), indexed by Strip/Patch
   std::vector<std::pair<int32_t, int32_t>> capsules;  // edges (vertex pairs) kept as capsules
-  std::vector<int32_t> spheres;  // vertices that get a full native sphere
+  std::vector<int32_t> spheres;                       // vertices that get a full native sphere
   std::vector<Strip> strips;
   std::vector<Patch> patches;
   int64_t culled_edges = 0;     // concave edges of one-sided scenes: no piece at all
@@ -68,17 +68,17 @@ struct InflatedPieces {
 // oracle's E (it sets the float margin). `two_sided`: the mesh is not closed and consistently
 // oriented, so both sides are outside. `full_capsules`: one capsule per unique edge and nothing
 // else (the previous construction, kept for comparison in tests and benchmarks).
-InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent,
-                                   bool two_sided, bool full_capsules);
+InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent, bool two_sided,
+                                   bool full_capsules);
 
 // Smallest t in [t_near, t_far] at which the ray o + t d meets the piece, computed in double;
 // false if none. Both roots of the cylinder / sphere are tried: a ray may enter the full
 // cylinder outside the strip and meet the strip at the far root. `normal` (optional) is the
 // unnormalised outward normal at the hit.
-bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3& o,
-                    const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal);
-bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3& o,
-                    const Vec3& d, double t_near, double t_far, double* t_hit, Vec3* normal);
+bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3& o, const Vec3& d, double t_near,
+                    double t_far, double* t_hit, Vec3* normal);
+bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3& o, const Vec3& d, double t_near,
+                    double t_far, double* t_hit, Vec3* normal);
 
 // Axis-aligned bounds (double, not yet padded) of a piece.
 void StripBounds(const InflatedPieces& pieces, const Strip& strip, Vec3* lo, Vec3* hi);

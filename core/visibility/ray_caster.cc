@@ -39,8 +39,8 @@ absl::StatusOr<std::unique_ptr<RayCaster>> RayCaster::Build(const TriangleMesh& 
   }
 }
 
-std::optional<RayHit> RayCaster::Intersect(const Vec3& origin, const Vec3& direction,
-                                           double t_near, double t_far) const {
+std::optional<RayHit> RayCaster::Intersect(const Vec3& origin, const Vec3& direction, double t_near,
+                                           double t_far) const {
   const Vec3 d = Normalized(direction);
   if (SquaredNorm(d) == 0.0 || !IsFinite(origin) || !(t_far >= t_near)) return std::nullopt;
   RTCIntersectContext context;
@@ -55,8 +55,7 @@ std::optional<RayHit> RayCaster::Intersect(const Vec3& origin, const Vec3& direc
   return RayHit{static_cast<double>(rayhit.ray.tfar), static_cast<int32_t>(rayhit.hit.primID)};
 }
 
-bool RayCaster::Occluded(const Vec3& origin, const Vec3& direction, double t_near,
-                         double t_far) const {
+bool RayCaster::Occluded(const Vec3& origin, const Vec3& direction, double t_near, double t_far) const {
   const Vec3 d = Normalized(direction);
   if (SquaredNorm(d) == 0.0 || !IsFinite(origin) || !(t_far >= t_near)) return false;
   RTCIntersectContext context;

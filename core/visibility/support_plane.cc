@@ -1,10 +1,10 @@
 #include "core/visibility/support_plane.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <tbb/parallel_invoke.h>
 
 #include "core/sampling/sphere_directions.h"
 
@@ -59,8 +59,7 @@ bool SolveSmall(double (&a)[N][N], double (&b)[N], double (&x)[N]) {
 
 }  // namespace
 
-VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget)
-    : leaf_budget_(leaf_budget) {
+VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget) : leaf_budget_(leaf_budget) {
   std::vector<char> referenced(mesh.vertices.size(), 0);
   for (const Face& f : mesh.faces) {
     for (int k = 0; k < 3; ++k) referenced[f[k]] = 1;
@@ -184,17 +183,15 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
     const double sin_tilt = std::sqrt(std::max(0.0, 1.0 - cos_tilt * cos_tilt));
     // A point of the child is offset + a u + w (|a| <= t, |w| <= R, w across u): along the
     // parent's axis at most |along| + t cos + R sin, across it at most |offset across| + t sin + R.
-    node.half_thickness = std::max(node.half_thickness, std::fabs(along) +
-                                                            child->half_thickness * cos_tilt +
-                                                            child->radius * sin_tilt);
-    node.radius = std::max(node.radius, Norm(offset - node.axis * along) +
-                                            child->half_thickness * sin_tilt + child->radius);
+    node.half_thickness =
+        std::max(node.half_thickness, std::fabs(along) + child->half_thickness * cos_tilt + child->radius * sin_tilt);
+    node.radius =
+        std::max(node.radius, Norm(offset - node.axis * along) + child->half_thickness * sin_tilt + child->radius);
   }
 }
 
 int64_t VertexBoxTree::capped_node_count() const {
-  return std::count_if(nodes_.begin(), nodes_.end(),
-                       [](const Node& node) { return node.cap_extent >= 0.0; });
+  return std::count_if(nodes_.begin(), nodes_.end(), [](const Node& node) { return node.cap_extent >= 0.0; });
 }
 
 void VertexBoxTree::FitCap(Node& node, int32_t begin, int32_t end) const {
@@ -257,8 +254,7 @@ void VertexBoxTree::FitCap(Node& node, int32_t begin, int32_t end) const {
   node.cap_extent = extent;
 }
 
-double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n,
-                                 double limit) const {
+double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n, double limit) const {
   const double box = BoxHeight(node.lo, node.hi, p, n);
   if (box <= limit) return box;  // the cheaper bound already decides
   const double along = Dot(node.axis, n);
@@ -274,8 +270,8 @@ double VertexBoxTree::NodeHeight(const Node& node, const Vec3& p, const Vec3& n,
   const double q1 = Dot(node.e2, n) / along + node.cap_b[1];
   // Raised by 1e-6 relative: K and K^-1 are rounded separately, and with eigenvalues up to 1e6
   // apart their product differs from the identity by up to about 1e-10 along the flat axis.
-  const double u2 = (node.cap_kinv[0] * q0 * q0 + 2.0 * node.cap_kinv[1] * q0 * q1 +
-                     node.cap_kinv[2] * q1 * q1) * (1.0 + 1e-6);
+  const double u2 =
+      (node.cap_kinv[0] * q0 * q0 + 2.0 * node.cap_kinv[1] * q0 * q1 + node.cap_kinv[2] * q1 * q1) * (1.0 + 1e-6);
   const double u = std::sqrt(std::max(0.0, u2)), root = std::sqrt(node.cap_extent);
   const double rise = u <= 2.0 * root ? 0.25 * u2 : u * root - node.cap_extent;
   const double cap = base + along * (node.cap_top + rise);

@@ -60,9 +60,9 @@ class VertexBoxTree {
     double cap_top = 0.0, cap_extent = -1.0;  // cap_extent < 0: no cap
     double cap_b[2] = {0.0, 0.0};
     double cap_kinv[3] = {0.0, 0.0, 0.0};  // K^-1 as (xx, xy, yy)
-    int32_t begin = 0;   // leaves: first point; inner nodes: unused
-    int32_t count = 0;   // leaves: number of points; inner nodes: 0
-    int32_t right = 0;   // inner nodes: index of the second child (the first is this + 1)
+    int32_t begin = 0;                     // leaves: first point; inner nodes: unused
+    int32_t count = 0;                     // leaves: number of points; inner nodes: 0
+    int32_t right = 0;                     // inner nodes: index of the second child (the first is this + 1)
   };
   // Fills nodes_[index] and its subtree over points_[begin, end), which lie in [lo, hi].
   void Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi);
@@ -81,7 +81,7 @@ class VertexBoxTree {
 
   std::vector<Vec3> points_;  // reordered so that every leaf holds a contiguous range
   std::vector<Node> nodes_;
-  double scale_ = 0.0;        // largest absolute coordinate
+  double scale_ = 0.0;  // largest absolute coordinate
   int64_t leaf_budget_;
 };
 

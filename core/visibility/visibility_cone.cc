@@ -1,5 +1,3 @@
-#include "core/common/parallel_for.h"
-#include "core/common/status_macros.h"
 #include "core/visibility/visibility_cone.h"
 
 #include <tbb/blocked_range.h>
@@ -11,14 +9,15 @@
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/parallel_for.h"
+#include "core/common/status_macros.h"
 
 namespace sp {
 namespace {
 
 SphericalPolygon EmptyRegion() {
   // No unit vector has all three coordinates zero.
-  return SphericalPolygon::FromHalfspaces({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0},
-                                           {0, 0, 1}, {0, 0, -1}});
+  return SphericalPolygon::FromHalfspaces({{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}});
 }
 
 // The cut excluding b around axis a, tilted by `tilt` radians past b: h . b = -sin(tilt) < 0.
@@ -47,9 +46,8 @@ std::vector<Vec3> GreedyCuts(const Vec3& axis, const Vec3& n, const std::vector<
   constexpr int kLocalCandidates = 4;
   std::vector<int> order(blocked.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
-    return Dot(axis, blocked[x]) > Dot(axis, blocked[y]);
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int x, int y) { return Dot(axis, blocked[x]) > Dot(axis, blocked[y]); });
   std::vector<Vec3> cuts{n};
   std::vector<std::pair<double, int>> near;
   for (int i : order) {
@@ -82,8 +80,7 @@ std::vector<Vec3> GreedyCuts(const Vec3& axis, const Vec3& n, const std::vector<
 
 }  // namespace
 
-VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& directions,
-                                 const Vec3& normal) {
+VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& directions, const Vec3& normal) {
   VisibilityCone cone;
   const Vec3 n = Normalized(normal);
   std::vector<Vec3> accessible, blocked;
@@ -127,8 +124,8 @@ VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& d
   for (const Vec3& d : accessible) {
     double nearest_cos = -1.0;
     for (const Vec3& b : blocked) nearest_cos = std::max(nearest_cos, Dot(d, b));
-    const double clearance = std::min(std::acos(std::clamp(nearest_cos, -1.0, 1.0)),
-                                      std::asin(std::clamp(Dot(d, n), -1.0, 1.0)));
+    const double clearance =
+        std::min(std::acos(std::clamp(nearest_cos, -1.0, 1.0)), std::asin(std::clamp(Dot(d, n), -1.0, 1.0)));
     if (clearance > best) {
       best = clearance;
       clear_axis = d;
@@ -173,12 +170,12 @@ VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& d
   return cone;
 }
 
-absl::StatusOr<std::vector<VisibilityCone>> FitVisibilityCones(
-    const std::vector<VisibilityMap>& maps, const SurfaceSamples& samples,
-    const DirectionSet& directions, const StopToken& stop) {
+absl::StatusOr<std::vector<VisibilityCone>> FitVisibilityCones(const std::vector<VisibilityMap>& maps,
+                                                               const SurfaceSamples& samples,
+                                                               const DirectionSet& directions, const StopToken& stop) {
   if (static_cast<int64_t>(maps.size()) != samples.size()) {
-    return absl::InvalidArgumentError(absl::StrCat("FitVisibilityCones: ", maps.size(),
-                                                   " maps for ", samples.size(), " samples"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("FitVisibilityCones: ", maps.size(), " maps for ", samples.size(), " samples"));
   }
   std::vector<VisibilityCone> cones(maps.size());
   SP_RETURN_IF_ERROR(ParallelForChunks(maps.size(), 64, stop, [&](size_t begin, size_t end) {

@@ -21,9 +21,9 @@ struct VisibilityCone {
   // (SphericalPolygon::Contains, decided exactly), and it lies in the hemisphere d . n >= 0.
   // Empty when the sample is accessible from nowhere.
   SphericalPolygon region;
-  Vec3 axis;                            // the accessible direction the cuts were built around
-  bool accessible_from_nowhere = false; // no sampled direction is accessible (or the ball overlaps)
-  int cuts = 0;                         // great-circle cuts added for blocked directions
+  Vec3 axis;                             // the accessible direction the cuts were built around
+  bool accessible_from_nowhere = false;  // no sampled direction is accessible (or the ball overlaps)
+  int cuts = 0;                          // great-circle cuts added for blocked directions
 };
 
 // Fits the cone of one sample with unit normal `normal` to its map. Thread-safe.
@@ -39,15 +39,15 @@ struct VisibilityCone {
 // with the exact SphericalPolygon::Contains and any survivor (only possible through rounding)
 // gets a wider tilt. Cost O(A B) for the axis plus O(B k + k A) per variant for k cuts, plus the
 // polygon's O(k^3) analysis.
-VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& directions,
-                                 const Vec3& normal);
+VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& directions, const Vec3& normal);
 
 // Cones of all samples in parallel (oneTBB), element s for sample s, independent of
 // scheduling. Errors: InvalidArgument if maps.size() != samples.size(); Cancelled /
 // DeadlineExceeded from `stop`.
-absl::StatusOr<std::vector<VisibilityCone>> FitVisibilityCones(
-    const std::vector<VisibilityMap>& maps, const SurfaceSamples& samples,
-    const DirectionSet& directions, const StopToken& stop = {});
+absl::StatusOr<std::vector<VisibilityCone>> FitVisibilityCones(const std::vector<VisibilityMap>& maps,
+                                                               const SurfaceSamples& samples,
+                                                               const DirectionSet& directions,
+                                                               const StopToken& stop = {});
 
 }  // namespace sp
 

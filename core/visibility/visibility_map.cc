@@ -24,23 +24,22 @@ int64_t VisibilityMap::AccessibleCount() const {
 
 absl::Status ValidateVisibilityMapOptions(const VisibilityMapOptions& options) {
   if (options.directions < 1 || options.directions > (1 << 20)) {
-    return absl::InvalidArgumentError(absl::StrCat("VisibilityMapOptions.directions is ",
-                                                   options.directions, "; expected 1..1048576"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("VisibilityMapOptions.directions is ", options.directions, "; expected 1..1048576"));
   }
   if (options.refine_levels < 0 || options.refine_levels > 16) {
-    return absl::InvalidArgumentError(absl::StrCat("VisibilityMapOptions.refine_levels is ",
-                                                   options.refine_levels, "; expected 0..16"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("VisibilityMapOptions.refine_levels is ", options.refine_levels, "; expected 0..16"));
   }
   if (options.refine_neighbours < 1 || options.refine_neighbours > 32) {
-    return absl::InvalidArgumentError(absl::StrCat("VisibilityMapOptions.refine_neighbours is ",
-                                                   options.refine_neighbours, "; expected 1..32"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("VisibilityMapOptions.refine_neighbours is ", options.refine_neighbours, "; expected 1..32"));
   }
   return absl::OkStatus();
 }
 
-VisibilityMap ComputeVisibilityMap(const AccessibilityOracle& oracle, const Vec3& point,
-                                   const Vec3& normal, const DirectionSet& directions,
-                                   const VisibilityMapOptions& options) {
+VisibilityMap ComputeVisibilityMap(const AccessibilityOracle& oracle, const Vec3& point, const Vec3& normal,
+                                   const DirectionSet& directions, const VisibilityMapOptions& options) {
   const int count = directions.size();
   const Vec3 n = Normalized(normal);
   VisibilityMap map;
@@ -76,8 +75,7 @@ VisibilityMap ComputeVisibilityMap(const AccessibilityOracle& oracle, const Vec3
   std::vector<uint8_t> result(pairs.size());
   for (int level = 0; level < options.refine_levels && !pairs.empty(); ++level) {
     for (size_t p = 0; p < pairs.size(); ++p) mids[p] = Normalized(pairs[p].in + pairs[p].out);
-    oracle.AccessibleDirections(point, n, mids.data(), static_cast<int64_t>(pairs.size()),
-                                result.data());
+    oracle.AccessibleDirections(point, n, mids.data(), static_cast<int64_t>(pairs.size()), result.data());
     for (size_t p = 0; p < pairs.size(); ++p) {
       map.refined_directions.push_back(mids[p]);
       map.refined_accessible.push_back(result[p]);
@@ -87,9 +85,11 @@ VisibilityMap ComputeVisibilityMap(const AccessibilityOracle& oracle, const Vec3
   return map;
 }
 
-absl::StatusOr<std::vector<VisibilityMap>> ComputeVisibilityMaps(
-    const AccessibilityOracle& oracle, const SurfaceSamples& samples,
-    const DirectionSet& directions, const VisibilityMapOptions& options, const StopToken& stop) {
+absl::StatusOr<std::vector<VisibilityMap>> ComputeVisibilityMaps(const AccessibilityOracle& oracle,
+                                                                 const SurfaceSamples& samples,
+                                                                 const DirectionSet& directions,
+                                                                 const VisibilityMapOptions& options,
+                                                                 const StopToken& stop) {
   SP_RETURN_IF_ERROR(ValidateVisibilityMapOptions(options));
   if (directions.size() != options.directions) {
     return absl::InvalidArgumentError(absl::StrCat("the DirectionSet has ", directions.size(),
@@ -99,8 +99,7 @@ absl::StatusOr<std::vector<VisibilityMap>> ComputeVisibilityMaps(
   std::vector<VisibilityMap> maps(samples.points.size());
   SP_RETURN_IF_ERROR(ParallelForChunks(maps.size(), 16, stop, [&](size_t begin, size_t end) {
     for (size_t s = begin; s != end; ++s) {
-      maps[s] = ComputeVisibilityMap(oracle, samples.points[s],
-                                     samples.normals[s], directions, options);
+      maps[s] = ComputeVisibilityMap(oracle, samples.points[s], samples.normals[s], directions, options);
     }
   }));
   return maps;

@@ -17,9 +17,9 @@
 namespace sp {
 
 struct VisibilityMapOptions {
-  int directions = 256;      // D base directions (spherical Fibonacci lattice), >= 1
-  int refine_levels = 0;     // bisection steps on each accessible/blocked neighbour pair, 0..16
-  int refine_neighbours = 6; // neighbours per base direction that define those pairs, 1..32
+  int directions = 256;       // D base directions (spherical Fibonacci lattice), >= 1
+  int refine_levels = 0;      // bisection steps on each accessible/blocked neighbour pair, 0..16
+  int refine_neighbours = 6;  // neighbours per base direction that define those pairs, 1..32
 };
 
 // The D base directions and their nearest-neighbour graph, built once and shared by every map.
@@ -37,10 +37,10 @@ class DirectionSet {
 };
 
 struct VisibilityMap {
-  std::vector<uint64_t> bits;              // ceil(D / 64) words; bit i = base direction i
-  std::vector<Vec3> refined_directions;    // directions added by refinement (unit)
-  std::vector<uint8_t> refined_accessible; // 1 if the refined direction is accessible
-  bool start_clear = true;                 // false: the t = 0 ball overlaps the part
+  std::vector<uint64_t> bits;               // ceil(D / 64) words; bit i = base direction i
+  std::vector<Vec3> refined_directions;     // directions added by refinement (unit)
+  std::vector<uint8_t> refined_accessible;  // 1 if the refined direction is accessible
+  bool start_clear = true;                  // false: the t = 0 ball overlaps the part
 
   bool Accessible(int i) const { return (bits[i >> 6] >> (i & 63)) & 1u; }
   // Accessible sampled directions, base and refined.
@@ -50,18 +50,18 @@ struct VisibilityMap {
 
 // The map of one point (p, unit normal n). Thread-safe; cost about D/2 rays plus
 // refine_levels rays per boundary pair. Precondition: options validated (see below).
-VisibilityMap ComputeVisibilityMap(const AccessibilityOracle& oracle, const Vec3& point,
-                                   const Vec3& normal, const DirectionSet& directions,
-                                   const VisibilityMapOptions& options);
+VisibilityMap ComputeVisibilityMap(const AccessibilityOracle& oracle, const Vec3& point, const Vec3& normal,
+                                   const DirectionSet& directions, const VisibilityMapOptions& options);
 
 // Maps of all samples (#S), computed in parallel with oneTBB; element s belongs to sample s and
 // does not depend on scheduling. Errors: InvalidArgument for options out of range (naming the
 // field) or a DirectionSet whose size differs from options.directions; Cancelled /
 // DeadlineExceeded from `stop`, polled between chunks of samples.
-absl::StatusOr<std::vector<VisibilityMap>> ComputeVisibilityMaps(
-    const AccessibilityOracle& oracle, const SurfaceSamples& samples,
-    const DirectionSet& directions, const VisibilityMapOptions& options,
-    const StopToken& stop = {});
+absl::StatusOr<std::vector<VisibilityMap>> ComputeVisibilityMaps(const AccessibilityOracle& oracle,
+                                                                 const SurfaceSamples& samples,
+                                                                 const DirectionSet& directions,
+                                                                 const VisibilityMapOptions& options,
+                                                                 const StopToken& stop = {});
 
 // InvalidArgument naming the field, or OK.
 absl::Status ValidateVisibilityMapOptions(const VisibilityMapOptions& options);

@@ -28,8 +28,7 @@ inline std::string ReadWholeFile(const std::string& path) {
 // `command` is passed to /bin/sh; stderr goes to a temporary file.
 inline CommandResult RunCommand(const std::string& command) {
   static int counter = 0;
-  const std::string err_path = "/tmp/sp_test_stderr_" + std::to_string(::getpid()) + "_" +
-                               std::to_string(counter++);
+  const std::string err_path = "/tmp/sp_test_stderr_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
   CommandResult result;
   std::FILE* pipe = ::popen((command + " 2>" + err_path).c_str(), "r");
   if (!pipe) return result;

@@ -41,10 +41,10 @@ const char kPlyHeader[] =
     "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
 
 struct FileCase {
-  const char* name;      // test name
-  const char* file;      // file name (its extension picks the format)
+  const char* name;  // test name
+  const char* file;  // file name (its extension picks the format)
   std::string contents;
-  std::string message;   // stable part, after "<file>: " (CLI) and "mesh.file <file>: " (service)
+  std::string message;       // stable part, after "<file>: " (CLI) and "mesh.file <file>: " (service)
   std::string service = "";  // the whole service message when it differs from that
 };
 
@@ -64,8 +64,7 @@ std::vector<FileCase> FileCases() {
       {"NanInObj", "nan.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
        "line 1: coordinate 'nan' is not finite (NaN or infinity)"},
       {"NanInBinaryStl", "nan.stl",
-       BinaryStl(1, {0, 0, 1, nan, 0, 0, 1, 0, 0, 0, 1, 0, 0.0f /* 2 attribute bytes + pad */})
-           .substr(0, 134),
+       BinaryStl(1, {0, 0, 1, nan, 0, 0, 1, 0, 0, 0, 1, 0, 0.0f /* 2 attribute bytes + pad */}).substr(0, 134),
        "triangle 0 vertex 0 has a coordinate that is not finite (NaN or infinity)"},
       {"HugeCountPly", "huge.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
@@ -112,12 +111,11 @@ v1::MeshFormat FormatOf(const std::string& file) {
   return v1::MESH_FORMAT_OFF;
 }
 
-grpc::Status CallPlan(TestServer& server, const v1::PlanRequest& request,
-                      double deadline_seconds = 60.0) {
+grpc::Status CallPlan(TestServer& server, const v1::PlanRequest& request, double deadline_seconds = 60.0) {
   grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() +
-                       std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                           std::chrono::duration<double>(deadline_seconds)));
+  context.set_deadline(
+      std::chrono::system_clock::now() +
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(deadline_seconds)));
   v1::PlanResponse response;
   return server.Stub()->Plan(&context, request, &response);
 }
@@ -148,8 +146,8 @@ TEST(ErrorCatalogue, EveryBadFileClassGivesTheDocumentedCliAndServiceError) {
 // reaches are reported as such) and mesh-info says what is wrong.
 TEST(ErrorCatalogue, OpenAndNonManifoldMeshesArePlannedAndReported) {
   const std::string open = WriteScratch("open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  const std::string non_manifold = WriteScratch(
-      "nonmanifold.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
+  const std::string non_manifold =
+      WriteScratch("nonmanifold.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n");
   CommandResult info = RunCommand(Cli() + " mesh-info " + open);
   EXPECT_EQ(info.exit_code, 0);
   EXPECT_THAT(info.out, HasSubstr("closed        no"));
@@ -197,41 +195,44 @@ struct OptionCase {
 
 std::vector<OptionCase> OptionCases() {
   std::vector<OptionCase> cases;
-  auto add = [&](const char* name, std::string cli_args, std::string cli_message,
-                 void (*fill)(v1::PlanRequest*), std::string service_message) {
+  auto add = [&](const char* name, std::string cli_args, std::string cli_message, void (*fill)(v1::PlanRequest*),
+                 std::string service_message) {
     OptionCase c{name, std::move(cli_args), std::move(cli_message), {}, std::move(service_message)};
     c.request.mutable_tool()->set_radius(1);
     fill(&c.request);
     cases.push_back(std::move(c));
   };
-  add("NegativeToolRadius", "--tool-radius -1", "tool.radius: must be a finite number >= 0",
-      [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(-1); },
-      "tool.radius: must be a finite number >= 0");
-  add("NanToolRadius", "--tool-radius nan", "--tool-radius: 'nan' is not a finite number",
+  add(
+      "NegativeToolRadius", "--tool-radius -1", "tool.radius: must be a finite number >= 0",
+      [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(-1); }, "tool.radius: must be a finite number >= 0");
+  add(
+      "NanToolRadius", "--tool-radius nan", "--tool-radius: 'nan' is not a finite number",
       [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(std::nan("")); },
       "tool.radius: must be a finite number >= 0");
-  add("AbsurdToolRadius", "--tool-radius 1e9",
+  add(
+      "AbsurdToolRadius", "--tool-radius 1e9",
       "tool.radius: 1e+09 is more than 100 times the part's bounding-box diagonal (53.8516)",
       [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(1e9); },
       "tool.radius: 1e+09 is more than 100 times the part's bounding-box diagonal (53.8516)");
-  add("ScallopWithZeroRadius", "--tool-radius 0 --stepover 1",
-      "stepover: a scallop height needs tool.radius > 0",
+  add(
+      "ScallopWithZeroRadius", "--tool-radius 0 --stepover 1", "stepover: a scallop height needs tool.radius > 0",
       [](v1::PlanRequest* r) {
         r->mutable_tool()->set_radius(0);
         r->mutable_options()->set_stepover(1);
       },
       "stepover: a scallop height needs tool.radius > 0");
-  add("SetupsTooMany", "--tool-radius 1 --setups 17", "--setups: 17 is outside 1..16",
-      [](v1::PlanRequest* r) { r->mutable_options()->set_setups(17); },
-      "setups: 17 is outside 1..16");
-  add("SetupsNegative", "--tool-radius 1 --setups -1", "--setups: -1 is outside 1..16",
-      [](v1::PlanRequest* r) { r->mutable_options()->set_setups(-1); },
-      "setups: -1 is outside 1..16");
-  add("ClustersOutOfRange", "--tool-radius 1 --clusters 99999", "--clusters: 99999 is outside 0..5000",
+  add(
+      "SetupsTooMany", "--tool-radius 1 --setups 17", "--setups: 17 is outside 1..16",
+      [](v1::PlanRequest* r) { r->mutable_options()->set_setups(17); }, "setups: 17 is outside 1..16");
+  add(
+      "SetupsNegative", "--tool-radius 1 --setups -1", "--setups: -1 is outside 1..16",
+      [](v1::PlanRequest* r) { r->mutable_options()->set_setups(-1); }, "setups: -1 is outside 1..16");
+  add(
+      "ClustersOutOfRange", "--tool-radius 1 --clusters 99999", "--clusters: 99999 is outside 0..5000",
       [](v1::PlanRequest* r) { r->mutable_options()->set_clusters(99999); },
       "clusters: 99999 is outside 0..5000 (0 = default)");
-  add("DirectionsOutOfRange", "--tool-radius 1 --directions 3",
-      "--directions: 3 is outside 16..20000",
+  add(
+      "DirectionsOutOfRange", "--tool-radius 1 --directions 3", "--directions: 3 is outside 16..20000",
       [](v1::PlanRequest* r) { r->mutable_options()->set_directions(3); },
       "directions: 3 is outside 16..20000 (0 = default)");
   return cases;
@@ -269,17 +270,15 @@ TEST(ErrorCatalogue, BadMeshArraysAndLimitsGiveTheDocumentedServiceError) {
   };
   const double nan = std::nan("");
   const std::vector<Row> rows = {
-      {{0, 0, 0, 1, 0, 0, 0, 1, nan}, {0, 1, 2},
-       "mesh.arrays: vertex 2 has a coordinate that is not finite"},
-      {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 3},
-       "mesh.arrays: triangle 0 has vertex index 3 out of range (3 vertices)"},
-      {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, -1},
+      {{0, 0, 0, 1, 0, 0, 0, 1, nan}, {0, 1, 2}, "mesh.arrays: vertex 2 has a coordinate that is not finite"},
+      {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 3}, "mesh.arrays: triangle 0 has vertex index 3 out of range (3 vertices)"},
+      {{0, 0, 0, 1, 0, 0, 0, 1, 0},
+       {0, 1, -1},
        "mesh.arrays: triangle 0 has vertex index -1 out of range (3 vertices)"},
-      {{0, 0, 0, 1, 0, 0, 0, 1}, {0, 1, 2},
-       "mesh.arrays: vertex coordinate count 8 is not a multiple of 3"},
-      {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1},
-       "mesh.arrays: triangle index count 2 is not a multiple of 3"},
-      {{0, 0, 0, 1, 0, 0, 0, 1, 0}, std::vector<int64_t>(303, 0),
+      {{0, 0, 0, 1, 0, 0, 0, 1}, {0, 1, 2}, "mesh.arrays: vertex coordinate count 8 is not a multiple of 3"},
+      {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1}, "mesh.arrays: triangle index count 2 is not a multiple of 3"},
+      {{0, 0, 0, 1, 0, 0, 0, 1, 0},
+       std::vector<int64_t>(303, 0),
        "mesh: 101 faces exceed this server's limit of 100 (--max-faces)"},
       {{}, {}, "mesh.arrays.indices: the mesh has no triangle"},
   };
@@ -298,8 +297,7 @@ TEST(ErrorCatalogue, BadMeshArraysAndLimitsGiveTheDocumentedServiceError) {
   no_format.mutable_mesh()->mutable_file()->set_data("OFF\n");
   const grpc::Status status = CallPlan(server, no_format);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_EQ(status.error_message(),
-            "mesh.file.format: the file format is not set (STL, OBJ, PLY or OFF)");
+  EXPECT_EQ(status.error_message(), "mesh.file.format: the file format is not set (STL, OBJ, PLY or OFF)");
 }
 
 TEST(ErrorCatalogue, ExpiredDeadlineIsDeadlineExceeded) {
@@ -312,8 +310,9 @@ TEST(ErrorCatalogue, ExpiredDeadlineIsDeadlineExceeded) {
   // A negative timeout is a mistake, not "no deadline".
   cli = RunCommand(Cli() + " plan " + path + " --tool-radius 1 --timeout -1");
   EXPECT_EQ(cli.exit_code, 2);
-  EXPECT_EQ(cli.err, "setup-planner plan: --timeout: -1 must be a finite number of seconds >= 0 "
-                     "(0 = none)\n");
+  EXPECT_EQ(cli.err,
+            "setup-planner plan: --timeout: -1 must be a finite number of seconds >= 0 "
+            "(0 = none)\n");
 
   TestServer server(server::ProductionBackend(), Config());
   ASSERT_TRUE(server.ok());

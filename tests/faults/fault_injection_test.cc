@@ -113,8 +113,7 @@ TEST(Faults, ClientDisconnectingMidStreamLeavesTheServerServing) {
     EXPECT_EQ(response.plan().setups_size(), 2);
     int cancelled_lines = 0;
     for (const std::string& line : server.log().Lines()) {
-      if (line.find("StreamPlan") != std::string::npos &&
-          line.find("status=CANCELLED") != std::string::npos) {
+      if (line.find("StreamPlan") != std::string::npos && line.find("status=CANCELLED") != std::string::npos) {
         ++cancelled_lines;
       }
     }
@@ -165,8 +164,8 @@ server::PlannerBackend GatedBackend(const std::string& stage, GateResult* result
       return ValidatePlanOptions(options, mesh);
     };
   }
-  backend.plan = [stage, result](const LoadedMesh& mesh, const PlanOptions& options,
-                                 const StopToken& stop, Progress* progress) {
+  backend.plan = [stage, result](const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop,
+                                 Progress* progress) {
     StageGate gate(stage, stop, progress);
     absl::StatusOr<SetupPlan> plan = PlanSetups(mesh, options, stop, &gate);
     std::lock_guard<std::mutex> lock(result->mutex);
@@ -184,7 +183,7 @@ class RecordStages : public Progress {
 
 TEST(Faults, CancelInEachStageEndsTheCallAndTheServerStillServes) {
   const v1::PlanRequest request = PartRequest("pocket_box", 2, 3);
-  const std::vector<std::string> stages = {"load",  "sample", "scene",  "visibility", "mhp",
+  const std::vector<std::string> stages = {"load",        "sample", "scene",  "visibility", "mhp",
                                            "more_setups", "assign", "refine", "report"};
   {
     // Every stage named here is one the pipeline really goes through for this request.
@@ -216,9 +215,7 @@ TEST(Faults, CancelInEachStageEndsTheCallAndTheServerStillServes) {
       grpc::ClientContext context;
       v1::PlanResponse response;
       grpc::Status status;
-      std::thread call([&] {
-        status = server.Stub()->Plan(&context, request, &response);
-      });
+      std::thread call([&] { status = server.Stub()->Plan(&context, request, &response); });
       const bool reached = Eventually([] { return StageGate::reached.load(); });
       EXPECT_TRUE(reached) << "the pipeline never reported " << stage;
       context.TryCancel();
@@ -231,8 +228,7 @@ TEST(Faults, CancelInEachStageEndsTheCallAndTheServerStillServes) {
         // Cancelled from its own stop token, whatever stage it was in; only a cancel that lands
         // after the last check ("report") may let the finished plan through.
         if (stage != "report" || !result.statuses[0].ok()) {
-          EXPECT_EQ(result.statuses[0].code(), absl::StatusCode::kCancelled)
-              << result.statuses[0];
+          EXPECT_EQ(result.statuses[0].code(), absl::StatusCode::kCancelled) << result.statuses[0];
         }
       }
       // Still serving: a request rejected before planning (so the gate does not hold it).
@@ -261,9 +257,8 @@ TEST(Faults, SigtermUnderLoadDrainsAndExitsZero) {
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     std::freopen(log_path.c_str(), "w", stderr);
-    ::execl(server_binary.c_str(), server_binary.c_str(), "--listen=127.0.0.1:0",
-            "--max_concurrent=2", "--workers=2", "--shutdown_grace_seconds=2",
-            static_cast<char*>(nullptr));
+    ::execl(server_binary.c_str(), server_binary.c_str(), "--listen=127.0.0.1:0", "--max_concurrent=2", "--workers=2",
+            "--shutdown_grace_seconds=2", static_cast<char*>(nullptr));
     std::_Exit(127);
   }
   int port = 0;
@@ -283,8 +278,7 @@ TEST(Faults, SigtermUnderLoadDrainsAndExitsZero) {
   std::vector<std::thread> clients;
   for (int c = 0; c < 4; ++c) {  // 2x the concurrency limit
     clients.emplace_back([&] {
-      auto stub = v1::SetupPlanner::NewStub(
-          grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+      auto stub = v1::SetupPlanner::NewStub(grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
       for (int i = 0; i < 200 && !stop.load(); ++i) {
         grpc::ClientContext context;
         context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));

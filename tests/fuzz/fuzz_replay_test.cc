@@ -31,9 +31,8 @@ struct Target {
 };
 
 constexpr Target kTargets[] = {
-    {"stl_ascii", Stl},         {"stl_binary", FuzzBinaryStlBody}, {"obj", Obj},
-    {"ply", Ply},               {"off", Off},                      {"mhp_json", FuzzMhpJson},
-    {"plan_request", FuzzPlanRequest},
+    {"stl_ascii", Stl},        {"stl_binary", FuzzBinaryStlBody}, {"obj", Obj}, {"ply", Ply}, {"off", Off},
+    {"mhp_json", FuzzMhpJson}, {"plan_request", FuzzPlanRequest},
 };
 
 std::string ReadAll(const fs::path& path) {

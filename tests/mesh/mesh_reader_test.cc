@@ -150,23 +150,20 @@ INSTANTIATE_TEST_SUITE_P(
                  "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n"
                  "vertex 0 1 0\nendloop\nendfacet\nendsolid\n",
                  "line 5"},
-        BadInput{"ascii_stl_cut", MeshFormat::kStl,
-                 "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n", "truncated"},
+        BadInput{"ascii_stl_cut", MeshFormat::kStl, "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n",
+                 "truncated"},
         BadInput{"ascii_stl_two_vertices", MeshFormat::kStl,
                  "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n"
                  "endfacet\nendsolid\n",
                  "at least three"},
         BadInput{"obj_inf", MeshFormat::kObj, "v 0 0 0\nv inf 0 0\nv 0 1 0\nf 1 2 3\n", "not finite"},
-        BadInput{"obj_index_out_of_range", MeshFormat::kObj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n",
-                 "out of range"},
-        BadInput{"obj_zero_index", MeshFormat::kObj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",
-                 "not a vertex index"},
+        BadInput{"obj_index_out_of_range", MeshFormat::kObj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n", "out of range"},
+        BadInput{"obj_zero_index", MeshFormat::kObj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "not a vertex index"},
         BadInput{"obj_two_corners", MeshFormat::kObj, "v 0 0 0\nv 1 0 0\nf 1 2\n", "at least three"},
         BadInput{"obj_no_faces", MeshFormat::kObj, "v 0 0 0\nv 1 0 0\nv 0 1 0\n", "no faces"},
         BadInput{"off_index_out_of_range", MeshFormat::kOff, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n",
                  "out of range"},
-        BadInput{"off_two_corners", MeshFormat::kOff, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
-                 "at least three"},
+        BadInput{"off_two_corners", MeshFormat::kOff, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "at least three"},
         BadInput{"off_truncated", MeshFormat::kOff, "OFF\n3 1 0\n0 0 0\n1 0 0\n", "truncated"},
         BadInput{"off_no_header", MeshFormat::kOff, "3 1 0\n0 0 0\n", "OFF"},
         BadInput{"off_huge_count", MeshFormat::kOff, "OFF\n99999999999 1 0\n", "outside the accepted range"},
@@ -182,8 +179,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                  "0 0 0\n1 0 0\n0 1 0\n2 0 1\n",
                  "at least three"},
-        BadInput{"ply_no_end_header", MeshFormat::kPly, "ply\nformat ascii 1.0\nelement vertex 3\n",
-                 "end_header"},
+        BadInput{"ply_no_end_header", MeshFormat::kPly, "ply\nformat ascii 1.0\nelement vertex 3\n", "end_header"},
         BadInput{"ply_huge_binary_count", MeshFormat::kPly,
                  "ply\nformat binary_little_endian 1.0\nelement vertex 40000000\nproperty float x\n"
                  "property float y\nproperty float z\nend_header\n",
@@ -228,8 +224,7 @@ TEST(MeshReader, ArraysWithBadIndexOrNanAreRejected) {
 TEST(MeshReader, ElementLimitIsEnforced) {
   LoadOptions options;
   options.limits.max_elements = 10;
-  auto loaded = LoadMeshBytes(SerializeStl(TestPart(), StlEncoding::kBinary), MeshFormat::kStl,
-                              "test-input", options);
+  auto loaded = LoadMeshBytes(SerializeStl(TestPart(), StlEncoding::kBinary), MeshFormat::kStl, "test-input", options);
   ASSERT_FALSE(loaded.ok());
   EXPECT_THAT(std::string(loaded.status().message()), HasSubstr("outside the accepted range"));
 }

@@ -1,4 +1,6 @@
 // Validation report and orientation repair.
+#include "core/mesh/mesh_report.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -7,7 +9,6 @@
 #include <set>
 
 #include "core/mesh/load_mesh.h"
-#include "core/mesh/mesh_report.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/mesh/part_generators.h"
 #include "gtest/gtest.h"
@@ -91,9 +92,9 @@ TEST(MeshReport, WithoutRepairOrientationIsLeftAsRead) {
 TEST(MeshReport, DegenerateAndDuplicateFacesAreListedAndExcluded) {
   TriangleMesh box = Box();
   const int32_t n = static_cast<int32_t>(box.faces.size());
-  box.faces.push_back(box.faces[0]);                                 // duplicate, same winding
+  box.faces.push_back(box.faces[0]);                                         // duplicate, same winding
   box.faces.push_back({box.faces[1][2], box.faces[1][1], box.faces[1][0]});  // duplicate, reversed
-  box.faces.push_back({0, 0, 1});                                    // repeated vertex
+  box.faces.push_back({0, 0, 1});                                            // repeated vertex
   box.vertices.push_back((box.vertices[0] + box.vertices[1]) * 0.5);
   box.faces.push_back({0, 1, static_cast<int32_t>(box.vertices.size() - 1)});  // zero area
   const MeshReport r = AnalyzeAndOrient(box);
@@ -217,8 +218,8 @@ TEST(MeshReport, ComponentsAreCounted) {
 
 // The CAD parts in examples/ have hairline cracks: open as read, closed with a 1e-6 weld.
 TEST(MeshReport, WeldToleranceClosesTheExamplePartsCracks) {
-  for (const auto& [name, boundary] : {std::pair<std::string, int64_t>{"block_featuretype.stl", 576},
-                                       {"bracket_idler_riser.stl", 44}}) {
+  for (const auto& [name, boundary] :
+       {std::pair<std::string, int64_t>{"block_featuretype.stl", 576}, {"bracket_idler_riser.stl", 44}}) {
     auto raw = LoadMeshFile(testing::ExamplePath(name));
     ASSERT_TRUE(raw.ok()) << raw.status();
     EXPECT_EQ(raw->report.boundary_edges, boundary) << name;

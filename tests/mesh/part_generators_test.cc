@@ -1,8 +1,9 @@
 // Every parametric part is a closed outward 2-manifold with the volume its dimensions give.
+#include "core/mesh/part_generators.h"
+
 #include <cmath>
 
 #include "core/mesh/mesh_report.h"
-#include "core/mesh/part_generators.h"
 #include "gtest/gtest.h"
 
 namespace sp {
@@ -36,14 +37,13 @@ TEST_P(PartGenerators, PartIsClosedOutwardAndHasItsVolume) {
 
 INSTANTIATE_TEST_SUITE_P(
     AllParts, PartGenerators,
-    ::testing::Values(PartCase{"box", 40 * 30 * 20, 1e-12},
-                      PartCase{"pocket_box", 60 * 40 * 30 - 30 * 20 * 15, 1e-12},
+    ::testing::Values(PartCase{"box", 40 * 30 * 20, 1e-12}, PartCase{"pocket_box", 60 * 40 * 30 - 30 * 20 * 15, 1e-12},
                       PartCase{"slot", 60 * 40 * 30 - 4 * 40 * 15, 1e-12},
                       PartCase{"overhang", 60 * 40 * 10 + 10 * 40 * 20 + 60 * 40 * 10, 1e-12},
                       // cylinder minus spherical cap of height 15 of a radius-25 sphere
                       PartCase{"bowl", kPi * 30 * 30 * 20 - kPi * 15 * 15 * (3 * 25 - 15) / 3, 0.05},
                       PartCase{"sphere", 4.0 / 3.0 * kPi * 20 * 20 * 20, 0.05},
-                      PartCase{"torus", 2 * kPi * kPi * 20 * 8 * 8, 0.08}),
+                      PartCase{"torus", 2 * kPi* kPi * 20 * 8 * 8, 0.08}),
     [](const ::testing::TestParamInfo<PartCase>& info) { return std::string(info.param.name); });
 
 TEST(PartGenerators, UnknownPartAndBadOptionsAreRejected) {

@@ -27,9 +27,7 @@ inline std::string WriteScratch(const std::string& name, const std::string& byte
   return path;
 }
 
-inline std::string ExamplePath(const std::string& name) {
-  return std::string(SP_SOURCE_DIR) + "/examples/" + name;
-}
+inline std::string ExamplePath(const std::string& name) { return std::string(SP_SOURCE_DIR) + "/examples/" + name; }
 
 }  // namespace sp::testing
 

@@ -187,8 +187,7 @@ TEST(MhpCircle, RegularPrismWithCapsReachesTheAnalyticOptimum) {
 // value is max over unit u in the plane with u . n >= 0 on the side of t . u (or 0 at the
 // pole). Plain trigonometry, no SphericalPolygon. Searched over every arc of the angular order
 // (O(k^2) subsets, a superset of the separable ones) — and checked to beat random subsets.
-double PlanarSideValue(const std::vector<double>& angles, const std::vector<double>& w,
-                       const std::vector<int>& side) {
+double PlanarSideValue(const std::vector<double>& angles, const std::vector<double>& w, const std::vector<int>& side) {
   if (side.empty()) return 0.0;
   double tx = 0, ty = 0;
   for (int i : side) {
@@ -293,8 +292,7 @@ double ArcSupport(const PlanarArc& c, double tx, double ty) {
   const double phi = std::atan2(ty, tx);
   const double d = phi - c.lo - 2 * M_PI * std::floor((phi - c.lo) / (2 * M_PI));
   if (d <= c.hi - c.lo) return r;
-  return std::max({0.0, tx * std::cos(c.lo) + ty * std::sin(c.lo),
-                   tx * std::cos(c.hi) + ty * std::sin(c.hi)});
+  return std::max({0.0, tx * std::cos(c.lo) + ty * std::sin(c.lo), tx * std::cos(c.hi) + ty * std::sin(c.hi)});
 }
 
 struct PlanarLunes {
@@ -315,8 +313,8 @@ PlanarLunes RandomPlanarLunes(std::mt19937_64& rng, int k) {
     const Vec3 n{std::cos(a), std::sin(a), 0.0};
     p.instance.normals.push_back(n);
     p.instance.weights.push_back(p.weight.back());
-    p.instance.duals.push_back(SphericalPolygon::FromHalfspaces(
-        {n, Vec3{std::cos(a + beta), std::sin(a + beta), 0.0}}));
+    p.instance.duals.push_back(
+        SphericalPolygon::FromHalfspaces({n, Vec3{std::cos(a + beta), std::sin(a + beta), 0.0}}));
   }
   return p;
 }
@@ -329,9 +327,8 @@ class PlanarReference {
  public:
   PlanarReference(const PlanarLunes& p, bool bound) : p_(p), bound_(bound) {
     for (size_t u = 0; u < p.angle.size(); ++u) order_.push_back(static_cast<int>(u));
-    std::sort(order_.begin(), order_.end(), [&](int x, int y) {
-      return p.weight[x] != p.weight[y] ? p.weight[x] > p.weight[y] : x < y;
-    });
+    std::sort(order_.begin(), order_.end(),
+              [&](int x, int y) { return p.weight[x] != p.weight[y] ? p.weight[x] > p.weight[y] : x < y; });
   }
   double Solve() {
     best_ = 0.0;
@@ -344,8 +341,7 @@ class PlanarReference {
  private:
   double Wx(int u) const { return p_.weight[u] * std::cos(p_.angle[u]); }
   double Wy(int u) const { return p_.weight[u] * std::sin(p_.angle[u]); }
-  void Search(size_t i, const PlanarArc& c1, const PlanarArc& c2, double x1, double y1, double x2,
-              double y2) {
+  void Search(size_t i, const PlanarArc& c1, const PlanarArc& c2, double x1, double y1, double x2, double y2) {
     const double value = ArcSupport(c1, x1, y1) + ArcSupport(c2, x2, y2);
     if (i == order_.size()) {
       best_ = std::max(best_, value);
@@ -490,8 +486,7 @@ TEST(MhpCircle, TinyNodeBudgetReturnsAValidSplitNotProvenOptimal) {
   EXPECT_FALSE(s->proven_optimal);
   EXPECT_NE(s->reason.find("not proven"), std::string::npos) << s->reason;
   none.max_branch_nodes = -1;
-  EXPECT_EQ(SolveMhpSweep(lc.instance, {}, none).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(SolveMhpSweep(lc.instance, {}, none).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace

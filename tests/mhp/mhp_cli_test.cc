@@ -24,8 +24,8 @@ Result RunMhpCli(const std::string& instance_text, const std::string& flags) {
   const std::string path = sp::testing::ScratchPath("mhp_instance.json");
   const std::string err_path = sp::testing::ScratchPath("mhp_stderr.txt");
   std::ofstream(path) << instance_text;
-  const std::string cmd = std::string(SP_BINARY_DIR) + "/client/setup-planner mhp " + path + " " +
-                          flags + " 2>" + err_path;
+  const std::string cmd =
+      std::string(SP_BINARY_DIR) + "/client/setup-planner mhp " + path + " " + flags + " 2>" + err_path;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -41,7 +41,7 @@ TEST(MhpCli, BoxJsonIsOneObjectWithEveryIndexOnce) {
   for (const char* algorithm : {"sweep", "brute"}) {
     const Result r = RunMhpCli(R"({"normals": [[2,0,0],[-1,0,0],[0,1,0],[0,-1,0],[0,0,1],[0,0,-1]],
                              "duals": [null, null, null, null, null, null]})",
-                         std::string("--json --algorithm ") + algorithm);
+                               std::string("--json --algorithm ") + algorithm);
     ASSERT_EQ(r.exit_code, 0) << r.out;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_TRUE(j["feasible"].get<bool>());
@@ -60,7 +60,7 @@ TEST(MhpCli, InfeasibleInstanceExitsZeroWithReason) {
   // One normal whose dual is empty (two opposite half-spaces plus a third cutting the circle).
   const Result r = RunMhpCli(R"({"normals": [[0,0,1]], "duals": [[[0,0,1],[0,0,-1],[1,0,0],[-1,0,0],
                           [0,1,0],[0,-1,0],[1,1,1],[-1,-1,-1]]]})",
-                       "--json");
+                             "--json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j["feasible"].get<bool>());

@@ -32,9 +32,8 @@ void ExpectWellFormed(const MhpInstance& instance, const MhpSolution& s) {
   // Directions lie in their side's duals (up to the rounding of the returned coordinates).
   for (const MhpSide& side : s.sides) {
     for (int i : side.members) {
-      const SphericalPolygon dual = instance.duals.empty()
-                                        ? SphericalPolygon::Hemisphere(instance.normals[i])
-                                        : instance.duals[i];
+      const SphericalPolygon dual =
+          instance.duals.empty() ? SphericalPolygon::Hemisphere(instance.normals[i]) : instance.duals[i];
       for (const Vec3& h : dual.halfspaces()) {
         EXPECT_GE(Dot(Normalized(h), side.direction), -1e-9) << "member " << i;
       }
@@ -52,8 +51,7 @@ void ExpectSameOptimum(const MhpInstance& instance, const std::string& label) {
   ExpectWellFormed(instance, *sweep);
   ExpectWellFormed(instance, *brute);
   if (sweep->feasible) {
-    EXPECT_NEAR(sweep->objective, brute->objective, 1e-9 * (1 + std::fabs(brute->objective)))
-        << label;
+    EXPECT_NEAR(sweep->objective, brute->objective, 1e-9 * (1 + std::fabs(brute->objective))) << label;
   }
 }
 
@@ -229,15 +227,12 @@ TEST_P(MhpDegenerate, SweepMatchesBruteForce) {
 
 INSTANTIATE_TEST_SUITE_P(
     Families, MhpDegenerate,
-    ::testing::Values(Family{"BoxFaces", BoxFaces},
-                      Family{"BoxFacesWithRandomWeights", BoxFacesWithRandomWeights},
-                      Family{"CubeCornersAndFaces", CubeCornersAndFaces},
-                      Family{"Duplicates", Duplicates}, Family{"AntipodalPairs", AntipodalPairs},
-                      Family{"ManyOnOneGreatCircle", ManyOnOneGreatCircle},
+    ::testing::Values(Family{"BoxFaces", BoxFaces}, Family{"BoxFacesWithRandomWeights", BoxFacesWithRandomWeights},
+                      Family{"CubeCornersAndFaces", CubeCornersAndFaces}, Family{"Duplicates", Duplicates},
+                      Family{"AntipodalPairs", AntipodalPairs}, Family{"ManyOnOneGreatCircle", ManyOnOneGreatCircle},
                       Family{"AllCoplanar", AllCoplanar}, Family{"TinyInstances", TinyInstances},
                       Family{"OpenHemisphere", OpenHemisphere}, Family{"ZeroWeights", ZeroWeights},
-                      Family{"GridDirections", GridDirections},
-                      Family{"GridWithConvexDuals", GridWithConvexDuals}),
+                      Family{"GridDirections", GridDirections}, Family{"GridWithConvexDuals", GridWithConvexDuals}),
     [](const ::testing::TestParamInfo<Family>& info) { return std::string(info.param.name); });
 
 TEST(MhpSweep, BoxFacesSplitIntoOppositeCorners) {

@@ -31,8 +31,8 @@ nlohmann::json WithoutTimings(nlohmann::json j) {
 TEST(PlanCli, JsonPlyAndPngAreWrittenAndTheSummaryIsReadable) {
   const std::string part = Generated("pocket_box");
   const std::string json = kDir + "/plan_cli.json", ply = kDir + "/plan_cli.ply", png = kDir + "/plan_cli.png";
-  const auto run = RunCommand(kCli + " plan " + part + " --tool-radius 2 --stepover 0.5 --json " + json +
-                              " --ply " + ply + " --png " + png);
+  const auto run = RunCommand(kCli + " plan " + part + " --tool-radius 2 --stepover 0.5 --json " + json + " --ply " +
+                              ply + " --png " + png);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("setup 1  direction"));
   EXPECT_THAT(run.out, HasSubstr("coverage"));

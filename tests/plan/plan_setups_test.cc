@@ -226,7 +226,12 @@ TEST(PlanSetups, BadOptionsAreRejectedNamingTheField) {
   add([](PlanOptions& o) { o.directions = 3; }, "directions");
   add([](PlanOptions& o) { o.samples = -5; }, "samples");
   add([](PlanOptions& o) { o.stepover = -1; }, "stepover");
-  add([](PlanOptions& o) { o.tool.radius = 0; o.stepover = 1; }, "stepover");
+  add(
+      [](PlanOptions& o) {
+        o.tool.radius = 0;
+        o.stepover = 1;
+      },
+      "stepover");
   for (const Bad& c : cases) {
     auto plan = PlanSetups(mesh, c.options);
     ASSERT_FALSE(plan.ok()) << c.field;
@@ -304,10 +309,10 @@ TEST(PlanSetups, ServedQualityIsCloseToTheBestCandidatePair) {
     }
     const double ratio = plan.served_quality / best;
     const double covering_ratio = best_covering > 0 ? plan.served_quality / best_covering : INFINITY;
-    std::printf("[ Q ratio ] %-10s plan Q %.2f (coverage %.3f), best of %zu-direction pairs %.2f, ratio %.3f; "
-                "best pair covering as much %.2f, ratio %.3f\n",
-                part, plan.served_quality, plan.coverage, candidates.size(), best, ratio, best_covering,
-                covering_ratio);
+    std::printf(
+        "[ Q ratio ] %-10s plan Q %.2f (coverage %.3f), best of %zu-direction pairs %.2f, ratio %.3f; "
+        "best pair covering as much %.2f, ratio %.3f\n",
+        part, plan.served_quality, plan.coverage, candidates.size(), best, ratio, best_covering, covering_ratio);
     EXPECT_GT(ratio, 0.9) << part;
     EXPECT_GT(covering_ratio, 0.97) << part;
   }
@@ -330,7 +335,8 @@ TEST(PlanSetups, ThreeSetupsComeCloseToTheBestCandidateTriple) {
     for (size_t k = 0; k < candidates.size(); ++k) {
       for (int32_t f = 0; f < nf; ++f) {
         const Vec3 c = FaceCentroid(mesh.mesh, f), n = FaceNormal(mesh.mesh, f);
-        if ((*oracle)->Accessible(c, n, candidates[k])) gain[k][f] = std::max(0.0, FaceArea(mesh.mesh, f) * Dot(candidates[k], n));
+        if ((*oracle)->Accessible(c, n, candidates[k]))
+          gain[k][f] = std::max(0.0, FaceArea(mesh.mesh, f) * Dot(candidates[k], n));
       }
     }
     double best = 0;

@@ -50,8 +50,7 @@ TEST(SampleSurface, WrongMaskLengthAndBadIndicesAreInvalidArgument) {
   EXPECT_NE(std::string(out.status().message()).find("face 3"), std::string::npos);
   SamplingOptions negative;
   negative.samples = -1;
-  EXPECT_EQ(SampleSurface(mesh, {}, negative).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(SampleSurface(mesh, {}, negative).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 TEST(SampleSurface, WeightedSamplesLieOnTheirFaceFollowAreaAndRepeatForASeed) {

@@ -25,8 +25,7 @@ void ToProto(const Vec3& v, v1::Vec3* out) {
 
 // m normals with weights and, when `with_duals`, duals made of the hemisphere of each normal
 // clipped by one or two random half-spaces that keep the normal inside.
-void RandomInstance(std::mt19937_64& rng, int m, bool with_duals, MhpInstance* instance,
-                    v1::MhpRequest* request) {
+void RandomInstance(std::mt19937_64& rng, int m, bool with_duals, MhpInstance* instance, v1::MhpRequest* request) {
   std::uniform_real_distribution<double> w(0.1, 5.0);
   for (int i = 0; i < m; ++i) {
     const Vec3 n = RandomUnit(rng);
@@ -72,9 +71,7 @@ TEST(SolveMhpRpc, EqualsTheInProcessSolversOnRandomInstances) {
       EXPECT_EQ(response.sides(s).direction().x(), side.direction.x);
       EXPECT_EQ(response.sides(s).direction().y(), side.direction.y);
       EXPECT_EQ(response.sides(s).direction().z(), side.direction.z);
-      EXPECT_EQ(std::vector<int>(response.sides(s).members().begin(),
-                                 response.sides(s).members().end()),
-                side.members);
+      EXPECT_EQ(std::vector<int>(response.sides(s).members().begin(), response.sides(s).members().end()), side.members);
     }
     EXPECT_EQ(response.stats().circles(), expected->stats.circles);
   }

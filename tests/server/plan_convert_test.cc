@@ -1,9 +1,10 @@
 // The proto <-> core conversion is lossless (random plans, fixed seed) and the status conversion
 // keeps every canonical code.
+#include "server/plan_convert.h"
+
 #include <random>
 
 #include "gtest/gtest.h"
-#include "server/plan_convert.h"
 #include "server/status_convert.h"
 
 namespace sp::testing {
@@ -189,8 +190,7 @@ TEST(PlanConvert, LoadOptionsRoundTrip) {
   EXPECT_FALSE(back->orient.repair);
   EXPECT_TRUE(server::LoadOptionsFromProto(v1::LoadOptions())->orient.repair);
   message.set_weld_relative_tolerance(std::nan(""));
-  EXPECT_EQ(server::LoadOptionsFromProto(message).status().code(),
-            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(server::LoadOptionsFromProto(message).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 TEST(PlanConvert, MeshFormatsMapBothWays) {

@@ -145,8 +145,7 @@ TEST_F(PlanRpc, ValidatorErrorsAreInvalidArgumentNamingTheOption) {
   options.tool.radius = -1;
   grpc::ClientContext context;
   v1::PlanResponse response;
-  const grpc::Status status =
-      server_.Stub()->Plan(&context, PartRequest("box", 1, options), &response);
+  const grpc::Status status = server_.Stub()->Plan(&context, PartRequest("box", 1, options), &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("tool.radius"));
 }
@@ -172,8 +171,7 @@ TEST_F(PlanRpc, EightClientsTimesTenPlansAllMatchTheInProcessResults) {
         const int k = (c + i) % 10;
         grpc::ClientContext context;
         v1::PlanResponse response;
-        if (stub->Plan(&context, requests[k], &response).ok() &&
-            SamePlan(expected[k], response.plan())) {
+        if (stub->Plan(&context, requests[k], &response).ok() && SamePlan(expected[k], response.plan())) {
           matched.fetch_add(1);
         }
       }

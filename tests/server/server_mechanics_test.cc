@@ -15,8 +15,8 @@
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
-#include "server/plan_convert.h"
 #include "reflection_wire.pb.h"
+#include "server/plan_convert.h"
 #include "tests/server/test_server.h"
 
 namespace sp::testing {
@@ -74,8 +74,8 @@ server::PlannerBackend ScriptedBackend(Script* script) {
     if (options.tool.radius < 0) return absl::InvalidArgumentError("tool.radius: negative");
     return absl::OkStatus();
   };
-  backend.plan = [script](const LoadedMesh& mesh, const PlanOptions& options,
-                          const StopToken& stop, Progress* progress) -> absl::StatusOr<SetupPlan> {
+  backend.plan = [script](const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop,
+                          Progress* progress) -> absl::StatusOr<SetupPlan> {
     script->started.fetch_add(1);
     switch (script->mode.load()) {
       case Script::Mode::kAnswer:
@@ -111,8 +111,8 @@ int BoxVertices() { return static_cast<int>(Box().vertices.size()); }
 
 v1::PlanRequest BoxRequest() { return ArraysRequest(Box()); }
 
-grpc::Status CallPlan(TestServer& server, const v1::PlanRequest& request,
-                      v1::PlanResponse* response, double timeout_seconds = 30.0) {
+grpc::Status CallPlan(TestServer& server, const v1::PlanRequest& request, v1::PlanResponse* response,
+                      double timeout_seconds = 30.0) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() +
                        std::chrono::milliseconds(static_cast<int64_t>(timeout_seconds * 1000)));
@@ -141,17 +141,15 @@ TEST(ServerReflection, ListsTheServiceAndDescribesItsFile) {
   ASSERT_TRUE(server.ok());
   auto channel = server.Channel();
   // Generated stubs do exactly this; Debian ships no C++ reflection stubs to call instead.
-  const grpc::internal::RpcMethod method(
-      "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
-      grpc::internal::RpcMethod::BIDI_STREAMING, channel);
+  const grpc::internal::RpcMethod method("/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+                                         grpc::internal::RpcMethod::BIDI_STREAMING, channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   std::unique_ptr<grpc::ClientReaderWriter<sp_test::reflection::ServerReflectionRequest,
                                            sp_test::reflection::ServerReflectionResponse>>
       stream(grpc::internal::ClientReaderWriterFactory<
              sp_test::reflection::ServerReflectionRequest,
-             sp_test::reflection::ServerReflectionResponse>::Create(channel.get(), method,
-                                                                    &context));
+             sp_test::reflection::ServerReflectionResponse>::Create(channel.get(), method, &context));
   sp_test::reflection::ServerReflectionRequest list;
   list.set_list_services("");
   ASSERT_TRUE(stream->Write(list));
@@ -205,22 +203,16 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"CoordinatesNotTriples",
                  [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->add_coordinates(1); },
                  "mesh.arrays: vertex coordinate count"},
-        BadInput{"IndicesNotTriples",
-                 [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->add_indices(0); },
+        BadInput{"IndicesNotTriples", [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->add_indices(0); },
                  "mesh.arrays: triangle index count"},
-        BadInput{"IndexOutOfRange",
-                 [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->set_indices(7, 99); },
+        BadInput{"IndexOutOfRange", [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->set_indices(7, 99); },
                  "mesh.arrays: triangle 2 has vertex index 99 out of range"},
-        BadInput{"NegativeIndex",
-                 [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->set_indices(0, -1); },
+        BadInput{"NegativeIndex", [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->set_indices(0, -1); },
                  "triangle 0 has vertex index -1"},
         BadInput{"NonFiniteCoordinate",
-                 [](v1::PlanRequest* r) {
-                   r->mutable_mesh()->mutable_arrays()->set_coordinates(4, std::nan(""));
-                 },
+                 [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->set_coordinates(4, std::nan("")); },
                  "mesh.arrays: vertex 1 has a coordinate that is not finite"},
-        BadInput{"NoTriangles",
-                 [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->clear_indices(); },
+        BadInput{"NoTriangles", [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_arrays()->clear_indices(); },
                  "mesh.arrays.indices"},
         BadInput{"TooManyFaces",
                  [](v1::PlanRequest* r) {
@@ -230,13 +222,10 @@ INSTANTIATE_TEST_SUITE_P(
                    for (int i = 0; i < n; ++i) indices->Add(indices->Get(i));
                  },
                  "mesh: 256 faces exceed this server's limit of 200 (--max-faces)"},
-        BadInput{"FileFormatUnset",
-                 [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_file()->set_data("solid x"); },
+        BadInput{"FileFormatUnset", [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_file()->set_data("solid x"); },
                  "mesh.file.format"},
         BadInput{"FileEmpty",
-                 [](v1::PlanRequest* r) {
-                   r->mutable_mesh()->mutable_file()->set_format(v1::MESH_FORMAT_OFF);
-                 },
+                 [](v1::PlanRequest* r) { r->mutable_mesh()->mutable_file()->set_format(v1::MESH_FORMAT_OFF); },
                  "mesh.file.data"},
         BadInput{"FileCorrupt",
                  [](v1::PlanRequest* r) {
@@ -249,18 +238,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"WeldToleranceNegative",
                  [](v1::PlanRequest* r) { r->mutable_load()->set_weld_relative_tolerance(-1); },
                  "load.weld_relative_tolerance"},
-        BadInput{"UnknownClusterMethod",
-                 [](v1::PlanRequest* r) {
-                   r->mutable_options()->set_cluster_method(static_cast<v1::ClusterMethod>(42));
-                 },
-                 "options.cluster_method: unknown value 42"},
+        BadInput{
+            "UnknownClusterMethod",
+            [](v1::PlanRequest* r) { r->mutable_options()->set_cluster_method(static_cast<v1::ClusterMethod>(42)); },
+            "options.cluster_method: unknown value 42"},
         BadInput{"UnknownAlgorithm",
-                 [](v1::PlanRequest* r) {
-                   r->mutable_options()->set_algorithm(static_cast<v1::MhpAlgorithm>(7));
-                 },
+                 [](v1::PlanRequest* r) { r->mutable_options()->set_algorithm(static_cast<v1::MhpAlgorithm>(7)); },
                  "options.algorithm"},
-        BadInput{"ValidatorRejects",
-                 [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(-1); }, "tool.radius"}),
+        BadInput{"ValidatorRejects", [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(-1); }, "tool.radius"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
 
 TEST(ServerDeadline, ExpiredDeadlineStopsThePlanAndTheServerStaysHealthy) {
@@ -419,8 +404,7 @@ TEST(ServerConcurrency, EightClientsTimesTenPlansGetTheirOwnAnswers) {
         v1::PlanResponse response;
         const grpc::Status status = stub->Plan(&context, request, &response);
         if (status.ok() && response.plan().objective() == seed + 0.25 &&
-            response.plan().setups_size() == 1 + (c + i) % 3 &&
-            response.plan().face_setup_size() == BoxFaces()) {
+            response.plan().setups_size() == 1 + (c + i) % 3 && response.plan().face_setup_size() == BoxFaces()) {
           good.fetch_add(1);
         }
       }
@@ -486,7 +470,8 @@ TEST(ServerLog, OneLinePerRequestWithSizeFacesStatusAndTime) {
   const auto lines = server.log().Lines();
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_THAT(lines[0], HasSubstr(absl::StrCat("Plan peer=ipv4:127.0.0.1:")));
-  EXPECT_THAT(lines[0], HasSubstr(absl::StrCat(" bytes=", request.ByteSizeLong(), " faces=", BoxFaces(), " status=OK ms=")));
+  EXPECT_THAT(lines[0],
+              HasSubstr(absl::StrCat(" bytes=", request.ByteSizeLong(), " faces=", BoxFaces(), " status=OK ms=")));
   EXPECT_THAT(lines[1], HasSubstr("status=INVALID_ARGUMENT"));
   EXPECT_THAT(lines[1], HasSubstr("message=\"mesh: neither arrays nor file is set\""));
 }

@@ -59,9 +59,7 @@ class TestServer {
     args.SetMaxSendMessageSize(-1);
     return grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args);
   }
-  std::unique_ptr<v1::SetupPlanner::Stub> Stub() const {
-    return v1::SetupPlanner::NewStub(Channel());
-  }
+  std::unique_ptr<v1::SetupPlanner::Stub> Stub() const { return v1::SetupPlanner::NewStub(Channel()); }
 
  private:
   LogCapture log_;  // outlives the server, which logs until it has shut down

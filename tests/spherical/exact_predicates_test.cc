@@ -2,10 +2,11 @@
 // two have exactly representable products, so __int128 gives the true signs. Many inputs are
 // exactly degenerate (zero components, repeated or coplanar vectors), which is where the
 // floating-point filters fail and the expansion arithmetic decides.
+#include "core/spherical/exact_predicates.h"
+
 #include <cstdint>
 #include <random>
 
-#include "core/spherical/exact_predicates.h"
 #include "gtest/gtest.h"
 
 namespace sp {
@@ -16,9 +17,7 @@ struct IVec {
 };
 
 int Sign(__int128 v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
-__int128 IDot(const IVec& a, const IVec& b) {
-  return __int128{a.x} * b.x + __int128{a.y} * b.y + __int128{a.z} * b.z;
-}
+__int128 IDot(const IVec& a, const IVec& b) { return __int128{a.x} * b.x + __int128{a.y} * b.y + __int128{a.z} * b.z; }
 IVec ICross(const IVec& a, const IVec& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
@@ -34,8 +33,7 @@ IVec RandomIVec(std::mt19937_64& rng, int64_t range) {
 
 // v * 2^shift (exact in doubles).
 Vec3 ToVec(const IVec& v, int shift) {
-  return {std::ldexp(double(v.x), shift), std::ldexp(double(v.y), shift),
-          std::ldexp(double(v.z), shift)};
+  return {std::ldexp(double(v.x), shift), std::ldexp(double(v.y), shift), std::ldexp(double(v.z), shift)};
 }
 
 TEST(ExactPredicates, MatchIntegerArithmeticOnDegenerateInputs) {
@@ -43,8 +41,7 @@ TEST(ExactPredicates, MatchIntegerArithmeticOnDegenerateInputs) {
   int zero_orientations = 0, zero_cross_dots = 0;
   for (int trial = 0; trial < 200000; ++trial) {
     const int64_t range = trial % 2 ? 3 : 1000000;  // tiny ranges make exact zeros common
-    IVec a = RandomIVec(rng, range), b = RandomIVec(rng, range), c = RandomIVec(rng, range),
-         d = RandomIVec(rng, range);
+    IVec a = RandomIVec(rng, range), b = RandomIVec(rng, range), c = RandomIVec(rng, range), d = RandomIVec(rng, range);
     if (trial % 5 == 0) c = {a.x + b.x, a.y + b.y, a.z + b.z};  // coplanar with a and b
     if (trial % 7 == 0) d = a;                                  // repeated vector
     // Different power-of-two scales per vector change no sign.

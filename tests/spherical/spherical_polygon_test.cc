@@ -1,10 +1,11 @@
 // SphericalPolygon: degenerate regions, clipping against a from-scratch analysis, and
 // ClosestPoint against dense sampling of the region's boundary and interior.
+#include "core/spherical/spherical_polygon.h"
+
 #include <cmath>
 #include <random>
 
 #include "core/spherical/exact_predicates.h"
-#include "core/spherical/spherical_polygon.h"
 #include "gtest/gtest.h"
 
 namespace sp {
@@ -43,8 +44,7 @@ TEST(SphericalPolygon, DegenerateRegionsAreNonEmpty) {
 
 TEST(SphericalPolygon, ClosestPointOfDegenerateRegions) {
   const Vec3 x{1, 0, 0}, y{0, 1, 0}, z{0, 0, 1};
-  const auto p = SphericalPolygon::FromHalfspaces({x, -x, y, -y, z})
-                     .ClosestPoint(Vec3{0.3, -0.2, -1});
+  const auto p = SphericalPolygon::FromHalfspaces({x, -x, y, -y, z}).ClosestPoint(Vec3{0.3, -0.2, -1});
   ASSERT_TRUE(p);
   EXPECT_NEAR(p->z, 1.0, 1e-15);
   const auto h = SphericalPolygon::Hemisphere(z).ClosestPoint(-z);  // every boundary point
@@ -97,8 +97,7 @@ TEST(SphericalPolygon, DegenerateRegionsOfManyConstraintsKeepAMinimalExactForm) 
     const int k = 2 + static_cast<int>(rng() % 14);
     const bool planar = trial % 3 == 0;  // all normals in z = 0: rank-2 regions
     while (static_cast<int>(hs.size()) < k) {
-      const Vec3 v{double(int(rng() % 3) - 1), double(int(rng() % 3) - 1),
-                   planar ? 0.0 : double(int(rng() % 3) - 1)};
+      const Vec3 v{double(int(rng() % 3) - 1), double(int(rng() % 3) - 1), planar ? 0.0 : double(int(rng() % 3) - 1)};
       if (Norm(v) > 0) hs.push_back(v);
     }
     const SphericalPolygon poly = SphericalPolygon::FromHalfspaces(hs);

@@ -41,8 +41,7 @@ struct Agreement {
 
 // Compares the oracle with the brute-force reference on face-centroid samples of `mesh`
 // (every `stride`-th) over `directions`.
-Agreement Compare(const TriangleMesh& mesh, const ToolSpec& tool,
-                  const std::vector<Vec3>& directions, int stride = 1) {
+Agreement Compare(const TriangleMesh& mesh, const ToolSpec& tool, const std::vector<Vec3>& directions, int stride = 1) {
   Agreement out;
   auto oracle = MustBuild(mesh, tool);
   if (oracle == nullptr) return out;
@@ -70,10 +69,8 @@ Agreement Compare(const TriangleMesh& mesh, const ToolSpec& tool,
       if (want != (fast[k] != 0)) {
         if (out.mismatches++ == 0) {
           out.first_mismatch = "face " + std::to_string(samples->faces[s]) + " direction (" +
-                               std::to_string(directions[k].x) + ", " +
-                               std::to_string(directions[k].y) + ", " +
-                               std::to_string(directions[k].z) + ") reference " +
-                               (want ? "accessible" : "blocked");
+                               std::to_string(directions[k].x) + ", " + std::to_string(directions[k].y) + ", " +
+                               std::to_string(directions[k].z) + ") reference " + (want ? "accessible" : "blocked");
         }
       }
     }
@@ -110,19 +107,13 @@ ToolSpec Tool(double r, double length = 0, double holder = 0) { return {r, lengt
 INSTANTIATE_TEST_SUITE_P(
     Parts, OracleMatchesBruteForce,
     ::testing::Values(CompareCase{"box", 1, 4, Tool(0), 1}, CompareCase{"box", 1, 4, Tool(3), 1},
-                      CompareCase{"pocket_box", 1, 4, Tool(0), 1},
-                      CompareCase{"pocket_box", 1, 4, Tool(2), 1},
-                      CompareCase{"pocket_box", 1, 4, Tool(6), 1},
-                      CompareCase{"slot", 1, 4, Tool(1.5), 1},
-                      CompareCase{"slot", 1, 10, Tool(3), 1},
-                      CompareCase{"overhang", 1, 4, Tool(0), 1},
-                      CompareCase{"overhang", 1, 4, Tool(4), 1},
-                      CompareCase{"overhang", 1, 4, Tool(2, 12, 0), 1},
+                      CompareCase{"pocket_box", 1, 4, Tool(0), 1}, CompareCase{"pocket_box", 1, 4, Tool(2), 1},
+                      CompareCase{"pocket_box", 1, 4, Tool(6), 1}, CompareCase{"slot", 1, 4, Tool(1.5), 1},
+                      CompareCase{"slot", 1, 10, Tool(3), 1}, CompareCase{"overhang", 1, 4, Tool(0), 1},
+                      CompareCase{"overhang", 1, 4, Tool(4), 1}, CompareCase{"overhang", 1, 4, Tool(2, 12, 0), 1},
                       CompareCase{"overhang", 1, 4, Tool(1, 8, 6), 1},
-                      CompareCase{"pocket_box", 1, 4, Tool(1, 5, 4), 1},
-                      CompareCase{"bowl", 1, 4, Tool(0), 2},
-                      CompareCase{"bowl", 1, 4, Tool(5), 2},
-                      CompareCase{"torus", 1, 4, Tool(0), 3},
+                      CompareCase{"pocket_box", 1, 4, Tool(1, 5, 4), 1}, CompareCase{"bowl", 1, 4, Tool(0), 2},
+                      CompareCase{"bowl", 1, 4, Tool(5), 2}, CompareCase{"torus", 1, 4, Tool(0), 3},
                       CompareCase{"torus", 1, 4, Tool(2), 3}),
     [](const ::testing::TestParamInfo<CompareCase>& info) {
       const CompareCase& c = info.param;
@@ -149,7 +140,7 @@ TEST(OracleMatchesBruteForce, RandomSoupsWithDegenerateFaces) {
       mesh.vertices.insert(mesh.vertices.end(), {a, b, c});
       mesh.faces.push_back({base, base + 1, base + 2});
     }
-    mesh.faces.push_back(mesh.faces[3]);                          // duplicate
+    mesh.faces.push_back(mesh.faces[3]);                            // duplicate
     mesh.faces.push_back({mesh.faces[4][0], mesh.faces[4][0], 1});  // zero area (repeated index)
     const int32_t base = static_cast<int32_t>(mesh.vertices.size());
     mesh.vertices.insert(mesh.vertices.end(), {{1, 1, 1}, {6, 1, 1}, {3.5, 1 + 1e-9, 1}});  // sliver
@@ -165,8 +156,7 @@ TEST(OracleMatchesBruteForce, RandomSoupsWithDegenerateFaces) {
         const Face& t = mesh.faces[f];
         double u = bary(rng), v = bary(rng);
         if (u + v > 1) u = 1 - u, v = 1 - v;
-        const Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u +
-                       mesh.vertices[t[2]] * v;
+        const Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
         const Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f);  // either side: open soup
         const Vec3 d = Normalized(Vec3{unit(rng), unit(rng), unit(rng)});
         const Verdict want = reference.Access(p, n, d);
@@ -194,8 +184,8 @@ TEST(OracleMatchesBruteForce, RandomSoupsWithDegenerateFaces) {
 // miss the wall it touches (directions into the wall are blocked).
 TEST(AccessibilityOracle, StartOnInflatedSurfaceNeitherSelfHitsNorMissesTheWall) {
   // Floor z = 0 (x in 0..20) and a wall at x = 10 (up to z = 10): an L-shaped step.
-  const TriangleMesh step = VoxelSolid({0, 10, 20}, {0, 10}, {-5, 0, 10},
-                                       [](int i, int, int k) { return k == 0 || i == 1; });
+  const TriangleMesh step =
+      VoxelSolid({0, 10, 20}, {0, 10}, {-5, 0, 10}, [](int i, int, int k) { return k == 0 || i == 1; });
   const double r = 2.0;
   auto oracle = MustBuild(step, Tool(r));
   ASSERT_NE(oracle, nullptr);
@@ -238,8 +228,8 @@ TEST(AccessibilityOracle, PassingAConvexCornerIsDecidedByTheVertexAlone) {
   const Vec3 corner{10, 10, 10};
   const Vec3 d = Normalized({1, -1, 0});
   const Vec3 n{0, 0, 1};
-  for (const auto& [rho, free] : std::vector<std::pair<double, bool>>{
-           {0.8, false}, {0.95, false}, {1.05, true}, {1.2, true}}) {
+  for (const auto& [rho, free] :
+       std::vector<std::pair<double, bool>>{{0.8, false}, {0.95, false}, {1.05, true}, {1.2, true}}) {
     const Vec3 closest = corner + Normalized({1, 1, 1}) * (rho * r);
     const Vec3 centre = closest - d * 5.0;
     const Vec3 p = centre - n * oracle->centre_offset();
@@ -342,11 +332,9 @@ TEST(AccessibilityOracle, EverySphereFaceIsReachableAlongItsNormal) {
 
 TEST(AccessibilityOracle, BadInputIsInvalidArgumentNamingTheField) {
   const TriangleMesh box = Part("box");
-  auto expect_invalid = [](const absl::StatusOr<std::unique_ptr<AccessibilityOracle>>& s,
-                           const std::string& word) {
+  auto expect_invalid = [](const absl::StatusOr<std::unique_ptr<AccessibilityOracle>>& s, const std::string& word) {
     EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
-    EXPECT_NE(std::string(s.status().message()).find(word), std::string::npos)
-        << s.status().message();
+    EXPECT_NE(std::string(s.status().message()).find(word), std::string::npos) << s.status().message();
   };
   expect_invalid(AccessibilityOracle::Build(box, Tool(-1)), "tool.radius");
   expect_invalid(AccessibilityOracle::Build(box, Tool(std::nan(""))), "tool.radius");
@@ -380,8 +368,7 @@ TEST(FaceAccessibility, RowsAreTheOracleAtEachCentroidAndDegenerateFacesAreZero)
   for (size_t k = 0; k < 3; ++k) {
     ASSERT_EQ((*rows)[k].size(), part.faces.size());
     for (size_t f = 0; f + 1 < part.faces.size(); ++f) {
-      EXPECT_EQ((*rows)[k][f] != 0,
-                oracle->Accessible(FaceCentroid(part, f), FaceNormal(part, f), dirs[k]));
+      EXPECT_EQ((*rows)[k][f] != 0, oracle->Accessible(FaceCentroid(part, f), FaceNormal(part, f), dirs[k]));
     }
     EXPECT_EQ((*rows)[k].back(), 0);
   }

@@ -26,8 +26,8 @@ inline double PointSegmentDistance2(const Vec3& q, const Vec3& a, const Vec3& b)
 inline double PointTriangleDistance2(const Vec3& q, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 n = Cross(b - a, c - a);
   const double n2 = SquaredNorm(n);
-  double best = std::min({PointSegmentDistance2(q, a, b), PointSegmentDistance2(q, b, c),
-                          PointSegmentDistance2(q, c, a)});
+  double best =
+      std::min({PointSegmentDistance2(q, a, b), PointSegmentDistance2(q, b, c), PointSegmentDistance2(q, c, a)});
   if (n2 > 0) {
     const double s = Dot(q - a, n) / n2;
     const Vec3 foot = q - n * s;
@@ -39,8 +39,7 @@ inline double PointTriangleDistance2(const Vec3& q, const Vec3& a, const Vec3& b
 }
 
 // Squared distance between segments p1q1 and p2q2 (Ericson 5.1.9).
-inline double SegmentSegmentDistance2(const Vec3& p1, const Vec3& q1, const Vec3& p2,
-                                      const Vec3& q2) {
+inline double SegmentSegmentDistance2(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
   const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = Dot(d1, d1), e = Dot(d2, d2), f = Dot(d2, r);
   double s = 0, t = 0;
@@ -70,27 +69,23 @@ inline double SegmentSegmentDistance2(const Vec3& p1, const Vec3& q1, const Vec3
 
 // If segment s0s1 crosses triangle abc, the crossing point's distance to the triangle's
 // boundary (>= 0); otherwise -1.
-inline double SegmentCrossingDepth(const Vec3& s0, const Vec3& s1, const Vec3& a, const Vec3& b,
-                                   const Vec3& c) {
+inline double SegmentCrossingDepth(const Vec3& s0, const Vec3& s1, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 n = Cross(b - a, c - a);
   if (SquaredNorm(n) == 0) return -1;
   const double d0 = Dot(s0 - a, n), d1 = Dot(s1 - a, n);
   if ((d0 > 0 && d1 > 0) || (d0 < 0 && d1 < 0) || d0 == d1) return -1;
   const Vec3 x = s0 + (s1 - s0) * (d0 / (d0 - d1));
-  const bool inside = Dot(Cross(b - a, x - a), n) >= 0 && Dot(Cross(c - b, x - b), n) >= 0 &&
-                      Dot(Cross(a - c, x - c), n) >= 0;
+  const bool inside =
+      Dot(Cross(b - a, x - a), n) >= 0 && Dot(Cross(c - b, x - b), n) >= 0 && Dot(Cross(a - c, x - c), n) >= 0;
   if (!inside) return -1;
-  return std::sqrt(std::min({PointSegmentDistance2(x, a, b), PointSegmentDistance2(x, b, c),
-                             PointSegmentDistance2(x, c, a)}));
+  return std::sqrt(
+      std::min({PointSegmentDistance2(x, a, b), PointSegmentDistance2(x, b, c), PointSegmentDistance2(x, c, a)}));
 }
 
-inline double SegmentTriangleDistance(const Vec3& s0, const Vec3& s1, const Vec3& a, const Vec3& b,
-                                      const Vec3& c) {
+inline double SegmentTriangleDistance(const Vec3& s0, const Vec3& s1, const Vec3& a, const Vec3& b, const Vec3& c) {
   if (SegmentCrossingDepth(s0, s1, a, b, c) >= 0) return 0.0;
-  const double d2 = std::min({SegmentSegmentDistance2(s0, s1, a, b),
-                              SegmentSegmentDistance2(s0, s1, b, c),
-                              SegmentSegmentDistance2(s0, s1, c, a),
-                              PointTriangleDistance2(s0, a, b, c),
+  const double d2 = std::min({SegmentSegmentDistance2(s0, s1, a, b), SegmentSegmentDistance2(s0, s1, b, c),
+                              SegmentSegmentDistance2(s0, s1, c, a), PointTriangleDistance2(s0, a, b, c),
                               PointTriangleDistance2(s1, a, b, c)});
   return std::sqrt(d2);
 }
@@ -125,9 +120,8 @@ struct BruteForceAccess {
   // Verdict for the swept ball of clearance `clearance` from `start` along d over [0, length]
   // (length 0 = beyond the part).
   Verdict Swept(const Vec3& start, const Vec3& d, double clearance, double length) const {
-    const double far = length > 0 ? length
-                                  : Norm(start - (lo + hi) * 0.5) + Norm(hi - lo) +
-                                        tool.radius + tool.holder_radius + 1.0;
+    const double far =
+        length > 0 ? length : Norm(start - (lo + hi) * 0.5) + Norm(hi - lo) + tool.radius + tool.holder_radius + 1.0;
     const Vec3 end = start + d * far;
     bool tie_seen = false;
     for (const Face& t : mesh->faces) {
@@ -148,8 +142,8 @@ struct BruteForceAccess {
     if (clearance <= 0) return Verdict::kAccessible;
     bool tie_seen = false;
     for (const Face& t : mesh->faces) {
-      const double m = std::sqrt(PointTriangleDistance2(centre, mesh->vertices[t[0]],
-                                                        mesh->vertices[t[1]], mesh->vertices[t[2]]));
+      const double m =
+          std::sqrt(PointTriangleDistance2(centre, mesh->vertices[t[0]], mesh->vertices[t[1]], mesh->vertices[t[2]]));
       if (m < clearance - tie) return Verdict::kBlocked;
       if (m <= clearance + tie) tie_seen = true;
     }

@@ -27,8 +27,7 @@ using visibility_internal::InflatedPieces;
 
 // The culled scene with the default tangent-plane test, or the full-capsule scene without it
 // (the earlier construction, every answer from a cast).
-std::unique_ptr<AccessibilityOracle> MustBuild(const TriangleMesh& mesh, const ToolSpec& tool,
-                                               bool full_capsules) {
+std::unique_ptr<AccessibilityOracle> MustBuild(const TriangleMesh& mesh, const ToolSpec& tool, bool full_capsules) {
   AccessSceneOptions scene;
   scene.full_capsules = full_capsules;
   scene.support_plane_culling = !full_capsules;
@@ -45,8 +44,7 @@ struct Query {
 // and directions just past each edge of f: across the edge along the neighbour's plane, tilted
 // slightly below and above it (they skim the edge's strip).
 std::vector<Vec3> DirectionsFor(const TriangleMesh& mesh, int32_t f,
-                                const std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>>&
-                                    edge_faces,
+                                const std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>>& edge_faces,
                                 const std::vector<Vec3>& sphere) {
   std::vector<Vec3> out = sphere;
   const Vec3 n = FaceNormal(mesh, f);
@@ -86,9 +84,9 @@ std::map<std::pair<int32_t, int32_t>, std::vector<int32_t>> EdgeFaces(const Tria
 }
 
 struct Tally {
-  int64_t compared = 0;        // rays compared culled vs full capsules
-  int64_t disagreements = 0;   // culled != full (each must be a brute-force tie)
-  int64_t brute_checked = 0;   // rays also compared with the brute force
+  int64_t compared = 0;       // rays compared culled vs full capsules
+  int64_t disagreements = 0;  // culled != full (each must be a brute-force tie)
+  int64_t brute_checked = 0;  // rays also compared with the brute force
   int64_t brute_ties = 0;
   int64_t brute_mismatches = 0;
   int64_t accessible = 0;
@@ -97,8 +95,8 @@ struct Tally {
 
 // Every ray: culled vs full capsules (a disagreement must be a brute-force tie); every
 // `brute_stride`-th ray (and every disagreement): both vs the brute force.
-void CompareScenes(const TriangleMesh& mesh, const ToolSpec& tool,
-                   const std::vector<Query>& queries, int brute_stride, Tally* tally) {
+void CompareScenes(const TriangleMesh& mesh, const ToolSpec& tool, const std::vector<Query>& queries, int brute_stride,
+                   Tally* tally) {
   auto culled = MustBuild(mesh, tool, false);
   auto full = MustBuild(mesh, tool, true);
   ASSERT_NE(culled, nullptr);
@@ -122,13 +120,11 @@ void CompareScenes(const TriangleMesh& mesh, const ToolSpec& tool,
     const bool want = v == Verdict::kAccessible;
     if (a != want || b != want) {
       if (tally->brute_mismatches++ == 0) {
-        tally->first_failure = "query " + std::to_string(i) + " p (" + std::to_string(q.p.x) +
-                               ", " + std::to_string(q.p.y) + ", " + std::to_string(q.p.z) +
-                               ") d (" + std::to_string(q.d.x) + ", " + std::to_string(q.d.y) +
-                               ", " + std::to_string(q.d.z) + "): reference " +
-                               (want ? "accessible" : "blocked") + ", culled " +
-                               (a ? "accessible" : "blocked") + ", full " +
-                               (b ? "accessible" : "blocked");
+        tally->first_failure = "query " + std::to_string(i) + " p (" + std::to_string(q.p.x) + ", " +
+                               std::to_string(q.p.y) + ", " + std::to_string(q.p.z) + ") d (" + std::to_string(q.d.x) +
+                               ", " + std::to_string(q.d.y) + ", " + std::to_string(q.d.z) + "): reference " +
+                               (want ? "accessible" : "blocked") + ", culled " + (a ? "accessible" : "blocked") +
+                               ", full " + (b ? "accessible" : "blocked");
       }
     }
   }
@@ -208,9 +204,7 @@ TEST_P(CulledSceneOnFineParts, AgreesWithFullCapsulesAndBruteForce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Parts, CulledSceneOnFineParts, ::testing::Values(0, 1, 2, 3),
-                         [](const ::testing::TestParamInfo<int>& info) {
-                           return MakeFineCase(info.param).name;
-                         });
+                         [](const ::testing::TestParamInfo<int>& info) { return MakeFineCase(info.param).name; });
 
 // Real parts with sharp edges (capsules), fillets (strips) and concave features (culled edges):
 // the example meshes, with tools of about 1 % and 4 % of their size.
@@ -285,8 +279,7 @@ TEST(CulledScene, RaysAimedAtSeamsOfAConvexPartDoNotLeak) {
   auto probe = MustBuild(mesh, ToolSpec{r, 1.0, 0}, false);
   ASSERT_NE(probe, nullptr);
   const double rho = probe->clearance_radius(), offset = probe->centre_offset();
-  const InflatedPieces pieces =
-      BuildInflatedPieces(mesh, rho, 20.0 * std::sqrt(3.0), /*two_sided=*/false, false);
+  const InflatedPieces pieces = BuildInflatedPieces(mesh, rho, 20.0 * std::sqrt(3.0), /*two_sided=*/false, false);
   ASSERT_GT(pieces.strips.size(), 0u);
   ASSERT_GT(pieces.patches.size(), 0u);
   ASSERT_EQ(pieces.capsules.size(), 0u);
@@ -298,9 +291,9 @@ TEST(CulledScene, RaysAimedAtSeamsOfAConvexPartDoNotLeak) {
     const Face& t = mesh.faces[f];
     for (int k = 0; k < 3; ++k) {
       const Vec3 &a = mesh.vertices[t[k]], &b = mesh.vertices[t[(k + 1) % 3]];
-      targets.push_back({a + n * rho, n});                    // offset-face corner
-      targets.push_back({(a + b) * 0.5 + n * rho, n});        // offset-face edge midpoint
-      targets.push_back({a * 0.9 + b * 0.1 + n * rho, n});    // offset-face edge near a corner
+      targets.push_back({a + n * rho, n});                  // offset-face corner
+      targets.push_back({(a + b) * 0.5 + n * rho, n});      // offset-face edge midpoint
+      targets.push_back({a * 0.9 + b * 0.1 + n * rho, n});  // offset-face edge near a corner
     }
   }
   for (size_t i = 0; i < pieces.strips.size(); i += 5) {
@@ -342,8 +335,8 @@ TEST(CulledScene, RaysAimedAtSeamsOfAConvexPartDoNotLeak) {
         ++checked;
         blocked += want == Verdict::kBlocked;
         EXPECT_EQ(culled->Accessible(p, d, d), want == Verdict::kAccessible)
-            << "culled: target (" << target.x << ", " << target.y << ", " << target.z
-            << ") shift " << end_shift << " k " << k;
+            << "culled: target (" << target.x << ", " << target.y << ", " << target.z << ") shift " << end_shift
+            << " k " << k;
         EXPECT_EQ(full->Accessible(p, d, d), want == Verdict::kAccessible) << "full";
       }
     }
@@ -372,8 +365,7 @@ TEST(CulledScene, DentedSphereAgreesWithFullCapsulesAndBruteForce) {
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     if (Norm(FaceCentroid(mesh, static_cast<int32_t>(f)) - top) > 12.0 && f % 9 != 0) continue;
     for (const Vec3& d : DirectionsFor(mesh, static_cast<int32_t>(f), edge_faces, sphere)) {
-      queries.push_back({FaceCentroid(mesh, static_cast<int32_t>(f)),
-                         FaceNormal(mesh, static_cast<int32_t>(f)), d});
+      queries.push_back({FaceCentroid(mesh, static_cast<int32_t>(f)), FaceNormal(mesh, static_cast<int32_t>(f)), d});
     }
   }
   for (double r : {1.5, 6.0}) {
@@ -421,8 +413,8 @@ TEST(CulledScene, OpenSheetsAreTwoSidedAndAgree) {
       for (const Vec3& d : DirectionsFor(mesh, face, edge_faces, sphere)) {
         queries.push_back({FaceCentroid(mesh, face), FaceNormal(mesh, face) * side, d * side});
       }
-      queries.push_back({FaceCentroid(mesh, face), FaceNormal(mesh, face) * side,
-                         Normalized({unit(rng), unit(rng), unit(rng)})});
+      queries.push_back(
+          {FaceCentroid(mesh, face), FaceNormal(mesh, face) * side, Normalized({unit(rng), unit(rng), unit(rng)})});
     }
     Tally tally;
     CompareScenes(mesh, tool, queries, 9, &tally);
@@ -444,8 +436,7 @@ TEST(InflatedPieces, SampledPointsAreInBoundsAndFoundByTheirRays) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::normal_distribution<double> gauss;
     int64_t rays = 0;
-    auto check = [&](const Vec3& x, const Vec3& outward, const Vec3& lo, const Vec3& hi,
-                     auto&& intersect) {
+    auto check = [&](const Vec3& x, const Vec3& outward, const Vec3& lo, const Vec3& hi, auto&& intersect) {
       for (int i = 0; i < 3; ++i) {
         EXPECT_GE(x[i], lo[i] - 1e-9);
         EXPECT_LE(x[i], hi[i] + 1e-9);
@@ -478,8 +469,7 @@ TEST(InflatedPieces, SampledPointsAreInBoundsAndFoundByTheirRays) {
       const double beta = std::acos(p.cos_limit);
       const Vec3 e1 = AnyOrthogonal(p.axis), e2 = Cross(p.axis, e1);
       const double polar = beta * std::sqrt(unit(rng)), az = 2 * M_PI * unit(rng);
-      const Vec3 u = p.axis * std::cos(polar) +
-                     (e1 * std::cos(az) + e2 * std::sin(az)) * std::sin(polar);
+      const Vec3 u = p.axis * std::cos(polar) + (e1 * std::cos(az) + e2 * std::sin(az)) * std::sin(polar);
       const Vec3 x = mesh.vertices[p.v] + u * rho;
       Vec3 lo, hi;
       visibility_internal::PatchBounds(pieces, p, &lo, &hi);
@@ -500,23 +490,17 @@ TEST(InflatedPieces, StripIsHitAtTheFarRootAndMissedOutsideItsWedge) {
   const visibility_internal::Strip strip{0, 1, {0, 0, 1}, std::cos(0.3), {0, 0, 0}, {10, 0, 0}};
   double t = 0;
   // Upwards from below the axis: enters at z = -1 (outside the wedge), leaves at z = +1 (inside).
-  EXPECT_TRUE(visibility_internal::IntersectStrip(pieces, strip, {5, 0, -3}, {0, 0, 1}, 0, 100, &t,
-                                                  nullptr));
+  EXPECT_TRUE(visibility_internal::IntersectStrip(pieces, strip, {5, 0, -3}, {0, 0, 1}, 0, 100, &t, nullptr));
   EXPECT_NEAR(t, 4.0, 1e-12);
   // Along y at z = 0: both crossings at u = +-y, 90 degrees off the axis.
-  EXPECT_FALSE(visibility_internal::IntersectStrip(pieces, strip, {5, -3, 0}, {0, 1, 0}, 0, 100,
-                                                   &t, nullptr));
+  EXPECT_FALSE(visibility_internal::IntersectStrip(pieces, strip, {5, -3, 0}, {0, 1, 0}, 0, 100, &t, nullptr));
   // tfar before the far root, and a start past the segment's end.
-  EXPECT_FALSE(visibility_internal::IntersectStrip(pieces, strip, {5, 0, -3}, {0, 0, 1}, 0, 3.9,
-                                                   &t, nullptr));
-  EXPECT_FALSE(visibility_internal::IntersectStrip(pieces, strip, {10.5, 0, -3}, {0, 0, 1}, 0,
-                                                   100, &t, nullptr));
+  EXPECT_FALSE(visibility_internal::IntersectStrip(pieces, strip, {5, 0, -3}, {0, 0, 1}, 0, 3.9, &t, nullptr));
+  EXPECT_FALSE(visibility_internal::IntersectStrip(pieces, strip, {10.5, 0, -3}, {0, 0, 1}, 0, 100, &t, nullptr));
   const visibility_internal::Patch patch{0, {0, 0, 1}, std::cos(0.3), {0, 0, 0}};
-  EXPECT_TRUE(visibility_internal::IntersectPatch(pieces, patch, {0, 0, -3}, {0, 0, 1}, 0, 100,
-                                                  &t, nullptr));
+  EXPECT_TRUE(visibility_internal::IntersectPatch(pieces, patch, {0, 0, -3}, {0, 0, 1}, 0, 100, &t, nullptr));
   EXPECT_NEAR(t, 4.0, 1e-12);
-  EXPECT_FALSE(visibility_internal::IntersectPatch(pieces, patch, {-3, 0, 0}, {1, 0, 0}, 0, 100,
-                                                   &t, nullptr));
+  EXPECT_FALSE(visibility_internal::IntersectPatch(pieces, patch, {-3, 0, 0}, {1, 0, 0}, 0, 100, &t, nullptr));
 }
 
 }  // namespace

@@ -27,8 +27,7 @@ using visibility_internal::MakeRay;
 double DistanceToMesh(const TriangleMesh& mesh, const Vec3& q) {
   double best = std::numeric_limits<double>::infinity();
   for (const Face& f : mesh.faces) {
-    best = std::min(best, PointTriangleDistance2(q, mesh.vertices[f[0]], mesh.vertices[f[1]],
-                                                 mesh.vertices[f[2]]));
+    best = std::min(best, PointTriangleDistance2(q, mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]]));
   }
   return std::sqrt(best);
 }
@@ -36,8 +35,7 @@ double DistanceToMesh(const TriangleMesh& mesh, const Vec3& q) {
 // First t >= 0 with dist(o + t d, mesh) <= rho, by sphere tracing (the distance is
 // 1-Lipschitz, so a step never passes the first contact); infinity if the ray leaves past
 // t_max, NaN if it grazes (the step stalls above the contact: skipped by the caller).
-double FirstContact(const TriangleMesh& mesh, double rho, const Vec3& o, const Vec3& d,
-                    double t_max) {
+double FirstContact(const TriangleMesh& mesh, double rho, const Vec3& o, const Vec3& d, double t_max) {
   double t = 0.0;
   for (int i = 0; i < 20000; ++i) {
     const double gap = DistanceToMesh(mesh, o + d * t) - rho;
@@ -53,8 +51,8 @@ bool Inside(const TriangleMesh& mesh, const Vec3& q) {
   const Vec3 far = q + Vec3{1000.0, 123.4, 45.6};
   int crossings = 0;
   for (const Face& f : mesh.faces) {
-    crossings += testing::SegmentCrossingDepth(q, far, mesh.vertices[f[0]], mesh.vertices[f[1]],
-                                               mesh.vertices[f[2]]) >= 0;
+    crossings +=
+        testing::SegmentCrossingDepth(q, far, mesh.vertices[f[0]], mesh.vertices[f[1]], mesh.vertices[f[2]]) >= 0;
   }
   return crossings % 2 == 1;
 }
@@ -88,9 +86,15 @@ void CheckClosestHits(const TriangleMesh& mesh, double rho, int rays, Counts* ou
     const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
     Vec3 target;
     switch (i % 3) {
-      case 0: target = a; break;
-      case 1: target = a + (b - a) * u(rng); break;
-      default: target = (a + b + c) / 3.0; break;
+      case 0:
+        target = a;
+        break;
+      case 1:
+        target = a + (b - a) * u(rng);
+        break;
+      default:
+        target = (a + b + c) / 3.0;
+        break;
     }
     const Vec3 n = FaceNormal(mesh, static_cast<int32_t>(i % mesh.faces.size()));
     Vec3 w = Normalized(Vec3{g(rng), g(rng), g(rng)} + n * 1.5);
@@ -122,8 +126,7 @@ void CheckClosestHits(const TriangleMesh& mesh, double rho, int rays, Counts* ou
       // The callbacks' hit record: the outward normal faces the ray, ids are the piece's.
       const Vec3 ng{rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z};
       EXPECT_LT(Dot(ng, d), 0.0) << "ray " << i;
-      EXPECT_LT(rayhit.hit.primID,
-                static_cast<unsigned>(rayhit.hit.geomID == 1 ? counts.strips : counts.patches));
+      EXPECT_LT(rayhit.hit.primID, static_cast<unsigned>(rayhit.hit.geomID == 1 ? counts.strips : counts.patches));
       (rayhit.hit.geomID == 1 ? out->strips : out->patches) += 1;
     }
   }

@@ -48,8 +48,8 @@ TEST(RayCaster, ClosestHitsMatchBruteForceFromManyThreads) {
         const auto got = (*caster)->Intersect(o, d);
         EXPECT_EQ((*caster)->Occluded(o, d), got.has_value());
         if (want.has_value() != got.has_value() ||
-            (want && (std::fabs(want->t - got->t) > 1e-3 ||
-                      (want->face != got->face && std::fabs(want->t - got->t) > 1e-5)))) {
+            (want &&
+             (std::fabs(want->t - got->t) > 1e-3 || (want->face != got->face && std::fabs(want->t - got->t) > 1e-5)))) {
           // Grazing edge hits may differ between float and double; count them.
           ++mismatches[w];
         }

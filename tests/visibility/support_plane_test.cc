@@ -2,6 +2,8 @@
 // vertices, on random clouds, flat and degenerate sets and planes placed exactly at a vertex;
 // then the oracle with the test against the oracle without it and the brute-force swept ball,
 // and the known cases (a sphere lies under every tangent plane, a pocket floor does not).
+#include "core/visibility/support_plane.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,7 +14,6 @@
 #include "core/mesh/part_generators.h"
 #include "core/sampling/sphere_directions.h"
 #include "core/visibility/accessibility_oracle.h"
-#include "core/visibility/support_plane.h"
 #include "gtest/gtest.h"
 #include "tests/visibility/brute_force_access.h"
 
@@ -98,11 +99,9 @@ TEST(VertexBoxTree, AgreesWithEveryVertexLoopOnRandomClouds) {
       if (q % 11 == 0) p = {0, 0, 2.5};
       const double top = MaxHeight(mesh, p, n);
       const double scale = 10.0 + Norm(p);
-      for (const double tau : {top - 1e-3, top, top + 1e-12 * scale, top + 2e-12 * scale,
-                               top + 1e-3, 10 * u(rng)}) {
+      for (const double tau : {top - 1e-3, top, top + 1e-12 * scale, top + 2e-12 * scale, top + 1e-3, 10 * u(rng)}) {
         const bool want = AllBelowReference(mesh, p, n, tau);
-        ASSERT_EQ(tree.AllBelow(p, n, tau), want)
-            << "query " << q << " tau - top " << tau - top;
+        ASSERT_EQ(tree.AllBelow(p, n, tau), want) << "query " << q << " tau - top " << tau - top;
         // A tight budget may only turn "yes" into "not shown".
         const bool quick = budgeted.AllBelow(p, n, tau);
         ASSERT_TRUE(!quick || want) << "query " << q;
@@ -174,11 +173,10 @@ TEST(VertexBoxTree, AgreesWithEveryVertexLoopOnCurvedSurfaces) {
       if (q % 7 == 6) n = n * 0.25;
       const double top = MaxHeight(mesh, p, n);
       const double scale = 25.0;
-      for (const double tau : {top - 1e-3, top - 1e-7, top, top + 1e-12 * scale,
-                               top + 2e-12 * scale, top + 1e-9, top + 1e-6, top + 1e-3}) {
+      for (const double tau : {top - 1e-3, top - 1e-7, top, top + 1e-12 * scale, top + 2e-12 * scale, top + 1e-9,
+                               top + 1e-6, top + 1e-3}) {
         const bool want = AllBelowReference(mesh, p, n, tau);
-        ASSERT_EQ(tree.AllBelow(p, n, tau), want)
-            << "query " << q << " tau - top " << tau - top;
+        ASSERT_EQ(tree.AllBelow(p, n, tau), want) << "query " << q << " tau - top " << tau - top;
         ++compared;
         below += want;
       }
@@ -204,7 +202,7 @@ TEST(VertexBoxTree, FlatDegenerateAndNonFiniteInputs) {
   const Vec3 p{1.0, 1.0, 0.0};
   EXPECT_TRUE(tree.AllBelow(p, {0, 0, 1}, 1e-9));
   EXPECT_TRUE(tree.AllBelow(p, {0, 0, -1}, 1e-9));
-  EXPECT_FALSE(tree.AllBelow(p, {0, 0, 1}, 0.0));  // the margin makes a touching plane "no"
+  EXPECT_FALSE(tree.AllBelow(p, {0, 0, 1}, 0.0));                  // the margin makes a touching plane "no"
   EXPECT_FALSE(tree.AllBelow(p, Normalized({1e-6, 0, 1}), 1e-9));  // tilted: x = 2.9 rises
   EXPECT_TRUE(tree.AllBelow(p, Normalized({1e-6, 0, 1}), 3e-6));
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -216,8 +214,7 @@ TEST(VertexBoxTree, FlatDegenerateAndNonFiniteInputs) {
   EXPECT_TRUE(empty.AllBelow(p, {0, 0, 1}, 0.0));
 }
 
-std::unique_ptr<AccessibilityOracle> MustBuild(const TriangleMesh& mesh, const ToolSpec& tool,
-                                               bool culling) {
+std::unique_ptr<AccessibilityOracle> MustBuild(const TriangleMesh& mesh, const ToolSpec& tool, bool culling) {
   AccessSceneOptions scene;
   scene.support_plane_culling = culling;
   auto oracle = AccessibilityOracle::Build(mesh, tool, AccessTolerance{}, scene);
@@ -248,8 +245,7 @@ std::vector<Case> Cases() {
   out.push_back({"bowl_r1", Part("bowl", 3), {1.0, 0, 0}});
   LoadOptions options;
   options.weld.relative_tolerance = 1e-6;
-  auto block = LoadMeshFile(std::string(SP_SOURCE_DIR) + "/examples/block_featuretype.stl",
-                            options);
+  auto block = LoadMeshFile(std::string(SP_SOURCE_DIR) + "/examples/block_featuretype.stl", options);
   EXPECT_TRUE(block.ok()) << block.status();
   if (block.ok()) out.push_back({"block_r00625", block->mesh, {0.0625, 0, 0}});
   return out;
@@ -283,10 +279,8 @@ TEST(TangentPlaneTest, ChangesNoAnswerAndAgreesWithBruteForce) {
         ASSERT_LT(MaxHeight(c.mesh, p, n), tau) << "face " << f;
         EXPECT_TRUE(with->StartClear(p, n));
       }
-      with->AccessibleDirections(p, n, sphere.data(), static_cast<int64_t>(sphere.size()),
-                                 a.data());
-      without->AccessibleDirections(p, n, sphere.data(), static_cast<int64_t>(sphere.size()),
-                                    b.data());
+      with->AccessibleDirections(p, n, sphere.data(), static_cast<int64_t>(sphere.size()), a.data());
+      without->AccessibleDirections(p, n, sphere.data(), static_cast<int64_t>(sphere.size()), b.data());
       for (size_t k = 0; k < sphere.size(); ++k) {
         ++compared;
         if (a[k] == b[k] && !(below && (k + f) % 4 == 0)) continue;
@@ -325,9 +319,9 @@ TEST(TangentPlaneTest, KnownFacesOfPocketAndTorus) {
   const TriangleMesh torus = Torus(20, 8, 96, 32);
   auto oracle = MustBuild(torus, {1.0, 0, 0}, true);
   ASSERT_NE(oracle, nullptr);
-  EXPECT_TRUE(oracle->BelowTangentPlane({28, 0, 0}, {1, 0, 0}));   // outer equator
+  EXPECT_TRUE(oracle->BelowTangentPlane({28, 0, 0}, {1, 0, 0}));    // outer equator
   EXPECT_FALSE(oracle->BelowTangentPlane({12, 0, 0}, {-1, 0, 0}));  // inner equator
-  EXPECT_TRUE(oracle->BelowTangentPlane({20, 0, 8}, {0, 0, 1}));   // top circle
+  EXPECT_TRUE(oracle->BelowTangentPlane({20, 0, 8}, {0, 0, 1}));    // top circle
   const TriangleMesh box = Part("pocket_box", 2);
   auto box_oracle = MustBuild(box, {0.5, 0, 0}, true);
   ASSERT_NE(box_oracle, nullptr);

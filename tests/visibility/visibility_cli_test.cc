@@ -102,8 +102,8 @@ TEST(VisibilityCli, JsonMapMatchesTheLibraryAndTheConeIsConservative) {
     if (FaceNormal(mesh, f).z > 0.99 && std::fabs(c.z - 10) < 1e-9 && c.x > 20) face = f;
   }
   ASSERT_GE(face, 0);
-  auto run = RunCommand(kCli + " visibility " + path + " --tool-radius 1 --face " +
-                        std::to_string(face) + " --directions 200 --refine 2 --json");
+  auto run = RunCommand(kCli + " visibility " + path + " --tool-radius 1 --face " + std::to_string(face) +
+                        " --directions 200 --refine 2 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(run.out);
   ASSERT_EQ(j["directions"].size(), 200u);
@@ -112,8 +112,7 @@ TEST(VisibilityCli, JsonMapMatchesTheLibraryAndTheConeIsConservative) {
   const DirectionSet dirs(200, 6);
   int accessible = 0;
   for (int i = 0; i < 200; ++i) {
-    const int want = (*oracle)->Accessible(FaceCentroid(mesh, face), FaceNormal(mesh, face),
-                                           dirs.directions()[i]);
+    const int want = (*oracle)->Accessible(FaceCentroid(mesh, face), FaceNormal(mesh, face), dirs.directions()[i]);
     EXPECT_EQ(j["accessible"][i].get<int>(), want) << i;
     accessible += want;
   }
@@ -126,15 +125,13 @@ TEST(VisibilityCli, JsonMapMatchesTheLibraryAndTheConeIsConservative) {
     if (j["accessible"][i].get<int>()) continue;
     bool outside = false;
     for (const auto& h : j["cone"]["halfspaces"]) {
-      const double dot = h[0].get<double>() * dirs.directions()[i].x +
-                         h[1].get<double>() * dirs.directions()[i].y +
+      const double dot = h[0].get<double>() * dirs.directions()[i].x + h[1].get<double>() * dirs.directions()[i].y +
                          h[2].get<double>() * dirs.directions()[i].z;
       outside = outside || dot < 0;
     }
     EXPECT_TRUE(outside) << i;
   }
-  auto text = RunCommand(kCli + " visibility " + path + " --tool-radius 1 --face " +
-                         std::to_string(face));
+  auto text = RunCommand(kCli + " visibility " + path + " --tool-radius 1 --face " + std::to_string(face));
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_THAT(text.out, HasSubstr("visibility map:"));
   EXPECT_THAT(text.out, HasSubstr("cone: axis"));

@@ -1,3 +1,5 @@
+#include "core/visibility/visibility_cone.h"
+
 #include <tbb/task_arena.h>
 
 #include <string>
@@ -5,7 +7,6 @@
 #include "core/mesh/part_generators.h"
 #include "core/sampling/surface_samples.h"
 #include "core/visibility/cluster_dual.h"
-#include "core/visibility/visibility_cone.h"
 #include "core/visibility/visibility_map.h"
 #include "gtest/gtest.h"
 
@@ -21,8 +22,8 @@ struct Stage {
   std::vector<VisibilityCone> cones;
 };
 
-Stage RunStage(const std::string& part, double r, const VisibilityMapOptions& options,
-          double slot_width = 4.0, int resolution = 1) {
+Stage RunStage(const std::string& part, double r, const VisibilityMapOptions& options, double slot_width = 4.0,
+               int resolution = 1) {
   Stage s;
   PartOptions po;
   po.resolution = resolution;
@@ -86,9 +87,8 @@ TEST(VisibilityMap, OptionsOutOfRangeAreInvalidArgument) {
             absl::StatusCode::kInvalidArgument);
   StopToken stop;
   stop.RequestStop();
-  EXPECT_EQ(
-      ComputeVisibilityMaps(*s.oracle, s.samples, *s.directions, Options(16, 0), stop).status().code(),
-      absl::StatusCode::kCancelled);
+  EXPECT_EQ(ComputeVisibilityMaps(*s.oracle, s.samples, *s.directions, Options(16, 0), stop).status().code(),
+            absl::StatusCode::kCancelled);
 }
 
 struct ConeCase {
@@ -136,14 +136,11 @@ TEST_P(ConeIsConservative, EverySampledDirectionInsideIsAccessible) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Parts, ConeIsConservative,
-                         ::testing::Values(ConeCase{"pocket_box", 0, 0},
-                                           ConeCase{"pocket_box", 3, 2},
+                         ::testing::Values(ConeCase{"pocket_box", 0, 0}, ConeCase{"pocket_box", 3, 2},
                                            ConeCase{"overhang", 1, 0}, ConeCase{"overhang", 1, 3},
-                                           ConeCase{"bowl", 2, 2}, ConeCase{"torus", 0, 1},
-                                           ConeCase{"slot", 1, 2}),
+                                           ConeCase{"bowl", 2, 2}, ConeCase{"torus", 0, 1}, ConeCase{"slot", 1, 2}),
                          [](const ::testing::TestParamInfo<ConeCase>& info) {
-                           return info.param.part + "_r" +
-                                  std::to_string(static_cast<int>(info.param.r)) + "_refine" +
+                           return info.param.part + "_r" + std::to_string(static_cast<int>(info.param.r)) + "_refine" +
                                   std::to_string(info.param.refine_levels);
                          });
 
@@ -235,8 +232,7 @@ TEST(ClusterDual, PocketFloorClusterSeesUpAndAnOppositeFaceConflicts) {
   ASSERT_EQ(with_nowhere.size(), 3u);
   with_nowhere.insert(with_nowhere.begin(), 0);
   const ClusterDual nowhere = ComputeClusterDual(slot.cones, with_nowhere);
-  EXPECT_EQ(nowhere.conflicting,
-            std::vector<int32_t>(with_nowhere.begin() + 1, with_nowhere.end()));
+  EXPECT_EQ(nowhere.conflicting, std::vector<int32_t>(with_nowhere.begin() + 1, with_nowhere.end()));
   auto duals = ComputeClusterDuals(s.cones, {floor, mixed});
   ASSERT_TRUE(duals.ok());
   EXPECT_FALSE((*duals)[0].empty());
