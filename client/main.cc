@@ -18,7 +18,7 @@ struct Subcommand {
 const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> kCommands = {
       {"plan",
-       "plan MESH --tool-radius R [--setups K] [--clusters m] [--directions D] [--samples W]\n"
+       "plan MESH --tool-radius R [--setups K|auto] [--alternatives N] [--clusters m] [--directions D] [--samples W]\n"
        "       [--seed S] [--stepover s] [--json FILE|-] [--ply FILE] [--png FILE] [--server HOST:PORT]\n"
        "       ...   plan the setups (docs/USAGE.md lists every option)",
        sp::cli::RunPlan},

@@ -1,8 +1,10 @@
 // `setup-planner plan MESH --tool-radius R [options]`: the main job, in-process or through a server.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <mutex>
 
 #include "absl/strings/str_cat.h"
@@ -10,6 +12,7 @@
 #include "client/command.h"
 #include "client/plan_json.h"
 #include "client/remote_plan.h"
+#include "core/common/status_macros.h"
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
@@ -39,7 +42,14 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
   PlanOptions o;
   if (!args.Has("tool-radius")) return absl::InvalidArgumentError("--tool-radius is required");
   auto number = [&](const char* name, double fallback) { return args.GetDouble(name, fallback); };
-  auto integer = [&](const char* name, int64_t fallback) { return args.GetInt(name, fallback); };
+  // Integers that fit an int; ranges are ValidatePlanOptions' business.
+  auto integer = [&](const char* name, int64_t fallback) -> absl::StatusOr<int64_t> {
+    absl::StatusOr<int64_t> v = args.GetInt(name, fallback);
+    if (v.ok() && (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())) {
+      return absl::InvalidArgumentError(absl::StrCat("--", name, ": ", *v, " does not fit a 32-bit integer"));
+    }
+    return v;
+  };
   absl::StatusOr<double> d;
   absl::StatusOr<int64_t> i;
   if (!(d = number("tool-radius", 0)).ok()) return d.status();
@@ -50,28 +60,23 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
   o.tool.holder_radius = *d;
   if (!(d = number("stepover", 0)).ok()) return d.status();
   o.stepover = *d;
-  if (!(i = integer("setups", o.setups)).ok()) return i.status();
-  if (*i < 1 || *i > kMaxSetups) {
-    return absl::InvalidArgumentError(absl::StrCat("--setups: ", *i, " is outside 1..", kMaxSetups));
+  // Ranges are checked by ValidatePlanOptions (core/plan/plan_options.h), the one validator the
+  // server and the pipeline use too; here only what the flags' syntax decides.
+  if (args.Get("setups", "") == "auto") {
+    o.auto_setups = true;
+  } else {
+    if (!(i = integer("setups", o.setups)).ok()) return i.status();
+    o.setups = static_cast<int>(*i);
   }
-  o.setups = static_cast<int>(*i);
+  if (!(i = integer("alternatives", 0)).ok()) return i.status();
+  o.alternatives = static_cast<int>(*i);
   if (!(i = integer("clusters", 0)).ok()) return i.status();
-  if (*i < 0 || *i > kMaxClusters) {
-    return absl::InvalidArgumentError(absl::StrCat("--clusters: ", *i, " is outside 0..", kMaxClusters));
-  }
   o.clusters = static_cast<int>(*i);
   if (!(i = integer("directions", 0)).ok()) return i.status();
-  if (*i != 0 && (*i < kMinDirections || *i > kMaxDirections)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--directions: ", *i, " is outside ", kMinDirections, "..", kMaxDirections));
-  }
   o.directions = static_cast<int>(*i);
   if (!(i = integer("samples", 0)).ok()) return i.status();
-  if (*i < 0 || *i > kMaxSamples) {
-    return absl::InvalidArgumentError(absl::StrCat("--samples: ", *i, " is outside 0..", kMaxSamples));
-  }
   o.samples = static_cast<int>(*i);
-  if (!(i = integer("seed", 1)).ok()) return i.status();
+  if (!(i = args.GetInt("seed", 1)).ok()) return i.status();
   o.seed = static_cast<uint64_t>(*i);
   const std::string method = args.Get("cluster-method", "kmeans");
   if (method == "kmeans") {
@@ -90,6 +95,7 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
     return absl::InvalidArgumentError(absl::StrCat("--algorithm: '", algorithm, "' (expected sweep or brute)"));
   }
   o.refine = !args.Has("no-refine");
+  SP_RETURN_IF_ERROR(ValidatePlanOptions(o));
   return o;
 }
 
@@ -98,7 +104,7 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 int RunPlan(const CommandArgs& argv) {
   const OptionSpec spec{
       {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
-       "seed", "stepover", "algorithm", "weld-tolerance", "json", "ply", "png", "server", "timeout"},
+       "seed", "stepover", "algorithm", "alternatives", "weld-tolerance", "json", "ply", "png", "server", "timeout"},
       {"no-refine"}};
   auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("plan", args.status());

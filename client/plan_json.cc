@@ -36,13 +36,31 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
                         {"mean_angle_deg", s.mean_angle * kRadToDeg},
                         {"max_angle_deg", s.max_angle * kRadToDeg},
                         {"patch_count", s.patches.size()},
-                        {"patches", patches}};
+                        {"patches", patches},
+                        {"nearest_axis", s.nearest_axis},
+                        {"axis_angle_deg", s.axis_angle * kRadToDeg},
+                        {"frame_direction", s.frame_direction},
+                        {"exclusive_face_count", s.exclusive_face_count},
+                        {"exclusive_area", s.exclusive_area},
+                        {"exclusive_faces", s.exclusive_faces}};
     if (options.stepover > 0) j["max_scallop_height"] = s.max_scallop_height;
     setups.push_back(std::move(j));
   }
   nlohmann::json clusters = nlohmann::json::array();
   for (const GaussCluster& c : plan.clusters) {
     clusters.push_back({{"normal", ToJson(c.normal)}, {"weight", c.weight}, {"setup", c.setup}});
+  }
+  nlohmann::json alternatives = nlohmann::json::array();
+  for (const PlanAlternative& a : plan.alternatives) {
+    nlohmann::json angles = nlohmann::json::array();
+    for (double x : a.axis_angles) angles.push_back(x * kRadToDeg);
+    alternatives.push_back({{"directions", VecList(a.directions)},
+                            {"nearest_axes", a.nearest_axes},
+                            {"axis_angles_deg", angles},
+                            {"frame_directions", a.frame_directions},
+                            {"assigned_area", a.assigned_area},
+                            {"coverage", a.coverage},
+                            {"served_quality", a.served_quality}});
   }
   nlohmann::json timings = nlohmann::json::object();
   for (const StageTiming& t : plan.stats.timings) timings[t.stage] = t.seconds;
@@ -60,6 +78,10 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
       {"coverage", plan.coverage},
       {"unreachable_area", plan.unreachable_area},
       {"unreachable_faces", plan.unreachable_faces},
+      {"reachable_area", plan.reachable_area},
+      {"auto_setups", options.auto_setups},
+      {"selection_note", plan.selection_note},
+      {"alternatives", alternatives},
       {"unrefined",
        {{"directions", VecList(plan.unrefined_directions)},
         {"served_quality", plan.unrefined_served_quality},
@@ -99,6 +121,13 @@ std::string PlanSummary(const SetupPlan& plan, const PlanOptions& options, const
       absl::StrAppendFormat(&out, "         max scallop height %.4g at stepover %g\n", s.max_scallop_height,
                             options.stepover);
     }
+    absl::StrAppendFormat(&out, "         nearest part axis %s at %.1f deg%s\n", s.nearest_axis,
+                          s.axis_angle * kRadToDeg,
+                          s.frame_direction ? " (a frame direction: part axis or large planar-face normal)" : "");
+    if (k >= 2 || options.auto_setups) {
+      absl::StrAppendFormat(&out, "         needed for %d faces (area %.6g) no other setup reaches\n",
+                            s.exclusive_face_count, s.exclusive_area);
+    }
     absl::StrAppendFormat(&out, "         turn the part by quaternion (w x y z) %.4f %.4f %.4f %.4f to face +Z\n",
                           s.quaternion[0], s.quaternion[1], s.quaternion[2], s.quaternion[3]);
   }
@@ -120,7 +149,22 @@ std::string PlanSummary(const SetupPlan& plan, const PlanOptions& options, const
                           100.0 * plan.unrefined_coverage);
   }
   out += "\n";
+  if (plan.reachable_area > 0) {
+    absl::StrAppendFormat(
+        &out, "reachable from some direction with this tool: %.2f%% of the area; the setups reach %.2f%% of that\n",
+        100.0 * plan.reachable_area / plan.total_area, 100.0 * plan.assigned_area / plan.reachable_area);
+  }
   if (!plan.mhp_feasible) absl::StrAppendFormat(&out, "note: %s\n", plan.mhp_note);
+  for (size_t k = 0; k < plan.alternatives.size(); ++k) {
+    const PlanAlternative& a = plan.alternatives[k];
+    absl::StrAppendFormat(&out, "%s %d: coverage %.2f%%, Q %.6g, directions", k == 0 ? "plan" : "alternative", k + 1,
+                          100.0 * a.coverage, a.served_quality);
+    for (size_t d = 0; d < a.directions.size(); ++d) {
+      absl::StrAppendFormat(&out, " (%+.3f, %+.3f, %+.3f) [%s %.1f deg]", a.directions[d].x, a.directions[d].y,
+                            a.directions[d].z, a.nearest_axes[d], a.axis_angles[d] * kRadToDeg);
+    }
+    out += "\n";
+  }
   double total_s = 0;
   for (const auto& t : plan.stats.timings) total_s += t.seconds;
   absl::StrAppendFormat(&out, "%d samples, %d clusters, %d directions, %d rays, %.2f s\n", plan.stats.samples,

@@ -141,6 +141,8 @@ void PlanOptionsToProto(const PlanOptions& options, v1::Tool* tool, v1::PlanOpti
   out->set_refine(options.refine);
   out->set_algorithm(options.algorithm == MhpAlgorithm::kBruteForce ? v1::MHP_ALGORITHM_BRUTE_FORCE
                                                                     : v1::MHP_ALGORITHM_SWEEP);
+  out->set_auto_setups(options.auto_setups);
+  out->set_alternatives(options.alternatives);
 }
 
 absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool, const v1::PlanOptions& options) {
@@ -149,6 +151,8 @@ absl::StatusOr<PlanOptions> PlanOptionsFromProto(const v1::Tool& tool, const v1:
   out.tool.length = tool.length();
   out.tool.holder_radius = tool.holder_radius();
   if (options.setups() != 0) out.setups = options.setups();
+  out.auto_setups = options.auto_setups();
+  out.alternatives = options.alternatives();
   out.clusters = options.clusters();
   switch (options.cluster_method()) {
     case v1::CLUSTER_METHOD_UNSPECIFIED:
@@ -198,6 +202,12 @@ void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out) {
       q->set_area(patch.area);
       q->mutable_faces()->Add(patch.faces.begin(), patch.faces.end());
     }
+    p->set_nearest_axis(s.nearest_axis);
+    p->set_axis_angle(s.axis_angle);
+    p->set_frame_direction(s.frame_direction);
+    p->set_exclusive_face_count(s.exclusive_face_count);
+    p->set_exclusive_area(s.exclusive_area);
+    p->mutable_exclusive_faces()->Add(s.exclusive_faces.begin(), s.exclusive_faces.end());
   }
   out->mutable_face_setup()->Add(plan.face_setup.begin(), plan.face_setup.end());
   out->mutable_face_scallop_height()->Add(plan.face_scallop_height.begin(), plan.face_scallop_height.end());
@@ -218,6 +228,18 @@ void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out) {
     Vec3ToProto(c.normal, q->mutable_normal());
     q->set_weight(c.weight);
     q->set_setup(c.setup);
+  }
+  out->set_reachable_area(plan.reachable_area);
+  out->set_selection_note(plan.selection_note);
+  for (const PlanAlternative& a : plan.alternatives) {
+    v1::PlanAlternative* q = out->add_alternatives();
+    for (const Vec3& d : a.directions) Vec3ToProto(d, q->add_directions());
+    for (const std::string& name : a.nearest_axes) q->add_nearest_axes(name);
+    q->mutable_axis_angles()->Add(a.axis_angles.begin(), a.axis_angles.end());
+    q->set_frame_directions(a.frame_directions);
+    q->set_assigned_area(a.assigned_area);
+    q->set_coverage(a.coverage);
+    q->set_served_quality(a.served_quality);
   }
   v1::PlanStats* stats = out->mutable_stats();
   stats->set_faces(plan.stats.faces);
@@ -255,6 +277,12 @@ absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan) {
       patch.faces = ToVector<int32_t>(q.faces());
       s.patches.push_back(std::move(patch));
     }
+    s.nearest_axis = p.nearest_axis();
+    s.axis_angle = p.axis_angle();
+    s.frame_direction = p.frame_direction();
+    s.exclusive_face_count = p.exclusive_face_count();
+    s.exclusive_area = p.exclusive_area();
+    s.exclusive_faces = ToVector<int32_t>(p.exclusive_faces());
     out.setups.push_back(std::move(s));
   }
   out.face_setup = ToVector<int32_t>(plan.face_setup());
@@ -275,6 +303,25 @@ absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan) {
   out.mhp_note = plan.mhp_note();
   for (const v1::GaussCluster& c : plan.clusters()) {
     out.clusters.push_back({Vec3FromProto(c.normal()), c.weight(), c.setup()});
+  }
+  out.reachable_area = plan.reachable_area();
+  out.selection_note = plan.selection_note();
+  for (int i = 0; i < plan.alternatives_size(); ++i) {
+    const v1::PlanAlternative& q = plan.alternatives(i);
+    if (q.nearest_axes_size() != q.directions_size() || q.axis_angles_size() != q.directions_size()) {
+      return absl::InvalidArgumentError(absl::StrCat("plan.alternatives[", i, "]: ", q.directions_size(),
+                                                     " directions but ", q.nearest_axes_size(), " nearest_axes and ",
+                                                     q.axis_angles_size(), " axis_angles"));
+    }
+    PlanAlternative a;
+    for (const v1::Vec3& d : q.directions()) a.directions.push_back(Vec3FromProto(d));
+    a.nearest_axes.assign(q.nearest_axes().begin(), q.nearest_axes().end());
+    a.axis_angles = ToVector<double>(q.axis_angles());
+    a.frame_directions = q.frame_directions();
+    a.assigned_area = q.assigned_area();
+    a.coverage = q.coverage();
+    a.served_quality = q.served_quality();
+    out.alternatives.push_back(std::move(a));
   }
   const v1::PlanStats& stats = plan.stats();
   out.stats.faces = stats.faces();

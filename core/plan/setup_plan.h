@@ -19,8 +19,10 @@ enum class MhpAlgorithm { kSweep, kBruteForce };
 
 struct PlanOptions {
   ToolSpec tool;
-  int setups = 2;    // K >= 1 setup directions
-  int clusters = 0;  // m normal clusters; 0 = the measured default
+  int setups = 2;            // K >= 1 setup directions (ignored with auto_setups)
+  bool auto_setups = false;  // the fewest setups (<= kMaxSetups) that reach everything reachable
+  int alternatives = 0;      // report the N best distinct plans, this one first (0..kMaxAlternatives)
+  int clusters = 0;          // m normal clusters; 0 = the measured default
   ClusterMethod cluster_method = ClusterMethod::kKMeans;
   int directions = 0;     // D sampled directions per visibility map; 0 = default
   int samples = 0;        // W surface samples; 0 = auto (kAutoSampleLimit in plan_setups.h)
@@ -46,14 +48,35 @@ struct Setup {
   double max_angle = 0.0;
   double max_scallop_height = 0.0;  // with stepover > 0
   std::vector<Patch> patches;       // largest first
+  // The part axis (+X, -X, +Y, -Y, +Z, -Z of the input frame) nearest to `direction`, and the
+  // angle between them: 0 means the part sits square in a vise.
+  std::string nearest_axis;
+  double axis_angle = 0.0;
+  // Along a part axis or the normal of one of the part's largest planar regions (docs/MHP.md).
+  bool frame_direction = false;
+  // Faces this setup reaches and no other setup of the plan does: why the setup is needed.
+  int64_t exclusive_face_count = 0;
+  double exclusive_area = 0.0;
+  std::vector<int32_t> exclusive_faces;  // ascending
+};
+
+// One plan of a ranking (SetupPlan::alternatives): its directions and exact face-level scores.
+struct PlanAlternative {
+  std::vector<Vec3> directions;
+  std::vector<std::string> nearest_axes;  // per direction, as Setup::nearest_axis
+  std::vector<double> axis_angles;        // per direction, radians
+  int frame_directions = 0;               // how many directions are frame directions
+  double assigned_area = 0.0;
+  double coverage = 0.0;        // assigned_area / total_area
+  double served_quality = 0.0;  // Q
 };
 
 // One weighted normal of the Gaussian image handed to MHP, with the setup it was given.
-// objective = sum of weight * (unrefined_directions[setup] . normal) over the clusters.
+// objective = sum of weight * (setups[setup].direction . normal) over the clusters with setup >= 0.
 struct GaussCluster {
   Vec3 normal;
   double weight = 0.0;  // summed sample area
-  int32_t setup = -1;   // MHP side / recursion setup; -1 when no setup took it
+  int32_t setup = -1;   // final setup whose N is in its dual with largest N . n; -1: none
 };
 
 struct StageTiming {
@@ -80,20 +103,29 @@ struct SetupPlan {
   std::vector<int32_t> face_setup;
   // #F with stepover > 0, else empty: scallop height of each assigned face (0 otherwise).
   std::vector<double> face_scallop_height;
-  double objective = 0.0;       // E of the paper for the clusters and directions chosen
+  // E of the paper on the clusters for the final directions: each cluster counts with the setup
+  // of largest N . n among those whose N lies in its dual; none: it adds nothing (setup -1).
+  double objective = 0.0;
   double served_quality = 0.0;  // Q = sum over faces of area * max_{setups reaching it} N.n
   double total_area = 0.0;
   double assigned_area = 0.0;
   double coverage = 0.0;          // assigned_area / total_area
   double unreachable_area = 0.0;  // area of faces no direction can reach with this tool
+  double reachable_area = 0.0;    // total_area - unreachable_area
   std::vector<int32_t> unreachable_faces;
-  // The MHP answer before local refinement (equal to `setups` directions when refine is off).
+  // The directions chosen before local refinement (equal to `setups` directions when refine is off
+  // or when the refined directions lost the ranking).
   std::vector<Vec3> unrefined_directions;
   double unrefined_served_quality = 0.0;
   double unrefined_coverage = 0.0;
   bool mhp_feasible = true;  // false: no split had non-empty duals (see mhp_note)
   std::string mhp_note;      // why, and what the planner did instead
   std::vector<GaussCluster> clusters;
+  // Why these directions won (coverage, Q and frame preference of docs/MHP.md).
+  std::string selection_note;
+  // With PlanOptions::alternatives = N: the N best distinct plans (some direction more than
+  // kDistinctPlanAngle apart), best first; the first is this plan.
+  std::vector<PlanAlternative> alternatives;
   PlanStats stats;
 };
 

@@ -222,19 +222,22 @@ std::vector<OptionCase> OptionCases() {
       },
       "stepover: a scallop height needs tool.radius > 0");
   add(
-      "SetupsTooMany", "--tool-radius 1 --setups 17", "--setups: 17 is outside 1..16",
+      "SetupsTooMany", "--tool-radius 1 --setups 17", "setups: 17 is outside 1..16",
       [](v1::PlanRequest* r) { r->mutable_options()->set_setups(17); }, "setups: 17 is outside 1..16");
   add(
-      "SetupsNegative", "--tool-radius 1 --setups -1", "--setups: -1 is outside 1..16",
+      "SetupsNegative", "--tool-radius 1 --setups -1", "setups: -1 is outside 1..16",
       [](v1::PlanRequest* r) { r->mutable_options()->set_setups(-1); }, "setups: -1 is outside 1..16");
   add(
-      "ClustersOutOfRange", "--tool-radius 1 --clusters 99999", "--clusters: 99999 is outside 0..5000",
+      "ClustersOutOfRange", "--tool-radius 1 --clusters 99999", "clusters: 99999 is outside 0..5000 (0 = default)",
       [](v1::PlanRequest* r) { r->mutable_options()->set_clusters(99999); },
       "clusters: 99999 is outside 0..5000 (0 = default)");
   add(
-      "DirectionsOutOfRange", "--tool-radius 1 --directions 3", "--directions: 3 is outside 16..20000",
+      "DirectionsOutOfRange", "--tool-radius 1 --directions 3", "directions: 3 is outside 16..20000 (0 = default)",
       [](v1::PlanRequest* r) { r->mutable_options()->set_directions(3); },
       "directions: 3 is outside 16..20000 (0 = default)");
+  add(
+      "AlternativesOutOfRange", "--tool-radius 1 --alternatives 17", "alternatives: 17 is outside 0..16",
+      [](v1::PlanRequest* r) { r->mutable_options()->set_alternatives(17); }, "alternatives: 17 is outside 0..16");
   return cases;
 }
 

@@ -183,8 +183,8 @@ class RecordStages : public Progress {
 
 TEST(Faults, CancelInEachStageEndsTheCallAndTheServerStillServes) {
   const v1::PlanRequest request = PartRequest("pocket_box", 2, 3);
-  const std::vector<std::string> stages = {"load",        "sample", "scene",  "visibility", "mhp",
-                                           "more_setups", "assign", "refine", "report"};
+  const std::vector<std::string> stages = {"load",   "sample",      "scene",  "visibility", "mhp",
+                                           "search", "more_setups", "assign", "refine",     "report"};
   {
     // Every stage named here is one the pipeline really goes through for this request.
     absl::StatusOr<TriangleMesh> mesh = MakePart("pocket_box", PartOptions{2, 4.0});

@@ -58,13 +58,39 @@ TEST(PlanCli, JsonToStdoutIsExactlyOneObjectAndRepeatsForTheSameSeed) {
   EXPECT_EQ(WithoutTimings(nlohmann::json::parse(a.out)), WithoutTimings(nlohmann::json::parse(b.out)));
 }
 
+TEST(PlanCli, AutoSetupsAndAlternativesAreInTheJsonAndTheSummary) {
+  const std::string part = Generated("overhang");
+  const auto run = RunCommand(kCli + " plan " + part + " --tool-radius 1 --setups auto --alternatives 3 --json -");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_TRUE(j["auto_setups"].get<bool>());
+  ASSERT_GE(j["alternatives"].size(), 1u);
+  EXPECT_LE(j["alternatives"].size(), 3u);
+  EXPECT_EQ(j["alternatives"][0]["coverage"], j["coverage"]);
+  EXPECT_EQ(j["alternatives"][0]["directions"].size(), j["setups"].size());
+  for (const auto& s : j["setups"]) {
+    EXPECT_EQ(s["nearest_axis"].get<std::string>().size(), 2u);
+    EXPECT_GE(s["axis_angle_deg"].get<double>(), 0.0);
+    EXPECT_LE(s["axis_angle_deg"].get<double>(), 54.8);  // at most the cube diagonal's angle
+    EXPECT_EQ(s["exclusive_faces"].size(), s["exclusive_face_count"].get<size_t>());
+  }
+  EXPECT_GE(j["coverage"].get<double>() + 0.0025, j["reachable_area"].get<double>() / j["total_area"].get<double>());
+  const auto text = RunCommand(kCli + " plan " + part + " --tool-radius 1 --setups auto --alternatives 2");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("nearest part axis"));
+  EXPECT_THAT(text.out, HasSubstr("no other setup reaches"));
+  EXPECT_THAT(text.out, HasSubstr("plan 1: coverage"));
+}
+
 TEST(PlanCli, BadOptionsExitTwoNamingTheOption) {
   const std::string part = Generated("box");
   const std::pair<std::string, std::string> cases[] = {
       {"", "--tool-radius is required"},
       {"--tool-radius -1", "tool.radius"},
-      {"--tool-radius 1 --setups 0", "--setups"},
-      {"--tool-radius 1 --directions 2", "--directions"},
+      {"--tool-radius 1 --setups 0", "setups: 0 is outside 1..16"},
+      {"--tool-radius 1 --setups many", "--setups"},
+      {"--tool-radius 1 --alternatives -1", "alternatives: -1 is outside 0..16"},
+      {"--tool-radius 1 --directions 2", "directions: 2 is outside"},
       {"--tool-radius 1 --cluster-method fuzzy", "--cluster-method"},
       {"--tool-radius 1 --algorithm magic", "--algorithm"},
       {"--tool-radius abc", "--tool-radius"},

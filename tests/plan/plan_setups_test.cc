@@ -272,10 +272,17 @@ TEST(PlanSetups, ProgressReportsEveryStageInOrderEndingAtOne) {
   EXPECT_EQ(progress.events.back().second, 1.0);
 }
 
-// Q of the plan against the best pair of a few hundred candidate directions, each pair scored
-// exactly on every face (the test-only exhaustive reference). Prints the ratio for the docs.
-TEST(PlanSetups, ServedQualityIsCloseToTheBestCandidatePair) {
-  const std::vector<Vec3> candidates = SphereDirections(300);
+// The plan against the best pair of a few hundred candidate directions and the part's axes, each
+// pair scored exactly on every face (the test-only exhaustive reference): coverage within
+// kCoverageTolerance of the best pair, and Q close to the best pair covering as much as the plan.
+// The target is 0.99; the overhang's plan reaches 0.982 (its best pair is two tilted directions
+// that no pair of the planner's candidates comes near with full coverage, docs/MHP.md), so 0.98
+// is asserted. Prints the figures for the docs.
+TEST(PlanSetups, CoverageAndQualityAreCloseToTheBestCandidatePair) {
+  std::vector<Vec3> candidates = SphereDirections(300);
+  for (const Vec3& a : std::vector<Vec3>{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}) {
+    candidates.push_back(a);
+  }
   for (const auto& [part, radius] : std::vector<std::pair<const char*, double>>{
            {"box", 1}, {"pocket_box", 2}, {"slot", 1}, {"overhang", 1}, {"bowl", 2}}) {
     const LoadedMesh mesh = PartMesh(part, 1);
@@ -288,12 +295,13 @@ TEST(PlanSetups, ServedQualityIsCloseToTheBestCandidatePair) {
     for (size_t k = 0; k < candidates.size(); ++k) {
       for (int32_t f = 0; f < nf; ++f) {
         const Vec3 c = FaceCentroid(mesh.mesh, f), n = FaceNormal(mesh.mesh, f);
-        if ((*oracle)->Accessible(c, n, candidates[k])) gain[k][f] = FaceArea(mesh.mesh, f) * Dot(candidates[k], n);
+        if (Dot(candidates[k], n) >= 0 && (*oracle)->Accessible(c, n, candidates[k])) {
+          gain[k][f] = FaceArea(mesh.mesh, f) * Dot(candidates[k], n);
+        }
       }
     }
-    // The best pair by Q alone, and the best pair that covers at least the plan's area (the
-    // refinement never trades coverage for Q, so that is the like-for-like reference).
-    double best = 0, best_covering = 0;
+    double best_covered = 0, best_covering = 0;
+    size_t best_a = 0, best_b = 0;
     for (size_t a = 0; a < candidates.size(); ++a) {
       for (size_t b = a; b < candidates.size(); ++b) {
         double q = 0, covered = 0;
@@ -303,18 +311,25 @@ TEST(PlanSetups, ServedQualityIsCloseToTheBestCandidatePair) {
           q += g;
           covered += FaceArea(mesh.mesh, f);
         }
-        best = std::max(best, q);
-        if (covered >= plan.assigned_area * (1 - 1e-9)) best_covering = std::max(best_covering, q);
+        best_covered = std::max(best_covered, covered);
+        if (covered >= plan.assigned_area * (1 - 1e-9) && q > best_covering) {
+          best_covering = q;
+          best_a = a;
+          best_b = b;
+        }
       }
     }
-    const double ratio = plan.served_quality / best;
-    const double covering_ratio = best_covering > 0 ? plan.served_quality / best_covering : INFINITY;
+    std::printf("[ best pair ] %-10s (%.3f, %.3f, %.3f) (%.3f, %.3f, %.3f)\n", part, candidates[best_a].x,
+                candidates[best_a].y, candidates[best_a].z, candidates[best_b].x, candidates[best_b].y,
+                candidates[best_b].z);
+    const double ratio = best_covering > 0 ? plan.served_quality / best_covering : INFINITY;
     std::printf(
-        "[ Q ratio ] %-10s plan Q %.2f (coverage %.3f), best of %zu-direction pairs %.2f, ratio %.3f; "
-        "best pair covering as much %.2f, ratio %.3f\n",
-        part, plan.served_quality, plan.coverage, candidates.size(), best, ratio, best_covering, covering_ratio);
-    EXPECT_GT(ratio, 0.9) << part;
-    EXPECT_GT(covering_ratio, 0.97) << part;
+        "[ best pair ] %-10s plan coverage %.4f Q %.2f; best of %zu-direction pairs: coverage %.4f, "
+        "Q covering as much %.2f, ratio %.3f\n",
+        part, plan.coverage, plan.served_quality, candidates.size(), best_covered / plan.total_area, best_covering,
+        ratio);
+    EXPECT_GE(plan.assigned_area, best_covered - kCoverageTolerance * plan.total_area) << part;
+    EXPECT_GE(ratio, 0.98) << part;
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/part_generators.h"
+#include "core/plan/plan_options.h"
 #include "core/plan/setup_plan.h"
 #include "core/visibility/accessibility_oracle.h"
 #include "gtest/gtest.h"
@@ -29,7 +30,12 @@ inline void ExpectConsistentPlan(const LoadedMesh& loaded, const PlanOptions& op
   const TriangleMesh& mesh = loaded.mesh;
   const int32_t nf = static_cast<int32_t>(mesh.faces.size());
   ASSERT_EQ(plan.face_setup.size(), mesh.faces.size());
-  ASSERT_EQ(static_cast<int>(plan.setups.size()), options.setups);
+  if (options.auto_setups) {
+    ASSERT_GE(plan.setups.size(), 1u);
+    ASSERT_LE(static_cast<int>(plan.setups.size()), kMaxSetups);
+  } else {
+    ASSERT_EQ(static_cast<int>(plan.setups.size()), options.setups);
+  }
   auto oracle = AccessibilityOracle::Build(mesh, options.tool);
   ASSERT_TRUE(oracle.ok()) << oracle.status();
   const auto valid = ValidFaceMask(loaded.report);
@@ -73,10 +79,10 @@ inline void ExpectConsistentPlan(const LoadedMesh& loaded, const PlanOptions& op
   EXPECT_NEAR(plan.coverage, assigned / total, 1e-12);
   EXPECT_GE(plan.served_quality + 1e-9 * total, plan.unrefined_served_quality);
   EXPECT_GE(plan.coverage + 1e-12, plan.unrefined_coverage);
-  // The paper's objective, recomputed from the clusters and the unrefined directions.
+  // The paper's objective, recomputed from the clusters and the final directions.
   double objective = 0;
   for (const GaussCluster& g : plan.clusters) {
-    if (g.setup >= 0) objective += g.weight * Dot(plan.unrefined_directions[g.setup], g.normal);
+    if (g.setup >= 0) objective += g.weight * Dot(plan.setups[g.setup].direction, g.normal);
   }
   EXPECT_NEAR(plan.objective, objective, 1e-9 * std::max(1.0, std::abs(objective)));
   for (size_t k = 0; k < plan.setups.size(); ++k) {
@@ -93,7 +99,28 @@ inline void ExpectConsistentPlan(const LoadedMesh& loaded, const PlanOptions& op
       }
     }
     EXPECT_EQ(in_patches, setup.face_count);
+    // The nearest part axis and the angle to it.
+    const double c[3] = {setup.direction.x, setup.direction.y, setup.direction.z};
+    double largest = 0;
+    for (double x : c) largest = std::max(largest, std::abs(x));
+    EXPECT_NEAR(std::cos(setup.axis_angle), largest, 1e-9) << "setup " << k;
+    ASSERT_EQ(setup.nearest_axis.size(), 2u);
+    const int axis = setup.nearest_axis[1] - 'X';
+    EXPECT_EQ(std::abs(c[axis]), largest);
+    EXPECT_EQ(setup.nearest_axis[0] == '-', c[axis] < 0);
+    // Exclusive faces: reached by this setup and no other.
+    for (int32_t f : setup.exclusive_faces) {
+      const Vec3 fc = FaceCentroid(mesh, f), fn = FaceNormal(mesh, f);
+      EXPECT_TRUE((*oracle)->Accessible(fc, fn, setup.direction)) << "face " << f;
+      for (size_t o = 0; o < plan.setups.size(); ++o) {
+        if (o != k) {
+          EXPECT_FALSE((*oracle)->Accessible(fc, fn, plan.setups[o].direction)) << "face " << f;
+        }
+      }
+    }
+    EXPECT_EQ(setup.exclusive_face_count, static_cast<int64_t>(setup.exclusive_faces.size()));
   }
+  EXPECT_NEAR(plan.reachable_area, plan.total_area - plan.unreachable_area, 1e-9 * plan.total_area);
   for (int32_t f : plan.unreachable_faces) EXPECT_EQ(plan.face_setup[f], kUnassignedFace);
 }
 

@@ -32,6 +32,12 @@ SetupPlan RandomPlan(std::mt19937_64& rng) {
       for (int f = n(rng); f > 0; --f) patch.faces.push_back(static_cast<int32_t>(rng() % 1000));
       s.patches.push_back(patch);
     }
+    s.nearest_axis = rng() % 2 ? "+Z" : "-X";
+    s.axis_angle = u(rng);
+    s.frame_direction = rng() % 2;
+    s.exclusive_face_count = static_cast<int64_t>(rng() >> 20);
+    s.exclusive_area = u(rng);
+    for (int f = n(rng); f > 0; --f) s.exclusive_faces.push_back(static_cast<int32_t>(rng() % 1000));
     plan.setups.push_back(s);
   }
   for (int f = n(rng) * 10; f > 0; --f) {
@@ -52,6 +58,21 @@ SetupPlan RandomPlan(std::mt19937_64& rng) {
   plan.mhp_note = plan.mhp_feasible ? "" : "no split with non-empty duals";
   for (int c = n(rng); c > 0; --c) {
     plan.clusters.push_back({{u(rng), u(rng), u(rng)}, u(rng), static_cast<int32_t>(rng() % 3) - 1});
+  }
+  plan.reachable_area = u(rng);
+  plan.selection_note = rng() % 2 ? "" : "coverage first";
+  for (int a = n(rng); a > 0; --a) {
+    PlanAlternative alt;
+    for (int d = n(rng); d > 0; --d) {
+      alt.directions.push_back({u(rng), u(rng), u(rng)});
+      alt.nearest_axes.push_back("+Y");
+      alt.axis_angles.push_back(u(rng));
+    }
+    alt.frame_directions = static_cast<int>(rng() % 3);
+    alt.assigned_area = u(rng);
+    alt.coverage = u(rng);
+    alt.served_quality = u(rng);
+    plan.alternatives.push_back(alt);
   }
   plan.stats = {static_cast<int64_t>(rng() >> 1), 2, 3, 4, 5, static_cast<int64_t>(rng() >> 1), {}};
   for (int t = n(rng); t > 0; --t) plan.stats.timings.push_back({"stage" + std::to_string(t), u(rng)});
@@ -77,6 +98,12 @@ void ExpectSame(const SetupPlan& a, const SetupPlan& b) {
       EXPECT_EQ(x.patches[p].area, y.patches[p].area);
       EXPECT_EQ(x.patches[p].faces, y.patches[p].faces);
     }
+    EXPECT_EQ(x.nearest_axis, y.nearest_axis);
+    EXPECT_EQ(x.axis_angle, y.axis_angle);
+    EXPECT_EQ(x.frame_direction, y.frame_direction);
+    EXPECT_EQ(x.exclusive_face_count, y.exclusive_face_count);
+    EXPECT_EQ(x.exclusive_area, y.exclusive_area);
+    EXPECT_EQ(x.exclusive_faces, y.exclusive_faces);
   }
   EXPECT_EQ(a.face_setup, b.face_setup);
   EXPECT_EQ(a.face_scallop_height, b.face_scallop_height);
@@ -97,6 +124,20 @@ void ExpectSame(const SetupPlan& a, const SetupPlan& b) {
     EXPECT_EQ(a.clusters[c].normal, b.clusters[c].normal);
     EXPECT_EQ(a.clusters[c].weight, b.clusters[c].weight);
     EXPECT_EQ(a.clusters[c].setup, b.clusters[c].setup);
+  }
+  EXPECT_EQ(a.reachable_area, b.reachable_area);
+  EXPECT_EQ(a.selection_note, b.selection_note);
+  ASSERT_EQ(a.alternatives.size(), b.alternatives.size());
+  for (size_t k = 0; k < a.alternatives.size(); ++k) {
+    const PlanAlternative& x = a.alternatives[k];
+    const PlanAlternative& y = b.alternatives[k];
+    EXPECT_EQ(x.directions, y.directions);
+    EXPECT_EQ(x.nearest_axes, y.nearest_axes);
+    EXPECT_EQ(x.axis_angles, y.axis_angles);
+    EXPECT_EQ(x.frame_directions, y.frame_directions);
+    EXPECT_EQ(x.assigned_area, y.assigned_area);
+    EXPECT_EQ(x.coverage, y.coverage);
+    EXPECT_EQ(x.served_quality, y.served_quality);
   }
   EXPECT_EQ(a.stats.faces, b.stats.faces);
   EXPECT_EQ(a.stats.valid_faces, b.stats.valid_faces);
@@ -150,6 +191,8 @@ TEST(PlanConvert, OptionsRoundTripAndUnsetFieldsMeanCoreDefaults) {
     o.stepover = double(rng() % 100) / 11;
     o.refine = rng() % 2;
     o.algorithm = rng() % 2 ? MhpAlgorithm::kSweep : MhpAlgorithm::kBruteForce;
+    o.auto_setups = rng() % 2;
+    o.alternatives = static_cast<int>(rng() % 17);
     v1::Tool tool;
     v1::PlanOptions message;
     server::PlanOptionsToProto(o, &tool, &message);
@@ -167,6 +210,8 @@ TEST(PlanConvert, OptionsRoundTripAndUnsetFieldsMeanCoreDefaults) {
     EXPECT_EQ(back->stepover, o.stepover);
     EXPECT_EQ(back->refine, o.refine);
     EXPECT_EQ(back->algorithm, o.algorithm);
+    EXPECT_EQ(back->auto_setups, o.auto_setups);
+    EXPECT_EQ(back->alternatives, o.alternatives);
   }
   auto defaults = server::PlanOptionsFromProto(v1::Tool(), v1::PlanOptions());
   ASSERT_TRUE(defaults.ok());
@@ -176,6 +221,8 @@ TEST(PlanConvert, OptionsRoundTripAndUnsetFieldsMeanCoreDefaults) {
   EXPECT_EQ(defaults->refine, core.refine);
   EXPECT_EQ(defaults->cluster_method, core.cluster_method);
   EXPECT_EQ(defaults->algorithm, core.algorithm);
+  EXPECT_EQ(defaults->auto_setups, core.auto_setups);
+  EXPECT_EQ(defaults->alternatives, core.alternatives);
 }
 
 TEST(PlanConvert, LoadOptionsRoundTrip) {

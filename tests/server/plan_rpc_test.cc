@@ -115,6 +115,25 @@ TEST_F(PlanRpc, PlanAndStreamPlanEqualTheInProcessResult) {
   }
 }
 
+TEST_F(PlanRpc, AutoSetupsAndAlternativesTravelBothWays) {
+  ASSERT_TRUE(server_.ok());
+  PlanOptions options = SmallOptions(5);
+  options.auto_setups = true;
+  options.alternatives = 3;
+  const v1::PlanRequest request = PartRequest("pocket_box", 2, options);
+  EXPECT_TRUE(request.options().auto_setups());
+  EXPECT_EQ(request.options().alternatives(), 3);
+  const v1::SetupPlan expected = Expected(LoadArrays(request), options);
+  grpc::ClientContext context;
+  v1::PlanResponse response;
+  const grpc::Status status = server_.Stub()->Plan(&context, request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_TRUE(SamePlan(expected, response.plan()));
+  ASSERT_GE(response.plan().alternatives_size(), 1);
+  EXPECT_EQ(response.plan().alternatives(0).coverage(), response.plan().coverage());
+  for (const v1::Setup& s : response.plan().setups()) EXPECT_FALSE(s.nearest_axis().empty());
+}
+
 TEST_F(PlanRpc, PlanViaServerEqualsTheInProcessRunOnAnExampleFile) {
   ASSERT_TRUE(server_.ok());
   const std::string path = std::string(SP_SOURCE_DIR) + "/examples/torus.stl";

@@ -1,0 +1,369 @@
+#include "core/plan/direction_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <tuple>
+
+#include "core/common/parallel_for.h"
+#include "core/common/status_macros.h"
+#include "core/plan/plan_options.h"
+
+namespace sp::plan_internal {
+namespace {
+
+// Pairs whose Q is computed beyond those the branch and bound needs, for the alternatives.
+constexpr size_t kMaxScoredPairs = 2000;
+// The Gram matrix is summed in this many fixed chunks of samples (deterministic at any thread
+// count: each chunk has its own matrix, added in chunk order).
+constexpr size_t kGramChunks = 4;
+
+int FrameCount(const CandidateDirections& cands, const std::vector<int>& picks) {
+  int n = 0;
+  for (int c : picks) n += cands.frame[c];
+  return n;
+}
+
+double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
+
+// G[a * C + b] for a < b: weight of the samples both a and b serve.
+std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
+                                 absl::Status* status) {
+  const size_t c_count = cands.directions.size();
+  const size_t w = ctx.reachable.size();
+  const size_t words = cands.words;
+  std::vector<double> gram(c_count * c_count, 0.0);
+  bool equal_weights = w > 0;
+  for (size_t i = 1; i < w && equal_weights; ++i) equal_weights = Weight(ctx, i) == Weight(ctx, 0);
+  if (equal_weights) {
+    // Area-weighted sampling: one weight, so the Gram matrix is popcounts.
+    const double weight = Weight(ctx, 0);
+    *status = ParallelForChunks(c_count, 4, stop, [&](size_t begin, size_t end) {
+      for (size_t a = begin; a < end; ++a) {
+        const uint64_t* ra = &cands.served[a * words];
+        for (size_t b = a + 1; b < c_count; ++b) {
+          const uint64_t* rb = &cands.served[b * words];
+          int64_t count = 0;
+          for (size_t k = 0; k < words; ++k) count += __builtin_popcountll(ra[k] & rb[k]);
+          gram[a * c_count + b] = weight * static_cast<double>(count);
+        }
+      }
+    });
+    return gram;
+  }
+  // Centroid samples (one per face, its area): samples served by exactly the same candidates are
+  // merged first (weights summed), then each distinct column adds its weight to every pair of
+  // its set bits.
+  const size_t cw = (c_count + 63) / 64;
+  std::vector<uint64_t> columns(w * cw, 0);
+  for (size_t c = 0; c < c_count; ++c) {
+    for (size_t i = 0; i < w; ++i) {
+      if (cands.Served(c, i)) columns[i * cw + (c >> 6)] |= uint64_t{1} << (c & 63);
+    }
+  }
+  std::vector<size_t> order(w);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    for (size_t k = 0; k < cw; ++k) {
+      if (columns[x * cw + k] != columns[y * cw + k]) return columns[x * cw + k] < columns[y * cw + k];
+    }
+    return x < y;
+  });
+  std::vector<size_t> unique;
+  std::vector<double> unique_weight;
+  for (size_t k = 0; k < w; ++k) {
+    const size_t i = order[k];
+    if (k > 0 && std::equal(&columns[i * cw], &columns[i * cw] + cw, &columns[order[k - 1] * cw])) {
+      unique_weight.back() += Weight(ctx, i);
+      continue;
+    }
+    unique.push_back(i);
+    unique_weight.push_back(Weight(ctx, i));
+  }
+  std::vector<std::vector<double>> partial(kGramChunks);
+  const size_t u = unique.size();
+  *status = ParallelForChunks(kGramChunks, 1, stop, [&](size_t begin, size_t end) {
+    std::vector<int> bits;
+    for (size_t chunk = begin; chunk < end; ++chunk) {
+      std::vector<double>& g = partial[chunk];
+      g.assign(c_count * c_count, 0.0);
+      for (size_t k = u * chunk / kGramChunks; k < u * (chunk + 1) / kGramChunks; ++k) {
+        bits.clear();
+        const uint64_t* col = &columns[unique[k] * cw];
+        for (size_t word = 0; word < cw; ++word) {
+          for (uint64_t m = col[word]; m != 0; m &= m - 1)
+            bits.push_back(static_cast<int>(word * 64 + __builtin_ctzll(m)));
+        }
+        const double weight = unique_weight[k];
+        for (size_t x = 0; x < bits.size(); ++x) {
+          double* row = &g[static_cast<size_t>(bits[x]) * c_count];
+          for (size_t y = x + 1; y < bits.size(); ++y) row[bits[y]] += weight;
+        }
+      }
+    }
+  });
+  if (!status->ok()) return gram;
+  for (size_t chunk = 0; chunk < kGramChunks; ++chunk) {
+    for (size_t k = 0; k < gram.size(); ++k) gram[k] += partial[chunk][k];
+  }
+  return gram;
+}
+
+struct ScoredPlan {
+  std::vector<int> picks;
+  PlanScore score;
+};
+
+}  // namespace
+
+std::vector<Vec3> FrameDirections(const FaceFrame& faces) {
+  std::vector<Vec3> out = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  struct Group {
+    Vec3 sum;
+    double area = 0.0;
+  };
+  std::map<std::tuple<int64_t, int64_t, int64_t>, Group> groups;
+  double total = 0.0;
+  for (size_t f = 0; f < faces.areas.size(); ++f) {
+    if (!faces.valid[f] || faces.areas[f] <= 0) continue;
+    const Vec3& n = faces.normals[f];
+    const auto key = std::make_tuple(std::llround(n.x * 1e6), std::llround(n.y * 1e6), std::llround(n.z * 1e6));
+    Group& g = groups[key];
+    g.sum += faces.areas[f] * n;
+    g.area += faces.areas[f];
+    total += faces.areas[f];
+  }
+  std::vector<Group> large;
+  for (const auto& [key, g] : groups) {
+    if (g.area >= 0.01 * total && Norm(g.sum) > 0) large.push_back(g);
+  }
+  std::stable_sort(large.begin(), large.end(), [](const Group& a, const Group& b) { return a.area > b.area; });
+  if (large.size() > 12) large.resize(12);
+  for (const Group& g : large) {
+    const Vec3 n = Normalized(g.sum);
+    bool repeated = false;
+    // Within 1e-6 rad of an axis or an earlier normal: the same fixture direction.
+    for (const Vec3& d : out) repeated = repeated || Dot(d, n) >= 1.0 - 5e-13;
+    if (!repeated) out.push_back(n);
+  }
+  return out;
+}
+
+absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std::vector<Vec3>& frame,
+                                                    const std::vector<Vec3>& engine, const StopToken& stop) {
+  CandidateDirections out;
+  const size_t w = ctx.reachable.size();
+  out.words = (w + 63) / 64;
+  out.directions = ctx.directions;
+  out.frame.assign(ctx.directions.size(), 0);
+  std::vector<Vec3> extra;
+  std::vector<uint8_t> extra_frame;
+  auto add = [&](const Vec3& d, uint8_t is_frame) {
+    const Vec3 unit = Normalized(d);
+    for (size_t c = 0; c < out.directions.size(); ++c) {
+      if (out.directions[c] == unit) {
+        out.frame[c] |= is_frame;
+        return;
+      }
+    }
+    out.directions.push_back(unit);
+    out.frame.push_back(is_frame);
+    extra.push_back(unit);
+  };
+  for (const Vec3& d : frame) add(d, 1);
+  for (const Vec3& d : engine) add(d, 0);
+  const size_t d_count = ctx.directions.size();
+  out.served.assign(out.directions.size() * out.words, 0);
+  for (size_t i = 0; i < w; ++i) {
+    const int32_t s = ctx.reachable[i];
+    const VisibilityMap& map = ctx.maps[s];
+    for (size_t j = 0; j < d_count; ++j) {
+      if (map.Accessible(static_cast<int>(j)) && Dot(ctx.directions[j], ctx.samples.normals[s]) >= 0.0) {
+        out.served[j * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
+      }
+    }
+  }
+  if (!extra.empty()) {
+    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, extra, stop));
+    for (size_t k = 0; k < extra.size(); ++k) {
+      const size_t c = d_count + k;
+      for (size_t i = 0; i < w; ++i) {
+        if (rows[k][i] && Dot(extra[k], ctx.samples.normals[ctx.reachable[i]]) >= 0.0) {
+          out.served[c * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
+        }
+      }
+    }
+  }
+  out.covered.assign(out.directions.size(), 0.0);
+  out.quality.assign(out.directions.size(), 0.0);
+  for (size_t c = 0; c < out.directions.size(); ++c) {
+    for (size_t i = 0; i < w; ++i) {
+      if (!out.Served(c, i)) continue;
+      const int32_t s = ctx.reachable[i];
+      out.covered[c] += ctx.samples.weights[s];
+      out.quality[c] += ctx.samples.weights[s] * Dot(out.directions[c], ctx.samples.normals[s]);
+    }
+  }
+  return out;
+}
+
+PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, const std::vector<int>& picks) {
+  PlanScore score;
+  score.frame_directions = FrameCount(cands, picks);
+  for (size_t i = 0; i < ctx.reachable.size(); ++i) {
+    const int32_t s = ctx.reachable[i];
+    double best = -1.0;
+    for (int c : picks) {
+      if (cands.Served(c, i)) best = std::max(best, Dot(cands.directions[c], ctx.samples.normals[s]));
+    }
+    if (best < 0.0) continue;
+    score.covered += ctx.samples.weights[s];
+    score.quality += ctx.samples.weights[s] * best;
+  }
+  return score;
+}
+
+std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
+                                          int distinct, const StopToken& stop) {
+  const size_t c_count = cands.directions.size();
+  double total = 0.0;
+  for (double w : ctx.samples.weights) total += w;
+  std::vector<ScoredPlan> scored;
+  auto score_of = [&](std::vector<int> picks) {
+    ScoredPlan p;
+    p.score = ScorePicks(ctx, cands, picks);
+    p.picks = std::move(picks);
+    return p;
+  };
+  if (size == 1 || c_count < 2) {
+    for (size_t c = 0; c < c_count; ++c) {
+      scored.push_back({{static_cast<int>(c)}, {cands.covered[c], cands.quality[c], cands.frame[c]}});
+    }
+  } else {
+    absl::Status status;
+    const std::vector<double> gram = WeightedGram(ctx, cands, stop, &status);
+    if (!status.ok()) return {};
+    struct Pair {
+      int a, b;
+      double covered;
+    };
+    std::vector<Pair> pairs;
+    pairs.reserve(c_count * (c_count - 1) / 2);
+    double best_covered = 0.0;
+    for (size_t a = 0; a < c_count; ++a) {
+      for (size_t b = a + 1; b < c_count; ++b) {
+        const double covered = cands.covered[a] + cands.covered[b] - gram[a * c_count + b];
+        pairs.push_back({static_cast<int>(a), static_cast<int>(b), covered});
+        best_covered = std::max(best_covered, covered);
+      }
+    }
+    const double floor = best_covered - kCoverageTolerance * total;
+    std::vector<size_t> eligible;
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      if (pairs[p].covered >= floor) eligible.push_back(p);
+    }
+    auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
+    std::stable_sort(eligible.begin(), eligible.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
+    // Branch and bound for the best Q among eligible pairs with at least `frames` frame
+    // directions: Q(a, b) <= Q(a) + Q(b), so the scan stops once the bound cannot beat the best.
+    std::vector<uint8_t> done(pairs.size(), 0);
+    auto add_pair = [&](size_t p) {
+      if (done[p]) return;
+      done[p] = 1;
+      scored.push_back(score_of({pairs[p].a, pairs[p].b}));
+    };
+    for (int frames = 0; frames <= 2; ++frames) {
+      double best_q = -1.0;
+      for (size_t p : eligible) {
+        if (cands.frame[pairs[p].a] + cands.frame[pairs[p].b] < frames) continue;
+        if (bound(p) <= best_q) break;
+        const PlanScore s = ScorePicks(ctx, cands, {pairs[p].a, pairs[p].b});
+        if (!done[p]) {
+          done[p] = 1;
+          scored.push_back({{pairs[p].a, pairs[p].b}, s});
+        }
+        best_q = std::max(best_q, s.quality);
+      }
+    }
+    // The pair of largest coverage, and every pair of frame directions (few: the axes and the
+    // large planar normals), so the best frame-only plan is known exactly.
+    size_t widest = 0;
+    for (size_t p = 1; p < pairs.size(); ++p) {
+      if (pairs[p].covered > pairs[widest].covered) widest = p;
+    }
+    if (!pairs.empty()) add_pair(widest);
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      if (cands.frame[pairs[p].a] && cands.frame[pairs[p].b]) add_pair(p);
+    }
+    if (distinct > 1) {
+      size_t extra = 0;
+      for (size_t p : eligible) {
+        if (extra++ >= kMaxScoredPairs) break;
+        add_pair(p);
+      }
+      std::vector<size_t> by_coverage(pairs.size());
+      std::iota(by_coverage.begin(), by_coverage.end(), size_t{0});
+      std::stable_sort(by_coverage.begin(), by_coverage.end(),
+                       [&](size_t x, size_t y) { return pairs[x].covered > pairs[y].covered; });
+      for (size_t p : by_coverage) {
+        if (extra++ >= 2 * kMaxScoredPairs) break;
+        add_pair(p);
+      }
+    }
+  }
+  std::vector<PlanScore> scores;
+  for (const ScoredPlan& p : scored) scores.push_back(p.score);
+  const std::vector<size_t> order = RankPlans(scores, total);
+  std::vector<std::vector<int>> out;
+  std::vector<std::vector<Vec3>> chosen_dirs;
+  auto directions_of = [&](const std::vector<int>& picks) {
+    std::vector<Vec3> d;
+    for (int c : picks) d.push_back(cands.directions[c]);
+    return d;
+  };
+  for (size_t k : order) {
+    if (static_cast<int>(out.size()) >= std::max(1, distinct)) break;
+    const std::vector<Vec3> d = directions_of(scored[k].picks);
+    bool is_distinct = true;
+    for (const auto& other : chosen_dirs) is_distinct = is_distinct && DistinctPlans(d, other);
+    if (!is_distinct) continue;
+    out.push_back(scored[k].picks);
+    chosen_dirs.push_back(d);
+  }
+  // The widest plan and the best frame-only plan, for the exact face-level check.
+  size_t widest = 0;
+  for (size_t k = 1; k < scored.size(); ++k) {
+    if (scored[k].score.covered > scored[widest].score.covered) widest = k;
+  }
+  auto listed = [&](const std::vector<int>& picks) { return std::find(out.begin(), out.end(), picks) != out.end(); };
+  if (!scored.empty() && !listed(scored[widest].picks)) out.push_back(scored[widest].picks);
+  for (size_t k : order) {
+    if (scored[k].score.frame_directions == static_cast<int>(scored[k].picks.size())) {
+      if (!listed(scored[k].picks)) out.push_back(scored[k].picks);
+      break;
+    }
+  }
+  return out;
+}
+
+std::vector<uint64_t> ServedMask(const CandidateDirections& cands, const std::vector<int>& picks) {
+  std::vector<uint64_t> mask(cands.words, 0);
+  for (int c : picks) {
+    for (size_t k = 0; k < cands.words; ++k) mask[k] |= cands.served[c * cands.words + k];
+  }
+  return mask;
+}
+
+SampleService ServiceOf(const CandidateDirections& cands, const std::vector<int>& picks, size_t w) {
+  SampleService service;
+  for (int c : picks) {
+    std::vector<uint8_t> row;
+    row.reserve(w);
+    for (size_t i = 0; i < w; ++i) row.push_back(cands.Served(c, i));
+    service.served.push_back(std::move(row));
+  }
+  return service;
+}
+
+}  // namespace sp::plan_internal

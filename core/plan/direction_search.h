@@ -1,0 +1,61 @@
+// Stage 5 of the plan: the search for the directions themselves, coverage first (docs/MHP.md,
+// "What the planner optimises"). Candidates are the D sampled directions of the visibility
+// maps, the part's frame directions (±X, ±Y, ±Z of the input and the normals of its largest
+// planar regions) and the MHP stage's directions; each candidate knows exactly which reachable
+// samples it serves (the maps for sampled directions, the oracle for the others). Every pair is
+// scored on the samples: its covered weight from a weighted Gram matrix of the served bits, its
+// Q by a branch and bound. The planner then confirms a short list exactly on the faces.
+#ifndef SETUP_PLANNER_CORE_PLAN_DIRECTION_SEARCH_H_
+#define SETUP_PLANNER_CORE_PLAN_DIRECTION_SEARCH_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
+#include "core/plan/face_assignment.h"
+#include "core/plan/plan_context.h"
+#include "core/plan/plan_ranking.h"
+
+namespace sp::plan_internal {
+
+// ±X, ±Y, ±Z, then the mean normals of the largest planar regions (faces grouped by normal
+// rounded to 1e-6; groups of at least 1% of the area, at most 12, largest first), each unit,
+// none repeated.
+std::vector<Vec3> FrameDirections(const FaceFrame& faces);
+
+struct CandidateDirections {
+  std::vector<Vec3> directions;  // #C unit vectors, sampled ones first (index = map direction)
+  std::vector<uint8_t> frame;    // #C: 1 for a frame direction
+  size_t words = 0;              // ceil(#reachable / 64)
+  std::vector<uint64_t> served;  // #C x words: bit i = reachable sample i is accessible
+  std::vector<double> covered;   // #C: weight of the samples served
+  std::vector<double> quality;   // #C: sum of w N . n over the samples served
+  bool Served(size_t c, size_t i) const { return (served[c * words + (i >> 6)] >> (i & 63)) & 1u; }
+};
+
+// `frame` and `engine` directions are added after the sampled ones (exact duplicates dropped);
+// their served bits cost one oracle pass over the reachable samples. Errors: from `stop`.
+absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std::vector<Vec3>& frame,
+                                                    const std::vector<Vec3>& engine, const StopToken& stop);
+
+// Sample-level score of candidate indices `picks` (coverage, Q, frame count).
+PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, const std::vector<int>& picks);
+
+// Plans of `size` 1 or 2 candidates in the sample-level ranking order of RankPlans: the first is
+// the best plan; then up to `distinct` - 1 further plans, each distinct from those before it
+// (DistinctPlans); then (when not already listed) the plan of largest coverage and the best plan
+// made of frame directions only. Exact on the samples: every pair's coverage is computed, and Q
+// is found by a branch and bound on the bound Q(a, b) <= Q(a) + Q(b).
+std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
+                                          int distinct, const StopToken& stop);
+
+// Bits of the reachable samples that `picks` serve.
+std::vector<uint64_t> ServedMask(const CandidateDirections& cands, const std::vector<int>& picks);
+
+// Byte rows of `picks` over the `w` reachable samples, for the local refinement (SampleService).
+SampleService ServiceOf(const CandidateDirections& cands, const std::vector<int>& picks, size_t w);
+
+}  // namespace sp::plan_internal
+
+#endif  // SETUP_PLANNER_CORE_PLAN_DIRECTION_SEARCH_H_

@@ -1,0 +1,119 @@
+#include "core/plan/more_setups.h"
+
+#include <algorithm>
+
+#include "core/common/status_macros.h"
+#include "core/plan/plan_options.h"
+#include "core/visibility/face_access.h"
+
+namespace sp::plan_internal {
+
+double ServableWeight(const PlanContext& ctx, const CandidateDirections& cands) {
+  std::vector<int> all(cands.directions.size());
+  for (size_t c = 0; c < all.size(); ++c) all[c] = static_cast<int>(c);
+  const std::vector<uint64_t> mask = ServedMask(cands, all);
+  double weight = 0.0;
+  for (size_t i = 0; i < ctx.reachable.size(); ++i) {
+    if ((mask[i >> 6] >> (i & 63)) & 1u) weight += ctx.samples.weights[ctx.reachable[i]];
+  }
+  return weight;
+}
+
+std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& cands, std::vector<int> picks, int target,
+                           bool until_reached) {
+  const size_t w = ctx.reachable.size();
+  double total = 0.0;
+  for (double x : ctx.samples.weights) total += x;
+  const double servable = ServableWeight(ctx, cands);
+  // Best N . n each sample gets from the picks (-1: not served).
+  std::vector<double> align(w, -1.0);
+  double covered = 0.0;
+  auto take = [&](int c) {
+    for (size_t i = 0; i < w; ++i) {
+      if (!cands.Served(c, i)) continue;
+      const int32_t s = ctx.reachable[i];
+      if (align[i] < 0.0) covered += ctx.samples.weights[s];
+      align[i] = std::max(align[i], Dot(cands.directions[c], ctx.samples.normals[s]));
+    }
+  };
+  for (int c : picks) take(c);
+  while (static_cast<int>(picks.size()) < target) {
+    if (until_reached && servable - covered <= kCoverageTolerance * total) break;
+    std::vector<double> gain(cands.directions.size(), 0.0), gain_q(cands.directions.size(), 0.0);
+    double best_gain = 0.0;
+    for (size_t c = 0; c < cands.directions.size(); ++c) {
+      if (std::find(picks.begin(), picks.end(), static_cast<int>(c)) != picks.end()) continue;
+      for (size_t i = 0; i < w; ++i) {
+        if (!cands.Served(c, i)) continue;
+        const int32_t s = ctx.reachable[i];
+        const double a = Dot(cands.directions[c], ctx.samples.normals[s]);
+        if (align[i] < 0.0) {
+          gain[c] += ctx.samples.weights[s];
+          gain_q[c] += ctx.samples.weights[s] * a;
+        } else if (a > align[i]) {
+          gain_q[c] += ctx.samples.weights[s] * (a - align[i]);
+        }
+      }
+      best_gain = std::max(best_gain, gain[c]);
+    }
+    if (until_reached && best_gain <= 0.0) break;
+    const double floor = best_gain - kCoverageTolerance * total / kMaxSetups;
+    int pick = -1;
+    for (size_t c = 0; c < cands.directions.size(); ++c) {
+      if (std::find(picks.begin(), picks.end(), static_cast<int>(c)) != picks.end() || gain[c] < floor) continue;
+      if (pick < 0 || gain_q[c] > gain_q[pick] || (gain_q[c] == gain_q[pick] && cands.frame[c] > cands.frame[pick])) {
+        pick = static_cast<int>(c);
+      }
+    }
+    if (pick < 0) break;
+    picks.push_back(pick);
+    take(pick);
+  }
+  return picks;
+}
+
+absl::StatusOr<std::vector<int>> CoverLeftoverFaces(PlanContext& ctx, const CandidateDirections& cands,
+                                                    const std::vector<int32_t>& faces, size_t picks_count,
+                                                    size_t max_count, double tolerance_area, const StopToken& stop,
+                                                    double* left_reachable_area) {
+  std::vector<Vec3> points, normals;
+  for (int32_t f : faces) {
+    points.push_back(ctx.faces.centroids[f]);
+    normals.push_back(ctx.faces.normals[f]);
+  }
+  SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows,
+                      PointAccessibility(*ctx.oracle, points, normals, cands.directions, stop, &ctx.rays));
+  std::vector<uint8_t> open(faces.size(), 0);  // reachable by some candidate, not yet by a pick
+  double left = 0.0;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    for (size_t c = 0; c < rows.size() && !open[i]; ++c) open[i] = rows[c][i];
+    if (open[i]) left += ctx.faces.areas[faces[i]];
+  }
+  std::vector<int> added;
+  while (left > tolerance_area && picks_count + added.size() < max_count) {
+    int pick = -1;
+    double best = 0.0;
+    for (size_t c = 0; c < rows.size(); ++c) {
+      double gain = 0.0;
+      for (size_t i = 0; i < faces.size(); ++i) {
+        if (open[i] && rows[c][i]) gain += ctx.faces.areas[faces[i]];
+      }
+      if (gain > best) {
+        best = gain;
+        pick = static_cast<int>(c);
+      }
+    }
+    if (pick < 0) break;
+    added.push_back(pick);
+    for (size_t i = 0; i < faces.size(); ++i) {
+      if (open[i] && rows[pick][i]) {
+        open[i] = 0;
+        left -= ctx.faces.areas[faces[i]];
+      }
+    }
+  }
+  *left_reachable_area = std::max(0.0, left);
+  return added;
+}
+
+}  // namespace sp::plan_internal

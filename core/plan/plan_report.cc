@@ -1,0 +1,96 @@
+#include "core/plan/plan_report.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/plan/setup_geometry.h"
+
+namespace sp::plan_internal {
+
+double NearestPartAxis(const Vec3& d, std::string* name) {
+  const double c[3] = {d.x, d.y, d.z};
+  int axis = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(c[k]) > std::abs(c[axis])) axis = k;
+  }
+  *name = std::string(c[axis] < 0 ? "-" : "+") + "XYZ"[axis];
+  Vec3 unit;
+  (axis == 0 ? unit.x : axis == 1 ? unit.y : unit.z) = c[axis] < 0 ? -1.0 : 1.0;
+  return AngleBetween(d, unit);
+}
+
+void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
+                const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame, const FaceRowCache& rows,
+                SetupPlan& plan) {
+  const size_t nf = faces.areas.size();
+  plan.setups.assign(directions.size(), Setup{});
+  std::vector<double> angle_sum(directions.size(), 0.0);
+  if (options.stepover > 0) plan.face_scallop_height.assign(nf, 0.0);
+  for (size_t f = 0; f < nf; ++f) {
+    const int32_t s = plan.face_setup[f];
+    if (s < 0) continue;
+    Setup& setup = plan.setups[s];
+    const double cos_theta = std::clamp(Dot(directions[s], faces.normals[f]), -1.0, 1.0);
+    const double angle = std::acos(cos_theta);
+    ++setup.face_count;
+    setup.area += faces.areas[f];
+    angle_sum[s] += faces.areas[f] * angle;
+    setup.max_angle = std::max(setup.max_angle, angle);
+    if (options.stepover > 0) {
+      const double h = ScallopHeight(options.tool.radius, options.stepover, cos_theta);
+      plan.face_scallop_height[f] = h;
+      setup.max_scallop_height = std::max(setup.max_scallop_height, h);
+    }
+  }
+  // Faces exactly one setup reaches (its row, and no other direction's).
+  std::vector<const std::vector<uint8_t>*> reach;
+  for (const Vec3& d : directions) {
+    const size_t at = std::find(rows.directions.begin(), rows.directions.end(), d) - rows.directions.begin();
+    reach.push_back(at < rows.rows.size() ? &rows.rows[at] : nullptr);
+  }
+  for (size_t f = 0; f < nf; ++f) {
+    if (!faces.valid[f]) continue;
+    int only = -1, count = 0;
+    for (size_t k = 0; k < directions.size(); ++k) {
+      if (reach[k] != nullptr && (*reach[k])[f]) {
+        only = static_cast<int>(k);
+        ++count;
+      }
+    }
+    if (count != 1) continue;
+    Setup& setup = plan.setups[only];
+    ++setup.exclusive_face_count;
+    setup.exclusive_area += faces.areas[f];
+    setup.exclusive_faces.push_back(static_cast<int32_t>(f));
+  }
+  std::vector<std::vector<Patch>> patches =
+      SetupPatches(loaded.mesh, faces.areas, plan.face_setup, static_cast<int32_t>(directions.size()));
+  for (size_t s = 0; s < directions.size(); ++s) {
+    Setup& setup = plan.setups[s];
+    setup.direction = directions[s];
+    setup.rotation = RotationToPlusZ(directions[s]);
+    setup.quaternion = QuaternionFromRotation(setup.rotation);
+    setup.mean_angle = setup.area > 0 ? angle_sum[s] / setup.area : 0.0;
+    setup.patches = std::move(patches[s]);
+    setup.axis_angle = NearestPartAxis(directions[s], &setup.nearest_axis);
+    setup.frame_direction = frame[s] != 0;
+  }
+}
+
+PlanAlternative MakeAlternative(const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
+                                const FaceAssignment& assignment, double total_area) {
+  PlanAlternative out;
+  out.directions = directions;
+  for (size_t k = 0; k < directions.size(); ++k) {
+    std::string name;
+    out.axis_angles.push_back(NearestPartAxis(directions[k], &name));
+    out.nearest_axes.push_back(name);
+    out.frame_directions += frame[k] != 0;
+  }
+  out.assigned_area = assignment.assigned_area;
+  out.coverage = total_area > 0 ? assignment.assigned_area / total_area : 0.0;
+  out.served_quality = assignment.served_quality;
+  return out;
+}
+
+}  // namespace sp::plan_internal

@@ -1,0 +1,31 @@
+// Stage 7 of the plan: the per-setup report of the chosen directions (faces, area, angles,
+// patches, scallop heights, the nearest part axis, the faces only this setup reaches) and the
+// alternatives' summaries.
+#ifndef SETUP_PLANNER_CORE_PLAN_PLAN_REPORT_H_
+#define SETUP_PLANNER_CORE_PLAN_PLAN_REPORT_H_
+
+#include <string>
+#include <vector>
+
+#include "core/mesh/load_mesh.h"
+#include "core/plan/face_assignment.h"
+#include "core/plan/setup_plan.h"
+
+namespace sp::plan_internal {
+
+// The part axis (±X, ±Y, ±Z) nearest to the unit vector d; returns the angle to it (radians)
+// and sets *name ("+X", ..., "-Z"; ties: X before Y before Z).
+double NearestPartAxis(const Vec3& d, std::string* name);
+
+// Fills plan.setups from plan.face_setup for `directions` (frame[k]: a frame direction). `rows`
+// must hold the exact face rows of every direction (for the exclusive faces).
+void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
+                const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame, const FaceRowCache& rows,
+                SetupPlan& plan);
+
+PlanAlternative MakeAlternative(const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
+                                const FaceAssignment& assignment, double total_area);
+
+}  // namespace sp::plan_internal
+
+#endif  // SETUP_PLANNER_CORE_PLAN_PLAN_REPORT_H_
