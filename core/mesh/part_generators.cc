@@ -176,7 +176,9 @@ TriangleMesh Lathe(const std::vector<std::pair<double, double>>& profile, int se
   return mesh;
 }
 
-std::vector<std::string> PartNames() { return {"box", "pocket_box", "slot", "bowl", "overhang", "sphere", "torus"}; }
+std::vector<std::string> PartNames() {
+  return {"box", "pocket_box", "slot", "bowl", "overhang", "pocket_hole", "double_pocket", "sphere", "torus"};
+}
 
 absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions& options) {
   const int res = options.resolution;
@@ -218,6 +220,26 @@ absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions
     mesh = VoxelSolid(xs, ys, zs, [&](int i, int, int k) {
       const double x = Mid(xs, i), z = Mid(zs, k);
       return z < 10 || z > 30 || x < 10;
+    });
+  } else if (name == "pocket_hole") {
+    // Breaks at the pocket (x 10..30, y 10..30, z 18..30) and the hole (x 38..52, y 0..20, z 8..22).
+    const auto xs = Grid({{10, res}, {30, 2 * res}, {38, res}, {52, 2 * res}, {60, res}}, 0);
+    const auto ys = Grid({{10, res}, {20, res}, {30, res}, {40, res}}, 0);
+    const auto zs = Grid({{8, res}, {18, res}, {22, res}, {30, res}}, 0);
+    mesh = VoxelSolid(xs, ys, zs, [&](int i, int j, int k) {
+      const double x = Mid(xs, i), y = Mid(ys, j), z = Mid(zs, k);
+      const bool in_pocket = x > 10 && x < 30 && y > 10 && y < 30 && z > 18;
+      const bool in_hole = x > 38 && x < 52 && y < 20 && z > 8 && z < 22;
+      return !in_pocket && !in_hole;
+    });
+  } else if (name == "double_pocket") {
+    const auto xs = Grid({{15, res}, {45, 2 * res}, {60, res}}, 0);
+    const auto ys = Grid({{10, res}, {30, 2 * res}, {40, res}}, 0);
+    const auto zs = Grid({{8, res}, {12, res}, {20, res}}, 0);
+    mesh = VoxelSolid(xs, ys, zs, [&](int i, int j, int k) {
+      const double x = Mid(xs, i), y = Mid(ys, j), z = Mid(zs, k);
+      const bool under_pocket = x > 15 && x < 45 && y > 10 && y < 30;
+      return !(under_pocket && (z < 8 || z > 12));
     });
   } else if (name == "bowl") {
     const double R = 30, H = 20, rho = 25, depth = 15;

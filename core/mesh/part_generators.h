@@ -6,6 +6,11 @@
 //   bowl         cylinder R 30, height 20, with a spherical cavity (radius 25, depth 15) at +Z
 //   overhang     C-shape: base 60 x 40 x 10, wall at x < 10, top slab 60 x 40 x 10 at z 30..40;
 //                the base's top (z = 10, x > 10) is hidden from +Z by the slab
+//   pocket_hole  60 x 40 x 30 block with a 20 x 20 x 12 pocket opening at +Z (x 10..30, y 10..30)
+//                and a square blind hole 14 x 14, 20 deep, opening at -Y (x 38..52, z 8..22):
+//                the best pair of setups is exactly +Z and -Y (the hole's axis)
+//   double_pocket  60 x 40 x 20 plate with a 30 x 20 x 8 pocket opening at +Z and the same
+//                pocket opening at -Z (x 15..45, y 10..30; web z 8..12): the best pair is +-Z
 //   sphere       icosphere of radius 20
 //   torus        R = 20, r = 8, axis Z
 #ifndef SETUP_PLANNER_CORE_MESH_PART_GENERATORS_H_
@@ -28,6 +33,15 @@ struct PartOptions {
 std::vector<std::string> PartNames();
 // InvalidArgument for an unknown name or out-of-range options.
 absl::StatusOr<TriangleMesh> MakePart(const std::string& name, const PartOptions& options = {});
+
+// Why the answers of pocket_hole and double_pocket are exact (any ball radius below the openings'
+// half width): each pocket or hole has four walls whose normals are +-u and +-v perpendicular to
+// its axis a, and a wall with normal n is reachable only from directions with d . n >= 0, so all
+// four walls of one opening are reached by one direction only when d = a (grazing, d . n = 0, is
+// accessible; docs/ACCESSIBILITY.md). No direction but a enters the opening past its walls, and
+// every outer face is reached from a or the other opening's axis (grazing for the sides). So the
+// pair of the two axes reaches every face any direction reaches, and every other pair misses at
+// least one wall.
 
 // Building blocks, exposed for tests.
 // Rectilinear voxel solid: cell (i, j, k) spans [xs[i], xs[i+1]] x ... and is solid when

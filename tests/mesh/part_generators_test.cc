@@ -40,6 +40,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(PartCase{"box", 40 * 30 * 20, 1e-12}, PartCase{"pocket_box", 60 * 40 * 30 - 30 * 20 * 15, 1e-12},
                       PartCase{"slot", 60 * 40 * 30 - 4 * 40 * 15, 1e-12},
                       PartCase{"overhang", 60 * 40 * 10 + 10 * 40 * 20 + 60 * 40 * 10, 1e-12},
+                      PartCase{"pocket_hole", 60 * 40 * 30 - 20 * 20 * 12 - 14 * 14 * 20, 1e-12},
+                      PartCase{"double_pocket", 60 * 40 * 20 - 2 * 30 * 20 * 8, 1e-12},
                       // cylinder minus spherical cap of height 15 of a radius-25 sphere
                       PartCase{"bowl", kPi * 30 * 30 * 20 - kPi * 15 * 15 * (3 * 25 - 15) / 3, 0.05},
                       PartCase{"sphere", 4.0 / 3.0 * kPi * 20 * 20 * 20, 0.05},
@@ -53,6 +55,18 @@ TEST(PartGenerators, UnknownPartAndBadOptionsAreRejected) {
   EXPECT_FALSE(MakePart("torus", {.resolution = 49}).ok());
   EXPECT_FALSE(MakePart("box", {.resolution = 33}).ok());
   EXPECT_FALSE(MakePart("slot", {.resolution = 1, .slot_width = 50}).ok());
+}
+
+// The openings' walls are present: block or plate area plus four walls per pocket or hole.
+TEST(PartGenerators, KnownAnswerPartsHaveTheirOpeningWalls) {
+  for (int res : {1, 3}) {
+    auto hole = MakePart("pocket_hole", {.resolution = res});
+    ASSERT_TRUE(hole.ok());
+    EXPECT_NEAR(AnalyzeAndOrient(*hole).surface_area, 10800 + 4 * 20 * 12 + 4 * 14 * 20, 1e-9);
+    auto plate = MakePart("double_pocket", {.resolution = res});
+    ASSERT_TRUE(plate.ok());
+    EXPECT_NEAR(AnalyzeAndOrient(*plate).surface_area, 8800 + 2 * 2 * (30 + 20) * 8, 1e-9);
+  }
 }
 
 TEST(PartGenerators, SlotWidthChangesTheVolume) {
