@@ -4,3 +4,7 @@ foreach(dir common mesh sampling spherical gauss_image visibility mhp plan rende
     add_subdirectory(${dir})
   endif()
 endforeach()
+# bench/plan's exhaustive reference (its library is built with the benchmarks).
+if(SP_BUILD_BENCH)
+  add_subdirectory(plan_reference)
+endif()

@@ -1,0 +1,11 @@
+# The exhaustive reference for plan quality (docs/QUALITY.md): a library shared by the best_pair
+# tool and its test (tests/plan_reference), which checks it against a direct computation. It uses
+# core/visibility's exact oracle and nothing of core/plan.
+add_library(plan_reference STATIC candidate_directions.cc face_reach_table.cc best_pair_search.cc)
+target_include_directories(plan_reference PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(plan_reference PUBLIC core_visibility core_sampling core_mesh core_common TBB::tbb
+  sp_sanitizers PRIVATE sp_options)
+
+add_executable(best_pair best_pair.cc)
+target_link_libraries(best_pair PRIVATE plan_reference nlohmann_json::nlohmann_json absl::strings sp_options
+  sp_sanitizers)

@@ -1,0 +1,74 @@
+#include "bench/plan/candidate_directions.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "core/sampling/sphere_directions.h"
+
+namespace sp::reference {
+namespace {
+
+bool IsValid(const std::vector<bool>& valid, size_t f) { return valid.empty() || valid[f]; }
+
+// Unit normals grouped by rounding to a 1e-6 grid (so equal normals of one plane, or of parallel
+// planes, fall together), with their total area. A group is represented by the normal of its
+// largest face (the first in face order among equals): an actual face normal, bit for bit.
+std::vector<std::pair<double, Vec3>> PlanarNormals(const TriangleMesh& mesh, const std::vector<bool>& valid) {
+  struct Group {
+    double area = 0, largest = -1;
+    Vec3 normal;
+  };
+  std::map<std::tuple<int64_t, int64_t, int64_t>, Group> groups;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!IsValid(valid, f)) continue;
+    const double area = FaceArea(mesh, static_cast<int32_t>(f));
+    if (!(area > 0)) continue;
+    const Vec3 n = FaceNormal(mesh, static_cast<int32_t>(f));
+    Group& g = groups[std::make_tuple(std::llround(n.x * 1e6), std::llround(n.y * 1e6), std::llround(n.z * 1e6))];
+    g.area += area;
+    if (area > g.largest) {
+      g.largest = area;
+      g.normal = n;
+    }
+  }
+  std::vector<std::pair<double, Vec3>> out;
+  for (const auto& [key, g] : groups) out.push_back({g.area, g.normal});
+  // Largest area first; the map's key order breaks ties, so the order is deterministic.
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec3> CandidateDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
+                                      const CandidateOptions& options) {
+  std::vector<Vec3> raw = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  double total = 0;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (IsValid(valid, f)) total += FaceArea(mesh, static_cast<int32_t>(f));
+  }
+  int planar = 0;
+  for (const auto& [area, n] : PlanarNormals(mesh, valid)) {
+    if (planar >= options.max_planar || area < options.planar_area_fraction * total) break;
+    raw.push_back(n);
+    ++planar;
+  }
+  for (const Vec3& d : SphereDirections(options.spread)) raw.push_back(d);
+  const double cos_duplicate = std::cos(options.duplicate_angle_rad);
+  std::vector<Vec3> out;
+  for (const Vec3& d : raw) {
+    const bool duplicate =
+        std::any_of(out.begin(), out.end(), [&](const Vec3& e) { return Dot(d, e) >= cos_duplicate; });
+    if (!duplicate) out.push_back(d);
+  }
+  return out;
+}
+
+double AxisAngle(const Vec3& d) {
+  const double m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+  return std::acos(std::min(1.0, m / Norm(d)));
+}
+
+}  // namespace sp::reference
