@@ -1,0 +1,183 @@
+"""setup-planner for FreeCAD CAM: plan the setups of a part on a setup-planner-server and turn
+the plan into one CAM Job per setup.
+
+    import setup_planner_freecad as spf
+    jobs = spf.plan_jobs(doc, obj, server="127.0.0.1:50051", tool_radius=3.0, setups=2)
+    for job in jobs:
+        print(job.Label, job.SetupDirection, job.SetupFaces)
+    jobs.switch(1)  # move the Jobs to the next alternative, when the plan has one
+
+The workbench command (InitGui.py) and the macro (PlanSetups.FCMacro) call plan_jobs too.
+"""
+
+import math
+
+import FreeCAD
+
+from . import alternatives as alternatives_mod
+from . import api_stubs, face_results, jobs as jobs_mod, plan_request, planner_call, preferences
+from .planner_call import PlanError
+
+__all__ = ["plan_jobs", "PlanError", "PlannedJobs"]
+
+
+class PlannedJobs(list):
+    """The Jobs plan_jobs made (a list, one Job per setup, in setup order), plus what they came from.
+
+    response: the server's PlanResponse; cad_faces: per FreeCAD face results (face_results.CadFace);
+    alternatives: alternatives.Alternative list, [0] = the plan; current: index of the alternative
+    the Jobs follow now.
+    """
+
+    def __init__(self, jobs, response, cad_faces, alternatives, allowance):
+        super().__init__(jobs)
+        self.response = response
+        self.cad_faces = cad_faces
+        self.alternatives = alternatives
+        self.current = 0
+        self._allowance = allowance
+
+    def switch(self, index):
+        """Turns the Jobs to alternative `index` (same number of setups), restocks and updates
+        their face lists (empty when that alternative has no per-face results)."""
+        if not 0 <= index < len(self.alternatives):
+            raise IndexError(f"alternative {index}: the plan has {len(self.alternatives)}")
+        alt = self.alternatives[index]
+        if len(alt.directions) != len(self):
+            raise ValueError(f"alternative {index} has {len(alt.directions)} setups, the Jobs {len(self)}")
+        for i, job in enumerate(self):
+            jobs_mod.set_setup(job, i, alt.directions[i], alt.rotations[i], alt.label, alt.cad_faces, self._allowance)
+        self[0].Document.recompute()
+        self.current = index
+        report_view(self)
+
+
+def _tool_radius(tool):
+    """A number (mm), a ToolController (its tool's Diameter / 2) or a ToolBit."""
+    if tool is None:
+        raise PlanError("client", "setup-planner: tool_radius: give a radius (mm) or a tool controller")
+    if hasattr(tool, "Tool"):
+        tool = tool.Tool
+    if hasattr(tool, "Diameter"):
+        d = tool.Diameter
+        radius = float(getattr(d, "Value", d)) / 2.0
+    else:
+        try:
+            radius = float(tool)
+        except (TypeError, ValueError):
+            raise PlanError("client", f"setup-planner: tool_radius: {tool!r} is not a number or a tool") from None
+    if not math.isfinite(radius) or radius < 0:
+        raise PlanError("client", f"setup-planner: tool_radius: {radius} must be finite and >= 0")
+    return radius
+
+
+def _shape_of(obj):
+    shape = getattr(obj, "Shape", None)
+    if shape is None or shape.isNull() or not shape.Faces:
+        raise PlanError(
+            "client",
+            f"setup-planner: {getattr(obj, 'Label', obj)!r} has no Part shape with faces "
+            "(a mesh: convert it with Part > Create shape from mesh first)",
+        )
+    return shape
+
+
+def plan_jobs(
+    doc,
+    obj,
+    server=None,
+    tool_radius=None,
+    setups=0,
+    deadline_s=None,
+    upload="auto",
+    deflection=None,
+    stock_allowance=1.0,
+    plan_options=None,
+):
+    """Plans the setups of `obj` (a Part object of `doc`) and makes one CAM Job per setup.
+
+    server: "HOST:PORT" of a setup-planner-server; None = the add-on's preference.
+    tool_radius: ball-end radius in mm, or a ToolController / ToolBit (radius = Diameter / 2).
+    setups: number of setups K >= 1; 0 = the server's default (2).
+    deadline_s: seconds the server may take; None = the preference (default 300).
+    upload: 'auto' (STEP bytes when the server's API reads STEP, else a tessellation), 'step'
+    or 'mesh'. deflection: tessellation tolerance in mm (None: 1/1000 of the bounding-box
+    diagonal). stock_allowance: mm added on every side of the rotated model's bounding box.
+    plan_options: further PlanOptions fields by name, e.g. {"refine": False}.
+
+    Returns a PlannedJobs (a list of the Jobs, setup order; .alternatives, .switch(k)).
+    Raises PlanError (also printed to the report view) when no plan could be made; the document
+    is then unchanged.
+    """
+    try:
+        return _plan_jobs(
+            doc, obj, server, tool_radius, setups, deadline_s, upload, deflection, stock_allowance, plan_options
+        )
+    except PlanError as e:
+        FreeCAD.Console.PrintError(e.message + "\n")
+        raise
+
+
+def _plan_jobs(doc, obj, server, tool_radius, setups, deadline_s, upload, deflection, allowance, plan_options):
+    server = server or preferences.server()
+    deadline_s = deadline_s if deadline_s is not None else preferences.deadline_s()
+    radius = _tool_radius(tool_radius)
+    if not isinstance(setups, int) or setups < 0:
+        raise PlanError("client", f"setup-planner: setups: {setups!r} must be an integer >= 1 (or 0 = default)")
+    if upload not in ("auto", "step", "mesh"):
+        raise PlanError("client", f"setup-planner: upload: {upload!r} is not 'auto', 'step' or 'mesh'")
+    shape = _shape_of(obj)
+    try:
+        pb2, pb2_grpc = api_stubs.load()
+    except api_stubs.StubsMissing as e:
+        raise PlanError("client", str(e)) from None
+    try:
+        request, tess = plan_request.build(
+            pb2, shape, obj.Label, radius, setups, upload, deflection, plan_options or {}
+        )
+    except ValueError as e:
+        raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
+
+    FreeCAD.Console.PrintMessage(
+        f"setup-planner: planning {obj.Label} on {server} ("
+        + (f"{tess.triangle_count} triangles of {tess.face_count} faces" if tess else "STEP")
+        + f", tool radius {radius:g} mm)\n"
+    )
+    response = planner_call.plan(pb2_grpc, server, request, deadline_s)
+    plan = response.plan
+    if not plan.setups:
+        raise PlanError("server", "setup-planner: the server returned a plan without setups")
+    try:
+        cad_faces = face_results.from_plan(plan, len(plan.setups))
+        if cad_faces is None and tess is not None:
+            cad_faces = face_results.from_triangles(tess, list(plan.face_setup), len(plan.setups))
+        alts = alternatives_mod.of_plan(plan, cad_faces)
+    except ValueError as e:
+        raise PlanError("server", f"setup-planner: the server's plan does not fit the part: {e}") from None
+
+    made = jobs_mod.create(doc, obj, alts[0], allowance)
+    result = PlannedJobs(made, response, cad_faces, alts, allowance)
+    report_view(result)
+    return result
+
+
+def report_view(result):
+    """Prints the Jobs, their face lists and the alternatives to FreeCAD's report view."""
+    out = FreeCAD.Console.PrintMessage
+    plan = result.response.plan
+    alt = result.alternatives[result.current]
+    out(f"setup-planner: {alternatives_mod.describe(alt)}\n")
+    for job in result:
+        faces = ", ".join(job.SetupFaces) if job.SetupFaces else "(no per-face result for this alternative)"
+        out(f"  {job.Label}: Job {job.Name}, machines {faces}\n")
+    if result:
+        job = result[0]
+        if job.UnreachedFaces:
+            out(f"  no setup reaches: {', '.join(job.UnreachedFaces)}\n")
+        if job.PartlyReachedFaces:
+            out(f"  partly reached: {', '.join(job.PartlyReachedFaces)}\n")
+    if not plan.mhp_feasible and plan.mhp_note:
+        out(f"  note: {plan.mhp_note}\n")
+    for i, a in enumerate(result.alternatives):
+        mark = "*" if i == result.current else " "
+        out(f"  {mark} alternative {i}: {alternatives_mod.describe(a)}\n")

@@ -1,0 +1,126 @@
+"""The task panel of the "Plan setups" command: server, tool and number of setups in; after a
+plan, the Jobs with their faces (a button selects them in the 3D view), the unreached faces and
+the alternatives, with a switch. Every plan goes through plan_jobs, like a macro's."""
+
+import FreeCAD
+import FreeCADGui
+from PySide import QtGui
+
+from . import PlanError, plan_jobs, preferences
+from .alternatives import describe
+
+
+def _tool_controllers(doc):
+    return [o for o in doc.Objects if hasattr(o, "Tool") and hasattr(o, "SpindleSpeed")]
+
+
+# The panel shown last (scripts and the documentation's screenshot drive it).
+LAST_PANEL = None
+
+
+class PlanPanel:
+    def __init__(self, doc, obj):
+        global LAST_PANEL
+        LAST_PANEL = self
+        self.doc = doc
+        self.obj = obj
+        self.jobs = None
+        self.form = QtGui.QWidget()
+        self.form.setWindowTitle(f"Plan setups: {obj.Label}")
+        layout = QtGui.QFormLayout(self.form)
+        self.server = QtGui.QLineEdit(preferences.server())
+        layout.addRow("Server (host:port)", self.server)
+        self.tool = QtGui.QComboBox()
+        self.tool.addItem("typed radius", None)
+        for tc in _tool_controllers(doc):
+            self.tool.addItem(tc.Label, tc.Name)
+        layout.addRow("Tool", self.tool)
+        self.radius = QtGui.QDoubleSpinBox()
+        self.radius.setRange(0.0, 1000.0)
+        self.radius.setDecimals(3)
+        self.radius.setValue(3.0)
+        self.radius.setSuffix(" mm")
+        layout.addRow("Ball radius", self.radius)
+        self.setups = QtGui.QSpinBox()
+        self.setups.setRange(0, 12)
+        self.setups.setValue(2)
+        self.setups.setSpecialValueText("server default")
+        layout.addRow("Setups", self.setups)
+        self.plan_button = QtGui.QPushButton("Plan")
+        self.plan_button.clicked.connect(self.plan)
+        layout.addRow(self.plan_button)
+        self.status = QtGui.QLabel("")
+        self.status.setWordWrap(True)
+        layout.addRow(self.status)
+        self.results = QtGui.QTreeWidget()
+        self.results.setHeaderLabels(["Job / faces", "machines"])
+        self.results.itemDoubleClicked.connect(self.select_faces)
+        layout.addRow(self.results)
+        self.alternatives = QtGui.QComboBox()
+        self.switch_button = QtGui.QPushButton("Switch Jobs to this alternative")
+        self.switch_button.clicked.connect(self.switch)
+        layout.addRow("Alternative", self.alternatives)
+        layout.addRow(self.switch_button)
+        self._enable_results(False)
+
+    def _enable_results(self, on):
+        self.alternatives.setEnabled(on)
+        self.switch_button.setEnabled(on)
+
+    def _tool(self):
+        name = self.tool.currentData()
+        return self.doc.getObject(name) if name else self.radius.value()
+
+    def plan(self):
+        preferences.set_server(self.server.text().strip())
+        self.status.setText("planning...")
+        QtGui.QApplication.processEvents()
+        try:
+            self.jobs = plan_jobs(
+                self.doc, self.obj, server=self.server.text().strip(), tool_radius=self._tool(),
+                setups=self.setups.value()
+            )
+        except PlanError as e:  # plan_jobs has printed it to the report view
+            self.status.setText(e.message)
+            return
+        self.status.setText(f"{len(self.jobs)} Jobs made; double-click a Job to select its faces")
+        self.alternatives.clear()
+        for i, alt in enumerate(self.jobs.alternatives):
+            self.alternatives.addItem(f"{i}: {describe(alt)}")
+        self._enable_results(len(self.jobs.alternatives) > 1)
+        self.show_results()
+
+    def show_results(self):
+        self.results.clear()
+        for job in self.jobs:
+            faces = ", ".join(job.SetupFaces) or "(no per-face result for this alternative)"
+            item = QtGui.QTreeWidgetItem([job.Label, faces])
+            item.setData(0, 32, job.Name)  # Qt.UserRole
+            self.results.addTopLevelItem(item)
+        if self.jobs and self.jobs[0].UnreachedFaces:
+            self.results.addTopLevelItem(
+                QtGui.QTreeWidgetItem(["no setup reaches", ", ".join(self.jobs[0].UnreachedFaces)])
+            )
+        self.results.resizeColumnToContents(0)
+
+    def select_faces(self, item, _column):
+        job = self.doc.getObject(item.data(0, 32) or "")
+        FreeCADGui.Selection.clearSelection()
+        names = job.SetupFaces if job else [n.strip() for n in item.text(1).split(",") if n.strip()]
+        for name in names:
+            FreeCADGui.Selection.addSelection(self.obj, name)
+
+    def switch(self):
+        try:
+            self.jobs.switch(self.alternatives.currentIndex())
+        except (IndexError, ValueError) as e:
+            FreeCAD.Console.PrintError(f"setup-planner: {e}\n")
+            self.status.setText(str(e))
+            return
+        self.show_results()
+
+    def getStandardButtons(self):
+        return int(QtGui.QDialogButtonBox.Close)
+
+    def reject(self):
+        FreeCADGui.Control.closeDialog()

@@ -1,0 +1,66 @@
+"""Takes the screenshot of docs/FREECAD.md: FreeCAD's GUI with the "Plan setups" panel after a
+plan of tests/freecad/data/pocket_block.step, under Xvfb.
+
+    build/server/setup-planner-server --listen 127.0.0.1:50051 &
+    SP_SCREENSHOT=docs/images/freecad_plan_jobs.png \
+        xvfb-run -a -s "-screen 0 1600x1000x24" /usr/lib/freecad/bin/freecad-python3 \
+        client/freecad/tools/screenshot.py
+
+The add-on must be installed (client/freecad/install.sh). FreeCAD runs this file as a macro after
+its window is up; the picture is the main window grabbed by Qt, the 3D view included.
+"""
+
+import os
+
+import FreeCAD
+import FreeCADGui
+import Part
+from PySide import QtCore, QtGui
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(HERE)))
+OUT = os.environ.get("SP_SCREENSHOT", os.path.join(ROOT, "docs", "images", "freecad_plan_jobs.png"))
+SERVER = os.environ.get("SP_SERVER_ADDRESS", "127.0.0.1:50051")
+
+
+def show_plan():
+    mw = FreeCADGui.getMainWindow()
+    mw.resize(1600, 1000)
+    FreeCADGui.activateWorkbench("SetupPlannerWorkbench")
+    doc = FreeCAD.newDocument("PocketBlock")
+    obj = doc.addObject("Part::Feature", "PocketBlock")
+    obj.Shape = Part.read(os.path.join(ROOT, "tests", "freecad", "data", "pocket_block.step"))
+    doc.recompute()
+    FreeCADGui.Selection.addSelection(obj)
+    FreeCADGui.runCommand("SetupPlanner_PlanJobs")
+    panel = FreeCADGui.Control.activeDialog() and _panel()
+    panel.server.setText(SERVER)
+    panel.radius.setValue(3.0)
+    panel.setups.setValue(3)
+    panel.plan()
+    # Show the first Job's rotated model and its faces selected on the part.
+    jobs = panel.jobs
+    for job in jobs:
+        job.Model.Group[0].ViewObject.Visibility = False
+    panel.select_faces(panel.results.topLevelItem(0), 0)
+    FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+    QtCore.QTimer.singleShot(1500, grab)
+
+
+def _panel():
+    import setup_planner_freecad.gui_panel as gp
+
+    return gp.LAST_PANEL
+
+
+def grab():
+    QtGui.QApplication.processEvents()
+    os.makedirs(os.path.dirname(OUT), exist_ok=True)
+    FreeCADGui.getMainWindow().grab().save(OUT)
+    FreeCAD.Console.PrintMessage(f"screenshot: {OUT}\n")
+    # Leave without the "save changes?" question the closing window would ask.
+    os._exit(0)
+
+
+QtCore.QTimer.singleShot(2000, show_plan)

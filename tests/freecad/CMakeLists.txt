@@ -1,0 +1,15 @@
+# The FreeCAD CAM add-on (client/freecad/) in headless FreeCAD against a real setup-planner-server
+# on loopback. Needs FreeCAD (scripts/install-deps.sh --freecad); labelled `freecad` so the
+# sanitizer pass of scripts/test.sh leaves it out (it runs no instrumented code of ours but the
+# server, which the other tests already cover under ASan).
+find_program(SP_FREECADCMD freecadcmd-python3 PATHS /usr/lib/freecad/bin NO_DEFAULT_PATH)
+find_program(SP_FREECADCMD freecadcmd-python3 freecadcmd)
+if(NOT SP_FREECADCMD)
+  message(STATUS "FreeCAD add-on test: not added (no freecadcmd-python3; scripts/install-deps.sh --freecad)")
+  return()
+endif()
+add_test(NAME freecad_plan_jobs COMMAND ${SP_FREECADCMD} ${CMAKE_CURRENT_SOURCE_DIR}/plan_jobs_test.py)
+set_tests_properties(freecad_plan_jobs PROPERTIES
+  LABELS freecad
+  TIMEOUT 300
+  ENVIRONMENT "SP_SERVER=$<TARGET_FILE:setup-planner-server>;SETUP_PLANNER_STUBS=${SP_PROTO_PYTHON_DIR}")

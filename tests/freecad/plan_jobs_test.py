@@ -1,0 +1,313 @@
+"""Tests of the FreeCAD CAM add-on (client/freecad/) in headless FreeCAD against a real
+setup-planner-server started on a loopback port.
+
+Run by CTest (tests/freecad/CMakeLists.txt) as
+    SP_SERVER=<setup-planner-server> SETUP_PLANNER_STUBS=<build>/proto/python \
+        /usr/lib/freecad/bin/freecadcmd-python3 tests/freecad/plan_jobs_test.py
+FreeCAD's interpreter takes no script arguments, hence the environment variables.
+"""
+
+import os
+import random
+import re
+import signal
+import socket
+import subprocess
+import sys
+import traceback
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "client", "freecad", "SetupPlanner"))
+
+import FreeCAD  # noqa: E402
+import Part  # noqa: E402
+
+import setup_planner_freecad as spf  # noqa: E402
+from setup_planner_freecad import face_results, jobs as jobs_mod, placement, tessellation  # noqa: E402
+
+STEP_PART = os.path.join(HERE, "data", "pocket_block.step")
+TOOL_RADIUS = 3.0
+SERVER = None
+
+
+def start_server():
+    proc = subprocess.Popen(
+        [os.environ["SP_SERVER"], "--listen", "127.0.0.1:0", "--workers", "2"], stderr=subprocess.PIPE, text=True
+    )
+    for line in proc.stderr:
+        m = re.search(r"listening on port (\d+)", line)
+        if m:
+            return proc, f"127.0.0.1:{m.group(1)}"
+    proc.kill()
+    raise RuntimeError("setup-planner-server did not start")
+
+
+def free_port():
+    """A loopback port nothing listens on (bound, then released)."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def new_doc_with_part(name):
+    doc = FreeCAD.newDocument(name)
+    obj = doc.addObject("Part::Feature", "PocketBlock")
+    obj.Shape = Part.read(STEP_PART)
+    doc.recompute()
+    return doc, obj
+
+
+def object_names(doc):
+    return sorted(o.Name for o in doc.Objects)
+
+
+def unit(v):
+    return v.normalize() if v.Length > 0 else v
+
+
+class PlanJobsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.doc, cls.obj = new_doc_with_part("PlanJobs")
+        cls.jobs = spf.plan_jobs(cls.doc, cls.obj, server=SERVER, tool_radius=TOOL_RADIUS, setups=3)
+        cls.plan = cls.jobs.response.plan
+
+    def test_one_job_per_setup_named_after_it(self):
+        self.assertEqual(len(self.jobs), len(self.plan.setups))
+        self.assertEqual(len(self.jobs), 3)
+        for i, job in enumerate(self.jobs):
+            self.assertTrue(job.Label.startswith(f"Setup {i + 1} ("), job.Label)
+            self.assertEqual(job.SetupIndex, i)
+            self.assertIs(self.doc.getObject(job.Name), job)
+            self.assertEqual(job.Model.Group[0].Objects[0], self.obj)
+
+    def test_model_clone_placement_turns_setup_direction_to_plus_z(self):
+        for job, setup in zip(self.jobs, self.plan.setups):
+            d = FreeCAD.Vector(setup.direction.x, setup.direction.y, setup.direction.z)
+            turned = job.Model.Group[0].Placement.multVec(d)
+            self.assertLess((turned - FreeCAD.Vector(0, 0, 1)).Length, 1e-9, job.Label)
+            self.assertLess((job.SetupDirection - d).Length, 1e-12)
+
+    def test_stock_is_rotated_model_bounding_box_plus_allowance(self):
+        for job in self.jobs:
+            clone = job.Model.Group[0]
+            # The rotated part, computed here independently of the clone.
+            expected = self.obj.Shape.copy()
+            expected.Placement = clone.Placement
+            model_bb = clone.Shape.BoundBox
+            stock_bb = job.Stock.Shape.BoundBox
+            self.assertLess(abs(model_bb.XMin - expected.BoundBox.XMin), 1e-6)
+            self.assertLess(abs(model_bb.ZMax - expected.BoundBox.ZMax), 1e-6)
+            for lo, hi, slo, shi in (
+                (model_bb.XMin, model_bb.XMax, stock_bb.XMin, stock_bb.XMax),
+                (model_bb.YMin, model_bb.YMax, stock_bb.YMin, stock_bb.YMax),
+                (model_bb.ZMin, model_bb.ZMax, stock_bb.ZMin, stock_bb.ZMax),
+            ):
+                self.assertAlmostEqual(slo, lo - 1.0, delta=1e-6)
+                self.assertAlmostEqual(shi, hi + 1.0, delta=1e-6)
+
+    def test_face_lists_cover_the_per_face_results(self):
+        names = {f"Face{i + 1}" for i in range(len(self.obj.Shape.Faces))}
+        cad = self.jobs.cad_faces
+        self.assertEqual({f.name for f in cad}, names)
+        listed = set()
+        for s, job in enumerate(self.jobs):
+            expected = [f.name for f in cad if f.area_per_setup[s] > 0]
+            self.assertEqual(list(job.SetupFaces), expected)
+            listed.update(job.SetupFaces)
+            self.assertEqual(list(job.UnreachedFaces), face_results.unreached_faces(cad))
+        listed.update(self.jobs[0].UnreachedFaces)
+        listed.update(face_results.unplanned_faces(cad))
+        self.assertEqual(listed, names)
+        # Per-face areas add up to the plan's own totals.
+        self.assertAlmostEqual(sum(f.area for f in cad), self.plan.total_area, delta=1e-6 * self.plan.total_area)
+        assigned = sum(sum(f.area_per_setup) for f in cad)
+        self.assertAlmostEqual(assigned, self.plan.assigned_area, delta=1e-6 * self.plan.total_area)
+        # Every face area is the B-rep face's own area (the tessellation is within 1 %).
+        for f, face in zip(cad, self.obj.Shape.Faces):
+            self.assertAlmostEqual(f.area, face.Area, delta=0.01 * face.Area, msg=f.name)
+
+    def test_blind_hole_too_narrow_for_the_ball_is_unreached(self):
+        # The 2 mm-radius blind hole's bottom (a plane at y = 32) cannot hold a 3 mm ball.
+        bottom = [
+            f"Face{i + 1}"
+            for i, face in enumerate(self.obj.Shape.Faces)
+            if face.Surface.TypeId == "Part::GeomPlane" and abs(face.CenterOfMass.y - 32.0) < 1e-6
+        ]
+        self.assertEqual(len(bottom), 1)
+        self.assertIn(bottom[0], self.jobs[0].UnreachedFaces)
+        for job in self.jobs:
+            self.assertNotIn(bottom[0], job.SetupFaces)
+
+    def test_server_read_a_closed_mesh(self):
+        mesh = self.jobs.response.mesh
+        if self.jobs.cad_faces and mesh.faces:
+            self.assertTrue(mesh.closed)
+            self.assertEqual(mesh.degenerate_faces, 0)
+
+    def test_alternatives_switch_and_back(self):
+        alts = self.jobs.alternatives
+        # Today's API offers the MHP answer before refinement; issue 13's served alternatives add more.
+        self.assertGreaterEqual(len(alts), 2)
+        self.assertEqual(alts[0].label, "plan")
+        for k in list(range(1, len(alts))) + [0]:
+            self.jobs.switch(k)
+            for job, d in zip(self.jobs, alts[k].directions):
+                turned = job.Model.Group[0].Placement.multVec(d)
+                self.assertLess((turned - FreeCAD.Vector(0, 0, 1)).Length, 1e-9)
+                bb, sb = job.Model.Group[0].Shape.BoundBox, job.Stock.Shape.BoundBox
+                self.assertAlmostEqual(sb.ZMax, bb.ZMax + 1.0, delta=1e-6)
+        self.assertEqual(self.jobs.current, 0)
+        self.assertEqual(list(self.jobs[0].SetupFaces), face_results.faces_of_setup(self.jobs.cad_faces, 0))
+        with self.assertRaises(IndexError):
+            self.jobs.switch(len(alts))
+
+
+class TessellationTest(unittest.TestCase):
+    def test_every_triangle_lies_on_the_face_it_is_named_after(self):
+        shape = Part.read(STEP_PART)
+        tess = tessellation.tessellate(shape)
+        self.assertEqual(tess.face_count, len(shape.Faces))
+        self.assertEqual(set(tess.triangle_face), set(range(len(shape.Faces))))
+        c, idx = tess.coordinates, tess.indices
+        rng = random.Random(7)
+        deflection = tessellation.default_deflection(shape)
+        for t in rng.sample(range(tess.triangle_count), 150):
+            p = FreeCAD.Vector(0, 0, 0)
+            for k in range(3):
+                v = idx[3 * t + k]
+                p += FreeCAD.Vector(c[3 * v], c[3 * v + 1], c[3 * v + 2])
+            p = p * (1.0 / 3.0)
+            vertex = Part.Vertex(p)
+            distances = [vertex.distToShape(face)[0] for face in shape.Faces]
+            own = distances[tess.triangle_face[t]]
+            self.assertLessEqual(own, 2 * deflection, f"triangle {t}")
+            # No other face is clearly closer than the face the triangle is attributed to.
+            self.assertLessEqual(own, min(distances) + 2 * deflection)
+
+    def test_shared_points_are_merged(self):
+        tess = tessellation.tessellate(Part.makeBox(1, 2, 3))
+        self.assertEqual(len(tess.coordinates), 8 * 3)
+        self.assertEqual(tess.triangle_count, 12)
+
+
+class PlacementTest(unittest.TestCase):
+    class FakeSetup:
+        def __init__(self, rotation):
+            self.rotation = rotation
+
+    def test_rotation_matrix_rows_become_the_placement(self):
+        rng = random.Random(3)
+        for _ in range(200):
+            axis = FreeCAD.Vector(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1))
+            if axis.Length < 1e-3:
+                continue
+            r = FreeCAD.Rotation(unit(axis), rng.uniform(-180, 180))
+            m = r.toMatrix()
+            rows = [m.A11, m.A12, m.A13, m.A21, m.A22, m.A23, m.A31, m.A32, m.A33]
+            got = placement.rotation_of(self.FakeSetup(rows))
+            for v in (FreeCAD.Vector(1, 0, 0), FreeCAD.Vector(0, 1, 0), FreeCAD.Vector(0.3, -0.2, 0.9)):
+                self.assertLess((got.multVec(v) - r.multVec(v)).Length, 1e-12)
+
+    def test_bad_rotation_is_rejected(self):
+        with self.assertRaises(ValueError):
+            placement.rotation_of(self.FakeSetup([1, 0, 0]))
+
+    def test_axis_names(self):
+        self.assertEqual(placement.axis_name(FreeCAD.Vector(0, 0, -1)), "-Z")
+        self.assertEqual(placement.axis_name(FreeCAD.Vector(1, 0, 0)), "+X")
+        self.assertEqual(placement.axis_name(FreeCAD.Vector(0.6, 0.8, 0)), "(0.600, 0.800, 0.000)")
+
+
+class FailureTest(unittest.TestCase):
+    def setUp(self):
+        self.doc, self.obj = new_doc_with_part("Failures")
+        self.before = object_names(self.doc)
+
+    def tearDown(self):
+        FreeCAD.closeDocument(self.doc.Name)
+
+    def assert_unchanged(self):
+        self.assertEqual(object_names(self.doc), self.before)
+
+    def test_server_down_is_a_clear_message_and_no_job(self):
+        address = f"127.0.0.1:{free_port()}"
+        with self.assertRaises(spf.PlanError) as ctx:
+            spf.plan_jobs(self.doc, self.obj, server=address, tool_radius=TOOL_RADIUS, deadline_s=20)
+        self.assertEqual(ctx.exception.kind, "unreachable")
+        self.assertIn(f"cannot reach setup-planner-server at {address}", ctx.exception.message)
+        self.assert_unchanged()
+
+    def test_deadline_is_reported(self):
+        with self.assertRaises(spf.PlanError) as ctx:
+            spf.plan_jobs(self.doc, self.obj, server=SERVER, tool_radius=TOOL_RADIUS, deadline_s=1e-4)
+        self.assertEqual(ctx.exception.kind, "deadline")
+        self.assertIn("deadline of 0.0001 s", ctx.exception.message)
+        self.assert_unchanged()
+
+    def test_input_the_server_rejects_names_the_field(self):
+        with self.assertRaises(spf.PlanError) as ctx:
+            spf.plan_jobs(self.doc, self.obj, server=SERVER, tool_radius=TOOL_RADIUS, plan_options={"clusters": -4})
+        self.assertEqual(ctx.exception.kind, "invalid_input")
+        self.assertIn("the server rejected the part: clusters: -4", ctx.exception.message)
+        self.assert_unchanged()
+
+    def test_bad_arguments_never_reach_the_server(self):
+        for kwargs in ({"tool_radius": -1.0}, {"tool_radius": float("nan")}, {"tool_radius": 1.0, "setups": -2},
+                       {"tool_radius": 1.0, "upload": "iges"}, {"tool_radius": None}):
+            with self.assertRaises(spf.PlanError) as ctx:
+                spf.plan_jobs(self.doc, self.obj, server=SERVER, **kwargs)
+            self.assertEqual(ctx.exception.kind, "client", kwargs)
+        self.assert_unchanged()
+
+    def test_object_without_shape_is_rejected(self):
+        empty = self.doc.addObject("App::FeaturePython", "NoShape")
+        self.before = object_names(self.doc)
+        with self.assertRaises(spf.PlanError) as ctx:
+            spf.plan_jobs(self.doc, empty, server=SERVER, tool_radius=1.0)
+        self.assertIn("has no Part shape", ctx.exception.message)
+        self.assert_unchanged()
+
+    def test_failure_while_making_jobs_leaves_no_half_made_document(self):
+        real = jobs_mod.set_setup
+        calls = []
+
+        def failing(job, index, *args):
+            calls.append(index)
+            if index == 1:
+                raise RuntimeError("injected failure in the second Job")
+            return real(job, index, *args)
+
+        jobs_mod.set_setup = failing
+        try:
+            with self.assertRaises(RuntimeError):
+                spf.plan_jobs(self.doc, self.obj, server=SERVER, tool_radius=TOOL_RADIUS, setups=2)
+        finally:
+            jobs_mod.set_setup = real
+        self.assertEqual(calls, [0, 1])
+        self.assert_unchanged()
+
+
+def main():
+    global SERVER
+    proc, SERVER = start_server()
+    try:
+        suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
+        result = unittest.TextTestRunner(stream=sys.stdout, verbosity=2).run(suite)
+        ok = result.wasSuccessful() and result.testsRun > 0
+    except Exception:
+        traceback.print_exc()
+        ok = False
+    finally:
+        proc.send_signal(signal.SIGTERM)
+        proc.stderr.read()
+        proc.wait(timeout=60)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    # FreeCAD's interpreter ignores sys.exit's code: leave with the verdict directly.
+    os._exit(0 if ok else 1)
+
+
+main()
