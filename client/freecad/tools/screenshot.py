@@ -26,6 +26,9 @@ SERVER = os.environ.get("SP_SERVER_ADDRESS", "127.0.0.1:50051")
 def show_plan():
     mw = FreeCADGui.getMainWindow()
     mw.resize(1600, 1000)
+    combo = mw.findChild(QtGui.QDockWidget, "Combo View")
+    if combo is not None:
+        mw.resizeDocks([combo], [620], QtCore.Qt.Horizontal)
     FreeCADGui.activateWorkbench("SetupPlannerWorkbench")
     doc = FreeCAD.newDocument("PocketBlock")
     obj = doc.addObject("Part::Feature", "PocketBlock")
@@ -38,11 +41,11 @@ def show_plan():
     panel.radius.setValue(3.0)
     panel.setups.setValue(3)
     panel.plan()
-    # Show the first Job's rotated model and its faces selected on the part.
+    # The part with the faces of the setup seen from above (Setup 3 here) selected.
     jobs = panel.jobs
     for job in jobs:
         job.Model.Group[0].ViewObject.Visibility = False
-    panel.select_faces(panel.results.topLevelItem(0), 0)
+    panel.select_faces(panel.results.topLevelItem(len(jobs) - 1), 0)
     FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
     FreeCADGui.SendMsgToActiveView("ViewFit")
     QtCore.QTimer.singleShot(1500, grab)
@@ -54,10 +57,32 @@ def _panel():
     return gp.LAST_PANEL
 
 
+def _view_widget(mw):
+    """The OpenGL widget of the active 3D view (Qt's grab() leaves it blank under Xvfb)."""
+    best = None
+    for w in mw.findChildren(QtGui.QWidget):
+        name = w.metaObject().className()
+        if "QuarterWidget" in name or "View3DInventorViewer" in name:
+            if w.isVisible() and (best is None or w.width() * w.height() > best.width() * best.height()):
+                best = w
+    return best
+
+
 def grab():
     QtGui.QApplication.processEvents()
     os.makedirs(os.path.dirname(OUT), exist_ok=True)
-    FreeCADGui.getMainWindow().grab().save(OUT)
+    mw = FreeCADGui.getMainWindow()
+    picture = mw.grab()
+    view = _view_widget(mw)
+    if view is not None:
+        # Render the 3D view offscreen at its on-screen size and paint it where it sits.
+        render = OUT + ".view.png"
+        FreeCADGui.ActiveDocument.ActiveView.saveImage(render, view.width(), view.height(), "Current")
+        painter = QtGui.QPainter(picture)
+        painter.drawImage(view.mapTo(mw, QtCore.QPoint(0, 0)), QtGui.QImage(render))
+        painter.end()
+        os.unlink(render)
+    picture.save(OUT)
     FreeCAD.Console.PrintMessage(f"screenshot: {OUT}\n")
     # Leave without the "save changes?" question the closing window would ask.
     os._exit(0)

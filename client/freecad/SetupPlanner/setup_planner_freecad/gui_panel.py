@@ -10,6 +10,27 @@ from . import PlanError, plan_jobs, preferences
 from .alternatives import describe
 
 
+# Face colours (r, g, b, transparency): one per setup, then grey for "not planned" and red for
+# faces no setup reaches.
+_SETUP_COLOURS = [(0.20, 0.45, 0.85, 0.0), (0.95, 0.65, 0.15, 0.0), (0.30, 0.70, 0.35, 0.0), (0.60, 0.35, 0.75, 0.0),
+                  (0.15, 0.70, 0.75, 0.0), (0.80, 0.80, 0.25, 0.0)]
+_UNPLANNED = (0.6, 0.6, 0.6, 0.0)
+_UNREACHED = (0.85, 0.10, 0.10, 0.0)
+
+
+def colour_faces(obj, cad_faces):
+    """Colours each face of `obj` by the setup that machines most of it (red: no setup)."""
+    if not cad_faces or getattr(obj, "ViewObject", None) is None:
+        return
+    colours = []
+    for f in cad_faces:
+        if f.setup >= 0:
+            colours.append(_SETUP_COLOURS[f.setup % len(_SETUP_COLOURS)])
+        else:
+            colours.append(_UNREACHED if f.unreached_area > 0 else _UNPLANNED)
+    obj.ViewObject.DiffuseColor = colours
+
+
 def _tool_controllers(doc):
     return [o for o in doc.Objects if hasattr(o, "Tool") and hasattr(o, "SpindleSpeed")]
 
@@ -53,7 +74,7 @@ class PlanPanel:
         self.status.setWordWrap(True)
         layout.addRow(self.status)
         self.results = QtGui.QTreeWidget()
-        self.results.setHeaderLabels(["Job / faces", "machines"])
+        self.results.setHeaderLabels(["Job (colour)", "machines"])
         self.results.itemDoubleClicked.connect(self.select_faces)
         layout.addRow(self.results)
         self.alternatives = QtGui.QComboBox()
@@ -92,15 +113,20 @@ class PlanPanel:
 
     def show_results(self):
         self.results.clear()
+        alt = self.jobs.alternatives[self.jobs.current]
+        if alt.cad_faces:
+            colour_faces(self.obj, alt.cad_faces)
         for job in self.jobs:
             faces = ", ".join(job.SetupFaces) or "(no per-face result for this alternative)"
             item = QtGui.QTreeWidgetItem([job.Label, faces])
             item.setData(0, 32, job.Name)  # Qt.UserRole
+            r, g, b, _ = _SETUP_COLOURS[job.SetupIndex % len(_SETUP_COLOURS)]
+            item.setBackground(0, QtGui.QColor(int(255 * r), int(255 * g), int(255 * b), 90))
             self.results.addTopLevelItem(item)
         if self.jobs and self.jobs[0].UnreachedFaces:
-            self.results.addTopLevelItem(
-                QtGui.QTreeWidgetItem(["no setup reaches", ", ".join(self.jobs[0].UnreachedFaces)])
-            )
+            item = QtGui.QTreeWidgetItem(["no setup reaches", ", ".join(self.jobs[0].UnreachedFaces)])
+            item.setBackground(0, QtGui.QColor(217, 26, 26, 90))
+            self.results.addTopLevelItem(item)
         self.results.resizeColumnToContents(0)
 
     def select_faces(self, item, _column):
