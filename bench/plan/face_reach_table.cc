@@ -4,6 +4,7 @@
 #include <cstring>
 #include <unordered_map>
 
+#include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 #include "core/visibility/face_access.h"
 
@@ -22,6 +23,10 @@ uint64_t HashColumn(const float* column, size_t k) {
 absl::StatusOr<FaceReachTable> BuildFaceReachTable(const AccessibilityOracle& oracle, const TriangleMesh& mesh,
                                                    const std::vector<bool>& valid, const std::vector<Vec3>& directions,
                                                    int64_t chunk_faces) {
+  if (directions.empty()) return absl::InvalidArgumentError("no directions to score");
+  if (!valid.empty() && valid.size() != mesh.faces.size()) {
+    return absl::InvalidArgumentError(absl::StrCat(valid.size(), " face flags for ", mesh.faces.size(), " faces"));
+  }
   FaceReachTable table;
   const size_t k_count = directions.size();
   for (const Vec3& d : directions) table.directions.push_back(Normalized(d));

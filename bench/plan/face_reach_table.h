@@ -39,7 +39,8 @@ struct Score {
 
 // Builds the table. `valid` flags the faces to score (#F, empty = all; invalid faces count
 // nowhere, as in a plan). Faces are processed in chunks of `chunk_faces` so memory stays
-// O(K * (chunk + U)). Errors: InvalidArgument for a zero or non-finite direction.
+// O(K * (chunk + U)). Errors: InvalidArgument for no direction, a zero or non-finite direction,
+// or `valid` of the wrong size.
 absl::StatusOr<FaceReachTable> BuildFaceReachTable(const AccessibilityOracle& oracle, const TriangleMesh& mesh,
                                                    const std::vector<bool>& valid, const std::vector<Vec3>& directions,
                                                    int64_t chunk_faces = 32768);

@@ -79,10 +79,10 @@ for part in "${parts[@]}"; do
     [[ $status == ok ]] && plan_arg=(--plan "$plan_json")
     "$best_pair" "$path" --tool-radius "$radius" --weld-tolerance 1e-6 --candidates "$candidates" \
       "${plan_arg[@]}" --json "$ref_json" >/dev/null
-    /usr/bin/python3 - "$ref_json" "$label" "$fraction" "$radius" "$status" >>"$rows" <<'PY'
+    /usr/bin/python3 - "$ref_json" "$label" "$fraction" "$radius" "$status" "$plan_json" >>"$rows" <<'PY'
 import json, sys
 ref = json.load(open(sys.argv[1]))
-label, fraction, radius, status = sys.argv[2:6]
+label, fraction, radius, status, plan_path = sys.argv[2:7]
 best = ref["best"]
 row = [label, f"{100 * float(fraction):g} % ({radius})"]
 if "scored" not in ref:
@@ -98,9 +98,14 @@ best_dirs = " ".join("(" + ", ".join(f"{c:.2f}" for c in d) + ")" for d in best[
 miss = []
 if gap > 100 * ref["coverage_tolerance"] + 1e-9: miss.append("coverage")
 if ratio < 0.99: miss.append("Q")
+verdict = "misses " + " and ".join(miss) if miss else "meets"
+# The plan's own coverage (its exact per-face assignment) must be what the reference scores.
+reported = json.load(open(plan_path)).get("coverage")
+if reported is not None and abs(reported - plan["coverage"]) > 1e-6:
+    verdict += f"; plan reports {100 * reported:.2f} %"
 print("\t".join(row + [dirs, f"{100 * plan['coverage']:.2f} %", f"{plan['q']:.4f}",
                        f"{100 * ref['max_coverage']:.2f} %", f"{best['q']:.4f}", f"{gap:+.2f}",
-                       f"{ratio:.3f}", angles, best_dirs, "misses " + " and ".join(miss) if miss else "meets"]))
+                       f"{ratio:.3f}", angles, best_dirs, verdict]))
 PY
   done
 done

@@ -1,0 +1,79 @@
+// `bench/plan/best_pair` as bench/plan/quality_table.sh runs it: the best pair and a plan's
+// directions in the JSON, and bad input reported with the file's name.
+#include <fstream>
+#include <string>
+
+#include "core/mesh/mesh_writer.h"
+#include "core/mesh/part_generators.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "tests/common/run_command.h"
+
+namespace sp {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ReadWholeFile;
+using testing::RunCommand;
+
+const std::string kTool = SP_BEST_PAIR_PATH;
+const std::string kDir = SP_BINARY_DIR;
+
+std::string Generated(const std::string& part) {
+  const std::string path = kDir + "/best_pair_cli_" + part + ".stl";
+  auto mesh = MakePart(part, {.resolution = 1});
+  EXPECT_TRUE(mesh.ok());
+  EXPECT_TRUE(WriteMeshFile(path, *mesh).ok());
+  return path;
+}
+
+TEST(BestPairCli, PlanDirectionsAreScoredOnTheSameTableAsThePairs) {
+  const std::string part = Generated("pocket_hole");
+  const std::string plan = kDir + "/best_pair_cli_plan.json", out = kDir + "/best_pair_cli_out.json";
+  // The known answer and a tilted pair, as a plan JSON's setups.
+  std::ofstream(plan) << R"({"setups": [{"direction": [0, -1, 0]}, {"direction": [0, 0, 1]}]})";
+  const auto run =
+      RunCommand(kTool + " " + part + " --tool-radius 1 --candidates 40 --plan " + plan + " --json " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("best pair"));
+  const auto j = nlohmann::json::parse(ReadWholeFile(out));
+  EXPECT_EQ(j["candidates"], 46);
+  EXPECT_DOUBLE_EQ(j["scored"]["coverage"].get<double>(), j["max_coverage"].get<double>());
+  EXPECT_DOUBLE_EQ(j["scored"]["q"].get<double>(), j["best"]["q"].get<double>());
+  EXPECT_DOUBLE_EQ(j["best"]["coverage"].get<double>(), j["reachable"].get<double>());
+  EXPECT_EQ(j["best"]["axis_angles_deg"][0], 0.0);
+
+  std::ofstream(plan) << R"({"setups": [{"direction": [0.3, 0.1, 1]}, {"direction": [0, -1, 0.2]}]})";
+  const auto tilted =
+      RunCommand(kTool + " " + part + " --tool-radius 1 --candidates 40 --plan " + plan + " --json " + out);
+  ASSERT_EQ(tilted.exit_code, 0) << tilted.err;
+  const auto t = nlohmann::json::parse(ReadWholeFile(out));
+  EXPECT_LT(t["scored"]["coverage"].get<double>(), t["max_coverage"].get<double>() - 0.0025);
+  EXPECT_GT(t["scored"]["axis_angles_deg"][0].get<double>(), 10.0);
+}
+
+TEST(BestPairCli, BadInputIsReportedWithItsName) {
+  const auto missing = RunCommand(kTool + " " + kDir + "/no_such_part.stl --tool-radius 1");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("no_such_part.stl"));
+  const std::string part = Generated("double_pocket");
+  const auto no_radius = RunCommand(kTool + " " + part);
+  EXPECT_EQ(no_radius.exit_code, 1);
+  EXPECT_THAT(no_radius.err, HasSubstr("--tool-radius"));
+  const std::string plan = kDir + "/best_pair_cli_bad_plan.json";
+  std::ofstream(plan) << R"({"setups": [{"direction": [0, 0, 0]}]})";
+  const auto zero = RunCommand(kTool + " " + part + " --tool-radius 1 --plan " + plan);
+  EXPECT_EQ(zero.exit_code, 1);
+  EXPECT_THAT(zero.err, HasSubstr("best_pair_cli_bad_plan.json: setup 0"));
+  std::ofstream(plan) << "not json";
+  const auto garbage = RunCommand(kTool + " " + part + " --tool-radius 1 --plan " + plan);
+  EXPECT_EQ(garbage.exit_code, 1);
+  EXPECT_THAT(garbage.err, HasSubstr("not a plan JSON"));
+  const auto bad_direction = RunCommand(kTool + " " + part + " --tool-radius 1 --direction 1,2");
+  EXPECT_EQ(bad_direction.exit_code, 1);
+  EXPECT_THAT(bad_direction.err, HasSubstr("--direction '1,2'"));
+}
+
+}  // namespace
+}  // namespace sp
