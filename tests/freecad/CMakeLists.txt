@@ -13,3 +13,14 @@ set_tests_properties(freecad_plan_jobs PROPERTIES
   LABELS freecad
   TIMEOUT 300
   ENVIRONMENT "SP_SERVER=$<TARGET_FILE:setup-planner-server>;SETUP_PLANNER_STUBS=${SP_PROTO_PYTHON_DIR}")
+
+# The add-on as installed by client/freecad/install.sh into a fresh HOME: headless import from
+# FreeCAD's user Mod folder, then the GUI command and panel under Xvfb (freecad-python3, xvfb-run).
+find_program(SP_XVFB_RUN xvfb-run)
+if(SP_XVFB_RUN)
+  add_test(NAME freecad_installed_addon
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_addon_test.sh $<TARGET_FILE:setup-planner-server>)
+  set_tests_properties(freecad_installed_addon PROPERTIES LABELS freecad TIMEOUT 300)
+else()
+  message(STATUS "FreeCAD GUI test: not added (no xvfb-run; scripts/install-deps.sh --freecad)")
+endif()

@@ -165,6 +165,25 @@ class PlanJobsTest(unittest.TestCase):
             self.jobs.switch(len(alts))
 
 
+class ToolControllerTest(unittest.TestCase):
+    def test_radius_is_half_the_tool_controllers_diameter(self):
+        doc, obj = new_doc_with_part("ToolController")
+        try:
+            from setup_planner_freecad.freecad_cam import PathJob  # noqa: F401 (loads the CAM modules)
+            try:
+                from Path.Main import ToolController as PathToolController
+            except ImportError:
+                from PathScripts import PathToolController
+            tc = PathToolController.Create()
+            tc.Tool.Diameter = 7.0
+            self.assertEqual(spf._tool_radius(tc), 3.5)
+            self.assertEqual(spf._tool_radius(tc.Tool), 3.5)
+            jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=tc, setups=2)
+            self.assertEqual(len(jobs), 2)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
 class TessellationTest(unittest.TestCase):
     def test_every_triangle_lies_on_the_face_it_is_named_after(self):
         shape = Part.read(STEP_PART)
@@ -238,6 +257,7 @@ class FailureTest(unittest.TestCase):
             spf.plan_jobs(self.doc, self.obj, server=address, tool_radius=TOOL_RADIUS, deadline_s=20)
         self.assertEqual(ctx.exception.kind, "unreachable")
         self.assertIn(f"cannot reach setup-planner-server at {address}", ctx.exception.message)
+        self.assertIn("Mod/SetupPlanner/Server", ctx.exception.message)
         self.assert_unchanged()
 
     def test_deadline_is_reported(self):

@@ -7,10 +7,13 @@ plan of tests/freecad/data/pocket_block.step, under Xvfb.
         client/freecad/tools/screenshot.py
 
 The add-on must be installed (client/freecad/install.sh). FreeCAD runs this file as a macro after
-its window is up; the picture is the main window grabbed by Qt, the 3D view included.
+its window is up; the picture is the main window grabbed by Qt, the 3D view included. It checks
+what the panel shows on the way and exits non-zero on any failure, so
+tests/freecad/installed_addon_test.sh runs it as the GUI test.
 """
 
 import os
+import traceback
 
 import FreeCAD
 import FreeCADGui
@@ -21,6 +24,20 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(HERE)))
 OUT = os.environ.get("SP_SCREENSHOT", os.path.join(ROOT, "docs", "images", "freecad_plan_jobs.png"))
 SERVER = os.environ.get("SP_SERVER_ADDRESS", "127.0.0.1:50051")
+
+
+def checked(step):
+    """Runs one step of the script; any exception ends FreeCAD with exit code 1."""
+
+    def run():
+        try:
+            step()
+        except Exception:
+            traceback.print_exc()
+            FreeCAD.Console.PrintError("screenshot: FAILED\n")
+            os._exit(1)
+
+    return run
 
 
 def show_plan():
@@ -41,6 +58,11 @@ def show_plan():
     panel.radius.setValue(3.0)
     panel.setups.setValue(3)
     panel.plan()
+    assert panel.jobs is not None and len(panel.jobs) == 3, panel.status.text()
+    assert all(job.ViewObject.Proxy is not None for job in panel.jobs)
+    assert len(obj.ViewObject.DiffuseColor) == len(obj.Shape.Faces)
+    assert panel.results.topLevelItemCount() == 3 + (1 if panel.jobs[0].UnreachedFaces else 0)
+    assert panel.alternatives.count() == len(panel.jobs.alternatives)
     # The part with the faces of the setup seen from above (Setup 3 here) selected.
     jobs = panel.jobs
     for job in jobs:
@@ -48,7 +70,7 @@ def show_plan():
     panel.select_faces(panel.results.topLevelItem(len(jobs) - 1), 0)
     FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
     FreeCADGui.SendMsgToActiveView("ViewFit")
-    QtCore.QTimer.singleShot(1500, grab)
+    QtCore.QTimer.singleShot(1500, checked(grab))
 
 
 def _panel():
@@ -83,9 +105,12 @@ def grab():
         painter.end()
         os.unlink(render)
     picture.save(OUT)
+    assert not QtGui.QImage(OUT).isNull()
     FreeCAD.Console.PrintMessage(f"screenshot: {OUT}\n")
     # Leave without the "save changes?" question the closing window would ask.
     os._exit(0)
 
 
-QtCore.QTimer.singleShot(2000, show_plan)
+QtCore.QTimer.singleShot(2000, checked(show_plan))
+# A GUI that waits on a dialog nobody answers must not hang the test.
+QtCore.QTimer.singleShot(120000, lambda: os._exit(1))
