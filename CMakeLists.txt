@@ -39,6 +39,7 @@ include(cmake/SetupPlanner.cmake)
 
 add_subdirectory(core)
 add_subdirectory(proto)
+add_subdirectory(api)
 add_subdirectory(server)
 add_subdirectory(client)
 if(SP_BUILD_TESTS)

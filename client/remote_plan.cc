@@ -5,12 +5,12 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "api/plan_convert.h"
+#include "api/status_convert.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/mesh_reader.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "grpcpp/grpcpp.h"
-#include "server/plan_convert.h"
-#include "server/status_convert.h"
 #include "setupplanner/v1/setup_planner.grpc.pb.h"
 
 namespace sp::cli {
@@ -51,11 +51,11 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
   SP_ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(mesh_path));
   v1::PlanRequest request;
   v1::MeshFile* file = request.mutable_mesh()->mutable_file();
-  file->set_format(server::MeshFormatToProto(format));
+  file->set_format(api::MeshFormatToProto(format));
   file->set_data(std::move(bytes));
   file->set_name(mesh_path);
-  server::LoadOptionsToProto(load, request.mutable_load());
-  server::PlanOptionsToProto(options, request.mutable_tool(), request.mutable_options());
+  api::LoadOptionsToProto(load, request.mutable_load());
+  api::PlanOptionsToProto(options, request.mutable_tool(), request.mutable_options());
 
   auto stub = v1::SetupPlanner::NewStub(MakeChannel(address));
   grpc::ClientContext context;
@@ -77,11 +77,11 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
       have_result = true;
     }
   }
-  SP_RETURN_IF_ERROR(WithAddress(address, server::FromGrpcStatus(reader->Finish())));
+  SP_RETURN_IF_ERROR(WithAddress(address, api::FromGrpcStatus(reader->Finish())));
   if (!have_result) {
     return absl::InternalError(absl::StrCat(address, ": the stream ended without a result"));
   }
-  return server::SetupPlanFromProto(result.plan());
+  return api::SetupPlanFromProto(result.plan());
 }
 
 absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service,
@@ -92,7 +92,7 @@ absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::s
   grpc::health::v1::HealthCheckRequest request;
   request.set_service(service);
   grpc::health::v1::HealthCheckResponse response;
-  SP_RETURN_IF_ERROR(WithAddress(address, server::FromGrpcStatus(stub->Check(&context, request, &response))));
+  SP_RETURN_IF_ERROR(WithAddress(address, api::FromGrpcStatus(stub->Check(&context, request, &response))));
   return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
 }
 

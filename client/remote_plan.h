@@ -1,6 +1,6 @@
 // The client side of the gRPC service (proto/setupplanner/v1/setup_planner.proto): runs a plan on
 // a setup-planner-server and hands back the same core SetupPlan the in-process PlanSetups would
-// return (the conversion is server/plan_convert.h, shared with the server), so `setup-planner
+// return (the conversion is api/plan_convert.h, shared with the server), so `setup-planner
 // plan --server` prints and writes exactly what the local run does. Also the health query of
 // `setup-planner health`.
 #ifndef SETUP_PLANNER_CLIENT_REMOTE_PLAN_H_

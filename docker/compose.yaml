@@ -6,7 +6,7 @@ services:
       context: ..
       dockerfile: docker/Dockerfile
     image: setup-planner:dev
-    command: ["--listen", "0.0.0.0:50051", "--max-message-mb", "512", "--max-concurrent", "8",
+    command: ["--listen", "0.0.0.0:50051", "--max-message-mb", "64", "--max-concurrent", "8",
               "--max-faces", "5000000", "--shutdown-grace-seconds", "20"]
     ports:
       - "127.0.0.1:50051:50051"

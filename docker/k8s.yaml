@@ -23,7 +23,7 @@ spec:
       containers:
         - name: server
           image: setup-planner:dev
-          args: ["--listen", "0.0.0.0:50051", "--max-message-mb", "512",
+          args: ["--listen", "0.0.0.0:50051", "--max-message-mb", "64",
                  "--max-concurrent", "4", "--max-faces", "5000000",
                  "--shutdown-grace-seconds", "20"]
           ports:

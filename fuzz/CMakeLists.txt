@@ -14,7 +14,7 @@ add_library(sp_fuzz_mhp_json STATIC mhp_json_fuzz_entry.cc
 target_link_libraries(sp_fuzz_mhp_json PUBLIC core_mhp nlohmann_json::nlohmann_json
   absl::strings PRIVATE sp_options sp_sanitizers)
 add_library(sp_fuzz_plan_request STATIC plan_request_fuzz_entry.cc)
-target_link_libraries(sp_fuzz_plan_request PUBLIC sp_plan_convert core_plan
+target_link_libraries(sp_fuzz_plan_request PUBLIC sp_api core_plan
   PRIVATE sp_options sp_sanitizers)
 
 # sp_fuzzer(NAME LIB): executable fuzz_NAME from NAME_fuzzer.cc.

@@ -3,7 +3,7 @@
 // (tests/fuzz/fuzz_replay_test.cc) as well as by the clang fuzzers. They cover what a user or a
 // client can hand us before the pipeline starts: the mesh readers and loader (Mesh stage,
 // core/mesh), the MHP instance JSON (client/mhp_instance_json.h, seed section 4) and the
-// PlanRequest decoding and validation of the service (server/plan_convert.h, ValidatePlanOptions).
+// PlanRequest decoding and validation of the service (api/plan_convert.h, ValidatePlanOptions).
 //
 // Every function accepts any bytes. It returns normally when the input is rejected with a status
 // or accepted with a result that satisfies the invariants the next stage relies on; it aborts

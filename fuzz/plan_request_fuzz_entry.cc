@@ -1,9 +1,9 @@
 #include <string>
 
+#include "api/plan_convert.h"
 #include "core/common/status_macros.h"
 #include "core/plan/plan_setups.h"
 #include "fuzz/fuzz_entry_points.h"
-#include "server/plan_convert.h"
 
 namespace sp::fuzz {
 namespace {
@@ -14,15 +14,15 @@ constexpr int64_t kMaxFaces = 100000;
 }  // namespace
 
 void FuzzPlanRequest(const uint8_t* data, size_t size) {
-  server::v1::PlanRequest request;
+  api::v1::PlanRequest request;
   if (!request.ParseFromArray(data, static_cast<int>(size))) return;
   // The same order as PlannerService::RunPlan.
-  const int64_t announced = server::RequestFaceCount(request.mesh());
-  absl::StatusOr<LoadOptions> load = server::LoadOptionsFromProto(request.load());
+  const int64_t announced = api::RequestFaceCount(request.mesh());
+  absl::StatusOr<LoadOptions> load = api::LoadOptionsFromProto(request.load());
   if (!load.ok()) return;
-  absl::StatusOr<PlanOptions> options = server::PlanOptionsFromProto(request.tool(), request.options());
+  absl::StatusOr<PlanOptions> options = api::PlanOptionsFromProto(request.tool(), request.options());
   if (!options.ok()) return;
-  absl::StatusOr<LoadedMesh> mesh = server::LoadRequestMesh(request.mesh(), *load, kMaxFaces);
+  absl::StatusOr<LoadedMesh> mesh = api::LoadRequestMesh(request.mesh(), *load, kMaxFaces);
   if (!mesh.ok()) {
     SP_CHECK(mesh.status().code() == absl::StatusCode::kInvalidArgument);
     return;

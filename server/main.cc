@@ -8,17 +8,21 @@
 #include <csignal>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "server/flag_spelling.h"
 #include "server/production_backend.h"
 #include "server/server_runner.h"
 #include "server/worker_pool.h"
 
 ABSL_FLAG(std::string, listen, "0.0.0.0:50051", "host:port to listen on (port 0 picks a free one)");
-ABSL_FLAG(int, max_message_mb, 512,
-          "largest request or response in MiB (a million-face mesh as arrays is about 40 MiB)");
+ABSL_FLAG(int, max_message_mb, 64,
+          "largest single request message in MiB (Plan, StreamPlan, SolveMhp, one UploadPlan message); "
+          "large meshes travel in chunks with UploadPlan");
+ABSL_FLAG(int, max_upload_mb, 1024, "largest mesh one UploadPlan call may stream, in MiB");
 ABSL_FLAG(int, max_concurrent, 8,
           "plans (and MHP solves) admitted at once, running or waiting for a worker; one more "
           "gets RESOURCE_EXHAUSTED");
@@ -29,9 +33,15 @@ ABSL_FLAG(double, shutdown_grace_seconds, 10.0,
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
-      "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-concurrent N] "
-      "[--max-faces N] [--workers N] [--shutdown-grace-seconds S]");
-  absl::ParseCommandLine(argc, argv);
+      "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-upload-mb N] "
+      "[--max-concurrent N] [--max-faces N] [--workers N] [--shutdown-grace-seconds S]\n"
+      "(flag names may also be written with underscores: --max_message_mb)");
+  // The documented spelling is --max-message-mb; Abseil's flag names are max_message_mb.
+  std::vector<std::string> args = sp::server::UnderscoreFlagNames(std::vector<std::string>(argv, argv + argc));
+  std::vector<char*> arg_pointers;
+  for (std::string& arg : args) arg_pointers.push_back(arg.data());
+  arg_pointers.push_back(nullptr);
+  absl::ParseCommandLine(static_cast<int>(args.size()), arg_pointers.data());
 
   // Block the signals in every thread (gRPC's and the workers inherit this mask) and take them
   // synchronously below, so no handler runs in the middle of gRPC code.
@@ -46,10 +56,15 @@ int main(int argc, char** argv) {
   config.max_message_bytes = int64_t{absl::GetFlag(FLAGS_max_message_mb)} << 20;
   config.service.max_concurrent = absl::GetFlag(FLAGS_max_concurrent);
   config.service.max_faces = absl::GetFlag(FLAGS_max_faces);
+  config.service.max_upload_bytes = int64_t{absl::GetFlag(FLAGS_max_upload_mb)} << 20;
   config.service.worker_threads = absl::GetFlag(FLAGS_workers);
   const double grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
   if (absl::GetFlag(FLAGS_max_message_mb) < 1 || absl::GetFlag(FLAGS_max_message_mb) > 2047) {
     std::fprintf(stderr, "setup-planner-server: --max-message-mb must be in 1 .. 2047\n");
+    return 2;
+  }
+  if (absl::GetFlag(FLAGS_max_upload_mb) < 1 || absl::GetFlag(FLAGS_max_upload_mb) > 65535) {
+    std::fprintf(stderr, "setup-planner-server: --max-upload-mb must be in 1 .. 65535\n");
     return 2;
   }
   if (config.service.worker_threads < 0 || !(grace_seconds >= 0.0)) {
@@ -66,10 +81,10 @@ int main(int argc, char** argv) {
       config.service.worker_threads > 0 ? config.service.worker_threads : sp::server::WorkerPool::DefaultSize();
   // Tests and scripts read the port from this line.
   std::fprintf(stderr,
-               "setup-planner-server: listening on port %d (max message %d MiB, max concurrent "
-               "%d, max faces %lld, %d workers)\n",
-               (*server)->port(), absl::GetFlag(FLAGS_max_message_mb), config.service.max_concurrent,
-               static_cast<long long>(config.service.max_faces), workers);
+               "setup-planner-server: listening on port %d (max message %d MiB, max upload %d MiB, max "
+               "concurrent %d, max faces %lld, %d workers, shutdown grace %g s)\n",
+               (*server)->port(), absl::GetFlag(FLAGS_max_message_mb), absl::GetFlag(FLAGS_max_upload_mb),
+               config.service.max_concurrent, static_cast<long long>(config.service.max_faces), workers, grace_seconds);
 
   int signal_number = 0;
   sigwait(&signals, &signal_number);

@@ -10,9 +10,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "api/plan_convert.h"
+#include "api/status_convert.h"
 #include "core/common/status_macros.h"
-#include "server/plan_convert.h"
-#include "server/status_convert.h"
 
 namespace sp::server {
 namespace {
@@ -102,7 +102,7 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
 
   void FinishAndLog(const absl::Status& status) {
     service_->Log(LogLine(record_, status));
-    Finish(ToGrpcStatus(status));
+    Finish(api::ToGrpcStatus(status));
   }
 
   PlannerService* service_;
@@ -224,7 +224,7 @@ class StreamReactor final : public grpc::ServerWriteReactor<v1::PlanEvent>, publ
       StartWrite(&in_flight_);
     } else if (action == Action::kFinish) {
       service_->Log(LogLine(record_, final_status_));
-      Finish(ToGrpcStatus(final_status_));
+      Finish(api::ToGrpcStatus(final_status_));
     }
   }
 
@@ -278,18 +278,18 @@ void PlannerService::Log(const std::string& line) const {
 
 absl::Status PlannerService::RunPlan(const v1::PlanRequest& request, const StopToken& stop, Progress* progress,
                                      v1::PlanResponse* response, int64_t* faces) const {
-  *faces = RequestFaceCount(request.mesh());
-  SP_ASSIGN_OR_RETURN(LoadOptions load, LoadOptionsFromProto(request.load()));
-  SP_ASSIGN_OR_RETURN(PlanOptions options, PlanOptionsFromProto(request.tool(), request.options()));
+  *faces = api::RequestFaceCount(request.mesh());
+  SP_ASSIGN_OR_RETURN(LoadOptions load, api::LoadOptionsFromProto(request.load()));
+  SP_ASSIGN_OR_RETURN(PlanOptions options, api::PlanOptionsFromProto(request.tool(), request.options()));
   if (progress != nullptr) progress->Report("load", 0.0);
-  SP_ASSIGN_OR_RETURN(LoadedMesh mesh, LoadRequestMesh(request.mesh(), load, options_.max_faces));
+  SP_ASSIGN_OR_RETURN(LoadedMesh mesh, api::LoadRequestMesh(request.mesh(), load, options_.max_faces));
   *faces = static_cast<int64_t>(mesh.mesh.faces.size());
   if (progress != nullptr) progress->Report("load", 1.0);
   SP_RETURN_IF_ERROR(stop.Check());
   SP_RETURN_IF_ERROR(backend_.validate(options, mesh));
   SP_ASSIGN_OR_RETURN(SetupPlan plan, backend_.plan(mesh, options, stop, progress));
-  SetupPlanToProto(plan, response->mutable_plan());
-  MeshSummaryToProto(mesh, response->mutable_mesh());
+  api::SetupPlanToProto(plan, response->mutable_plan());
+  api::MeshSummaryToProto(mesh, response->mutable_mesh());
   return absl::OkStatus();
 }
 

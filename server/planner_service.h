@@ -39,6 +39,9 @@ struct ServiceOptions {
   int max_concurrent = 8;
   // Largest mesh accepted, in faces; 0 = no limit.
   int64_t max_faces = 5'000'000;
+  // Largest mesh one UploadPlan call may stream, in bytes (checked against the header before
+  // anything is buffered).
+  int64_t max_upload_bytes = int64_t{1} << 30;
   // Worker threads; 0 = one per hardware thread.
   int worker_threads = 0;
   // Receives one line per request; null writes it to stderr.

@@ -1,9 +1,9 @@
 #include "server/production_backend.h"
 
+#include "api/mhp_convert.h"
 #include "core/common/status_macros.h"
 #include "core/mhp/mhp.h"
 #include "core/plan/plan_setups.h"
-#include "server/mhp_convert.h"
 
 namespace sp::server {
 namespace {
@@ -11,13 +11,13 @@ namespace {
 namespace v1 = ::setupplanner::v1;
 
 absl::Status SolveMhpRequest(const v1::MhpRequest& request, const StopToken& stop, v1::MhpResponse* response) {
-  SP_ASSIGN_OR_RETURN(MhpInstance instance, MhpInstanceFromProto(request));
+  SP_ASSIGN_OR_RETURN(MhpInstance instance, api::MhpInstanceFromProto(request));
   SP_RETURN_IF_ERROR(ValidateMhpInstance(instance));
   absl::StatusOr<MhpSolution> solution;
   switch (request.algorithm()) {
     case v1::MHP_ALGORITHM_UNSPECIFIED:
     case v1::MHP_ALGORITHM_SWEEP:
-      solution = SolveMhpSweep(instance, stop, MhpOptionsFromProto(request));
+      solution = SolveMhpSweep(instance, stop, api::MhpOptionsFromProto(request));
       break;
     case v1::MHP_ALGORITHM_BRUTE_FORCE:
       solution = SolveMhpBruteForce(instance, stop);
@@ -26,7 +26,7 @@ absl::Status SolveMhpRequest(const v1::MhpRequest& request, const StopToken& sto
       return absl::InvalidArgumentError("algorithm: unknown value");
   }
   if (!solution.ok()) return solution.status();
-  MhpSolutionToProto(*solution, response);
+  api::MhpSolutionToProto(*solution, response);
   return absl::OkStatus();
 }
 

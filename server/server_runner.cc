@@ -22,6 +22,10 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(const Server
     return absl::InvalidArgumentError(
         absl::StrCat("max_concurrent: ", config.service.max_concurrent, " must be at least 1"));
   }
+  if (config.service.max_upload_bytes < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_upload_bytes: ", config.service.max_upload_bytes, " must be at least 1"));
+  }
   if (config.service.max_faces < 0) {
     return absl::InvalidArgumentError(absl::StrCat("max_faces: ", config.service.max_faces, " must be >= 0"));
   }
@@ -37,7 +41,7 @@ absl::StatusOr<std::unique_ptr<RunningServer>> RunningServer::Start(const Server
   grpc::ServerBuilder builder;
   builder.AddListeningPort(config.listen, grpc::InsecureServerCredentials(), &running->port_);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
-  builder.SetMaxSendMessageSize(static_cast<int>(config.max_message_bytes));
+  builder.SetMaxSendMessageSize(std::numeric_limits<int32_t>::max());
   builder.RegisterService(running->service_.get());
   running->server_ = builder.BuildAndStart();
   if (running->server_ == nullptr || running->port_ == 0) {

@@ -21,8 +21,10 @@ inline constexpr char kServiceName[] = "setupplanner.v1.SetupPlanner";
 struct ServerConfig {
   // host:port; port 0 picks a free one (RunningServer::port() tells which).
   std::string listen = "0.0.0.0:50051";
-  // Largest request and response, in bytes. gRPC's own default is 4 MiB, too small for meshes.
-  int64_t max_message_bytes = int64_t{512} << 20;
+  // Largest single request message, in bytes (gRPC's own default is 4 MiB). Large meshes are
+  // streamed in chunks by UploadPlan, so this stays modest. Responses are bounded only by
+  // protobuf's 2 GiB: a plan of several million faces carries tens of MiB of per-face results.
+  int64_t max_message_bytes = int64_t{64} << 20;
   ServiceOptions service;
 };
 

@@ -5,4 +5,4 @@ sp_test(fuzz_replay_test
     ${PROJECT_SOURCE_DIR}/fuzz/mesh_fuzz_entry.cc
     ${PROJECT_SOURCE_DIR}/fuzz/mhp_json_fuzz_entry.cc
     ${PROJECT_SOURCE_DIR}/fuzz/plan_request_fuzz_entry.cc
-  DEPS sp_cli sp_plan_convert core_plan core_mhp core_mesh)
+  DEPS sp_cli sp_api core_plan core_mhp core_mesh)

@@ -7,7 +7,7 @@ protobuf_generate(TARGET sp_test_reflection_proto LANGUAGE cpp
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
 sp_test(server_test
-  SOURCES server_mechanics_test.cc plan_convert_test.cc
+  SOURCES server_mechanics_test.cc flag_spelling_test.cc
   DEPS sp_server sp_cli core_mesh sp_test_reflection_proto)
 
 # ctest alone does not build: make the test's inputs part of building server_test.
@@ -27,3 +27,11 @@ add_test(NAME server_python_client
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
     --server $<TARGET_FILE:setup-planner-server> --stubs ${SP_PROTO_PYTHON_DIR})
 set_tests_properties(server_python_client PROPERTIES TIMEOUT 300)
+
+# Every manifest (Dockerfile CMD, docker/compose.yaml, docker/k8s.yaml, docs/DEPLOY.md) starts the
+# real server with its exact arguments, in both --flag V and --flag=V forms.
+add_test(NAME server_manifests
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/manifest_test.py
+    --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
+    --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(server_manifests PROPERTIES TIMEOUT 300)

@@ -7,13 +7,13 @@
 #include <thread>
 #include <vector>
 
+#include "api/plan_convert.h"
 #include "client/remote_plan.h"
 #include "core/mesh/part_generators.h"
 #include "core/plan/plan_setups.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
-#include "server/plan_convert.h"
 #include "server/production_backend.h"
 #include "tests/server/test_server.h"
 
@@ -27,7 +27,7 @@ v1::SetupPlan Expected(const LoadedMesh& mesh, const PlanOptions& options) {
   auto plan = PlanSetups(mesh, options);
   EXPECT_TRUE(plan.ok()) << plan.status();
   v1::SetupPlan message;
-  if (plan.ok()) server::SetupPlanToProto(*plan, &message);
+  if (plan.ok()) api::SetupPlanToProto(*plan, &message);
   message.mutable_stats()->clear_timings();
   return message;
 }
@@ -43,7 +43,7 @@ v1::SetupPlan Expected(const LoadedMesh& mesh, const PlanOptions& options) {
 }
 
 LoadedMesh LoadArrays(const v1::PlanRequest& request) {
-  auto mesh = server::LoadRequestMesh(request.mesh(), {}, 0);
+  auto mesh = api::LoadRequestMesh(request.mesh(), {}, 0);
   EXPECT_TRUE(mesh.ok()) << mesh.status();
   return *std::move(mesh);
 }
@@ -52,7 +52,7 @@ v1::PlanRequest PartRequest(const std::string& name, int resolution, const PlanO
   PartOptions part;
   part.resolution = resolution;
   v1::PlanRequest request = ArraysRequest(*MakePart(name, part));
-  server::PlanOptionsToProto(options, request.mutable_tool(), request.mutable_options());
+  api::PlanOptionsToProto(options, request.mutable_tool(), request.mutable_options());
   return request;
 }
 
@@ -134,7 +134,7 @@ TEST_F(PlanRpc, PlanViaServerEqualsTheInProcessRunOnAnExampleFile) {
   auto remote = cli::PlanViaServer(server_.address(), path, load, options, &progress, 120);
   ASSERT_TRUE(remote.ok()) << remote.status();
   v1::SetupPlan actual;
-  server::SetupPlanToProto(*remote, &actual);
+  api::SetupPlanToProto(*remote, &actual);
   EXPECT_TRUE(SamePlan(expected, actual));
   EXPECT_GE(progress.stages.size(), 2u);
 }
@@ -181,8 +181,11 @@ TEST_F(PlanRpc, EightClientsTimesTenPlansAllMatchTheInProcessResults) {
   EXPECT_EQ(matched.load(), 80);
 }
 
-TEST_F(PlanRpc, MessageOver100MBIsPlannedUnderDefaultLimits) {
-  ASSERT_TRUE(server_.ok());
+TEST(PlanRpcLimit, MessageOver100MBIsPlannedWhenTheLimitIsRaised) {
+  server::ServerConfig config;
+  config.max_message_bytes = int64_t{512} << 20;
+  TestServer server(server::ProductionBackend(), config);
+  ASSERT_TRUE(server.ok());
   // The box plus 4.5 million unreferenced vertices: 108 MB on the wire; the loader drops unused
   // vertices, so the plan is cheap, but the whole message is received and decoded.
   const PlanOptions options = SmallOptions(5);
@@ -197,7 +200,7 @@ TEST_F(PlanRpc, MessageOver100MBIsPlannedUnderDefaultLimits) {
   const v1::SetupPlan expected = Expected(LoadArrays(request), options);
   grpc::ClientContext context;
   v1::PlanResponse response;
-  const grpc::Status status = server_.Stub()->Plan(&context, request, &response);
+  const grpc::Status status = server.Stub()->Plan(&context, request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_TRUE(SamePlan(expected, response.plan()));
 }

@@ -10,13 +10,13 @@
 #include <thread>
 #include <vector>
 
+#include "api/plan_convert.h"
 #include "client/remote_plan.h"
 #include "core/mesh/part_generators.h"
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "reflection_wire.pb.h"
-#include "server/plan_convert.h"
 #include "tests/server/test_server.h"
 
 namespace sp::testing {
@@ -430,9 +430,11 @@ v1::PlanRequest HugeRequest() {
   return request;
 }
 
-TEST(ServerLimit, MessageOver100MBIsAcceptedUnderDefaultLimits) {
+TEST(ServerLimit, MessageOver100MBIsAcceptedWhenTheLimitIsRaised) {
   Script script;
-  TestServer server(ScriptedBackend(&script));
+  server::ServerConfig config;
+  config.max_message_bytes = int64_t{512} << 20;
+  TestServer server(ScriptedBackend(&script), config);
   ASSERT_TRUE(server.ok());
   const v1::PlanRequest request = HugeRequest();
   ASSERT_GT(request.ByteSizeLong(), 100u * 1000 * 1000);
@@ -445,10 +447,10 @@ TEST(ServerLimit, MessageOver100MBIsAcceptedUnderDefaultLimits) {
   EXPECT_EQ(response.plan().face_setup_size(), BoxFaces());
 }
 
-TEST(ServerLimit, MessageOverTheConfiguredLimitIsResourceExhausted) {
+TEST(ServerLimit, MessageOverTheDefaultLimitIsResourceExhausted) {
   Script script;
   server::ServerConfig config;
-  config.max_message_bytes = int64_t{64} << 20;
+  ASSERT_EQ(config.max_message_bytes, int64_t{64} << 20);
   TestServer server(ScriptedBackend(&script), config);
   ASSERT_TRUE(server.ok());
   v1::PlanResponse response;

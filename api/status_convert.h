@@ -3,18 +3,18 @@
 // and the client turns the call's status back with FromGrpcStatus. Both libraries use the
 // canonical code numbering (google.rpc.Code), which is why a cast is enough; gRPC 1.51 ships no
 // such conversion itself (see /usr/include/grpcpp/impl/codegen/status_code_enum.h).
-#ifndef SETUP_PLANNER_SERVER_STATUS_CONVERT_H_
-#define SETUP_PLANNER_SERVER_STATUS_CONVERT_H_
+#ifndef SETUP_PLANNER_API_STATUS_CONVERT_H_
+#define SETUP_PLANNER_API_STATUS_CONVERT_H_
 
 #include "absl/status/status.h"
 #include "grpcpp/support/status.h"
 
-namespace sp::server {
+namespace sp::api {
 
 // Same code and message; codes outside 0..16 become UNKNOWN.
 grpc::Status ToGrpcStatus(const absl::Status& status);
 absl::Status FromGrpcStatus(const grpc::Status& status);
 
-}  // namespace sp::server
+}  // namespace sp::api
 
-#endif  // SETUP_PLANNER_SERVER_STATUS_CONVERT_H_
+#endif  // SETUP_PLANNER_API_STATUS_CONVERT_H_

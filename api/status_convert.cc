@@ -1,8 +1,8 @@
-#include "server/status_convert.h"
+#include "api/status_convert.h"
 
 #include <string>
 
-namespace sp::server {
+namespace sp::api {
 namespace {
 
 // Highest canonical code (UNAUTHENTICATED = 16) shared by absl::StatusCode and grpc::StatusCode.
@@ -28,4 +28,4 @@ absl::Status FromGrpcStatus(const grpc::Status& status) {
   return absl::Status(static_cast<absl::StatusCode>(code), status.error_message());
 }
 
-}  // namespace sp::server
+}  // namespace sp::api

@@ -1,4 +1,4 @@
-#include "server/plan_convert.h"
+#include "api/plan_convert.h"
 
 #include <cmath>
 #include <string>
@@ -7,7 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 
-namespace sp::server {
+namespace sp::api {
 namespace {
 
 void Vec3ToProto(const Vec3& v, v1::Vec3* out) {
@@ -303,4 +303,4 @@ void MeshSummaryToProto(const LoadedMesh& mesh, v1::MeshSummary* out) {
   out->set_flipped_outward(r.flipped_outward);
 }
 
-}  // namespace sp::server
+}  // namespace sp::api

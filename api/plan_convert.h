@@ -4,8 +4,8 @@
 // (client/remote_plan.cc) calls the reverse pair, so a plan that crosses the wire comes back as the
 // identical core SetupPlan (doubles travel bit-exactly). No geometry happens here: meshes are only
 // handed to the core loader.
-#ifndef SETUP_PLANNER_SERVER_PLAN_CONVERT_H_
-#define SETUP_PLANNER_SERVER_PLAN_CONVERT_H_
+#ifndef SETUP_PLANNER_API_PLAN_CONVERT_H_
+#define SETUP_PLANNER_API_PLAN_CONVERT_H_
 
 #include <cstdint>
 
@@ -16,7 +16,7 @@
 #include "core/plan/setup_plan.h"
 #include "setupplanner/v1/setup_planner.pb.h"
 
-namespace sp::server {
+namespace sp::api {
 
 namespace v1 = ::setupplanner::v1;
 
@@ -50,6 +50,6 @@ absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan);
 
 void MeshSummaryToProto(const LoadedMesh& mesh, v1::MeshSummary* out);
 
-}  // namespace sp::server
+}  // namespace sp::api
 
-#endif  // SETUP_PLANNER_SERVER_PLAN_CONVERT_H_
+#endif  // SETUP_PLANNER_API_PLAN_CONVERT_H_

@@ -1,11 +1,11 @@
 // The proto <-> core conversion is lossless (random plans, fixed seed) and the status conversion
 // keeps every canonical code.
-#include "server/plan_convert.h"
+#include "api/plan_convert.h"
 
 #include <random>
 
+#include "api/status_convert.h"
 #include "gtest/gtest.h"
-#include "server/status_convert.h"
 
 namespace sp::testing {
 namespace {
@@ -116,10 +116,10 @@ TEST(PlanConvert, RandomPlansSurviveTheWireBitForBit) {
   for (int trial = 0; trial < 200; ++trial) {
     const SetupPlan plan = RandomPlan(rng);
     v1::SetupPlan message;
-    server::SetupPlanToProto(plan, &message);
+    api::SetupPlanToProto(plan, &message);
     v1::SetupPlan parsed;
     ASSERT_TRUE(parsed.ParseFromString(message.SerializeAsString()));
-    auto back = server::SetupPlanFromProto(parsed);
+    auto back = api::SetupPlanFromProto(parsed);
     ASSERT_TRUE(back.ok()) << back.status();
     ExpectSame(plan, *back);
   }
@@ -131,7 +131,7 @@ TEST(PlanConvert, WrongRotationLengthIsNamed) {
   for (int i = 0; i < 4; ++i) s->add_quaternion(0);
   for (int i = 0; i < 9; ++i) s->add_rotation(0);
   message.add_setups()->add_rotation(1);
-  auto back = server::SetupPlanFromProto(message);
+  auto back = api::SetupPlanFromProto(message);
   EXPECT_EQ(back.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(back.status().message(), "plan.setups[1].rotation has 1 values, expected 9");
 }
@@ -152,8 +152,8 @@ TEST(PlanConvert, OptionsRoundTripAndUnsetFieldsMeanCoreDefaults) {
     o.algorithm = rng() % 2 ? MhpAlgorithm::kSweep : MhpAlgorithm::kBruteForce;
     v1::Tool tool;
     v1::PlanOptions message;
-    server::PlanOptionsToProto(o, &tool, &message);
-    auto back = server::PlanOptionsFromProto(tool, message);
+    api::PlanOptionsToProto(o, &tool, &message);
+    auto back = api::PlanOptionsFromProto(tool, message);
     ASSERT_TRUE(back.ok());
     EXPECT_EQ(back->tool.radius, o.tool.radius);
     EXPECT_EQ(back->tool.length, o.tool.length);
@@ -168,7 +168,7 @@ TEST(PlanConvert, OptionsRoundTripAndUnsetFieldsMeanCoreDefaults) {
     EXPECT_EQ(back->refine, o.refine);
     EXPECT_EQ(back->algorithm, o.algorithm);
   }
-  auto defaults = server::PlanOptionsFromProto(v1::Tool(), v1::PlanOptions());
+  auto defaults = api::PlanOptionsFromProto(v1::Tool(), v1::PlanOptions());
   ASSERT_TRUE(defaults.ok());
   const PlanOptions core;
   EXPECT_EQ(defaults->setups, core.setups);
@@ -183,36 +183,36 @@ TEST(PlanConvert, LoadOptionsRoundTrip) {
   load.weld.relative_tolerance = 1e-6;
   load.orient.repair = false;
   v1::LoadOptions message;
-  server::LoadOptionsToProto(load, &message);
-  auto back = server::LoadOptionsFromProto(message);
+  api::LoadOptionsToProto(load, &message);
+  auto back = api::LoadOptionsFromProto(message);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->weld.relative_tolerance, 1e-6);
   EXPECT_FALSE(back->orient.repair);
-  EXPECT_TRUE(server::LoadOptionsFromProto(v1::LoadOptions())->orient.repair);
+  EXPECT_TRUE(api::LoadOptionsFromProto(v1::LoadOptions())->orient.repair);
   message.set_weld_relative_tolerance(std::nan(""));
-  EXPECT_EQ(server::LoadOptionsFromProto(message).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(api::LoadOptionsFromProto(message).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 TEST(PlanConvert, MeshFormatsMapBothWays) {
   for (MeshFormat f : {MeshFormat::kStl, MeshFormat::kObj, MeshFormat::kPly, MeshFormat::kOff}) {
-    auto back = server::MeshFormatFromProto(server::MeshFormatToProto(f), "f");
+    auto back = api::MeshFormatFromProto(api::MeshFormatToProto(f), "f");
     ASSERT_TRUE(back.ok());
     EXPECT_EQ(*back, f);
   }
-  EXPECT_FALSE(server::MeshFormatFromProto(v1::MESH_FORMAT_UNSPECIFIED, "f").ok());
-  EXPECT_FALSE(server::MeshFormatFromProto(99, "f").ok());
+  EXPECT_FALSE(api::MeshFormatFromProto(v1::MESH_FORMAT_UNSPECIFIED, "f").ok());
+  EXPECT_FALSE(api::MeshFormatFromProto(99, "f").ok());
 }
 
 TEST(StatusConvert, EveryCanonicalCodeAndMessageSurvivesBothWays) {
   for (int code = 0; code <= 16; ++code) {
     const absl::Status status(static_cast<absl::StatusCode>(code), code == 0 ? "" : "why");
-    const grpc::Status g = server::ToGrpcStatus(status);
+    const grpc::Status g = api::ToGrpcStatus(status);
     EXPECT_EQ(static_cast<int>(g.error_code()), code);
-    EXPECT_EQ(server::FromGrpcStatus(g), status);
+    EXPECT_EQ(api::FromGrpcStatus(g), status);
   }
-  EXPECT_EQ(server::ToGrpcStatus(absl::Status(static_cast<absl::StatusCode>(99), "x")).error_code(),
+  EXPECT_EQ(api::ToGrpcStatus(absl::Status(static_cast<absl::StatusCode>(99), "x")).error_code(),
             grpc::StatusCode::UNKNOWN);
-  EXPECT_EQ(server::ToGrpcStatus(absl::InvalidArgumentError("tool.radius: negative")).error_message(),
+  EXPECT_EQ(api::ToGrpcStatus(absl::InvalidArgumentError("tool.radius: negative")).error_message(),
             "tool.radius: negative");
 }
 

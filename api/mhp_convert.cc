@@ -1,8 +1,8 @@
-#include "server/mhp_convert.h"
+#include "api/mhp_convert.h"
 
 #include "absl/strings/str_cat.h"
 
-namespace sp::server {
+namespace sp::api {
 namespace {
 
 namespace v1 = ::setupplanner::v1;
@@ -61,4 +61,4 @@ void MhpSolutionToProto(const MhpSolution& solution, v1::MhpResponse* out) {
   stats->set_pruned(solution.stats.pruned);
 }
 
-}  // namespace sp::server
+}  // namespace sp::api
