@@ -1,0 +1,91 @@
+"""Takes the screenshot of docs/FREECAD.md: FreeCAD's GUI with the "Plan setups" panel after a
+plan of tests/freecad/data/pocket_block.step, under Xvfb.
+
+    build/server/setup-planner-server --listen 127.0.0.1:50051 &
+    SP_SCREENSHOT=docs/images/freecad_plan_jobs.png \
+        xvfb-run -a -s "-screen 0 1600x1000x24" /usr/lib/freecad/bin/freecad-python3 \
+        client/freecad/tools/screenshot.py
+
+The add-on must be installed (client/freecad/install.sh). FreeCAD runs this file as a macro after
+its window is up; the picture is the main window grabbed by Qt, the 3D view included.
+"""
+
+import os
+
+import FreeCAD
+import FreeCADGui
+import Part
+from PySide import QtCore, QtGui
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(HERE)))
+OUT = os.environ.get("SP_SCREENSHOT", os.path.join(ROOT, "docs", "images", "freecad_plan_jobs.png"))
+SERVER = os.environ.get("SP_SERVER_ADDRESS", "127.0.0.1:50051")
+
+
+def show_plan():
+    mw = FreeCADGui.getMainWindow()
+    mw.resize(1600, 1000)
+    combo = mw.findChild(QtGui.QDockWidget, "Combo View")
+    if combo is not None:
+        mw.resizeDocks([combo], [620], QtCore.Qt.Horizontal)
+    FreeCADGui.activateWorkbench("SetupPlannerWorkbench")
+    doc = FreeCAD.newDocument("PocketBlock")
+    obj = doc.addObject("Part::Feature", "PocketBlock")
+    obj.Shape = Part.read(os.path.join(ROOT, "tests", "freecad", "data", "pocket_block.step"))
+    doc.recompute()
+    FreeCADGui.Selection.addSelection(obj)
+    FreeCADGui.runCommand("SetupPlanner_PlanJobs")
+    panel = FreeCADGui.Control.activeDialog() and _panel()
+    panel.server.setText(SERVER)
+    panel.radius.setValue(3.0)
+    panel.setups.setValue(3)
+    panel.plan()
+    # The part with the faces of the setup seen from above (Setup 3 here) selected.
+    jobs = panel.jobs
+    for job in jobs:
+        job.Model.Group[0].ViewObject.Visibility = False
+    panel.select_faces(panel.results.topLevelItem(len(jobs) - 1), 0)
+    FreeCADGui.ActiveDocument.ActiveView.viewIsometric()
+    FreeCADGui.SendMsgToActiveView("ViewFit")
+    QtCore.QTimer.singleShot(1500, grab)
+
+
+def _panel():
+    import setup_planner_freecad.gui_panel as gp
+
+    return gp.LAST_PANEL
+
+
+def _view_widget(mw):
+    """The OpenGL widget of the active 3D view (Qt's grab() leaves it blank under Xvfb)."""
+    best = None
+    for w in mw.findChildren(QtGui.QWidget):
+        name = w.metaObject().className()
+        if "QuarterWidget" in name or "View3DInventorViewer" in name:
+            if w.isVisible() and (best is None or w.width() * w.height() > best.width() * best.height()):
+                best = w
+    return best
+
+
+def grab():
+    QtGui.QApplication.processEvents()
+    os.makedirs(os.path.dirname(OUT), exist_ok=True)
+    mw = FreeCADGui.getMainWindow()
+    picture = mw.grab()
+    view = _view_widget(mw)
+    if view is not None:
+        # Render the 3D view offscreen at its on-screen size and paint it where it sits.
+        render = OUT + ".view.png"
+        FreeCADGui.ActiveDocument.ActiveView.saveImage(render, view.width(), view.height(), "Current")
+        painter = QtGui.QPainter(picture)
+        painter.drawImage(view.mapTo(mw, QtCore.QPoint(0, 0)), QtGui.QImage(render))
+        painter.end()
+        os.unlink(render)
+    picture.save(OUT)
+    FreeCAD.Console.PrintMessage(f"screenshot: {OUT}\n")
+    # Leave without the "save changes?" question the closing window would ask.
+    os._exit(0)
+
+
+QtCore.QTimer.singleShot(2000, show_plan)
