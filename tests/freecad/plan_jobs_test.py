@@ -142,10 +142,10 @@ class PlanJobsTest(unittest.TestCase):
             self.assertNotIn(bottom[0], job.SetupFaces)
 
     def test_server_read_a_closed_mesh(self):
+        # Per-face tessellation with merged points must still close the solid.
         mesh = self.jobs.response.mesh
-        if self.jobs.cad_faces and mesh.faces:
-            self.assertTrue(mesh.closed)
-            self.assertEqual(mesh.degenerate_faces, 0)
+        self.assertTrue(mesh.closed)
+        self.assertEqual(mesh.degenerate_faces, 0)
 
     def test_alternatives_switch_and_back(self):
         alts = self.jobs.alternatives
@@ -180,6 +180,46 @@ class ToolControllerTest(unittest.TestCase):
             self.assertEqual(spf._tool_radius(tc.Tool), 3.5)
             jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=tc, setups=2)
             self.assertEqual(len(jobs), 2)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+class MeshObjectTest(unittest.TestCase):
+    def test_mesh_triangles_are_planned_and_named_as_faces(self):
+        import Mesh
+
+        doc = FreeCAD.newDocument("MeshPart")
+        try:
+            mesh = doc.addObject("Mesh::Feature", "ScannedBlock")
+            mesh.Mesh = Mesh.Mesh(Part.read(STEP_PART).tessellate(0.5))
+            mesh.Placement = FreeCAD.Placement(FreeCAD.Vector(5, -3, 2), FreeCAD.Rotation(FreeCAD.Vector(1, 1, 0), 30))
+            doc.recompute()
+            points, facets = mesh.Mesh.Topology
+            before = object_names(doc)
+            with self.assertRaises(spf.PlanError):
+                spf.plan_jobs(doc, mesh, server=f"127.0.0.1:{free_port()}", tool_radius=TOOL_RADIUS)
+            self.assertEqual(object_names(doc), before)
+
+            jobs = spf.plan_jobs(doc, mesh, server=SERVER, tool_radius=TOOL_RADIUS, setups=2)
+            plan = jobs.response.plan
+            self.assertEqual(len(jobs), 2)
+            self.assertEqual(len(plan.face_setup), len(facets))
+            model = jobs[0].Model.Group[0].Objects[0]
+            self.assertEqual(model.Name, "ScannedBlock_faces")
+            self.assertEqual(len(model.Shape.Faces), len(facets))  # no degenerate triangle here
+            # The faces shape sits where the mesh is shown (placement applied).
+            mb, fb = mesh.Mesh.BoundBox, model.Shape.BoundBox
+            self.assertLess(abs(mb.XMin - fb.XMin) + abs(mb.ZMax - fb.ZMax), 1e-6)
+            rng = random.Random(5)
+            for t in rng.sample(range(len(facets)), 100):
+                a, b, c = facets[t]
+                centre = (points[a] + points[b] + points[c]) * (1.0 / 3.0)
+                self.assertLess((model.Shape.Faces[t].CenterOfMass - centre).Length, 1e-9)
+            for s, job in enumerate(jobs):
+                expected = sorted({f"Face{t + 1}" for t, fs in enumerate(plan.face_setup) if fs == s})
+                self.assertEqual(sorted(job.SetupFaces), expected)
+                d = job.SetupDirection
+                self.assertLess((job.Model.Group[0].Placement.multVec(d) - FreeCAD.Vector(0, 0, 1)).Length, 1e-9)
         finally:
             FreeCAD.closeDocument(doc.Name)
 
@@ -287,7 +327,7 @@ class FailureTest(unittest.TestCase):
         self.before = object_names(self.doc)
         with self.assertRaises(spf.PlanError) as ctx:
             spf.plan_jobs(self.doc, empty, server=SERVER, tool_radius=1.0)
-        self.assertIn("has no Part shape", ctx.exception.message)
+        self.assertIn("is neither a Part shape with faces nor a mesh", ctx.exception.message)
         self.assert_unchanged()
 
     def test_failure_while_making_jobs_leaves_no_half_made_document(self):

@@ -15,7 +15,7 @@ import math
 import FreeCAD
 
 from . import alternatives as alternatives_mod
-from . import api_stubs, face_results, jobs as jobs_mod, plan_request, planner_call, preferences
+from . import api_stubs, face_results, jobs as jobs_mod, mesh_model, plan_request, planner_call, preferences
 from .planner_call import PlanError
 
 __all__ = ["plan_jobs", "PlanError", "PlannedJobs"]
@@ -75,9 +75,7 @@ def _shape_of(obj):
     shape = getattr(obj, "Shape", None)
     if shape is None or shape.isNull() or not shape.Faces:
         raise PlanError(
-            "client",
-            f"setup-planner: {getattr(obj, 'Label', obj)!r} has no Part shape with faces "
-            "(a mesh: convert it with Part > Create shape from mesh first)",
+            "client", f"setup-planner: {getattr(obj, 'Label', obj)!r} is neither a Part shape with faces nor a mesh"
         )
     return shape
 
@@ -94,7 +92,8 @@ def plan_jobs(
     stock_allowance=1.0,
     plan_options=None,
 ):
-    """Plans the setups of `obj` (a Part object of `doc`) and makes one CAM Job per setup.
+    """Plans the setups of `obj` (a Part object of `doc`, or a mesh object: see below) and makes
+    one CAM Job per setup.
 
     server: "HOST:PORT" of a setup-planner-server; None = the add-on's preference.
     tool_radius: ball-end radius in mm, or a ToolController / ToolBit (radius = Diameter / 2).
@@ -104,6 +103,9 @@ def plan_jobs(
     or 'mesh'. deflection: tessellation tolerance in mm (None: 1/1000 of the bounding-box
     diagonal). stock_allowance: mm added on every side of the rotated model's bounding box.
     plan_options: further PlanOptions fields by name, e.g. {"refine": False}.
+
+    A mesh object (Mesh::Feature) is planned triangle by triangle; its Jobs use a new Part object
+    "<name>_faces" with one face per non-degenerate triangle, so FaceN names triangles.
 
     Returns a PlannedJobs (a list of the Jobs, setup order; .alternatives, .switch(k)).
     Raises PlanError (also printed to the report view) when no plan could be made; the document
@@ -126,15 +128,23 @@ def _plan_jobs(doc, obj, server, tool_radius, setups, deadline_s, upload, deflec
         raise PlanError("client", f"setup-planner: setups: {setups!r} must be an integer >= 1 (or 0 = default)")
     if upload not in ("auto", "step", "mesh"):
         raise PlanError("client", f"setup-planner: upload: {upload!r} is not 'auto', 'step' or 'mesh'")
-    shape = _shape_of(obj)
+    mesh = mesh_model.is_mesh(obj)
+    shape = None if mesh else _shape_of(obj)
     try:
         pb2, pb2_grpc = api_stubs.load()
     except api_stubs.StubsMissing as e:
         raise PlanError("client", str(e)) from None
+    make_model = None
     try:
-        request, tess = plan_request.build(
-            pb2, shape, obj.Label, radius, setups, upload, deflection, plan_options or {}
-        )
+        if mesh:
+            # A mesh's own triangles are planned; the Jobs get a Part object of one face each.
+            tess, faces_shape = mesh_model.tessellation_of(obj)
+            request = plan_request.build_arrays(pb2, tess, radius, setups, plan_options or {})
+            make_model = lambda d: mesh_model.add_model(d, obj, faces_shape)  # noqa: E731
+        else:
+            request, tess = plan_request.build(
+                pb2, shape, obj.Label, radius, setups, upload, deflection, plan_options or {}
+            )
     except ValueError as e:
         raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
 
@@ -155,7 +165,7 @@ def _plan_jobs(doc, obj, server, tool_radius, setups, deadline_s, upload, deflec
     except ValueError as e:
         raise PlanError("server", f"setup-planner: the server's plan does not fit the part: {e}") from None
 
-    made = jobs_mod.create(doc, obj, alts[0], allowance)
+    made = jobs_mod.create(doc, obj, alts[0], allowance, make_model)
     result = PlannedJobs(made, response, cad_faces, alts, allowance)
     report_view(result)
     return result

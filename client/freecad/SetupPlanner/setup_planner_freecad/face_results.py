@@ -61,6 +61,8 @@ def from_triangles(tessellation, face_setup, setup_count):
     unreached = [0.0] * n
     idx = tessellation.indices
     for t, face in enumerate(tessellation.triangle_face):
+        if face < 0:  # a mesh's degenerate triangle: part of no face
+            continue
         a = _triangle_area(tessellation.coordinates, idx[3 * t], idx[3 * t + 1], idx[3 * t + 2])
         area[face] += a
         triangles[face] += 1

@@ -68,12 +68,15 @@ def set_setup(job, index, direction, rotation, alternative, cad_faces, allowance
         job.PartlyReachedFaces = face_results.partly_reached_faces(cad_faces)
 
 
-def create(doc, obj, alternative, allowance):
-    """One Job per setup of `alternative` (alternatives.Alternative) for the model `obj`."""
+def create(doc, obj, alternative, allowance, make_model=None):
+    """One Job per setup of `alternative` (alternatives.Alternative) for the model `obj`, or for
+    the object make_model(doc) returns (made inside the all-or-nothing scope)."""
     FreeCAD.setActiveDocument(doc.Name)
     before = {o.Name for o in doc.Objects}
     jobs = []
     try:
+        if make_model is not None:
+            obj = make_model(doc)
         for i, (direction, rotation) in enumerate(zip(alternative.directions, alternative.rotations)):
             job = PathJob.Create(f"Setup{i + 1}", [obj], None)
             attach_job_view(job)

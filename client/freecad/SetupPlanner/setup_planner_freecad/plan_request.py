@@ -25,13 +25,7 @@ def step_bytes(shape):
         os.unlink(path)
 
 
-def build(pb2, shape, label, tool_radius, setups, upload, deflection, options=None):
-    """Returns (PlanRequest, Tessellation or None).
-
-    upload: 'step', 'mesh' or 'auto' (STEP when the API has it). tool_radius: ball radius in
-    shape units (mm in FreeCAD). setups: K >= 1, or 0 for the server's default.
-    options: extra PlanOptions fields by name (e.g. {"alternatives": 3} when the API has them).
-    """
+def _base_request(pb2, tool_radius, setups, options):
     request = pb2.PlanRequest()
     request.tool.radius = tool_radius
     request.options.setups = setups
@@ -39,6 +33,25 @@ def build(pb2, shape, label, tool_radius, setups, upload, deflection, options=No
         if not api_stubs.has_field(pb2.PlanOptions, name):
             raise ValueError(f"PlanOptions.{name}: this server API has no such option")
         setattr(request.options, name, value)
+    return request
+
+
+def build_arrays(pb2, tess, tool_radius, setups, options=None):
+    """A PlanRequest carrying `tess` (a Tessellation) as packed arrays."""
+    request = _base_request(pb2, tool_radius, setups, options)
+    request.mesh.arrays.coordinates.extend(tess.coordinates)
+    request.mesh.arrays.indices.extend(tess.indices)
+    return request
+
+
+def build(pb2, shape, label, tool_radius, setups, upload, deflection, options=None):
+    """Returns (PlanRequest, Tessellation or None).
+
+    upload: 'step', 'mesh' or 'auto' (STEP when the API has it). tool_radius: ball radius in
+    shape units (mm in FreeCAD). setups: K >= 1, or 0 for the server's default.
+    options: extra PlanOptions fields by name (e.g. {"alternatives": 3} when the API has them).
+    """
+    request = _base_request(pb2, tool_radius, setups, options)
     use_step = upload == "step" or (upload == "auto" and step_supported(pb2))
     if use_step:
         if not step_supported(pb2):
@@ -48,6 +61,4 @@ def build(pb2, shape, label, tool_radius, setups, upload, deflection, options=No
         request.mesh.file.name = label + ".step"
         return request, None
     tess = tessellate(shape, deflection)
-    request.mesh.arrays.coordinates.extend(tess.coordinates)
-    request.mesh.arrays.indices.extend(tess.indices)
-    return request, tess
+    return build_arrays(pb2, tess, tool_radius, setups, options), tess

@@ -11,7 +11,8 @@ class Tessellation:
     """Packed arrays for setupplanner.v1.MeshArrays plus the triangle -> face map.
 
     coordinates: #V * 3 floats; indices: #F * 3 vertex indices; triangle_face: #F zero-based
-    indices into shape.Faces; face_count: len(shape.Faces).
+    indices into shape.Faces (-1: the triangle belongs to no face, see mesh_model.py);
+    face_count: len(shape.Faces).
     """
 
     def __init__(self, coordinates, indices, triangle_face, face_count):
