@@ -46,7 +46,7 @@ class PlannedJobs(list):
         if len(alt.directions) != len(self):
             raise ValueError(f"alternative {index} has {len(alt.directions)} setups, the Jobs {len(self)}")
         for i, job in enumerate(self):
-            jobs_mod.set_setup(job, i, alt.directions[i], alt.rotations[i], alt.label, alt.cad_faces, self._allowance)
+            jobs_mod.set_setup(job, i, alt, self._allowance)
         self[0].Document.recompute()
         self.current = index
         report_view(self)
@@ -91,18 +91,22 @@ def plan_jobs(
     deflection=None,
     stock_allowance=1.0,
     plan_options=None,
+    alternatives=3,
 ):
     """Plans the setups of `obj` (a Part object of `doc`, or a mesh object: see below) and makes
     one CAM Job per setup.
 
     server: "HOST:PORT" of a setup-planner-server; None = the add-on's preference.
     tool_radius: ball-end radius in mm, or a ToolController / ToolBit (radius = Diameter / 2).
-    setups: number of setups K >= 1; 0 = the server's default (2).
+    setups: number of setups K >= 1; 0 = the server's default (2); "auto" = the fewest setups
+    that reach everything reachable (needs a server API with PlanOptions.auto_setups).
     deadline_s: seconds the server may take; None = the preference (default 300).
     upload: 'auto' (STEP bytes when the server's API reads STEP, else a tessellation), 'step'
     or 'mesh'. deflection: tessellation tolerance in mm (None: 1/1000 of the bounding-box
     diagonal). stock_allowance: mm added on every side of the rotated model's bounding box.
     plan_options: further PlanOptions fields by name, e.g. {"refine": False}.
+    alternatives: how many ranked alternative plans to ask for, when the server's API has
+    PlanOptions.alternatives (else the MHP answer before refinement is the only alternative).
 
     A mesh object (Mesh::Feature) is planned triangle by triangle; its Jobs use a new Part object
     "<name>_faces" with one face per non-degenerate triangle, so FaceN names triangles.
@@ -113,19 +117,39 @@ def plan_jobs(
     """
     try:
         return _plan_jobs(
-            doc, obj, server, tool_radius, setups, deadline_s, upload, deflection, stock_allowance, plan_options
+            doc, obj, server, tool_radius, setups, deadline_s, upload, deflection, stock_allowance, plan_options,
+            alternatives,
         )
     except PlanError as e:
         FreeCAD.Console.PrintError(e.message + "\n")
         raise
 
 
-def _plan_jobs(doc, obj, server, tool_radius, setups, deadline_s, upload, deflection, allowance, plan_options):
+def _plan_options(pb2, setups, alternatives, plan_options):
+    """PlanOptions fields by name from the arguments; PlanError when the API lacks one asked for."""
+    options = dict(plan_options or {})
+    if setups == "auto":
+        if not api_stubs.has_field(pb2.PlanOptions, "auto_setups"):
+            raise PlanError("client", "setup-planner: setups='auto': this server API has no automatic setup count")
+        options["auto_setups"] = True
+        setups = 0
+    elif not isinstance(setups, int) or isinstance(setups, bool) or setups < 0:
+        raise PlanError(
+            "client", f"setup-planner: setups: {setups!r} must be an integer >= 1, 0 = default, or 'auto'"
+        )
+    if not isinstance(alternatives, int) or alternatives < 0:
+        raise PlanError("client", f"setup-planner: alternatives: {alternatives!r} must be an integer >= 0")
+    if alternatives > 0 and api_stubs.has_field(pb2.PlanOptions, "alternatives"):
+        options.setdefault("alternatives", alternatives)
+    return setups, options
+
+
+def _plan_jobs(
+    doc, obj, server, tool_radius, setups, deadline_s, upload, deflection, allowance, plan_options, alternatives
+):
     server = server or preferences.server()
     deadline_s = deadline_s if deadline_s is not None else preferences.deadline_s()
     radius = _tool_radius(tool_radius)
-    if not isinstance(setups, int) or setups < 0:
-        raise PlanError("client", f"setup-planner: setups: {setups!r} must be an integer >= 1 (or 0 = default)")
     if upload not in ("auto", "step", "mesh"):
         raise PlanError("client", f"setup-planner: upload: {upload!r} is not 'auto', 'step' or 'mesh'")
     mesh = mesh_model.is_mesh(obj)
@@ -134,16 +158,17 @@ def _plan_jobs(doc, obj, server, tool_radius, setups, deadline_s, upload, deflec
         pb2, pb2_grpc = api_stubs.load()
     except api_stubs.StubsMissing as e:
         raise PlanError("client", str(e)) from None
+    setups, options = _plan_options(pb2, setups, alternatives, plan_options)
     make_model = None
     try:
         if mesh:
             # A mesh's own triangles are planned; the Jobs get a Part object of one face each.
             tess, faces_shape = mesh_model.tessellation_of(obj)
-            request = plan_request.build_arrays(pb2, tess, radius, setups, plan_options or {})
+            request = plan_request.build_arrays(pb2, tess, radius, setups, options)
             make_model = lambda d: mesh_model.add_model(d, obj, faces_shape)  # noqa: E731
         else:
             request, tess = plan_request.build(
-                pb2, shape, obj.Label, radius, setups, upload, deflection, plan_options or {}
+                pb2, shape, obj.Label, radius, setups, upload, deflection, options
             )
     except ValueError as e:
         raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
@@ -159,6 +184,13 @@ def _plan_jobs(doc, obj, server, tool_radius, setups, deadline_s, upload, deflec
         raise PlanError("server", "setup-planner: the server returned a plan without setups")
     try:
         cad_faces = face_results.from_plan(plan, len(plan.setups))
+        if cad_faces is not None and shape is not None:
+            expected = [f"Face{i + 1}" for i in range(len(shape.Faces))]
+            if [f.name for f in cad_faces] != expected:
+                raise ValueError(
+                    f"the server read {len(cad_faces)} B-rep faces from the STEP bytes, the part has "
+                    f"{len(expected)} (or in another order)"
+                )
         if cad_faces is None and tess is not None:
             cad_faces = face_results.from_triangles(tess, list(plan.face_setup), len(plan.setups))
         alts = alternatives_mod.of_plan(plan, cad_faces)

@@ -84,7 +84,8 @@ def from_plan(plan, setup_count):
     faces = []
     for f in cad_faces:
         per_setup = list(f.area_per_setup) + [0.0] * (setup_count - len(f.area_per_setup))
-        unreached = max(f.area - sum(per_setup), 0.0)
+        unassigned = getattr(f, "unassigned_area", None)
+        unreached = unassigned if unassigned is not None else max(f.area - sum(per_setup), 0.0)
         faces.append(CadFace(f.name, f.area, f.triangles, per_setup[:setup_count], unreached))
     return faces
 

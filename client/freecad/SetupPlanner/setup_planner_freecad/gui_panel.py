@@ -6,7 +6,7 @@ import FreeCAD
 import FreeCADGui
 from PySide import QtGui
 
-from . import PlanError, plan_jobs, preferences
+from . import PlanError, api_stubs, plan_jobs, preferences
 from .alternatives import describe
 
 
@@ -29,6 +29,14 @@ def colour_faces(obj, cad_faces):
         else:
             colours.append(_UNREACHED if f.unreached_area > 0 else _UNPLANNED)
     obj.ViewObject.DiffuseColor = colours
+
+
+def _api_has_auto_setups():
+    try:
+        pb2, _ = api_stubs.load()
+    except api_stubs.StubsMissing:
+        return False
+    return api_stubs.has_field(pb2.PlanOptions, "auto_setups")
 
 
 def _tool_controllers(doc):
@@ -67,6 +75,10 @@ class PlanPanel:
         self.setups.setValue(2)
         self.setups.setSpecialValueText("server default")
         layout.addRow("Setups", self.setups)
+        self.auto_setups = QtGui.QCheckBox("fewest setups that reach everything (server decides)")
+        self.auto_setups.setEnabled(_api_has_auto_setups())
+        self.auto_setups.toggled.connect(lambda on: self.setups.setEnabled(not on))
+        layout.addRow(self.auto_setups)
         self.plan_button = QtGui.QPushButton("Plan")
         self.plan_button.clicked.connect(self.plan)
         layout.addRow(self.plan_button)
@@ -99,7 +111,7 @@ class PlanPanel:
         try:
             self.jobs = plan_jobs(
                 self.doc, self.obj, server=self.server.text().strip(), tool_radius=self._tool(),
-                setups=self.setups.value()
+                setups="auto" if self.auto_setups.isChecked() else self.setups.value(),
             )
         except PlanError as e:  # plan_jobs has printed it to the report view
             self.status.setText(e.message)

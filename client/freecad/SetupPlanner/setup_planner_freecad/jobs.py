@@ -10,13 +10,12 @@ import FreeCAD
 
 from . import face_results
 from .freecad_cam import PathJob, PathStock, attach_job_view
-from .placement import axis_name
 
 _GROUP = "SetupPlanner"
 
 
-def job_label(index, direction):
-    return f"Setup {index + 1} ({axis_name(direction)})"
+def job_label(index, axis_label):
+    return f"Setup {index + 1} ({axis_label})"
 
 
 def _add_properties(job):
@@ -48,16 +47,20 @@ def _restock(job, allowance):
         stock.ViewObject.Visibility = False
 
 
-def set_setup(job, index, direction, rotation, alternative, cad_faces, allowance):
-    """Turns the Job's model clone by `rotation`, restocks, and stores the setup's face lists."""
+def set_setup(job, index, alternative, allowance):
+    """Turns the Job's model clone to setup `index` of `alternative` (alternatives.Alternative),
+    restocks, relabels, and stores the setup's face lists."""
+    direction = alternative.directions[index]
+    rotation = alternative.rotations[index]
+    cad_faces = alternative.cad_faces
     clone = job.Model.Group[0]
     clone.Placement = FreeCAD.Placement(FreeCAD.Vector(0, 0, 0), rotation)
     job.Document.recompute()
     _restock(job, allowance)
-    job.Label = job_label(index, direction)
+    job.Label = job_label(index, alternative.axis_labels[index])
     job.SetupIndex = index
     job.SetupDirection = direction
-    job.SetupAlternative = alternative
+    job.SetupAlternative = alternative.label
     if cad_faces is None:
         job.SetupFaces = []
         job.UnreachedFaces = []
@@ -77,12 +80,12 @@ def create(doc, obj, alternative, allowance, make_model=None):
     try:
         if make_model is not None:
             obj = make_model(doc)
-        for i, (direction, rotation) in enumerate(zip(alternative.directions, alternative.rotations)):
+        for i in range(len(alternative.directions)):
             job = PathJob.Create(f"Setup{i + 1}", [obj], None)
             attach_job_view(job)
             jobs.append(job)
             _add_properties(job)
-            set_setup(job, i, direction, rotation, alternative.label, alternative.cad_faces, allowance)
+            set_setup(job, i, alternative, allowance)
         doc.recompute()
         return jobs
     except BaseException:

@@ -59,6 +59,8 @@ def build(pb2, shape, label, tool_radius, setups, upload, deflection, options=No
         request.mesh.file.format = pb2.MeshFormat.Value("MESH_FORMAT_STEP")
         request.mesh.file.data = step_bytes(shape)
         request.mesh.file.name = label + ".step"
+        if deflection is not None and api_stubs.has_field(pb2.LoadOptions, "step_deflection"):
+            request.load.step_deflection = deflection
         return request, None
     tess = tessellate(shape, deflection)
     return build_arrays(pb2, tess, tool_radius, setups, options), tess
