@@ -170,8 +170,8 @@ class ToolControllerTest(unittest.TestCase):
         doc, obj = new_doc_with_part("ToolController")
         try:
             from setup_planner_freecad.freecad_cam import PathJob  # noqa: F401 (loads the CAM modules)
-            try:
-                from Path.Main import ToolController as PathToolController
+            try:  # FreeCAD 1.0
+                from Path.Tool import Controller as PathToolController
             except ImportError:
                 from PathScripts import PathToolController
             tc = PathToolController.Create()
@@ -180,6 +180,21 @@ class ToolControllerTest(unittest.TestCase):
             self.assertEqual(spf._tool_radius(tc.Tool), 3.5)
             jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=tc, setups=2)
             self.assertEqual(len(jobs), 2)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+class UndoTest(unittest.TestCase):
+    def test_one_undo_step_removes_every_job(self):
+        doc, obj = new_doc_with_part("Undo")
+        try:
+            doc.UndoMode = 1
+            before = object_names(doc)
+            jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=TOOL_RADIUS, setups=2)
+            self.assertEqual(len(jobs), 2)
+            self.assertIn("Setup planner: Jobs", doc.UndoNames)
+            doc.undo()
+            self.assertEqual(object_names(doc), before)
         finally:
             FreeCAD.closeDocument(doc.Name)
 

@@ -77,6 +77,8 @@ def create(doc, obj, alternative, allowance, make_model=None):
     FreeCAD.setActiveDocument(doc.Name)
     before = {o.Name for o in doc.Objects}
     jobs = []
+    # One undo step for all the Jobs in the GUI.
+    doc.openTransaction("Setup planner: Jobs")
     try:
         if make_model is not None:
             obj = make_model(doc)
@@ -87,9 +89,11 @@ def create(doc, obj, alternative, allowance, make_model=None):
             _add_properties(job)
             set_setup(job, i, alternative, allowance)
         doc.recompute()
+        doc.commitTransaction()
         return jobs
     except BaseException:
         remove_new_objects(doc, before)
+        doc.abortTransaction()
         raise
 
 
