@@ -239,6 +239,29 @@ class MeshObjectTest(unittest.TestCase):
             FreeCAD.closeDocument(doc.Name)
 
 
+class FaceMismatchTest(unittest.TestCase):
+    """The check that a server's per-face results (from STEP bytes) name FreeCAD's faces."""
+
+    def setUp(self):
+        self.shape = Part.read(STEP_PART)
+        tess = tessellation.tessellate(self.shape)
+        self.faces = face_results.from_triangles(tess, [0] * tess.triangle_count, 1)
+
+    def test_faces_of_our_own_tessellation_match(self):
+        self.assertEqual(face_results.mismatch(self.faces, self.shape), "")
+
+    def test_renumbered_faces_are_caught(self):
+        # Face3 (1800 mm^2) and Face4 (1760 mm^2) are within 5 % of each other: swap a pair that is not.
+        faces = list(self.faces)
+        faces[0].name, faces[18].name = faces[18].name, faces[0].name
+        faces[0], faces[18] = faces[18], faces[0]
+        self.assertIn("has area", face_results.mismatch(faces, self.shape))
+
+    def test_missing_faces_are_caught(self):
+        self.assertIn("for a part of 19 faces", face_results.mismatch(self.faces[:-1], self.shape))
+        self.assertIn("no per-face results", face_results.mismatch(None, self.shape))
+
+
 class TessellationTest(unittest.TestCase):
     def test_every_triangle_lies_on_the_face_it_is_named_after(self):
         shape = Part.read(STEP_PART)

@@ -160,19 +160,49 @@ def _plan_jobs(
         raise PlanError("client", str(e)) from None
     setups, options = _plan_options(pb2, setups, alternatives, plan_options)
     make_model = None
-    try:
-        if mesh:
-            # A mesh's own triangles are planned; the Jobs get a Part object of one face each.
+    if mesh:
+        # A mesh's own triangles are planned; the Jobs get a Part object of one face each.
+        try:
             tess, faces_shape = mesh_model.tessellation_of(obj)
             request = plan_request.build_arrays(pb2, tess, radius, setups, options)
-            make_model = lambda d: mesh_model.add_model(d, obj, faces_shape)  # noqa: E731
-        else:
-            request, tess = plan_request.build(
-                pb2, shape, obj.Label, radius, setups, upload, deflection, options
-            )
+        except ValueError as e:
+            raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
+        make_model = lambda d: mesh_model.add_model(d, obj, faces_shape)  # noqa: E731
+        response, cad_faces = _call(pb2_grpc, server, obj, request, tess, None, radius, deadline_s)
+    else:
+        try:
+            request, tess = plan_request.build(pb2, shape, obj.Label, radius, setups, upload, deflection, options)
+        except ValueError as e:
+            raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
+        try:
+            response, cad_faces = _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s)
+        except _FacesMismatch as e:
+            if upload == "step":
+                raise PlanError("server", f"setup-planner: {e}") from None
+            # The server's reading of our STEP bytes does not name faces as FreeCAD does: plan our
+            # own tessellation instead, whose triangle -> face map is ours.
+            FreeCAD.Console.PrintWarning(f"setup-planner: {e}; planning a tessellation instead\n")
+            request, tess = plan_request.build(pb2, shape, obj.Label, radius, setups, "mesh", deflection, options)
+            response, cad_faces = _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s)
+    try:
+        alts = alternatives_mod.of_plan(response.plan, cad_faces)
     except ValueError as e:
-        raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
+        raise PlanError("server", f"setup-planner: the server's plan does not fit the part: {e}") from None
 
+    made = jobs_mod.create(doc, obj, alts[0], allowance, make_model)
+    result = PlannedJobs(made, response, cad_faces, alts, allowance)
+    report_view(result)
+    return result
+
+
+class _FacesMismatch(Exception):
+    pass
+
+
+def _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
+    """One Plan call; returns (PlanResponse, CadFaces). tess: the tessellation sent, or None for
+    STEP bytes (then the server's cad_faces, checked against `shape`: _FacesMismatch if they do
+    not describe its faces)."""
     FreeCAD.Console.PrintMessage(
         f"setup-planner: planning {obj.Label} on {server} ("
         + (f"{tess.triangle_count} triangles of {tess.face_count} faces" if tess else "STEP")
@@ -183,24 +213,16 @@ def _plan_jobs(
     if not plan.setups:
         raise PlanError("server", "setup-planner: the server returned a plan without setups")
     try:
-        cad_faces = face_results.from_plan(plan, len(plan.setups))
-        if cad_faces is not None and shape is not None:
-            expected = [f"Face{i + 1}" for i in range(len(shape.Faces))]
-            if [f.name for f in cad_faces] != expected:
-                raise ValueError(
-                    f"the server read {len(cad_faces)} B-rep faces from the STEP bytes, the part has "
-                    f"{len(expected)} (or in another order)"
-                )
-        if cad_faces is None and tess is not None:
+        if tess is None:
+            cad_faces = face_results.from_plan(plan, len(plan.setups))
+            problem = face_results.mismatch(cad_faces, shape)
+            if problem:
+                raise _FacesMismatch(f"the server's faces of the STEP bytes do not match the part: {problem}")
+        else:
             cad_faces = face_results.from_triangles(tess, list(plan.face_setup), len(plan.setups))
-        alts = alternatives_mod.of_plan(plan, cad_faces)
     except ValueError as e:
         raise PlanError("server", f"setup-planner: the server's plan does not fit the part: {e}") from None
-
-    made = jobs_mod.create(doc, obj, alts[0], allowance, make_model)
-    result = PlannedJobs(made, response, cad_faces, alts, allowance)
-    report_view(result)
-    return result
+    return response, cad_faces
 
 
 def report_view(result):
@@ -208,7 +230,7 @@ def report_view(result):
     out = FreeCAD.Console.PrintMessage
     plan = result.response.plan
     alt = result.alternatives[result.current]
-    out(f"setup-planner: {alternatives_mod.describe(alt)}\n")
+    out(f"setup-planner: {alternatives_mod.describe(alt, axes=False)}\n")
     for job in result:
         faces = ", ".join(job.SetupFaces) if job.SetupFaces else "(no per-face result for this alternative)"
         out(f"  {job.Label}: Job {job.Name}, machines {faces}\n")

@@ -116,8 +116,10 @@ def _of_served_alternative(number, alt):
     )
 
 
-def describe(alt):
-    parts = [alt.label, f"{len(alt.directions)} setups ({', '.join(alt.axis_labels)})"]
+def describe(alt, axes=True):
+    """One line: label, setups (with their axes unless axes=False), coverage, Q."""
+    setups = f"{len(alt.directions)} setups" + (f" ({', '.join(alt.axis_labels)})" if axes else "")
+    parts = [alt.label, setups]
     if alt.coverage is not None:
         parts.append(f"coverage {100.0 * alt.coverage:.1f} %")
     if alt.served_quality is not None:

@@ -108,3 +108,23 @@ def unplanned_faces(cad_faces):
 def partly_reached_faces(cad_faces):
     """Names of the faces some setup machines but which keep an unreached part."""
     return [f.name for f in cad_faces if f.setup >= 0 and f.unreached_area > 0]
+
+
+def mismatch(cad_faces, shape, rel_tol=0.05):
+    """Why `cad_faces` (the server's, from STEP bytes) do not describe shape.Faces, or "".
+
+    The names must be Face1..FaceN for the shape's N faces and each face's area (the server's
+    triangles) within rel_tol of the B-rep face's area (plus 1e-9 of the whole), so a server
+    that numbered the faces differently is caught.
+    """
+    if cad_faces is None:
+        return "the plan has no per-face results"
+    n = len(shape.Faces)
+    names = [f.name for f in cad_faces]
+    if names != [f"Face{i + 1}" for i in range(n)]:
+        return f"{len(names)} faces named {', '.join(names[:3])}... for a part of {n} faces"
+    total = shape.Area
+    for f, face in zip(cad_faces, shape.Faces):
+        if abs(f.area - face.Area) > rel_tol * face.Area + 1e-9 * total:
+            return f"{f.name} has area {f.area:.6g} on the server, {face.Area:.6g} in FreeCAD"
+    return ""
