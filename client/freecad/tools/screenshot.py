@@ -63,6 +63,14 @@ def show_plan():
     assert len(obj.ViewObject.DiffuseColor) == len(obj.Shape.Faces)
     assert panel.results.topLevelItemCount() == 3 + (1 if panel.jobs[0].UnreachedFaces else 0)
     assert panel.alternatives.count() == len(panel.jobs.alternatives)
+    # The panel's switch, there and back (the picture shows the plan itself).
+    if panel.alternatives.count() > 1:
+        panel.alternatives.setCurrentIndex(1)
+        panel.switch()
+        assert panel.jobs.current == 1
+        panel.alternatives.setCurrentIndex(0)
+        panel.switch()
+        assert panel.jobs.current == 0 and panel.jobs[0].SetupFaces
     # The part with the faces of the setup seen from above (Setup 3 here) selected.
     jobs = panel.jobs
     for job in jobs:
