@@ -19,3 +19,12 @@ class SetupPlannerWorkbench(Workbench):  # noqa: F821 (FreeCAD defines Workbench
 
 
 Gui.addWorkbench(SetupPlannerWorkbench())  # noqa: F821 (FreeCAD defines Gui)
+
+
+def _add_preference_page():
+    from setup_planner_freecad import preferences
+
+    Gui.addPreferencePage(preferences.UI_FILE, "Setup Planner")  # noqa: F821
+
+
+_add_preference_page()

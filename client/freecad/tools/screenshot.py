@@ -47,6 +47,13 @@ def show_plan():
     if combo is not None:
         mw.resizeDocks([combo], [620], QtCore.Qt.Horizontal)
     FreeCADGui.activateWorkbench("SetupPlannerWorkbench")
+    # The preference page loads with FreeCAD's preference widgets bound to the add-on's group.
+    from setup_planner_freecad import preferences
+
+    page = FreeCADGui.UiLoader().load(preferences.UI_FILE)
+    server_edit = [w for w in page.findChildren(QtGui.QLineEdit) if w.objectName() == "server"]
+    assert server_edit and server_edit[0].metaObject().className() == "Gui::PrefLineEdit", server_edit
+    assert bytes(server_edit[0].property("prefPath")).decode() == "Mod/SetupPlanner"
     doc = FreeCAD.newDocument("PocketBlock")
     obj = doc.addObject("Part::Feature", "PocketBlock")
     obj.Shape = Part.read(os.path.join(ROOT, "tests", "freecad", "data", "pocket_block.step"))

@@ -45,8 +45,8 @@ def _plan_error(e, server, deadline_s):
         return PlanError(
             "unreachable",
             f"setup-planner: cannot reach setup-planner-server at {server} ({detail}); "
-            "start it, or set the address in the Plan setups panel or the parameter "
-            "BaseApp/Preferences/Mod/SetupPlanner/Server",
+            "start it, or set its address in Edit > Preferences > Setup Planner "
+            "(parameter BaseApp/Preferences/Mod/SetupPlanner/Server)",
         )
     if code == grpc.StatusCode.DEADLINE_EXCEEDED:
         return PlanError(

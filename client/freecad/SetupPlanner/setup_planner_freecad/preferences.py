@@ -1,6 +1,12 @@
-"""The add-on's preferences (FreeCAD parameter group Mod/SetupPlanner)."""
+"""The add-on's preferences (FreeCAD parameter group Mod/SetupPlanner), edited on the page
+"Setup Planner" of Edit > Preferences (preferences.ui) or in the Plan setups panel."""
+
+import os
 
 import FreeCAD
+
+# The preference page, registered by InitGui.py.
+UI_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "preferences.ui")
 
 _GROUP = "User parameter:BaseApp/Preferences/Mod/SetupPlanner"
 DEFAULT_SERVER = "127.0.0.1:50051"
