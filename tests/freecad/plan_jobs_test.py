@@ -142,10 +142,10 @@ class PlanJobsTest(unittest.TestCase):
             self.assertNotIn(bottom[0], job.SetupFaces)
 
     def test_server_read_a_closed_mesh(self):
+        # Per-face tessellation with merged points must still close the solid.
         mesh = self.jobs.response.mesh
-        if self.jobs.cad_faces and mesh.faces:
-            self.assertTrue(mesh.closed)
-            self.assertEqual(mesh.degenerate_faces, 0)
+        self.assertTrue(mesh.closed)
+        self.assertEqual(mesh.degenerate_faces, 0)
 
     def test_alternatives_switch_and_back(self):
         alts = self.jobs.alternatives
@@ -163,6 +163,103 @@ class PlanJobsTest(unittest.TestCase):
         self.assertEqual(list(self.jobs[0].SetupFaces), face_results.faces_of_setup(self.jobs.cad_faces, 0))
         with self.assertRaises(IndexError):
             self.jobs.switch(len(alts))
+
+
+class ToolControllerTest(unittest.TestCase):
+    def test_radius_is_half_the_tool_controllers_diameter(self):
+        doc, obj = new_doc_with_part("ToolController")
+        try:
+            from setup_planner_freecad.freecad_cam import PathJob  # noqa: F401 (loads the CAM modules)
+            try:  # FreeCAD 1.0
+                from Path.Tool import Controller as PathToolController
+            except ImportError:
+                from PathScripts import PathToolController
+            tc = PathToolController.Create()
+            tc.Tool.Diameter = 7.0
+            self.assertEqual(spf._tool_radius(tc), 3.5)
+            self.assertEqual(spf._tool_radius(tc.Tool), 3.5)
+            jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=tc, setups=2)
+            self.assertEqual(len(jobs), 2)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+class UndoTest(unittest.TestCase):
+    def test_one_undo_step_removes_every_job(self):
+        doc, obj = new_doc_with_part("Undo")
+        try:
+            doc.UndoMode = 1
+            before = object_names(doc)
+            jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=TOOL_RADIUS, setups=2)
+            self.assertEqual(len(jobs), 2)
+            self.assertIn("Setup planner: Jobs", doc.UndoNames)
+            doc.undo()
+            self.assertEqual(object_names(doc), before)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+class MeshObjectTest(unittest.TestCase):
+    def test_mesh_triangles_are_planned_and_named_as_faces(self):
+        import Mesh
+
+        doc = FreeCAD.newDocument("MeshPart")
+        try:
+            mesh = doc.addObject("Mesh::Feature", "ScannedBlock")
+            mesh.Mesh = Mesh.Mesh(Part.read(STEP_PART).tessellate(0.5))
+            mesh.Placement = FreeCAD.Placement(FreeCAD.Vector(5, -3, 2), FreeCAD.Rotation(FreeCAD.Vector(1, 1, 0), 30))
+            doc.recompute()
+            points, facets = mesh.Mesh.Topology
+            before = object_names(doc)
+            with self.assertRaises(spf.PlanError):
+                spf.plan_jobs(doc, mesh, server=f"127.0.0.1:{free_port()}", tool_radius=TOOL_RADIUS)
+            self.assertEqual(object_names(doc), before)
+
+            jobs = spf.plan_jobs(doc, mesh, server=SERVER, tool_radius=TOOL_RADIUS, setups=2)
+            plan = jobs.response.plan
+            self.assertEqual(len(jobs), 2)
+            self.assertEqual(len(plan.face_setup), len(facets))
+            model = jobs[0].Model.Group[0].Objects[0]
+            self.assertEqual(model.Name, "ScannedBlock_faces")
+            self.assertEqual(len(model.Shape.Faces), len(facets))  # no degenerate triangle here
+            # The faces shape sits where the mesh is shown (placement applied).
+            mb, fb = mesh.Mesh.BoundBox, model.Shape.BoundBox
+            self.assertLess(abs(mb.XMin - fb.XMin) + abs(mb.ZMax - fb.ZMax), 1e-6)
+            rng = random.Random(5)
+            for t in rng.sample(range(len(facets)), 100):
+                a, b, c = facets[t]
+                centre = (points[a] + points[b] + points[c]) * (1.0 / 3.0)
+                self.assertLess((model.Shape.Faces[t].CenterOfMass - centre).Length, 1e-9)
+            for s, job in enumerate(jobs):
+                expected = sorted({f"Face{t + 1}" for t, fs in enumerate(plan.face_setup) if fs == s})
+                self.assertEqual(sorted(job.SetupFaces), expected)
+                d = job.SetupDirection
+                self.assertLess((job.Model.Group[0].Placement.multVec(d) - FreeCAD.Vector(0, 0, 1)).Length, 1e-9)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+class FaceMismatchTest(unittest.TestCase):
+    """The check that a server's per-face results (from STEP bytes) name FreeCAD's faces."""
+
+    def setUp(self):
+        self.shape = Part.read(STEP_PART)
+        tess = tessellation.tessellate(self.shape)
+        self.faces = face_results.from_triangles(tess, [0] * tess.triangle_count, 1)
+
+    def test_faces_of_our_own_tessellation_match(self):
+        self.assertEqual(face_results.mismatch(self.faces, self.shape), "")
+
+    def test_renumbered_faces_are_caught(self):
+        # Face3 (1800 mm^2) and Face4 (1760 mm^2) are within 5 % of each other: swap a pair that is not.
+        faces = list(self.faces)
+        faces[0].name, faces[18].name = faces[18].name, faces[0].name
+        faces[0], faces[18] = faces[18], faces[0]
+        self.assertIn("has area", face_results.mismatch(faces, self.shape))
+
+    def test_missing_faces_are_caught(self):
+        self.assertIn("for a part of 19 faces", face_results.mismatch(self.faces[:-1], self.shape))
+        self.assertIn("no per-face results", face_results.mismatch(None, self.shape))
 
 
 class TessellationTest(unittest.TestCase):
@@ -238,6 +335,7 @@ class FailureTest(unittest.TestCase):
             spf.plan_jobs(self.doc, self.obj, server=address, tool_radius=TOOL_RADIUS, deadline_s=20)
         self.assertEqual(ctx.exception.kind, "unreachable")
         self.assertIn(f"cannot reach setup-planner-server at {address}", ctx.exception.message)
+        self.assertIn("Mod/SetupPlanner/Server", ctx.exception.message)
         self.assert_unchanged()
 
     def test_deadline_is_reported(self):
@@ -267,7 +365,7 @@ class FailureTest(unittest.TestCase):
         self.before = object_names(self.doc)
         with self.assertRaises(spf.PlanError) as ctx:
             spf.plan_jobs(self.doc, empty, server=SERVER, tool_radius=1.0)
-        self.assertIn("has no Part shape", ctx.exception.message)
+        self.assertIn("is neither a Part shape with faces nor a mesh", ctx.exception.message)
         self.assert_unchanged()
 
     def test_failure_while_making_jobs_leaves_no_half_made_document(self):
