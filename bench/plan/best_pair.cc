@@ -5,7 +5,9 @@
 // evenly spread directions) exactly on every valid face, and prints the best pair: the most area
 // covered, then the most Q among the pairs within F (default 0.25 %) of the area of that coverage.
 // --direction (repeatable) or --plan (the "setups" of a `setup-planner plan --json` file) are
-// scored on the same table with the same sums. Exit status 1 with a message on bad input.
+// scored on the same table with the same sums. The "frame pair" is the best pair of the part's
+// axes and planar normals among those within the coverage tolerance and 99 % of the best Q. Exit status 1 with a
+// message on bad input.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -158,13 +160,16 @@ absl::Status Run(const Options& o) {
     scored.insert(scored.end(), plan.begin(), plan.end());
   }
   const std::vector<bool> valid = ValidFaceMask(loaded.report);
-  std::vector<Vec3> directions = CandidateDirections(loaded.mesh, valid, {.spread = o.candidates});
+  const CandidateOptions candidate_options{.spread = o.candidates};
+  const int frame = static_cast<int>(FrameDirections(loaded.mesh, valid, candidate_options).size());
+  std::vector<Vec3> directions = CandidateDirections(loaded.mesh, valid, candidate_options);
   const int candidates = static_cast<int>(directions.size());
   directions.insert(directions.end(), scored.begin(), scored.end());
   SP_ASSIGN_OR_RETURN(const auto oracle, AccessibilityOracle::Build(loaded.mesh, {.radius = o.tool_radius}));
   SP_ASSIGN_OR_RETURN(const FaceReachTable table, BuildFaceReachTable(*oracle, loaded.mesh, valid, directions));
   if (!(table.total_area > 0)) return absl::InvalidArgumentError(absl::StrCat(o.mesh, ": no valid face has area"));
   const BestPair best = SearchBestPair(table, o.coverage_tolerance, candidates);
+  const PairScore frame_pair = SearchFramePair(table, best, frame, o.coverage_tolerance);
 
   std::printf("%s: %lld valid faces (%zu merged rows), tool radius %g, %d candidates, %lld pairs\n", o.mesh.c_str(),
               static_cast<long long>(table.faces), table.area.size(), o.tool_radius, candidates,
@@ -173,6 +178,11 @@ absl::Status Run(const Options& o) {
   PrintSet("most covering pair", table, {best.most_covering.first, best.most_covering.second},
            best.most_covering.score);
   PrintSet("best pair", table, {best.best.first, best.best.second}, best.best.score);
+  if (frame_pair.first >= 0) {
+    PrintSet("frame pair", table, {frame_pair.first, frame_pair.second}, frame_pair.score);
+  } else {
+    std::printf("frame pair: none of the %d axes and planar normals meets coverage and Q\n", frame);
+  }
   std::vector<int> scored_set;
   for (size_t k = 0; k < scored.size(); ++k) scored_set.push_back(candidates + static_cast<int>(k));
   const Score given = ScoreSet(table, scored_set);
@@ -192,6 +202,9 @@ absl::Status Run(const Options& o) {
     j["most_covering"] =
         SetJson(table, {best.most_covering.first, best.most_covering.second}, best.most_covering.score);
     j["best"] = SetJson(table, {best.best.first, best.best.second}, best.best.score);
+    j["frame_directions"] = frame;
+    j["frame_pair"] = frame_pair.first < 0 ? nlohmann::json()
+                                           : SetJson(table, {frame_pair.first, frame_pair.second}, frame_pair.score);
     if (!scored.empty()) j["scored"] = SetJson(table, scored_set, given);
     std::ofstream out(o.json);
     out << j.dump(2) << "\n";

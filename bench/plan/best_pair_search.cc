@@ -58,4 +58,20 @@ BestPair SearchBestPair(const FaceReachTable& table, double coverage_tolerance, 
   return out;
 }
 
+PairScore SearchFramePair(const FaceReachTable& table, const BestPair& best, int frame, double coverage_tolerance,
+                          double q_fraction) {
+  SP_CHECK(frame >= 0 && frame <= static_cast<int>(table.directions.size()));
+  const double min_coverage = best.max_coverage_area - coverage_tolerance * table.total_area;
+  const double min_q = q_fraction * best.best.score.q;
+  PairScore out;
+  for (int i = 0; i < frame; ++i) {
+    for (int j = i + 1; j < frame; ++j) {
+      const Score s = ScorePair(table, i, j);
+      if (s.coverage_area < min_coverage || s.q < min_q) continue;
+      if (out.first < 0 || s.q > out.score.q) out = PairScore{i, j, s};
+    }
+  }
+  return out;
+}
+
 }  // namespace sp::reference

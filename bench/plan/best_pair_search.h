@@ -26,6 +26,14 @@ struct BestPair {
 // order, so the answer is the same for any thread count. Needs at least two candidates.
 BestPair SearchBestPair(const FaceReachTable& table, double coverage_tolerance = 0.0025, int candidates = -1);
 
+// Issue 13's third criterion: among the pairs of the first `frame` candidates (the part's axes
+// and planar normals, FrameDirections), those that meet the first two within their tolerances —
+// coverage >= best.max_coverage_area - coverage_tolerance * total area and
+// Q >= q_fraction * best.best.score.q — and of those the one with the most Q (ties: first in
+// (i, j) order). first = -1 when no frame pair meets them.
+PairScore SearchFramePair(const FaceReachTable& table, const BestPair& best, int frame,
+                          double coverage_tolerance = 0.0025, double q_fraction = 0.99);
+
 // The score of one pair, the same sums as ScoreSet(table, {i, j}) in a loop over two rows.
 Score ScorePair(const FaceReachTable& table, int i, int j);
 

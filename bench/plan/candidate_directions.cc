@@ -42,8 +42,22 @@ std::vector<std::pair<double, Vec3>> PlanarNormals(const TriangleMesh& mesh, con
 
 }  // namespace
 
-std::vector<Vec3> CandidateDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
-                                      const CandidateOptions& options) {
+namespace {
+
+// Appends the directions of `raw` not within the duplicate angle of one already in `out`.
+void AppendDistinct(const std::vector<Vec3>& raw, double duplicate_angle_rad, std::vector<Vec3>& out) {
+  const double cos_duplicate = std::cos(duplicate_angle_rad);
+  for (const Vec3& d : raw) {
+    const bool duplicate =
+        std::any_of(out.begin(), out.end(), [&](const Vec3& e) { return Dot(d, e) >= cos_duplicate; });
+    if (!duplicate) out.push_back(d);
+  }
+}
+
+}  // namespace
+
+std::vector<Vec3> FrameDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
+                                  const CandidateOptions& options) {
   std::vector<Vec3> raw = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   double total = 0;
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -55,14 +69,15 @@ std::vector<Vec3> CandidateDirections(const TriangleMesh& mesh, const std::vecto
     raw.push_back(n);
     ++planar;
   }
-  for (const Vec3& d : SphereDirections(options.spread)) raw.push_back(d);
-  const double cos_duplicate = std::cos(options.duplicate_angle_rad);
   std::vector<Vec3> out;
-  for (const Vec3& d : raw) {
-    const bool duplicate =
-        std::any_of(out.begin(), out.end(), [&](const Vec3& e) { return Dot(d, e) >= cos_duplicate; });
-    if (!duplicate) out.push_back(d);
-  }
+  AppendDistinct(raw, options.duplicate_angle_rad, out);
+  return out;
+}
+
+std::vector<Vec3> CandidateDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
+                                      const CandidateOptions& options) {
+  std::vector<Vec3> out = FrameDirections(mesh, valid, options);
+  AppendDistinct(SphereDirections(options.spread), options.duplicate_angle_rad, out);
   return out;
 }
 

@@ -21,6 +21,11 @@ struct CandidateOptions {
 // In this order: +X, -X, +Y, -Y, +Z, -Z; then the unit normals shared (within 1e-6 rad) by faces
 // of at least `planar_area_fraction` of the area of `valid` faces (#F flags, empty = all),
 // largest first; then SphereDirections(spread). Deterministic; duplicates removed.
+// The part's own frame: the first part of CandidateDirections (axes and planar normals), whose
+// directions need no angle plate or sine vise (issue 13, criterion 3).
+std::vector<Vec3> FrameDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
+                                  const CandidateOptions& options = {});
+
 std::vector<Vec3> CandidateDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
                                       const CandidateOptions& options = {});
 

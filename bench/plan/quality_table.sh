@@ -86,14 +86,17 @@ label, fraction, radius, status, plan_path = sys.argv[2:7]
 best = ref["best"]
 row = [label, f"{100 * float(fraction):g} % ({radius})"]
 if "scored" not in ref:
-    print("\t".join(row + [status] + [""] * 7 + ["plan failed"]))
+    print("\t".join(row + [status] + [""] * 8 + ["plan failed"]))
     sys.exit(0)
 plan = ref["scored"]
 dirs = " ".join("(" + ", ".join(f"{c:.2f}" for c in d) + ")" for d in plan["directions"])
 gap = 100 * (ref["max_coverage"] - plan["coverage"])
 ratio = plan["q"] / best["q"] if best["q"] > 0 else float("nan")
 angles = ", ".join(f"{a:.1f}" for a in plan["axis_angles_deg"])
-best_dirs = " ".join("(" + ", ".join(f"{c:.2f}" for c in d) + ")" for d in best["directions"])
+def fmt(pair):
+    return " ".join("(" + ", ".join(f"{c:.2f}" for c in d) + ")" for d in pair["directions"])
+best_dirs = fmt(best)
+frame = fmt(ref["frame_pair"]) if ref.get("frame_pair") else "none"
 # Target (issue 13): no coverage gap beyond the 0.25 % tolerance, Q >= 0.99 of the best Q.
 miss = []
 if gap > 100 * ref["coverage_tolerance"] + 1e-9: miss.append("coverage")
@@ -105,13 +108,13 @@ if reported is not None and abs(reported - plan["coverage"]) > 1e-6:
     verdict += f"; plan reports {100 * reported:.2f} %"
 print("\t".join(row + [dirs, f"{100 * plan['coverage']:.2f} %", f"{plan['q']:.4f}",
                        f"{100 * ref['max_coverage']:.2f} %", f"{best['q']:.4f}", f"{gap:+.2f}",
-                       f"{ratio:.3f}", angles, best_dirs, verdict]))
+                       f"{ratio:.3f}", angles, best_dirs, frame, verdict]))
 PY
   done
 done
 
-echo "| part | ball radius (of diagonal) | plan directions | plan coverage | plan Q | best-pair coverage | best Q at that coverage | coverage gap (points) | Q ratio | plan axis angles (deg) | best pair | target |"
-echo "|---|---|---|---:|---:|---:|---:|---:|---:|---|---|---|"
+echo "| part | ball radius (of diagonal) | plan directions | plan coverage | plan Q | best-pair coverage | best Q at that coverage | coverage gap (points) | Q ratio | plan axis angles (deg) | best pair | frame pair | target |"
+echo "|---|---|---|---:|---:|---:|---:|---:|---:|---|---|---|---|"
 while IFS=$'\t' read -r -a c; do
   printf '|'
   for v in "${c[@]}"; do printf ' %s |' "$v"; done

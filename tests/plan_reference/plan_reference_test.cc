@@ -124,6 +124,24 @@ TEST_P(ReferenceAgainstDirect, EveryPairAndTheBestPairMatchTheDirectSums) {
   const Score& chosen = direct.pair[best.best.first][best.best.second];
   EXPECT_GE(chosen.coverage_area, max_cov - 0.0025 * direct.total_area - 1e-9 * direct.total_area);
   EXPECT_NEAR(chosen.q, best_q, eps);
+  // The frame pair among the six axes, directly: both tolerances, then the most Q.
+  double frame_q = -1;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = i + 1; j < 6; ++j) {
+      const Score& d = direct.pair[i][j];
+      if (d.coverage_area >= max_cov - 0.0025 * direct.total_area && d.q >= 0.99 * best_q) {
+        frame_q = std::max(frame_q, d.q);
+      }
+    }
+  }
+  const PairScore frame = SearchFramePair(*table, best, 6);
+  if (frame_q < 0) {
+    EXPECT_EQ(frame.first, -1);
+  } else {
+    ASSERT_GE(frame.first, 0);
+    EXPECT_LT(frame.second, 6);
+    EXPECT_NEAR(frame.score.q, frame_q, eps);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(GeneratedParts, ReferenceAgainstDirect,
@@ -191,6 +209,11 @@ TEST_P(KnownAnswers, BestPairIsTheOpeningsAxesAndUnique) {
   EXPECT_TRUE(match) << "(" << d1.x << ", " << d1.y << ", " << d1.z << ") (" << d2.x << ", " << d2.y << ", " << d2.z
                      << ")";
   EXPECT_NEAR(best.best.score.coverage_area, table->reachable_area, 1e-9 * table->total_area);
+  const int frame = static_cast<int>(FrameDirections(mesh, {}).size());
+  EXPECT_EQ(frame, 6);  // the planar normals are the axes
+  const PairScore frame_pair = SearchFramePair(*table, best, frame);
+  EXPECT_EQ(frame_pair.first, best.best.first);
+  EXPECT_EQ(frame_pair.second, best.best.second);
   const int k = static_cast<int>(dirs.size());
   for (int i = 0; i < k; ++i) {
     for (int j = i + 1; j < k; ++j) {
