@@ -103,9 +103,14 @@ if gap > 100 * ref["coverage_tolerance"] + 1e-9: miss.append("coverage")
 if ratio < 0.99: miss.append("Q")
 verdict = "misses " + " and ".join(miss) if miss else "meets"
 # The plan's own coverage (its exact per-face assignment) must be what the reference scores.
-reported = json.load(open(plan_path)).get("coverage")
+plan_json = json.load(open(plan_path))
+reported = plan_json.get("coverage")
 if reported is not None and abs(reported - plan["coverage"]) > 1e-6:
-    verdict += f"; plan reports {100 * reported:.2f} %"
+    verdict += f"; plan reports coverage {100 * reported:.2f} %"
+if plan_json.get("served_quality") is not None and plan_json.get("total_area"):
+    reported_q = plan_json["served_quality"] / plan_json["total_area"]
+    if abs(reported_q - plan["q"]) > 1e-5:
+        verdict += f"; plan reports Q {reported_q:.4f}"
 print("\t".join(row + [dirs, f"{100 * plan['coverage']:.2f} %", f"{plan['q']:.4f}",
                        f"{100 * ref['max_coverage']:.2f} %", f"{best['q']:.4f}", f"{gap:+.2f}",
                        f"{ratio:.3f}", angles, best_dirs, frame, verdict]))
