@@ -10,7 +10,9 @@
 # directions are scored by best_pair on the same exact per-face table as the candidate pairs.
 # Environment: SP_QUALITY_CANDIDATES (default 300) evenly spread candidates besides the axes and
 # planar normals; SP_QUALITY_RADII (default "0.005 0.02"); SP_QUALITY_PARTS (default all) a
-# space-separated list of paths or gen:NAME to run instead.
+# space-separated list of paths or gen:NAME to run instead; SP_QUALITY_PLAN_ARGS extra `plan`
+# options (e.g. "--setups auto": every setup of the plan is scored, against the pairs and against
+# the area reachable from any candidate).
 # Prints a markdown table on stdout; rows that miss the target are marked.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -70,23 +72,28 @@ for part in "${parts[@]}"; do
     plan_json="$work/plan.json"
     ref_json="$work/ref.json"
     status=ok
-    if ! "$planner" plan "$path" --weld-tolerance 1e-6 --tool-radius "$radius" --json "$plan_json" >/dev/null \
+    # shellcheck disable=SC2086  # the extra options are meant to split
+    if ! "$planner" plan "$path" --weld-tolerance 1e-6 --tool-radius "$radius" ${SP_QUALITY_PLAN_ARGS:-} \
+         --json "$plan_json" >/dev/null \
          2>"$work/err"; then
       echo "quality_table: plan failed on $label r=$radius: $(head -c 200 "$work/err")" >&2
       status=plan_failed
     fi
     plan_arg=()
     [[ $status == ok ]] && plan_arg=(--plan "$plan_json")
-    "$best_pair" "$path" --tool-radius "$radius" --weld-tolerance 1e-6 --candidates "$candidates" \
-      "${plan_arg[@]}" --json "$ref_json" >/dev/null
+    if ! "$best_pair" "$path" --tool-radius "$radius" --weld-tolerance 1e-6 --candidates "$candidates" \
+         "${plan_arg[@]}" --json "$ref_json" >/dev/null 2>"$work/err"; then
+      echo "quality_table: best_pair failed on $label r=$radius: $(head -c 200 "$work/err")" >&2
+      continue
+    fi
     /usr/bin/python3 - "$ref_json" "$label" "$fraction" "$radius" "$status" "$plan_json" >>"$rows" <<'PY'
 import json, sys
 ref = json.load(open(sys.argv[1]))
 label, fraction, radius, status, plan_path = sys.argv[2:7]
 best = ref["best"]
-row = [label, f"{100 * float(fraction):g} % ({radius})"]
+row = [label, f"{100 * float(fraction):g} % ({radius})", f"{100 * ref['reachable']:.2f} %"]
 if "scored" not in ref:
-    print("\t".join(row + [status] + [""] * 8 + ["plan failed"]))
+    print("\t".join(row + [status] + [""] * 9 + ["plan failed"]))
     sys.exit(0)
 plan = ref["scored"]
 dirs = " ".join("(" + ", ".join(f"{c:.2f}" for c in d) + ")" for d in plan["directions"])
@@ -118,8 +125,8 @@ PY
   done
 done
 
-echo "| part | ball radius (of diagonal) | plan directions | plan coverage | plan Q | best-pair coverage | best Q at that coverage | coverage gap (points) | Q ratio | plan axis angles (deg) | best pair | frame pair | target |"
-echo "|---|---|---|---:|---:|---:|---:|---:|---:|---|---|---|---|"
+echo "| part | ball radius (of diagonal) | reachable (any candidate) | plan directions | plan coverage | plan Q | best-pair coverage | best Q at that coverage | coverage gap (points) | Q ratio | plan axis angles (deg) | best pair | frame pair | target |"
+echo "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---|---|---|---|"
 while IFS=$'\t' read -r -a c; do
   printf '|'
   for v in "${c[@]}"; do printf ' %s |' "$v"; done
