@@ -19,7 +19,8 @@ const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> kCommands = {
       {"plan",
        "plan MESH --tool-radius R [--setups K] [--clusters m] [--directions D] [--samples W]\n"
-       "       [--seed S] [--stepover s] [--json FILE|-] [--ply FILE] [--png FILE] [--server HOST:PORT]\n"
+       "       [--seed S] [--stepover s] [--json FILE|-] [--ply FILE] [--png FILE] [--html FILE]\n"
+       "       [--server HOST:PORT]\n"
        "       ...   plan the setups (docs/USAGE.md lists every option)",
        sp::cli::RunPlan},
       {"mesh-info", "mesh-info FILE [--weld-tolerance T] [--json]   validation report of a mesh", sp::cli::RunMeshInfo},

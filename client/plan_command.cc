@@ -13,6 +13,7 @@
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
+#include "core/render/page/plan_page.h"
 #include "core/render/plan_render.h"
 
 namespace sp::cli {
@@ -98,7 +99,7 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 int RunPlan(const CommandArgs& argv) {
   const OptionSpec spec{
       {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
-       "seed", "stepover", "algorithm", "weld-tolerance", "json", "ply", "png", "server", "timeout"},
+       "seed", "stepover", "algorithm", "weld-tolerance", "json", "ply", "png", "html", "server", "timeout"},
       {"no-refine"}};
   auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("plan", args.status());
@@ -156,6 +157,15 @@ int RunPlan(const CommandArgs& argv) {
     auto image = RenderPlan(loaded->mesh, *plan);
     if (!image.ok()) return ReportError("plan", image.status());
     if (absl::Status s = WritePng(args->Get("png"), *image); !s.ok()) return ReportError("plan", s);
+  }
+  if (args->Has("html")) {
+    PlanPageOptions page;
+    page.title = path;
+    page.tool_radius = options->tool.radius;
+    page.stepover = options->stepover;
+    auto html = PlanPageHtml(loaded->mesh, *plan, page);
+    if (!html.ok()) return ReportError("plan", html.status());
+    if (absl::Status s = WriteFileBytes(args->Get("html"), *html); !s.ok()) return ReportError("plan", s);
   }
   if (json_target != "-") std::cout << PlanSummary(*plan, *options, path);
   return 0;

@@ -155,6 +155,8 @@ Rgb SetupColor(int32_t setup) {
   return kPalette[setup % 8];
 }
 
+Rgb UnreachableColor() { return {40, 40, 40}; }
+
 std::vector<Rgb> FaceColors(const SetupPlan& plan) {
   std::vector<Rgb> colors(plan.face_setup.size());
   for (size_t f = 0; f < colors.size(); ++f) colors[f] = SetupColor(plan.face_setup[f]);

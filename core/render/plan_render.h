@@ -21,6 +21,9 @@ using Rgb = std::array<uint8_t, 3>;
 
 // Colour of setup k (a fixed palette, repeating after 8), of unassigned and of invalid faces.
 Rgb SetupColor(int32_t setup);
+// Colour of the unassigned faces that no direction at all reaches with the tool
+// (plan.unreachable_faces); the HTML page marks them apart from the other unassigned faces.
+Rgb UnreachableColor();
 // #F colours for plan.face_setup.
 std::vector<Rgb> FaceColors(const SetupPlan& plan);
 
