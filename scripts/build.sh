@@ -3,6 +3,8 @@
 #   SP_SANITIZE=1  AddressSanitizer + UBSan build in build-asan/ (RelWithDebInfo)
 #   SP_TSAN=1      ThreadSanitizer build in build-tsan/
 #   SP_BUILD_DIR   override the build folder
+#   SP_REQUIRE_BROWSER=1  fail to configure unless three.js is there to embed into the HTML page
+#                  and the page's browser test can run (CI; scripts/install-deps.sh --browser)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +21,9 @@ elif [[ "${SP_TSAN:-0}" == "1" ]]; then
   dir=build-tsan
 fi
 dir=${SP_BUILD_DIR:-$dir}
+if [[ "${SP_REQUIRE_BROWSER:-0}" == "1" ]]; then
+  flags+=(-DSP_REQUIRE_THREE_JS=ON -DSP_REQUIRE_BROWSER_TEST=ON)
+fi
 
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE="$build_type" "${flags[@]}" "$@" >&2
 cmake --build "$dir" -j"${SP_JOBS:-2}" >&2

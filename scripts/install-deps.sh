@@ -28,7 +28,9 @@ runtime_packages=(
 )
 # Extra groups, each for one kind of test that .ci/run adds (a flag each, combinable):
 #   --container  buildah + debootstrap (scripts/container-test.sh)
-#   --browser    headless Chromium + Node (tests of the HTML plan page)
+#   --browser    headless Chromium + Node, then `npm ci` in web/: three.js (embedded into the HTML
+#                plan page at build time) and playwright-core (its browser test), as
+#                web/package-lock.json pins them, from the npm registry
 #   --freecad    headless FreeCAD and its Python gRPC (tests of the FreeCAD CAM add-on)
 container_packages=(buildah debootstrap)
 browser_packages=(chromium nodejs)
@@ -47,6 +49,28 @@ done
 if [[ $# -eq 0 ]]; then
   packages=("${build_packages[@]}")
 fi
+browser=0
+for arg in "$@"; do
+  if [[ "$arg" == "--browser" ]]; then browser=1; fi
+done
+# Debian's nodejs has npm in its own package; some repackaged nodejs builds include it.
+if [[ $browser == 1 ]] && ! command -v npm >/dev/null; then
+  packages+=(npm)
+fi
+
+# web/node_modules from the lock file, unless it already holds exactly the packages the lock file
+# pins (npm keeps its copy of the lock in node_modules/.package-lock.json).
+npm_ci() {
+  local web want have
+  web="$(cd "$(dirname "$0")/.." && pwd)/web"
+  want=$(grep '"integrity"' "$web/package-lock.json" | sort)
+  have=$(grep '"integrity"' "$web/node_modules/.package-lock.json" 2>/dev/null | sort || true)
+  if [[ -n "$want" && "$want" == "$have" ]]; then
+    return 0
+  fi
+  echo "install-deps: npm ci in $web" >&2
+  (cd "$web" && npm ci --ignore-scripts --no-audit --no-fund >&2)
+}
 
 missing=()
 for p in "${packages[@]}"; do
@@ -55,6 +79,7 @@ for p in "${packages[@]}"; do
   fi
 done
 if [[ ${#missing[@]} -eq 0 ]]; then
+  if [[ $browser == 1 ]]; then npm_ci; fi
   exit 0
 fi
 
@@ -66,3 +91,4 @@ echo "install-deps: installing ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
 $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+if [[ $browser == 1 ]]; then npm_ci; fi

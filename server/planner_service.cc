@@ -287,7 +287,15 @@ absl::Status PlannerService::RunPlan(const v1::PlanRequest& request, const StopT
   if (progress != nullptr) progress->Report("load", 1.0);
   SP_RETURN_IF_ERROR(stop.Check());
   SP_RETURN_IF_ERROR(backend_.validate(options, mesh));
+  if (request.html_page() && !backend_.render_page) {
+    return absl::UnimplementedError("html_page: this server was built without the page generator");
+  }
   SP_ASSIGN_OR_RETURN(SetupPlan plan, backend_.plan(mesh, options, stop, progress));
+  if (request.html_page()) {
+    const bool named = request.mesh().has_file() && !request.mesh().file().name().empty();
+    SP_ASSIGN_OR_RETURN(*response->mutable_html_page(),
+                        backend_.render_page(mesh, plan, options, named ? request.mesh().file().name() : "mesh"));
+  }
   api::SetupPlanToProto(plan, response->mutable_plan());
   api::MeshSummaryToProto(mesh, response->mutable_mesh());
   return absl::OkStatus();

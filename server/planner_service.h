@@ -29,6 +29,11 @@ struct PlannerBackend {
   std::function<absl::Status(const PlanOptions&, const LoadedMesh&)> validate;
   // PlanSetups: must poll `stop` and return its status when it trips; `progress` may be null.
   std::function<absl::StatusOr<SetupPlan>(const LoadedMesh&, const PlanOptions&, const StopToken&, Progress*)> plan;
+  // The HTML page of a plan for PlanRequest.html_page (null: such requests are UNIMPLEMENTED).
+  // `title` names the mesh (the client's file name, or "mesh").
+  std::function<absl::StatusOr<std::string>(const LoadedMesh&, const SetupPlan&, const PlanOptions&,
+                                            const std::string& title)>
+      render_page;
   // The bare MHP solver with its proto conversion (null: SolveMhp is UNIMPLEMENTED).
   std::function<absl::Status(const setupplanner::v1::MhpRequest&, const StopToken&, setupplanner::v1::MhpResponse*)>
       solve_mhp;

@@ -4,6 +4,7 @@
 #include "core/common/status_macros.h"
 #include "core/mhp/mhp.h"
 #include "core/plan/plan_setups.h"
+#include "core/render/page/plan_page.h"
 
 namespace sp::server {
 namespace {
@@ -39,6 +40,15 @@ PlannerBackend ProductionBackend() {
   };
   backend.plan = [](const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop, Progress* progress) {
     return PlanSetups(mesh, options, stop, progress);
+  };
+  backend.render_page = [](const LoadedMesh& mesh, const SetupPlan& plan, const PlanOptions& options,
+                           const std::string& title) {
+    // The CLI's `plan --html` options, so both give the same bytes.
+    PlanPageOptions page;
+    page.title = title;
+    page.tool_radius = options.tool.radius;
+    page.stepover = options.stepover;
+    return PlanPageHtml(mesh.mesh, plan, page);
   };
   backend.solve_mhp = SolveMhpRequest;
   return backend;

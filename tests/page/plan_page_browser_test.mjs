@@ -142,8 +142,8 @@ function interiorPixel(image, classes, k) {
 mkdirSync(out, { recursive: true });
 const html = path.join(out, 'plan.html');
 const jsonFile = path.join(out, 'plan.json');
-execFileSync(cli, ['plan', path.join(source, 'examples', 'bracket_idler_riser.stl'), '--weld-tolerance', '1e-6',
-  '--tool-radius', '0.03', '--json', jsonFile, '--html', html], { stdio: ['ignore', 'ignore', 'inherit'] });
+execFileSync(cli, ['plan', path.join('examples', 'bracket_idler_riser.stl'), '--weld-tolerance', '1e-6',
+  '--tool-radius', '0.03', '--json', jsonFile, '--html', html], { cwd: source, stdio: ['ignore', 'ignore', 'inherit'] });
 const plan = JSON.parse(readFileSync(jsonFile, 'utf8'));
 const faces = plan.face_setup.length;
 const K = plan.setups.length;

@@ -19,7 +19,10 @@ sp_test(server_mhp_test
 
 sp_test(server_plan_test
   SOURCES plan_rpc_test.cc
-  DEPS sp_server_production sp_server sp_cli core_plan)
+  DEPS sp_server_production sp_server sp_cli core_plan core_render_page)
+if(EXISTS "${SP_THREE_JS}")
+  target_compile_definitions(server_plan_test PRIVATE SP_HAVE_THREE_JS)
+endif()
 
 # Debian's python3-grpcio calls Plan and the health service of a real setup-planner-server
 # (stubs generated at build time by protoc + grpc_python_plugin, proto/CMakeLists.txt).

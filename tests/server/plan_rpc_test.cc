@@ -11,6 +11,7 @@
 #include "client/remote_plan.h"
 #include "core/mesh/part_generators.h"
 #include "core/plan/plan_setups.h"
+#include "core/render/page/plan_page.h"
 #include "gmock/gmock.h"
 #include "google/protobuf/util/message_differencer.h"
 #include "gtest/gtest.h"
@@ -203,6 +204,41 @@ TEST(PlanRpcLimit, MessageOver100MBIsPlannedWhenTheLimitIsRaised) {
   const grpc::Status status = server.Stub()->Plan(&context, request, &response);
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_TRUE(SamePlan(expected, response.plan()));
+}
+
+// PlanRequest.html_page: the response carries the page the CLI writes for the same mesh and plan,
+// byte for byte; without the option the field stays empty.
+TEST_F(PlanRpc, HtmlPageOptionReturnsTheSamePageAsTheCli) {
+  ASSERT_TRUE(server_.ok());
+  const PlanOptions options = SmallOptions(5);
+  v1::PlanRequest request = PartRequest("pocket_box", 2, options);
+  {
+    grpc::ClientContext context;
+    v1::PlanResponse response;
+    ASSERT_TRUE(server_.Stub()->Plan(&context, request, &response).ok());
+    EXPECT_TRUE(response.html_page().empty());
+  }
+  request.set_html_page(true);
+  grpc::ClientContext context;
+  context.set_wait_for_ready(true);
+  v1::PlanResponse response;
+  const grpc::Status status = server_.Stub()->Plan(&context, request, &response);
+#ifdef SP_HAVE_THREE_JS
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  auto plan = api::SetupPlanFromProto(response.plan());
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  PlanPageOptions page;
+  page.title = "mesh";  // arrays carry no file name
+  page.tool_radius = options.tool.radius;
+  page.stepover = options.stepover;
+  const auto expected = PlanPageHtml(LoadArrays(request).mesh, *plan, page);
+  ASSERT_TRUE(expected.ok()) << expected.status();
+  EXPECT_GT(response.html_page().size(), 1000000u);
+  EXPECT_TRUE(response.html_page() == *expected) << "the server's page differs from the local one";
+#else
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr("three.js"));
+#endif
 }
 
 TEST_F(PlanRpc, ShortDeadlineStopsARealPlanAndTheServerStaysHealthy) {
