@@ -170,8 +170,8 @@ class ToolControllerTest(unittest.TestCase):
         doc, obj = new_doc_with_part("ToolController")
         try:
             from setup_planner_freecad.freecad_cam import PathJob  # noqa: F401 (loads the CAM modules)
-            try:
-                from Path.Main import ToolController as PathToolController
+            try:  # FreeCAD 1.0
+                from Path.Tool import Controller as PathToolController
             except ImportError:
                 from PathScripts import PathToolController
             tc = PathToolController.Create()
@@ -180,6 +180,21 @@ class ToolControllerTest(unittest.TestCase):
             self.assertEqual(spf._tool_radius(tc.Tool), 3.5)
             jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=tc, setups=2)
             self.assertEqual(len(jobs), 2)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+class UndoTest(unittest.TestCase):
+    def test_one_undo_step_removes_every_job(self):
+        doc, obj = new_doc_with_part("Undo")
+        try:
+            doc.UndoMode = 1
+            before = object_names(doc)
+            jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=TOOL_RADIUS, setups=2)
+            self.assertEqual(len(jobs), 2)
+            self.assertIn("Setup planner: Jobs", doc.UndoNames)
+            doc.undo()
+            self.assertEqual(object_names(doc), before)
         finally:
             FreeCAD.closeDocument(doc.Name)
 
@@ -222,6 +237,29 @@ class MeshObjectTest(unittest.TestCase):
                 self.assertLess((job.Model.Group[0].Placement.multVec(d) - FreeCAD.Vector(0, 0, 1)).Length, 1e-9)
         finally:
             FreeCAD.closeDocument(doc.Name)
+
+
+class FaceMismatchTest(unittest.TestCase):
+    """The check that a server's per-face results (from STEP bytes) name FreeCAD's faces."""
+
+    def setUp(self):
+        self.shape = Part.read(STEP_PART)
+        tess = tessellation.tessellate(self.shape)
+        self.faces = face_results.from_triangles(tess, [0] * tess.triangle_count, 1)
+
+    def test_faces_of_our_own_tessellation_match(self):
+        self.assertEqual(face_results.mismatch(self.faces, self.shape), "")
+
+    def test_renumbered_faces_are_caught(self):
+        # Face3 (1800 mm^2) and Face4 (1760 mm^2) are within 5 % of each other: swap a pair that is not.
+        faces = list(self.faces)
+        faces[0].name, faces[18].name = faces[18].name, faces[0].name
+        faces[0], faces[18] = faces[18], faces[0]
+        self.assertIn("has area", face_results.mismatch(faces, self.shape))
+
+    def test_missing_faces_are_caught(self):
+        self.assertIn("for a part of 19 faces", face_results.mismatch(self.faces[:-1], self.shape))
+        self.assertIn("no per-face results", face_results.mismatch(None, self.shape))
 
 
 class TessellationTest(unittest.TestCase):

@@ -47,6 +47,13 @@ def show_plan():
     if combo is not None:
         mw.resizeDocks([combo], [620], QtCore.Qt.Horizontal)
     FreeCADGui.activateWorkbench("SetupPlannerWorkbench")
+    # The preference page loads with FreeCAD's preference widgets bound to the add-on's group.
+    from setup_planner_freecad import preferences
+
+    page = FreeCADGui.UiLoader().load(preferences.UI_FILE)
+    server_edit = [w for w in page.findChildren(QtGui.QLineEdit) if w.objectName() == "server"]
+    assert server_edit and server_edit[0].metaObject().className() == "Gui::PrefLineEdit", server_edit
+    assert bytes(server_edit[0].property("prefPath")).decode() == "Mod/SetupPlanner"
     doc = FreeCAD.newDocument("PocketBlock")
     obj = doc.addObject("Part::Feature", "PocketBlock")
     obj.Shape = Part.read(os.path.join(ROOT, "tests", "freecad", "data", "pocket_block.step"))
@@ -63,6 +70,14 @@ def show_plan():
     assert len(obj.ViewObject.DiffuseColor) == len(obj.Shape.Faces)
     assert panel.results.topLevelItemCount() == 3 + (1 if panel.jobs[0].UnreachedFaces else 0)
     assert panel.alternatives.count() == len(panel.jobs.alternatives)
+    # The panel's switch, there and back (the picture shows the plan itself).
+    if panel.alternatives.count() > 1:
+        panel.alternatives.setCurrentIndex(1)
+        panel.switch()
+        assert panel.jobs.current == 1
+        panel.alternatives.setCurrentIndex(0)
+        panel.switch()
+        assert panel.jobs.current == 0 and panel.jobs[0].SetupFaces
     # The part with the faces of the setup seen from above (Setup 3 here) selected.
     jobs = panel.jobs
     for job in jobs:
