@@ -18,12 +18,9 @@ struct Subcommand {
 const std::vector<Subcommand>& Subcommands() {
   static const std::vector<Subcommand> kCommands = {
       {"plan",
-       "plan MESH --tool-radius R [--setups K|auto] [--alternatives N] [--clusters m] [--directions D] [--samples W]
-       "
-       "       [--seed S] [--stepover s] [--json FILE|-] [--ply FILE] [--png FILE] [--html FILE]
-       "
-       "       [--server HOST:PORT]
-       "
+       "plan MESH --tool-radius R [--setups K|auto] [--alternatives N] [--clusters m] [--directions D] [--samples W]\n"
+       "       [--seed S] [--stepover s] [--json FILE|-] [--ply FILE] [--png FILE] [--html FILE]\n"
+       "       [--server HOST:PORT]\n"
        "       ...   plan the setups (docs/USAGE.md lists every option)",
        sp::cli::RunPlan},
       {"mesh-info", "mesh-info FILE [--weld-tolerance T] [--json]   validation report of a mesh", sp::cli::RunMeshInfo},

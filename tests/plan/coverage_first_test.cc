@@ -23,32 +23,8 @@ LoadedMesh Loaded(TriangleMesh mesh) {
   return loaded;
 }
 
-// 60 x 40 x 30 block; a 30 x 20 x 15 pocket opening at +Z; an 8 x 8 blind hole 12 deep into the
-// +X face. The pocket's walls are reached (at 90 degrees) only from exactly +Z and the hole's
-// walls only from exactly +X, and together they reach every face: the answer is {+Z, +X}.
-TriangleMesh PocketAndSideHoleBlock() {
-  const std::vector<double> xs = {0, 15, 45, 48, 60}, ys = {0, 10, 16, 24, 30, 40}, zs = {0, 4, 12, 15, 30};
-  return VoxelSolid(xs, ys, zs, [&](int i, int j, int k) {
-    const double x = (xs[i] + xs[i + 1]) / 2, y = (ys[j] + ys[j + 1]) / 2, z = (zs[k] + zs[k + 1]) / 2;
-    const bool pocket = x > 15 && x < 45 && y > 10 && y < 30 && z > 15;
-    const bool hole = x > 48 && y > 16 && y < 24 && z > 4 && z < 12;
-    return !pocket && !hole;
-  });
-}
-
-// 60 x 40 x 12 plate with a 30 x 20 x 4 pocket in the top and a 20 x 16 x 4 pocket in the
-// bottom: the answer is {+Z, -Z}.
-TriangleMesh DoublePocketPlate() {
-  const std::vector<double> xs = {0, 15, 20, 40, 45, 60}, ys = {0, 10, 12, 28, 30, 40}, zs = {0, 4, 8, 12};
-  return VoxelSolid(xs, ys, zs, [&](int i, int j, int k) {
-    const double x = (xs[i] + xs[i + 1]) / 2, y = (ys[j] + ys[j + 1]) / 2, z = (zs[k] + zs[k + 1]) / 2;
-    const bool top = x > 15 && x < 45 && y > 10 && y < 30 && z > 8;
-    const bool bottom = x > 20 && x < 40 && y > 12 && y < 28 && z < 4;
-    return !top && !bottom;
-  });
-}
-
-// A frustum block with a pocket in its top, every side drafted by 15 degrees: the 60 x 40 base at
+// Test-only part (not a generator: it exists for the rotation below). A frustum block with a
+// pocket in its top, every side drafted by 15 degrees: the 60 x 40 base at
 // z = 0, the top 20 higher, a 20 x 16 pocket 8 deep. No face is at 90 degrees to +Z or -Z, so
 // after any rotation the turned {+Z, -Z} still reaches every face (grazing faces are decided by
 // the rounding of their normals once turned); every other pair loses Q (the sides' tilt terms
@@ -171,12 +147,15 @@ void ExpectDirections(const SetupPlan& plan, const std::vector<Vec3>& expected, 
   }
 }
 
+// The generated `pocket_hole` block (core/mesh/part_generators.h): a pocket opening at +Z and a
+// blind hole opening at -Y. The pocket's walls are reached (at 90 degrees) only from exactly +Z and
+// the hole's walls only from exactly -Y, and together they reach every face: the answer is {+Z, -Y}.
 TEST(CoverageFirst, BlockWithTopPocketAndSideHoleGetsPlusZAndTheHoleAxis) {
-  const LoadedMesh mesh = Loaded(PocketAndSideHoleBlock());
+  const LoadedMesh mesh = testing::PartMesh("pocket_hole", 1);
   const PlanOptions options = Tool(1);
   const SetupPlan plan = MustPlan(mesh, options);
   ExpectConsistentPlan(mesh, options, plan);
-  ExpectDirections(plan, {{0, 0, 1}, {1, 0, 0}}, 1e-12);
+  ExpectDirections(plan, {{0, 0, 1}, {0, -1, 0}}, 1e-12);
   for (const sp::Setup& s : plan.setups) {
     EXPECT_EQ(s.axis_angle, 0.0);
     EXPECT_TRUE(s.frame_direction);
@@ -187,8 +166,10 @@ TEST(CoverageFirst, BlockWithTopPocketAndSideHoleGetsPlusZAndTheHoleAxis) {
   EXPECT_GE(plan.assigned_area, best - kCoverageTolerance * reach.total);
 }
 
+// The generated `double_pocket` plate: the same pocket opening at +Z and at -Z. Its walls are
+// reached only from exactly +Z and exactly -Z: the answer is {+Z, -Z}.
 TEST(CoverageFirst, PlatePocketedOnBothSidesGetsPlusAndMinusZ) {
-  const LoadedMesh mesh = Loaded(DoublePocketPlate());
+  const LoadedMesh mesh = testing::PartMesh("double_pocket", 1);
   const PlanOptions options = Tool(1);
   const SetupPlan plan = MustPlan(mesh, options);
   ExpectConsistentPlan(mesh, options, plan);
@@ -254,7 +235,7 @@ TEST(CoverageFirst, AutoSetupsOnTheOverhangReachEverythingReachable) {
 }
 
 TEST(CoverageFirst, AlternativesAreDistinctRankedAndStartWithThePlan) {
-  const LoadedMesh mesh = Loaded(PocketAndSideHoleBlock());
+  const LoadedMesh mesh = testing::PartMesh("pocket_hole", 1);
   PlanOptions options = Tool(1);
   options.alternatives = 3;
   const SetupPlan plan = MustPlan(mesh, options);
