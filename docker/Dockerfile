@@ -1,9 +1,10 @@
 # setup-planner-server image (docs/DEPLOY.md). Build from the repository root:
 #   docker build -f docker/Dockerfile -t setup-planner:dev .
-# The build stage runs exactly what CI runs (scripts/install-deps.sh, then scripts/test.sh, which
-# configures and builds with scripts/build.sh and runs every test with CTest), so an image only
-# exists for a tree whose tests pass. The runtime stage carries the two binaries and the shared
-# libraries of `scripts/install-deps.sh --runtime` (checked with ldd, docs/DEPLOY.md).
+# Built and checked without a Docker daemon by scripts/container-test.sh (buildah; CI runs it).
+# The build stage installs what CI installs (scripts/install-deps.sh) and builds the two binaries
+# with the same scripts/build.sh; the tests run on the host in CI (.ci/run) with the same scripts,
+# so they are not built again here. The runtime stage carries the two binaries and the shared
+# libraries of `scripts/install-deps.sh --runtime` (ldd inside the image finds every one).
 
 FROM debian:bookworm AS build
 WORKDIR /src
@@ -12,7 +13,8 @@ COPY scripts/install-deps.sh scripts/install-deps.sh
 RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 # SP_BUILD_DIR pins the folder scripts/build.sh prints, so the COPY below finds it.
-RUN SP_BUILD_DIR=/src/build SP_JOBS=2 scripts/test.sh
+RUN SP_BUILD_DIR=/src/build SP_JOBS=2 SP_TARGETS="setup-planner-server setup-planner" \
+    scripts/build.sh -DSP_BUILD_TESTS=OFF -DSP_BUILD_BENCH=OFF
 
 FROM debian:bookworm-slim AS runtime
 COPY scripts/install-deps.sh /tmp/install-deps.sh

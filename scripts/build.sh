@@ -3,6 +3,7 @@
 #   SP_SANITIZE=1  AddressSanitizer + UBSan build in build-asan/ (RelWithDebInfo)
 #   SP_TSAN=1      ThreadSanitizer build in build-tsan/
 #   SP_BUILD_DIR   override the build folder
+#   SP_TARGETS     build only these targets (space-separated), e.g. the container's two binaries
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,5 +22,7 @@ fi
 dir=${SP_BUILD_DIR:-$dir}
 
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE="$build_type" "${flags[@]}" "$@" >&2
-cmake --build "$dir" -j"${SP_JOBS:-2}" >&2
+targets=()
+for t in ${SP_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$dir" -j"${SP_JOBS:-2}" "${targets[@]}" >&2
 echo "$dir"
