@@ -87,11 +87,12 @@ int64_t RequestFaceCount(const v1::Mesh& mesh) {
   return -1;
 }
 
-absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces) {
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces,
+                                           absl::StatusCode over_limit) {
   LoadOptions options = load;
-  auto too_many = [max_faces](int64_t faces) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("mesh: ", faces, " faces exceed this server's limit of ", max_faces, " (--max-faces)"));
+  auto too_many = [max_faces, over_limit](int64_t faces) {
+    return absl::Status(over_limit, absl::StrCat("mesh: ", faces, " faces exceed this server's limit of ", max_faces,
+                                                 " (--max-faces)"));
   };
   switch (mesh.source_case()) {
     case v1::Mesh::kArrays: {

@@ -29,10 +29,11 @@ void LoadOptionsToProto(const LoadOptions& options, v1::LoadOptions* out);
 absl::StatusOr<LoadOptions> LoadOptionsFromProto(const v1::LoadOptions& options);
 
 // Reads the request's mesh (arrays or file bytes) with `load`. `max_faces` > 0 bounds the face
-// count before anything large is allocated: more is InvalidArgument naming "mesh". Other errors are
-// InvalidArgument from the core loader, prefixed with "mesh.arrays" or "mesh.file" (or the file
-// name the client gave).
-absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces);
+// count before anything large is allocated: more is an error of code `over_limit` naming "mesh".
+// Other errors are InvalidArgument from the core loader, prefixed with "mesh.arrays" or
+// "mesh.file" (or the file name the client gave).
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces,
+                                           absl::StatusCode over_limit = absl::StatusCode::kInvalidArgument);
 // Face count of the request's mesh without parsing it: exact for arrays, -1 for file bytes.
 int64_t RequestFaceCount(const v1::Mesh& mesh);
 

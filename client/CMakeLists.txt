@@ -2,7 +2,7 @@
 add_library(sp_cli STATIC args.cc report_error.cc mesh_info_command.cc generate_command.cc
   plan_command.cc plan_json.cc)
 # The gRPC client side (remote plan, health): the API library (api/) converts, as in the server.
-target_sources(sp_cli PRIVATE remote_plan.cc health_command.cc)
+target_sources(sp_cli PRIVATE remote_plan.cc upload_file.cc health_command.cc)
 target_link_libraries(sp_cli PUBLIC sp_api)
 target_include_directories(sp_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_cli PUBLIC core_plan core_render core_mesh nlohmann_json::nlohmann_json absl::strings

@@ -119,15 +119,18 @@ int RunPlan(const CommandArgs& argv) {
   }
   LoadOptions load;
   load.weld.relative_tolerance = *weld;
-  auto loaded = LoadMeshFile(path, load);
-  if (!loaded.ok()) return ReportError("plan", loaded.status());
 
   std::unique_ptr<TerminalProgress> progress;
   if (::isatty(STDERR_FILENO)) progress = std::make_unique<TerminalProgress>();
   absl::StatusOr<SetupPlan> plan;
+  // With --server the file is streamed unparsed and the server reads it; the mesh is read here
+  // only to draw --ply / --png, after the plan (so --timeout covers the upload and the plan only).
+  absl::StatusOr<LoadedMesh> loaded = absl::UnknownError("not loaded");
   if (args->Has("server")) {
     plan = PlanViaServer(args->Get("server"), path, load, *options, progress.get(), *timeout);
   } else {
+    loaded = LoadMeshFile(path, load);
+    if (!loaded.ok()) return ReportError("plan", loaded.status());
     StopToken stop;
     if (*timeout > 0) {
       stop.SetDeadline(StopToken::Clock::now() +
@@ -137,6 +140,10 @@ int RunPlan(const CommandArgs& argv) {
   }
   progress.reset();
   if (!plan.ok()) return ReportError("plan", plan.status());
+  if ((args->Has("ply") || args->Has("png")) && !loaded.ok()) {
+    loaded = LoadMeshFile(path, load);
+    if (!loaded.ok()) return ReportError("plan", loaded.status());
+  }
 
   const std::string json_target = args->Get("json");
   if (!json_target.empty()) {

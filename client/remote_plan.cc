@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "api/plan_convert.h"
 #include "api/status_convert.h"
+#include "client/upload_file.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/mesh_reader.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -47,27 +48,48 @@ absl::Status WithAddress(const std::string& address, absl::Status status) {
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
                                         const LoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds) {
-  SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(mesh_path));
-  SP_ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(mesh_path));
-  v1::PlanRequest request;
-  v1::MeshFile* file = request.mutable_mesh()->mutable_file();
-  file->set_format(api::MeshFormatToProto(format));
-  file->set_data(std::move(bytes));
-  file->set_name(mesh_path);
-  api::LoadOptionsToProto(load, request.mutable_load());
-  api::PlanOptionsToProto(options, request.mutable_tool(), request.mutable_options());
-
-  auto stub = v1::SetupPlanner::NewStub(MakeChannel(address));
+  // The deadline starts before the file is read, so --timeout covers everything the client does:
+  // the digest, the upload and the wait for the plan.
   grpc::ClientContext context;
   SetTimeout(context, timeout_seconds);
-  std::unique_ptr<grpc::ClientReader<v1::PlanEvent>> reader = stub->StreamPlan(&context, request);
+  SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(mesh_path));
+  SP_ASSIGN_OR_RETURN(UploadFile file, UploadFile::Open(mesh_path));
+
+  v1::UploadRequest header_message;
+  v1::UploadHeader* header = header_message.mutable_header();
+  api::LoadOptionsToProto(load, header->mutable_request()->mutable_load());
+  api::PlanOptionsToProto(options, header->mutable_request()->mutable_tool(),
+                          header->mutable_request()->mutable_options());
+  header->mutable_file()->set_format(api::MeshFormatToProto(format));
+  header->mutable_file()->set_name(mesh_path);
+  header->set_total_size(file.size());
+  header->set_sha256(file.sha256());
+
+  auto stub = v1::SetupPlanner::NewStub(MakeChannel(address));
+  std::unique_ptr<grpc::ClientReaderWriter<v1::UploadRequest, v1::PlanEvent>> stream = stub->UploadPlan(&context);
+  // A failed write means the server has already finished the call (an error it names, read by
+  // Finish below) or the connection is gone: stop sending either way.
+  absl::Status local = absl::OkStatus();
+  if (stream->Write(header_message)) {
+    v1::UploadRequest chunk_message;
+    while (true) {
+      absl::StatusOr<bool> more = file.Next(chunk_message.mutable_chunk());
+      if (!more.ok()) {
+        local = more.status();
+        context.TryCancel();
+        break;
+      }
+      if (!*more || !stream->Write(chunk_message)) break;
+    }
+  }
+  stream->WritesDone();
   v1::PlanEvent event;
   bool have_result = false;
   v1::PlanResponse result;
-  while (reader->Read(&event)) {
+  while (stream->Read(&event)) {
     if (have_result) {
       context.TryCancel();
-      reader->Finish();
+      stream->Finish();
       return absl::InternalError(absl::StrCat(address, ": the server sent an event after the result"));
     }
     if (event.has_progress()) {
@@ -77,7 +99,9 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
       have_result = true;
     }
   }
-  SP_RETURN_IF_ERROR(WithAddress(address, api::FromGrpcStatus(reader->Finish())));
+  const absl::Status status = api::FromGrpcStatus(stream->Finish());
+  SP_RETURN_IF_ERROR(local);
+  SP_RETURN_IF_ERROR(WithAddress(address, status));
   if (!have_result) {
     return absl::InternalError(absl::StrCat(address, ": the stream ended without a result"));
   }

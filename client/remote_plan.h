@@ -15,14 +15,15 @@
 
 namespace sp::cli {
 
-// Sends the bytes of `mesh_path` (format from its extension) with StreamPlan to `address`
-// (host:port) and converts the result back. `load` travels as weld tolerance and orientation
-// repair; the server applies its own size limits. `progress` (may be null) receives the server's
-// progress events in order. `timeout_seconds` > 0 sets the call's deadline (the server stops the
-// plan when it expires); <= 0 waits without a deadline.
+// Streams the bytes of `mesh_path` (format from its extension) with UploadPlan to `address`
+// (host:port) in 1 MiB chunks, with its size and SHA-256, and converts the result back. The mesh is
+// never parsed here: the server reads it. `load` travels as weld tolerance and orientation repair;
+// the server applies its own size limits. `progress` (may be null) receives the server's progress
+// events in order. `timeout_seconds` > 0 sets the call's deadline, which covers reading the file,
+// the upload and the plan (the server stops the plan when it expires); <= 0 waits without one.
 // Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
-// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy,
-// DeadlineExceeded, Unavailable when nothing answers at `address`).
+// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy or
+// the mesh is over its limits, DeadlineExceeded, Unavailable when nothing answers at `address`).
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
                                         const LoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds);

@@ -30,7 +30,7 @@ void FuzzBinaryStlBody(const uint8_t* data, size_t size);
 // solved by the sweep and the brute-force reference, which must agree on feasibility and E.
 void FuzzMhpJson(const uint8_t* data, size_t size);
 
-// `data` is a serialised setupplanner.v1.PlanRequest, decoded exactly as PlannerService::RunPlan
+// `data` is a serialised setupplanner.v1.PlanRequest, decoded exactly as server::PlanRequest (server/plan_request.cc)
 // does up to planning: load options, plan options, the mesh (max 100000 faces), then
 // ValidatePlanOptions.
 void FuzzPlanRequest(const uint8_t* data, size_t size);

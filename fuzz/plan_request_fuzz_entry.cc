@@ -16,7 +16,7 @@ constexpr int64_t kMaxFaces = 100000;
 void FuzzPlanRequest(const uint8_t* data, size_t size) {
   api::v1::PlanRequest request;
   if (!request.ParseFromArray(data, static_cast<int>(size))) return;
-  // The same order as PlannerService::RunPlan.
+  // The same order as server::PlanRequest (server/plan_request.cc).
   const int64_t announced = api::RequestFaceCount(request.mesh());
   absl::StatusOr<LoadOptions> load = api::LoadOptionsFromProto(request.load());
   if (!load.ok()) return;

@@ -2,7 +2,8 @@
 # the core pipeline (sp_server_production); messages are converted by the API library (api/).
 
 # Service mechanics: worker pool, admission, deadlines, cancellation, streaming, health, reflection.
-add_library(sp_server STATIC worker_pool.cc planner_service.cc server_runner.cc flag_spelling.cc)
+add_library(sp_server STATIC worker_pool.cc plan_request.cc upload_assembly.cc call_reactors.cc
+  planner_service.cc server_runner.cc flag_spelling.cc)
 target_include_directories(sp_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_server PUBLIC sp_api sp_proto gRPC::grpc++
   gRPC::grpc++_reflection Threads::Threads PRIVATE absl::strings absl::str_format sp_options

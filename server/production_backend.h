@@ -4,7 +4,7 @@
 #ifndef SETUP_PLANNER_SERVER_PRODUCTION_BACKEND_H_
 #define SETUP_PLANNER_SERVER_PRODUCTION_BACKEND_H_
 
-#include "server/planner_service.h"
+#include "server/service_options.h"
 
 namespace sp::server {
 

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -11,7 +12,9 @@
 #include <vector>
 
 #include "api/plan_convert.h"
+#include "api/sha256.h"
 #include "client/remote_plan.h"
+#include "core/mesh/load_mesh.h"
 #include "core/mesh/part_generators.h"
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
@@ -499,6 +502,233 @@ TEST(ServerClient, PlanViaServerReportsUnavailableForNoServer) {
 TEST(ServerClient, PlanViaServerNamesAMissingFile) {
   auto plan = cli::PlanViaServer("127.0.0.1:1", "/nonexistent/part.stl", {}, {}, nullptr, 5);
   EXPECT_EQ(plan.status().code(), absl::StatusCode::kNotFound);
+}
+
+// --- UploadPlan ---------------------------------------------------------------------------
+
+// A W x W grid of unit squares (2 W^2 triangles), large enough to need several chunks.
+TriangleMesh Grid(int w) {
+  TriangleMesh mesh;
+  for (int y = 0; y <= w; ++y) {
+    for (int x = 0; x <= w; ++x) mesh.vertices.push_back({double(x), double(y), 0.01 * ((x * 7 + y * 3) % 5)});
+  }
+  auto at = [w](int x, int y) { return static_cast<int32_t>(y * (w + 1) + x); };
+  for (int y = 0; y < w; ++y) {
+    for (int x = 0; x < w; ++x) {
+      mesh.faces.push_back({at(x, y), at(x + 1, y), at(x + 1, y + 1)});
+      mesh.faces.push_back({at(x, y), at(x + 1, y + 1), at(x, y + 1)});
+    }
+  }
+  return mesh;
+}
+
+// The arrays layout of UploadHeader: little-endian doubles, then little-endian uint32 indices.
+std::string ArraysBytes(const TriangleMesh& mesh) {
+  std::string bytes;
+  auto put = [&bytes](uint64_t word, int n) {
+    for (int i = 0; i < n; ++i) bytes.push_back(static_cast<char>(word >> (8 * i)));
+  };
+  for (const Vec3& v : mesh.vertices) {
+    for (double c : {v.x, v.y, v.z}) {
+      uint64_t word;
+      std::memcpy(&word, &c, 8);
+      put(word, 8);
+    }
+  }
+  for (const auto& f : mesh.faces) {
+    for (int i = 0; i < 3; ++i) put(static_cast<uint32_t>(f[i]), 4);
+  }
+  return bytes;
+}
+
+std::string Sha(const std::string& bytes) {
+  api::Sha256 digest;
+  digest.Update(bytes);
+  return digest.Finish();
+}
+
+v1::UploadRequest ArraysHeader(const TriangleMesh& mesh, const std::string& bytes) {
+  v1::UploadRequest message;
+  v1::UploadHeader* header = message.mutable_header();
+  header->mutable_request()->mutable_tool()->set_radius(0.25);
+  header->mutable_request()->mutable_options()->set_seed(9);
+  header->mutable_arrays()->set_vertices(static_cast<int64_t>(mesh.vertices.size()));
+  header->mutable_arrays()->set_faces(static_cast<int64_t>(mesh.faces.size()));
+  header->set_total_size(static_cast<int64_t>(bytes.size()));
+  header->set_sha256(Sha(bytes));
+  return message;
+}
+
+struct UploadResult {
+  grpc::Status status;
+  std::vector<v1::PlanEvent> events;
+};
+
+// Sends `header` and then `bytes` in chunks of `chunk_bytes` (none when `send_chunks` is false),
+// and reads the answer.
+UploadResult Upload(TestServer& server, const v1::UploadRequest& header, const std::string& bytes,
+                    size_t chunk_bytes = 65536, bool send_chunks = true) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  auto stub = server.Stub();
+  auto stream = stub->UploadPlan(&context);
+  UploadResult result;
+  if (stream->Write(header) && send_chunks) {
+    for (size_t at = 0; at < bytes.size(); at += chunk_bytes) {
+      v1::UploadRequest chunk;
+      chunk.set_chunk(bytes.substr(at, chunk_bytes));
+      if (!stream->Write(chunk)) break;
+    }
+  }
+  if (send_chunks) stream->WritesDone();
+  v1::PlanEvent event;
+  while (stream->Read(&event)) result.events.push_back(event);
+  result.status = stream->Finish();
+  return result;
+}
+
+TEST(ServerUpload, ChunkedArraysGiveTheStreamPlanAnswer) {
+  Script script;
+  TestServer server(ScriptedBackend(&script));
+  ASSERT_TRUE(server.ok());
+  const TriangleMesh grid = Grid(80);  // 12,800 faces: 6561 * 24 + 12800 * 12 bytes, 5 chunks
+  const std::string bytes = ArraysBytes(grid);
+  ASSERT_GT(bytes.size(), 4u * 65536);
+  const v1::UploadRequest header = ArraysHeader(grid, bytes);
+  const UploadResult upload = Upload(server, header, bytes);
+  ASSERT_TRUE(upload.status.ok()) << upload.status.error_message();
+  ASSERT_FALSE(upload.events.empty());
+  ASSERT_TRUE(upload.events.back().has_result());
+  EXPECT_TRUE(upload.events.front().has_progress());
+
+  v1::PlanRequest same = header.header().request();
+  *same.mutable_mesh() = ArraysRequest(grid).mesh();
+  grpc::ClientContext context;
+  auto reader = server.Stub()->StreamPlan(&context, same);
+  v1::PlanEvent event;
+  std::vector<v1::PlanEvent> streamed;
+  while (reader->Read(&event)) streamed.push_back(event);
+  ASSERT_TRUE(reader->Finish().ok());
+  // Progress coalesces with the reader's pace, so only the results compare event for event.
+  ASSERT_TRUE(streamed.back().has_result());
+  EXPECT_EQ(streamed.back().SerializeAsString(), upload.events.back().SerializeAsString());
+  for (size_t i = 0; i + 1 < upload.events.size(); ++i) EXPECT_TRUE(upload.events[i].has_progress()) << i;
+  EXPECT_EQ(upload.events.back().result().mesh().faces(), 12800);
+  const auto lines = server.log().Lines();
+  EXPECT_THAT(lines[0], HasSubstr(absl::StrCat("UploadPlan peer=ipv4:127.0.0.1:")));
+  EXPECT_THAT(lines[0], HasSubstr(absl::StrCat(" bytes=", bytes.size(), " faces=12800 status=OK")));
+}
+
+TEST(ServerUpload, OverTheUploadLimitIsRefusedFromTheHeaderAlone) {
+  Script script;
+  server::ServerConfig config;
+  config.service.max_upload_bytes = 100'000;
+  TestServer server(ScriptedBackend(&script), config);
+  ASSERT_TRUE(server.ok());
+  const TriangleMesh grid = Grid(60);
+  const std::string bytes = ArraysBytes(grid);
+  ASSERT_GT(bytes.size(), 100'000u);
+  // No chunk and no half-close: the answer can only come from the header.
+  const UploadResult upload = Upload(server, ArraysHeader(grid, bytes), bytes, 65536, /*send_chunks=*/false);
+  EXPECT_EQ(upload.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(upload.status.error_message(), HasSubstr("header.total_size: "));
+  EXPECT_THAT(upload.status.error_message(), HasSubstr("--max-upload-mb"));
+  EXPECT_EQ(script.started.load(), 0);
+}
+
+TEST(ServerUpload, OverTheFaceLimitIsResourceExhaustedForArraysAndFiles) {
+  Script script;
+  server::ServerConfig config;
+  config.service.max_faces = 200;
+  TestServer server(ScriptedBackend(&script), config);
+  ASSERT_TRUE(server.ok());
+  const TriangleMesh grid = Grid(11);  // 242 faces
+  const std::string bytes = ArraysBytes(grid);
+  const UploadResult arrays = Upload(server, ArraysHeader(grid, bytes), bytes, 65536, /*send_chunks=*/false);
+  EXPECT_EQ(arrays.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(arrays.status.error_message(),
+            "header.arrays.faces: 242 faces exceed this server's limit of 200 (--max-faces)");
+
+  // A file's faces are known once it is read: the same code, naming the mesh.
+  std::string off = absl::StrCat("OFF\n", grid.vertices.size(), " ", grid.faces.size(), " 0\n");
+  for (const Vec3& v : grid.vertices) absl::StrAppend(&off, v.x, " ", v.y, " ", v.z, "\n");
+  for (const auto& f : grid.faces) absl::StrAppend(&off, "3 ", f[0], " ", f[1], " ", f[2], "\n");
+  v1::UploadRequest header = ArraysHeader(grid, off);
+  header.mutable_header()->mutable_file()->set_format(v1::MESH_FORMAT_OFF);
+  const UploadResult file = Upload(server, header, off);
+  EXPECT_EQ(file.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(file.status.error_message(), "mesh: 242 faces exceed this server's limit of 200 (--max-faces)");
+  EXPECT_EQ(script.started.load(), 0);
+}
+
+TEST(ServerUpload, CorruptedChunkIsInvalidArgumentNamingTheDigest) {
+  Script script;
+  TestServer server(ScriptedBackend(&script));
+  ASSERT_TRUE(server.ok());
+  const TriangleMesh grid = Grid(40);
+  std::string bytes = ArraysBytes(grid);
+  const v1::UploadRequest header = ArraysHeader(grid, bytes);
+  bytes[bytes.size() / 2] ^= 0x10;
+  const UploadResult upload = Upload(server, header, bytes);
+  EXPECT_EQ(upload.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(upload.status.error_message(), HasSubstr("header.sha256: the chunks' SHA-256 is "));
+  // A chunk under 64 KiB that is not the last.
+  const UploadResult small = Upload(server, ArraysHeader(grid, ArraysBytes(grid)), ArraysBytes(grid), 1000);
+  EXPECT_EQ(small.status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(small.status.error_message(), HasSubstr("chunk 0: 1000 bytes, fewer than 64 KiB"));
+  EXPECT_EQ(script.started.load(), 0);
+}
+
+TEST(ServerUpload, AnUploadInProgressCountsAgainstTheConcurrencyLimit) {
+  Script script;
+  server::ServerConfig config;
+  config.service.max_concurrent = 1;
+  TestServer server(ScriptedBackend(&script), config);
+  ASSERT_TRUE(server.ok());
+  const TriangleMesh grid = Grid(40);
+  const std::string bytes = ArraysBytes(grid);
+  grpc::ClientContext upload_context;
+  auto stub = server.Stub();
+  auto stream = stub->UploadPlan(&upload_context);
+  ASSERT_TRUE(stream->Write(ArraysHeader(grid, bytes)));
+  // The header is on its way; wait until the server has admitted the upload.
+  for (int i = 0; i < 5000 && server.server().service().admitted() == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(server.server().service().admitted(), 1);
+  v1::PlanResponse response;
+  EXPECT_EQ(CallPlan(server, BoxRequest(), &response).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  for (size_t at = 0; at < bytes.size(); at += 65536) {
+    v1::UploadRequest chunk;
+    chunk.set_chunk(bytes.substr(at, 65536));
+    ASSERT_TRUE(stream->Write(chunk));
+  }
+  stream->WritesDone();
+  v1::PlanEvent event;
+  while (stream->Read(&event)) {
+  }
+  EXPECT_TRUE(stream->Finish().ok());
+  EXPECT_TRUE(CallPlan(server, BoxRequest(), &response).ok());
+}
+
+TEST(ServerClient, PlanViaServerStreamsTheFileUnparsed) {
+  Script script;
+  TestServer server(ScriptedBackend(&script));
+  ASSERT_TRUE(server.ok());
+  const std::string path = std::string(SP_SOURCE_DIR) + "/examples/torus.stl";
+  PlanOptions options;
+  options.tool.radius = 0.5;
+  options.seed = 4;
+  auto plan = cli::PlanViaServer(server.address(), path, {}, options, nullptr, 30);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  auto local = LoadMeshFile(path, {});
+  ASSERT_TRUE(local.ok());
+  v1::SetupPlan expected;
+  api::SetupPlanToProto(AnswerFor(*local, options), &expected);
+  v1::SetupPlan actual;
+  api::SetupPlanToProto(*plan, &actual);
+  EXPECT_EQ(expected.SerializeAsString(), actual.SerializeAsString());
+  EXPECT_THAT(server.log().Lines()[0], HasSubstr("UploadPlan "));
 }
 
 }  // namespace

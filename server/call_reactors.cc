@@ -1,0 +1,354 @@
+#include "server/call_reactors.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "api/status_convert.h"
+#include "core/common/status_macros.h"
+#include "server/plan_request.h"
+#include "server/upload_assembly.h"
+
+namespace sp::server {
+namespace {
+
+namespace v1 = ::setupplanner::v1;
+using SteadyClock = std::chrono::steady_clock;
+
+// gRPC reports the call's deadline on the system clock (max() = none); the stop token runs on the
+// steady clock, so carry over the remaining time. Deadlines beyond a year are treated as none to
+// keep the addition far from overflow.
+void ApplyDeadline(const grpc::CallbackServerContext& context, const StopToken& stop) {
+  const auto deadline = context.deadline();
+  if (deadline == std::chrono::system_clock::time_point::max()) return;
+  const auto remaining = deadline - std::chrono::system_clock::now();
+  if (remaining > std::chrono::hours(24 * 365)) return;
+  stop.SetDeadline(SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(remaining));
+}
+
+// Runs `body`, turning any exception into INTERNAL so a bug in one request cannot take the
+// server down (the core itself reports failures as statuses).
+template <typename Body>
+absl::Status Guarded(const char* method, Body&& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat(method, ": internal error: ", e.what()));
+  } catch (...) {
+    return absl::InternalError(absl::StrCat(method, ": internal error (unknown exception)"));
+  }
+}
+
+const absl::Status& OverLimit() {
+  static const absl::Status* kStatus = new absl::Status(absl::ResourceExhaustedError(
+      "the server is already running its maximum number of plans (--max-concurrent); retry "
+      "later or on another replica"));
+  return *kStatus;
+}
+
+// Unary Plan / SolveMhp: admitted on the gRPC thread, computed on a worker, finished from there.
+class UnaryReactor final : public grpc::ServerUnaryReactor {
+ public:
+  UnaryReactor(CallShared* shared, grpc::CallbackServerContext* context, const char* method, UnaryWork work)
+      : shared_(shared), work_(std::move(work)) {
+    record_.method = method;
+    record_.peer = context->peer();
+    if (!shared_->TryAdmit()) {
+      FinishAndLog(OverLimit());
+      return;
+    }
+    ApplyDeadline(*context, stop_);
+    shared_->Submit([this] { Run(); });
+  }
+
+  void OnCancel() override { stop_.RequestStop(); }
+  void OnDone() override { delete this; }
+
+ private:
+  void Run() {
+    absl::Status status = stop_.Check();
+    if (status.ok()) status = Guarded(record_.method, [&] { return work_(stop_, &record_); });
+    shared_->Release();
+    FinishAndLog(status);  // last use of `this`: OnDone may delete it at once
+  }
+
+  void FinishAndLog(const absl::Status& status) {
+    shared_->Log(record_, status);
+    Finish(api::ToGrpcStatus(status));
+  }
+
+  CallShared* shared_;
+  UnaryWork work_;
+  StopToken stop_;
+  RequestRecord record_;
+};
+
+// The writing half of StreamPlan and UploadPlan: the worker queues progress events and the result;
+// at most one write is in flight; Finish follows the last write, once the work is complete.
+// Consecutive progress of one stage coalesces into the newest fraction, so a slow reader costs
+// one queued event per stage at most. `Base` is the gRPC reactor type (write-only or bidi).
+template <typename Base>
+class PlanEventWriter : public Base, public Progress {
+ public:
+  // Progress, called by the pipeline on the worker thread.
+  void Report(const std::string& stage, double fraction) override {
+    fraction = std::clamp(fraction, 0.0, 1.0);
+    Action action;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (broken_) return;
+      if (!pending_.empty() && pending_.back().has_progress() && pending_.back().progress().stage() == stage) {
+        v1::PlanProgress* p = pending_.back().mutable_progress();
+        p->set_fraction(std::max(p->fraction(), fraction));
+      } else {
+        const bool same_as_sent = last_stage_ == stage;
+        v1::PlanEvent event;
+        event.mutable_progress()->set_stage(stage);
+        event.mutable_progress()->set_fraction(same_as_sent ? std::max(last_fraction_, fraction) : fraction);
+        pending_.push_back(std::move(event));
+      }
+      last_stage_ = stage;
+      last_fraction_ = pending_.back().progress().fraction();
+      action = NextAction();
+    }
+    Act(action);
+  }
+
+  void OnWriteDone(bool ok) override {
+    Action action;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      write_in_flight_ = false;
+      if (!ok) {
+        // The client is gone: stop the work; Finish still follows once the work is complete.
+        broken_ = true;
+        pending_.clear();
+        stop_.RequestStop();
+      }
+      action = NextAction();
+    }
+    Act(action);
+  }
+
+  void OnCancel() override { stop_.RequestStop(); }
+  void OnDone() override { delete this; }
+
+ protected:
+  PlanEventWriter(CallShared* shared, grpc::CallbackServerContext* context, const char* method) : shared_(shared) {
+    record_.method = method;
+    record_.peer = context->peer();
+  }
+
+  // Admits the call and carries its deadline over; false (and the call finished with
+  // RESOURCE_EXHAUSTED) when the server is full.
+  bool Admit(const grpc::CallbackServerContext& context) {
+    if (!shared_->TryAdmit()) {
+      Complete(OverLimit(), nullptr);
+      return false;
+    }
+    admitted_ = true;
+    ApplyDeadline(context, stop_);
+    return true;
+  }
+
+  // Plans `request` on the calling worker, then completes the call with the result.
+  void PlanAndComplete(const v1::PlanRequest& request) {
+    v1::PlanResponse response;
+    absl::Status status = stop_.Check();
+    if (status.ok()) {
+      status = Guarded(record_.method, [&] {
+        RequestLimits limits{shared_->options().max_faces, over_face_limit_};
+        return PlanRequest(shared_->backend(), limits, request, stop_, this, &response, &record_.faces);
+      });
+    }
+    Complete(status, &response);
+  }
+
+  // The last act of the work: releases the admission, queues the result (when `status` is OK)
+  // and lets Finish follow the writes. May delete `this`.
+  void Complete(const absl::Status& status, v1::PlanResponse* response) {
+    if (admitted_) {
+      admitted_ = false;
+      shared_->Release();
+    }
+    Action action;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (status.ok() && !broken_ && response != nullptr) {
+        v1::PlanEvent event;
+        *event.mutable_result() = std::move(*response);
+        pending_.push_back(std::move(event));
+      }
+      final_status_ = status;
+      work_done_ = true;
+      action = NextAction();
+    }
+    Act(action);
+  }
+
+  CallShared* shared_;
+  StopToken stop_;
+  RequestRecord record_;
+  absl::StatusCode over_face_limit_ = absl::StatusCode::kInvalidArgument;
+
+ private:
+  enum class Action { kNone, kWrite, kFinish };
+
+  // With mutex_ held: start the next write, or Finish when everything is written.
+  Action NextAction() {
+    if (finished_ || write_in_flight_) return Action::kNone;
+    if (!pending_.empty() && !broken_) {
+      in_flight_ = std::move(pending_.front());
+      pending_.pop_front();
+      write_in_flight_ = true;
+      return Action::kWrite;
+    }
+    if (!work_done_) return Action::kNone;
+    finished_ = true;
+    if (broken_ && final_status_.ok()) {
+      final_status_ = absl::CancelledError("the client stopped reading the stream");
+    }
+    return Action::kFinish;
+  }
+
+  // Outside mutex_, so a reaction that gRPC runs inline cannot deadlock on it.
+  void Act(Action action) {
+    if (action == Action::kWrite) {
+      this->StartWrite(&in_flight_);
+    } else if (action == Action::kFinish) {
+      shared_->Log(record_, final_status_);
+      this->Finish(api::ToGrpcStatus(final_status_));
+    }
+  }
+
+  bool admitted_ = false;
+  std::mutex mutex_;
+  std::deque<v1::PlanEvent> pending_;
+  v1::PlanEvent in_flight_;
+  std::string last_stage_;
+  double last_fraction_ = 0.0;
+  bool write_in_flight_ = false;
+  bool work_done_ = false;
+  bool broken_ = false;
+  bool finished_ = false;
+  absl::Status final_status_;
+};
+
+class StreamPlanReactor final : public PlanEventWriter<grpc::ServerWriteReactor<v1::PlanEvent>> {
+ public:
+  StreamPlanReactor(CallShared* shared, grpc::CallbackServerContext* context, const v1::PlanRequest* request)
+      : PlanEventWriter(shared, context, "StreamPlan"), request_(request) {
+    if (!Admit(*context)) return;
+    shared_->Submit([this] {
+      record_.request_bytes = static_cast<int64_t>(request_->ByteSizeLong());
+      PlanAndComplete(*request_);  // last use of `this` on the worker
+    });
+  }
+
+ private:
+  const v1::PlanRequest* request_;
+};
+
+// Reads on gRPC's threads only copy bytes into the assembly; the digest, the decoding and the
+// plan run on a worker once the client has closed its side.
+class UploadPlanReactor final : public PlanEventWriter<grpc::ServerBidiReactor<v1::UploadRequest, v1::PlanEvent>> {
+ public:
+  UploadPlanReactor(CallShared* shared, grpc::CallbackServerContext* context)
+      : PlanEventWriter(shared, context, "UploadPlan"),
+        assembly_(shared->options().max_upload_bytes, shared->options().max_faces) {
+    over_face_limit_ = absl::StatusCode::kResourceExhausted;
+    if (!Admit(*context)) return;
+    StartRead(&incoming_);
+  }
+
+  void OnReadDone(bool ok) override {
+    if (!ok) {
+      // The client closed its side (or the call broke: the stop token then says so).
+      shared_->Submit([this] { Run(); });
+      return;
+    }
+    absl::Status status = assembly_.Add(&incoming_);
+    record_.request_bytes = assembly_.received();
+    if (!status.ok()) {
+      Complete(status, nullptr);  // no further read: Finish ends the call
+      return;
+    }
+    StartRead(&incoming_);
+  }
+
+ private:
+  void Run() {
+    absl::Status status = stop_.Check();
+    absl::StatusOr<v1::PlanRequest> request = absl::UnknownError("unset");
+    if (status.ok()) {
+      status = Guarded("UploadPlan", [&] {
+        request = assembly_.Finish();
+        return request.status();
+      });
+    }
+    if (!status.ok()) {
+      Complete(status, nullptr);
+      return;
+    }
+    PlanAndComplete(*request);  // last use of `this` on the worker
+  }
+
+  UploadAssembly assembly_;
+  v1::UploadRequest incoming_;
+};
+
+}  // namespace
+
+CallShared::CallShared(PlannerBackend backend, ServiceOptions options)
+    : backend_(std::move(backend)), options_(std::move(options)) {
+  SP_CHECK(backend_.plan != nullptr && backend_.validate != nullptr);
+  SP_CHECK(options_.max_concurrent >= 1);
+  pool_ =
+      std::make_unique<WorkerPool>(options_.worker_threads > 0 ? options_.worker_threads : WorkerPool::DefaultSize());
+}
+
+bool CallShared::TryAdmit() {
+  if (admitted_.fetch_add(1) >= options_.max_concurrent) {
+    admitted_.fetch_sub(1);
+    return false;
+  }
+  return true;
+}
+
+void CallShared::Release() { admitted_.fetch_sub(1); }
+
+void CallShared::Log(const RequestRecord& r, const absl::Status& status) const {
+  const double ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - r.start).count();
+  std::string line = absl::StrFormat("%s peer=%s bytes=%d faces=%d status=%s ms=%.1f", r.method, r.peer,
+                                     r.request_bytes, r.faces, absl::StatusCodeToString(status.code()), ms);
+  if (!status.ok()) absl::StrAppend(&line, " message=\"", status.message(), "\"");
+  if (options_.log) {
+    options_.log(line);
+  } else {
+    // One fprintf per line: stderr is unbuffered, so concurrent lines do not interleave.
+    std::fprintf(stderr, "setup-planner-server: %s\n", line.c_str());
+  }
+}
+
+grpc::ServerUnaryReactor* NewUnaryReactor(CallShared* shared, grpc::CallbackServerContext* context, const char* method,
+                                          UnaryWork work) {
+  return new UnaryReactor(shared, context, method, std::move(work));
+}
+
+grpc::ServerWriteReactor<v1::PlanEvent>* NewStreamPlanReactor(CallShared* shared, grpc::CallbackServerContext* context,
+                                                              const v1::PlanRequest* request) {
+  return new StreamPlanReactor(shared, context, request);
+}
+
+grpc::ServerBidiReactor<v1::UploadRequest, v1::PlanEvent>* NewUploadPlanReactor(CallShared* shared,
+                                                                                grpc::CallbackServerContext* context) {
+  return new UploadPlanReactor(shared, context);
+}
+
+}  // namespace sp::server

@@ -1,0 +1,49 @@
+// What setupplanner.v1.SetupPlanner is configured with: the planning it runs (PlannerBackend,
+// injected so the service mechanics are tested with scripted backends in tests/server and bound
+// to the real pipeline by server/production_backend.h) and its limits (ServiceOptions).
+#ifndef SETUP_PLANNER_SERVER_SERVICE_OPTIONS_H_
+#define SETUP_PLANNER_SERVER_SERVICE_OPTIONS_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/common/progress.h"
+#include "core/common/stop_token.h"
+#include "core/mesh/load_mesh.h"
+#include "core/plan/setup_plan.h"
+#include "setupplanner/v1/setup_planner.pb.h"
+
+namespace sp::server {
+
+// What the service runs on its workers. Every function may be called from several workers at once.
+struct PlannerBackend {
+  // ValidatePlanOptions: InvalidArgument naming the option.
+  std::function<absl::Status(const PlanOptions&, const LoadedMesh&)> validate;
+  // PlanSetups: must poll `stop` and return its status when it trips; `progress` may be null.
+  std::function<absl::StatusOr<SetupPlan>(const LoadedMesh&, const PlanOptions&, const StopToken&, Progress*)> plan;
+  // The bare MHP solver with its proto conversion (null: SolveMhp is UNIMPLEMENTED).
+  std::function<absl::Status(const setupplanner::v1::MhpRequest&, const StopToken&, setupplanner::v1::MhpResponse*)>
+      solve_mhp;
+};
+
+struct ServiceOptions {
+  // Calls admitted at once (running, waiting for a worker, or uploading); one more is
+  // RESOURCE_EXHAUSTED.
+  int max_concurrent = 8;
+  // Largest mesh accepted, in faces; 0 = no limit.
+  int64_t max_faces = 5'000'000;
+  // Largest mesh one UploadPlan call may stream, in bytes (checked against the header before
+  // anything is buffered).
+  int64_t max_upload_bytes = int64_t{1} << 30;
+  // Worker threads; 0 = one per hardware thread.
+  int worker_threads = 0;
+  // Receives one line per request; null writes it to stderr.
+  std::function<void(const std::string&)> log;
+};
+
+}  // namespace sp::server
+
+#endif  // SETUP_PLANNER_SERVER_SERVICE_OPTIONS_H_
