@@ -10,13 +10,12 @@ import FreeCAD
 
 from . import face_results
 from .freecad_cam import PathJob, PathStock, attach_job_view
-from .placement import axis_name
 
 _GROUP = "SetupPlanner"
 
 
-def job_label(index, direction):
-    return f"Setup {index + 1} ({axis_name(direction)})"
+def job_label(index, axis_label):
+    return f"Setup {index + 1} ({axis_label})"
 
 
 def _add_properties(job):
@@ -48,16 +47,20 @@ def _restock(job, allowance):
         stock.ViewObject.Visibility = False
 
 
-def set_setup(job, index, direction, rotation, alternative, cad_faces, allowance):
-    """Turns the Job's model clone by `rotation`, restocks, and stores the setup's face lists."""
+def set_setup(job, index, alternative, allowance):
+    """Turns the Job's model clone to setup `index` of `alternative` (alternatives.Alternative),
+    restocks, relabels, and stores the setup's face lists."""
+    direction = alternative.directions[index]
+    rotation = alternative.rotations[index]
+    cad_faces = alternative.cad_faces
     clone = job.Model.Group[0]
     clone.Placement = FreeCAD.Placement(FreeCAD.Vector(0, 0, 0), rotation)
     job.Document.recompute()
     _restock(job, allowance)
-    job.Label = job_label(index, direction)
+    job.Label = job_label(index, alternative.axis_labels[index])
     job.SetupIndex = index
     job.SetupDirection = direction
-    job.SetupAlternative = alternative
+    job.SetupAlternative = alternative.label
     if cad_faces is None:
         job.SetupFaces = []
         job.UnreachedFaces = []
@@ -68,22 +71,29 @@ def set_setup(job, index, direction, rotation, alternative, cad_faces, allowance
         job.PartlyReachedFaces = face_results.partly_reached_faces(cad_faces)
 
 
-def create(doc, obj, alternative, allowance):
-    """One Job per setup of `alternative` (alternatives.Alternative) for the model `obj`."""
+def create(doc, obj, alternative, allowance, make_model=None):
+    """One Job per setup of `alternative` (alternatives.Alternative) for the model `obj`, or for
+    the object make_model(doc) returns (made inside the all-or-nothing scope)."""
     FreeCAD.setActiveDocument(doc.Name)
     before = {o.Name for o in doc.Objects}
     jobs = []
+    # One undo step for all the Jobs in the GUI.
+    doc.openTransaction("Setup planner: Jobs")
     try:
-        for i, (direction, rotation) in enumerate(zip(alternative.directions, alternative.rotations)):
+        if make_model is not None:
+            obj = make_model(doc)
+        for i in range(len(alternative.directions)):
             job = PathJob.Create(f"Setup{i + 1}", [obj], None)
             attach_job_view(job)
             jobs.append(job)
             _add_properties(job)
-            set_setup(job, i, direction, rotation, alternative.label, alternative.cad_faces, allowance)
+            set_setup(job, i, alternative, allowance)
         doc.recompute()
+        doc.commitTransaction()
         return jobs
     except BaseException:
         remove_new_objects(doc, before)
+        doc.abortTransaction()
         raise
 
 
