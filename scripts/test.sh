@@ -11,11 +11,12 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # SP_TSAN=1: races inside Debian's uninstrumented libraries are suppressed, ours are not.
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp}
-# The FreeCAD add-on test (label freecad) runs once, in the plain pass: the sanitizer pass would
-# only repeat it against an instrumented server that the other tests already exercise.
+# The FreeCAD add-on test (label freecad) and the heavy end-to-end tests (label heavy: the
+# 1M-face upload) run once, in the plain pass: the sanitizer pass would only repeat them against
+# an instrumented server that the other tests already exercise.
 exclude=()
 if [[ "${SP_SANITIZE:-0}" == "1" ]]; then
-  exclude=(-LE freecad)
+  exclude=(-LE "freecad|heavy")
 fi
 ctest --test-dir "$dir" --output-on-failure -j"${SP_JOBS:-2}" --timeout 1200 "${exclude[@]}"
 

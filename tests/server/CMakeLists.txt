@@ -35,3 +35,18 @@ add_test(NAME server_manifests
     --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
     --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_manifests PROPERTIES TIMEOUT 300)
+
+# examples/python_client.py (stubs generated from proto/ by the example itself) uploads a bundled
+# part to a real server; its plan must be the in-process one.
+add_test(NAME server_python_example
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.py
+    --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
+    --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(server_python_example PROPERTIES TIMEOUT 600)
+
+# A generated 1,000,000-face binary STL (50 MB) through plan --server on a 4 MiB message limit.
+# Label heavy: the plain pass only (scripts/test.sh leaves it out of the sanitizer pass).
+add_test(NAME server_upload_1m_faces
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/upload_large_test.py
+    --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>)
+set_tests_properties(server_upload_1m_faces PROPERTIES TIMEOUT 1800 LABELS heavy)
