@@ -119,7 +119,8 @@ class PlanPanel:
         self.status.setText(f"{len(self.jobs)} Jobs made; double-click a Job to select its faces")
         self.alternatives.clear()
         for i, alt in enumerate(self.jobs.alternatives):
-            self.alternatives.addItem(f"{i}: {describe(alt)}")
+            self.alternatives.addItem(f"{i}: {describe(alt, axes=False)}")
+            self.alternatives.setItemData(i, describe(alt), 3)  # Qt.ToolTipRole: with the axes
         self._enable_results(len(self.jobs.alternatives) > 1)
         self.show_results()
 
