@@ -1,5 +1,6 @@
 // The planning of one request, apart from any transport: decode the messages (api/plan_convert.h),
-// load the mesh, validate the options against it, plan with the backend, encode the result. Run
+// load the mesh, validate the options against it, plan with the backend, encode the result (and
+// the HTML page when the request asks for it). Run
 // on a worker by every plan RPC (Plan, StreamPlan, UploadPlan; server/call_reactors.h).
 #ifndef SETUP_PLANNER_SERVER_PLAN_REQUEST_H_
 #define SETUP_PLANNER_SERVER_PLAN_REQUEST_H_
