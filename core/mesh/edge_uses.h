@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
 #include "core/mesh/triangle_mesh.h"
 
 namespace sp {
@@ -22,8 +24,13 @@ struct EdgeUse {
 };
 
 // Every edge (a, b) with a != b of the faces f with include[f] (every face when `include` is
-// empty), sorted by (lo, hi, face): the uses of an edge are contiguous and in face order.
-// O(#F log #F).
+// empty), sorted by (lo, hi, face, forward): the uses of an edge are contiguous and in face order
+// (a face with a repeated vertex may use one edge twice, backward first). Face indices must lie in
+// [0, #V). O(#F + #V) work plus a sort of each vertex's few uses, in parallel with oneTBB; the
+// result does not depend on scheduling. Errors: Cancelled / DeadlineExceeded from `stop`.
+absl::StatusOr<std::vector<EdgeUse>> SortedEdgeUses(const TriangleMesh& mesh, const std::vector<bool>& include,
+                                                    const StopToken& stop);
+// The same without a stop token.
 std::vector<EdgeUse> SortedEdgeUses(const TriangleMesh& mesh, const std::vector<bool>& include = {});
 
 // One past the last use of the edge of uses[begin] (begin < uses.size()).

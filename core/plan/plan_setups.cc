@@ -753,7 +753,10 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     plan.unreachable_faces.push_back(unassigned[i]);
     plan.unreachable_area += ctx.faces.areas[unassigned[i]];
   }
+  // FillSetups takes no token: the report stage polls before and after it.
+  SP_RETURN_IF_ERROR(stop.Check());
   FillSetups(loaded, ctx.faces, options, final_directions, plan);
+  SP_RETURN_IF_ERROR(stop.Check());
   plan.stats.rays = ctx.rays;
   clock.End();
   return plan;

@@ -30,6 +30,7 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
   std::vector<int32_t> usable;
   std::vector<double> areas;
   for (int64_t f = 0; f < face_count; ++f) {
+    if ((f & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
     for (int k = 0; k < 3; ++k) {
       const int32_t v = mesh.faces[f][k];
       if (v < 0 || v >= vertex_count) {
@@ -48,6 +49,7 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
   if (options.samples == 0) {
     out.points.reserve(usable.size());
     for (size_t i = 0; i < usable.size(); ++i) {
+      if ((i & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
       out.points.push_back(FaceCentroid(mesh, usable[i]));
       out.normals.push_back(FaceNormal(mesh, usable[i]));
       out.faces.push_back(usable[i]);

@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
+#include "core/mesh/edge_uses.h"
 #include "core/visibility/embree_scene.h"
 #include "core/visibility/support_plane.h"
 
@@ -217,9 +218,11 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     impl->clearance = std::max(tool.radius - impl->delta, 0.0);
     impl->offset = std::max(tool.radius, impl->delta);
     impl->holder_clearance = impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
-    impl->stats.two_sided = !visibility_internal::IsClosedConsistent(mesh);
+    SP_ASSIGN_OR_RETURN(const std::vector<EdgeUse> uses, SortedEdgeUses(mesh, {}, stop));
+    impl->stats.two_sided = !visibility_internal::IsClosedConsistent(mesh, uses);
+    SP_RETURN_IF_ERROR(stop.Check());
     if (scene.support_plane_culling) {
-      impl->vertex_tree = std::make_unique<visibility_internal::VertexBoxTree>(mesh);
+      SP_ASSIGN_OR_RETURN(impl->vertex_tree, visibility_internal::VertexBoxTree::Create(mesh, stop));
     }
 
     RTCDevice device = impl->device.get();
@@ -228,20 +231,16 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
       SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: triangles"));
       return absl::ResourceExhaustedError("AccessibilityOracle: could not allocate triangles");
     }
-    rtcCommitScene(impl->plain->get());
-    SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: plain scene"));
-    SP_RETURN_IF_ERROR(stop.Check());
+    SP_RETURN_IF_ERROR(
+        visibility_internal::CommitScene(impl->device, impl->plain->get(), stop, "AccessibilityOracle: plain scene"));
 
     auto inflated = [&](double radius, std::unique_ptr<EmbreeScene>* out,
                         visibility_internal::InflatedCounts* counts) -> absl::Status {
       *out = std::make_unique<EmbreeScene>(device);
-      if (!visibility_internal::AttachInflated(device, out->get(), mesh, radius, extent, impl->stats.two_sided,
-                                               scene.full_capsules, counts)) {
-        SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: inflated scene"));
-        return absl::ResourceExhaustedError("AccessibilityOracle: could not allocate the inflated scene");
-      }
-      rtcCommitScene((*out)->get());
-      return impl->device.TakeError("AccessibilityOracle: inflated scene commit");
+      SP_RETURN_IF_ERROR(visibility_internal::AttachInflated(impl->device, out->get(), mesh, uses, radius, extent,
+                                                             impl->stats.two_sided, scene.full_capsules, stop, counts));
+      return visibility_internal::CommitScene(impl->device, (*out)->get(), stop,
+                                              "AccessibilityOracle: inflated scene commit");
     };
     visibility_internal::InflatedCounts counts;
     if (impl->clearance > 0.0) {
@@ -256,7 +255,6 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     } else {
       impl->stats.triangles = static_cast<int64_t>(mesh.faces.size());
     }
-    SP_RETURN_IF_ERROR(stop.Check());
     if (impl->holder_clearance > 0.0) {
       visibility_internal::InflatedCounts holder_counts;
       SP_RETURN_IF_ERROR(inflated(impl->holder_clearance, &impl->holder_scene, &holder_counts));

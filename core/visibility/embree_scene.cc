@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/parallel_for.h"
+#include "core/common/status_macros.h"
 
 namespace sp::visibility_internal {
 
@@ -206,62 +208,112 @@ bool AttachUser(RTCDevice device, RTCScene scene, const InflatedPieces* pieces) 
 
 }  // namespace
 
-bool IsClosedConsistent(const TriangleMesh& mesh) {
-  std::vector<std::pair<int32_t, int32_t>> directed;
-  directed.reserve(mesh.faces.size() * 3);
+bool IsClosedConsistent(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses) {
   for (const Face& t : mesh.faces) {
-    for (int k = 0; k < 3; ++k) directed.emplace_back(t[k], t[(k + 1) % 3]);
+    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return false;
   }
-  std::sort(directed.begin(), directed.end());
-  for (size_t i = 0; i < directed.size(); ++i) {
-    if (i + 1 < directed.size() && directed[i] == directed[i + 1]) return false;
-    const auto& [a, b] = directed[i];
-    if (a == b) return false;
-    // The opposite edge must exist exactly once (uniqueness was checked above).
-    if (!std::binary_search(directed.begin(), directed.end(), std::make_pair(b, a))) return false;
-  }
-  return !directed.empty();
-}
-
-bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMesh& mesh, double radius, double extent,
-                    bool two_sided, bool full_capsules, InflatedCounts* counts) {
-  *counts = {};
-  RTCScene scene = scene_owner->get();
-  // Offset faces: unshared vertices, 3 per triangle.
-  std::vector<int32_t> live;
-  std::vector<Vec3> normals;
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Vec3 n = FaceNormal(mesh, static_cast<int32_t>(f));
-    if (SquaredNorm(n) == 0.0) continue;  // degenerate: its edges' capsules cover it
-    live.push_back(static_cast<int32_t>(f));
-    normals.push_back(n);
-  }
-  const int sides = two_sided ? 2 : 1;
-  const size_t tri_count = live.size() * sides;
-  if (tri_count > 0) {
-    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    if (geom == nullptr) return false;
-    auto* vertices = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * tri_count));
-    auto* indices = static_cast<uint32_t*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), tri_count));
-    if (vertices == nullptr || indices == nullptr) {
-      rtcReleaseGeometry(geom);
+  // Each directed edge once and its reverse once: every edge group is one forward and one
+  // backward use.
+  for (size_t i = 0; i < uses.size(); i += 2) {
+    if (i + 1 >= uses.size() || EdgeGroupEnd(uses, i) != i + 2 || uses[i].forward == uses[i + 1].forward) {
       return false;
     }
-    size_t t = 0;
-    for (int side = 0; side < sides; ++side) {
+  }
+  return !uses.empty();
+}
+
+absl::Status CommitScene(EmbreeDevice& device, RTCScene scene, const StopToken& stop, const std::string& what) {
+  SP_RETURN_IF_ERROR(stop.Check());
+  rtcSetSceneProgressMonitorFunction(
+      scene, [](void* token, double) { return !static_cast<const StopToken*>(token)->StopRequested(); },
+      const_cast<StopToken*>(&stop));  // Embree's API takes void*; read only
+  rtcCommitScene(scene);
+  rtcSetSceneProgressMonitorFunction(scene, nullptr, nullptr);
+  if (stop.StopRequested()) {
+    device.TakeError(what).IgnoreError();  // RTC_ERROR_CANCELLED
+    return stop.Check();
+  }
+  return device.TakeError(what);
+}
+
+namespace {
+
+// Work units of the parallel buffer fills: polled for the stop token every few milliseconds.
+constexpr size_t kFacesPerChunk = 32768;
+
+// Fills the vertex and index buffers of the offset faces: unshared vertices, 3 per triangle, in
+// face order (side 0 at +radius, then side 1 at -radius), skipping degenerate faces. `first[c]`
+// is the number of live faces before chunk c.
+absl::Status FillOffsetFaces(const TriangleMesh& mesh, double radius, int sides, const std::vector<size_t>& first,
+                             size_t live_count, const StopToken& stop, float* vertices, uint32_t* indices) {
+  const size_t chunks = first.size() - 1;
+  return ParallelForChunks(chunks * sides, 1, stop, [&](size_t begin, size_t end) {
+    for (size_t job = begin; job < end; ++job) {
+      const int side = static_cast<int>(job / chunks);
+      const size_t chunk = job % chunks;
       const double s = side == 0 ? radius : -radius;
-      for (size_t i = 0; i < live.size(); ++i, ++t) {
-        const Face& face = mesh.faces[live[i]];
+      size_t t = side * live_count + first[chunk];
+      const size_t face_end = std::min(mesh.faces.size(), (chunk + 1) * kFacesPerChunk);
+      for (size_t f = chunk * kFacesPerChunk; f < face_end; ++f) {
+        const Vec3 n = FaceNormal(mesh, static_cast<int32_t>(f));
+        if (SquaredNorm(n) == 0.0) continue;  // degenerate: its edges' capsules cover it
+        const Face& face = mesh.faces[f];
         for (int k = 0; k < 3; ++k) {
-          const Vec3 p = mesh.vertices[face[k]] + normals[i] * s;
+          const Vec3 p = mesh.vertices[face[k]] + n * s;
           vertices[9 * t + 3 * k + 0] = static_cast<float>(p.x);
           vertices[9 * t + 3 * k + 1] = static_cast<float>(p.y);
           vertices[9 * t + 3 * k + 2] = static_cast<float>(p.z);
           indices[3 * t + k] = static_cast<uint32_t>(3 * t + k);
         }
+        ++t;
       }
+    }
+  });
+}
+
+absl::Status AllocationFailure(EmbreeDevice& device, RTCGeometry geom, const std::string& what) {
+  if (geom != nullptr) rtcReleaseGeometry(geom);
+  SP_RETURN_IF_ERROR(device.TakeError(what));
+  return absl::ResourceExhaustedError(absl::StrCat(what, ": could not allocate the buffers"));
+}
+
+}  // namespace
+
+absl::Status AttachInflated(EmbreeDevice& device_owner, EmbreeScene* scene_owner, const TriangleMesh& mesh,
+                            const std::vector<EdgeUse>& uses, double radius, double extent, bool two_sided,
+                            bool full_capsules, const StopToken& stop, InflatedCounts* counts) {
+  *counts = {};
+  RTCDevice device = device_owner.get();
+  RTCScene scene = scene_owner->get();
+  const std::string what = "AccessibilityOracle: inflated scene";
+  // Offset faces: the live (non-degenerate) faces counted per chunk, so that every chunk knows
+  // where its triangles go.
+  const size_t chunks = std::max<size_t>(1, (mesh.faces.size() + kFacesPerChunk - 1) / kFacesPerChunk);
+  std::vector<size_t> first(chunks + 1, 0);
+  SP_RETURN_IF_ERROR(ParallelForChunks(chunks, 1, stop, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      const size_t face_end = std::min(mesh.faces.size(), (c + 1) * kFacesPerChunk);
+      for (size_t f = c * kFacesPerChunk; f < face_end; ++f) {
+        first[c + 1] += SquaredNorm(FaceNormal(mesh, static_cast<int32_t>(f))) != 0.0;
+      }
+    }
+  }));
+  for (size_t c = 0; c < chunks; ++c) first[c + 1] += first[c];
+  const size_t live_count = first.back();
+  const int sides = two_sided ? 2 : 1;
+  const size_t tri_count = live_count * sides;
+  if (tri_count > 0) {
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    if (geom == nullptr) return AllocationFailure(device_owner, geom, what);
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * tri_count));
+    auto* indices = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), tri_count));
+    if (vertices == nullptr || indices == nullptr) return AllocationFailure(device_owner, geom, what);
+    const absl::Status filled = FillOffsetFaces(mesh, radius, sides, first, live_count, stop, vertices, indices);
+    if (!filled.ok()) {
+      rtcReleaseGeometry(geom);
+      return filled;
     }
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene, geom);
@@ -269,11 +321,13 @@ bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMe
     counts->triangles = static_cast<int64_t>(tri_count);
   }
 
-  const InflatedPieces* pieces = scene_owner->Keep(BuildInflatedPieces(mesh, radius, extent, two_sided, full_capsules));
+  SP_ASSIGN_OR_RETURN(InflatedPieces built,
+                      BuildInflatedPieces(mesh, uses, radius, extent, two_sided, full_capsules, stop));
+  const InflatedPieces* pieces = scene_owner->Keep(std::move(built));
   const auto& edges = pieces->capsules;
   if (!edges.empty()) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_ROUND_LINEAR_CURVE);
-    if (geom == nullptr) return false;
+    if (geom == nullptr) return AllocationFailure(device_owner, geom, what);
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
                                                                  4 * sizeof(float), 2 * edges.size()));
     auto* indices = static_cast<uint32_t*>(
@@ -286,14 +340,19 @@ bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMe
     auto* flags = static_cast<uint8_t*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, sizeof(uint8_t), edges.size()));
     if (vertices == nullptr || indices == nullptr || flags == nullptr) {
-      rtcReleaseGeometry(geom);
-      return false;
+      return AllocationFailure(device_owner, geom, what);
     }
-    for (size_t e = 0; e < edges.size(); ++e) {
-      PutFloat4(vertices + 8 * e, mesh.vertices[edges[e].first], radius);
-      PutFloat4(vertices + 8 * e + 4, mesh.vertices[edges[e].second], radius);
-      indices[e] = static_cast<uint32_t>(2 * e);
-      flags[e] = 0;
+    const absl::Status filled = ParallelForChunks(edges.size(), kFacesPerChunk, stop, [&](size_t begin, size_t end) {
+      for (size_t e = begin; e < end; ++e) {
+        PutFloat4(vertices + 8 * e, mesh.vertices[edges[e].first], radius);
+        PutFloat4(vertices + 8 * e + 4, mesh.vertices[edges[e].second], radius);
+        indices[e] = static_cast<uint32_t>(2 * e);
+        flags[e] = 0;
+      }
+    });
+    if (!filled.ok()) {
+      rtcReleaseGeometry(geom);
+      return filled;
     }
     rtcCommitGeometry(geom);
     rtcAttachGeometry(scene, geom);
@@ -304,13 +363,10 @@ bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMe
   const auto& spheres = pieces->spheres;
   if (!spheres.empty()) {
     RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-    if (geom == nullptr) return false;
+    if (geom == nullptr) return AllocationFailure(device_owner, geom, what);
     auto* vertices = static_cast<float*>(
         rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), spheres.size()));
-    if (vertices == nullptr) {
-      rtcReleaseGeometry(geom);
-      return false;
-    }
+    if (vertices == nullptr) return AllocationFailure(device_owner, geom, what);
     for (size_t i = 0; i < spheres.size(); ++i) {
       PutFloat4(vertices + 4 * i, mesh.vertices[spheres[i]], radius);
     }
@@ -319,13 +375,14 @@ bool AttachInflated(RTCDevice device, EmbreeScene* scene_owner, const TriangleMe
     rtcReleaseGeometry(geom);
     counts->spheres = static_cast<int64_t>(spheres.size());
   }
-  if (!AttachUser<StripKind>(device, scene, pieces)) return false;
-  if (!AttachUser<PatchKind>(device, scene, pieces)) return false;
+  if (!AttachUser<StripKind>(device, scene, pieces) || !AttachUser<PatchKind>(device, scene, pieces)) {
+    return AllocationFailure(device_owner, nullptr, what);
+  }
   counts->strips = static_cast<int64_t>(pieces->strips.size());
   counts->patches = static_cast<int64_t>(pieces->patches.size());
   counts->culled_edges = pieces->culled_edges;
   counts->culled_vertices = pieces->culled_vertices;
-  return true;
+  return absl::OkStatus();
 }
 
 }  // namespace sp::visibility_internal

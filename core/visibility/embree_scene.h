@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "core/common/stop_token.h"
+#include "core/mesh/edge_uses.h"
 #include "core/mesh/triangle_mesh.h"
 #include "core/visibility/inflated_pieces.h"
 
@@ -78,18 +80,27 @@ struct InflatedCounts {
   int64_t culled_vertices = 0;
 };
 
+// Commits `scene`. Embree calls the build's progress monitor (rtcore_scene.h:
+// rtcSetSceneProgressMonitorFunction) from its build threads; it polls `stop`, and returning false
+// cancels the build (RTC_ERROR_CANCELLED). Returns the token's status then (the scene is unusable),
+// Internal for another Embree error, else OK.
+absl::Status CommitScene(EmbreeDevice& device, RTCScene scene, const StopToken& stop, const std::string& what);
+
 // Attaches the boundary pieces of the Minkowski sum of the surface with a ball of `radius` > 0
 // (inflated_pieces.h): the faces offset by +radius * n (and by -radius * n when `two_sided`),
 // native capsules (round linear curve segments, flags 0 so each is an independent capsule whose
 // spherical ends are the vertex balls), native sphere points, and the strips and patches as user
 // geometries whose data `scene` keeps. With `full_capsules`, one capsule per unique edge instead
-// of strips and patches (the earlier construction). `extent` is the oracle's E. Returns false on
-// allocation failure.
-bool AttachInflated(RTCDevice device, EmbreeScene* scene, const TriangleMesh& mesh, double radius, double extent,
-                    bool two_sided, bool full_capsules, InflatedCounts* counts);
+// of strips and patches (the earlier construction). `extent` is the oracle's E; `uses` is
+// SortedEdgeUses(mesh). Does not commit. ResourceExhausted if Embree could not allocate a buffer
+// (Internal with Embree's message if it reported one); Cancelled / DeadlineExceeded from `stop`.
+absl::Status AttachInflated(EmbreeDevice& device, EmbreeScene* scene, const TriangleMesh& mesh,
+                            const std::vector<EdgeUse>& uses, double radius, double extent, bool two_sided,
+                            bool full_capsules, const StopToken& stop, InflatedCounts* counts);
 
-// True if every undirected edge has exactly two faces that traverse it in opposite directions.
-bool IsClosedConsistent(const TriangleMesh& mesh);
+// True if every undirected edge has exactly two faces that traverse it in opposite directions and
+// no face repeats a vertex. `uses` is SortedEdgeUses(mesh).
+bool IsClosedConsistent(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses);
 
 inline RTCRay MakeRay(const Vec3& origin, const Vec3& direction, float tnear, float tfar) {
   RTCRay ray;

@@ -4,8 +4,9 @@
 #include <cfloat>
 #include <cmath>
 
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
-#include "core/mesh/edge_uses.h"
+#include "core/mesh/vertex_faces.h"
 
 namespace sp::visibility_internal {
 namespace {
@@ -53,12 +54,87 @@ void ArcRange(const Vec3& m, const Vec3& w, double alpha, Vec3* lo, Vec3* hi) {
   }
 }
 
+// Work units of the parallel loops: large enough to amortise the scheduling, small enough that
+// the stop token is polled every few milliseconds.
+constexpr size_t kUsesPerRange = 65536;
+constexpr size_t kVerticesPerRange = 8192;
+
+// The pieces of a range of edges or vertices, concatenated in range order afterwards so that the
+// result does not depend on how the ranges were scheduled.
+struct EdgePieces {
+  std::vector<std::pair<int32_t, int32_t>> capsules;
+  std::vector<Strip> strips;
+  int64_t culled = 0;
+};
+struct VertexPieces {
+  std::vector<Patch> patches;
+  std::vector<int32_t> spheres;
+  int64_t culled = 0;
+};
+
+// The pieces of the edge whose uses are uses[i, j) (docs/ACCESSIBILITY.md, "Culled inflated
+// scene"): a capsule, one or two strips, or nothing.
+void AddEdgePieces(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses, size_t i, size_t j, bool two_sided,
+                   bool full_capsules, double margin, EdgePieces* out) {
+  const int32_t lo = uses[i].lo, hi = uses[i].hi;
+  auto capsule = [&] { out->capsules.emplace_back(lo, hi); };
+  const Vec3 &a = mesh.vertices[lo], &b = mesh.vertices[hi];
+  const Vec3 k = Normalized(b - a);
+  if (full_capsules || j - i != 2 || SquaredNorm(k) == 0.0) {
+    capsule();
+    return;
+  }
+  const int32_t f1 = uses[i].face, f2 = uses[i + 1].face;
+  Vec3 n1 = FaceNormal(mesh, f1), n2 = FaceNormal(mesh, f2);
+  auto third = [&](int32_t f) {
+    const Face& t = mesh.faces[f];
+    for (int c = 0; c < 3; ++c) {
+      if (t[c] != lo && t[c] != hi) return mesh.vertices[t[c]];
+    }
+    return a;  // repeated index: the face is degenerate and rejected below
+  };
+  const Vec3 t1 = InFaceDirection(a, k, third(f1)), t2 = InFaceDirection(a, k, third(f2));
+  // Faces traversing the edge the same way (possible only in two-sided scenes) describe the
+  // same two half-planes; flip one normal so n1 + n2 bisects a side.
+  if (uses[i].forward == uses[i + 1].forward) n2 = -n2;
+  const Vec3 bisector = PerpendicularPart(n1 + n2, k);
+  if (SquaredNorm(n1) == 0.0 || SquaredNorm(n2) == 0.0 || SquaredNorm(t1) == 0.0 || SquaredNorm(t2) == 0.0 ||
+      SquaredNorm(n1 + n2) < 1e-12 || SquaredNorm(bisector) == 0.0) {
+    capsule();
+    return;
+  }
+  // The normal wedge {u perpendicular to k : u . t1 <= 0, u . t2 <= 0} spans n1 .. n2 on
+  // the side -(t1 + t2) points to; theta is its angle.
+  const double theta = AngleBetween(n1, n2);
+  const bool convex = Dot(-(t1 + t2), n1 + n2) > 0.0;
+  const double half = 0.5 * theta + margin;
+  if (2.0 * half > kMaxStripWedgeRad) {
+    capsule();
+    return;
+  }
+  const Vec3 wedge_side = convex ? bisector : -bisector;
+  bool any = false;
+  // One-sided, the side -(n1 + n2) is inside the part: its points are never the first
+  // boundary point of a ray from outside.
+  if (two_sided || convex) {
+    out->strips.push_back({lo, hi, wedge_side, std::cos(half), a, b - a});
+    any = true;
+  }
+  // The other side has no normal wedge; its offset faces cross each other, each
+  // reaching about radius * theta / 2 past the crossing. When that is less than the
+  // overlap radius * margin the strips give elsewhere, a thin strip covers the crossing.
+  if ((two_sided || !convex) && theta <= 2.0 * margin) {
+    out->strips.push_back({lo, hi, -wedge_side, std::cos(half), a, b - a});
+    any = true;
+  }
+  if (!any) ++out->culled;
+}
+
 // Cone of a vertex: the unit vectors u with u . e_j <= 0 for every incident edge direction e_j
 // (the directions from v in which v is the closest point of the surface). Adds the pieces that
 // cover it to `out`.
-void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face_normal_sum, bool two_sided,
-                     InflatedPieces* out) {
-  const double margin = out->margin_rad;
+void AddVertexPieces(int32_t v, const Vec3& centre, const std::vector<Vec3>& edges, const Vec3& face_normal_sum,
+                     bool two_sided, double margin, VertexPieces* out) {
   if (static_cast<int>(edges.size()) > kMaxPatchValence) {
     out->spheres.push_back(v);
     return;
@@ -88,7 +164,7 @@ void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face
   }
   const Vec3 n = Normalized(face_normal_sum);
   auto add_patch = [&](const Vec3& axis, double half_angle) {
-    out->patches.push_back({v, axis, std::cos(half_angle), out->vertices[v]});
+    out->patches.push_back({v, axis, std::cos(half_angle), centre});
   };
   if (rays.empty()) {
     // Empty cone (a saddle or a concave corner): no point of the boundary has v as its closest
@@ -100,7 +176,7 @@ void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face
       add_patch(n, margin);
       if (two_sided) add_patch(-n, margin);
     } else {
-      ++out->culled_vertices;
+      ++out->culled;
     }
     return;
   }
@@ -150,8 +226,9 @@ void AddVertexPieces(int32_t v, const std::vector<Vec3>& edges, const Vec3& face
 
 }  // namespace
 
-InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent, bool two_sided,
-                                   bool full_capsules) {
+absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses,
+                                                   double radius, double extent, bool two_sided, bool full_capsules,
+                                                   const StopToken& stop) {
   SP_CHECK(radius > 0.0);
   InflatedPieces out;
   out.radius = radius;
@@ -162,110 +239,87 @@ InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, doub
   out.margin_rad = std::clamp(16.0 * FLT_EPSILON * extent / radius, 1e-3, 0.25);
   const double margin = out.margin_rad;
 
-  const std::vector<EdgeUse> uses = SortedEdgeUses(mesh);
-
-  const size_t vertex_count = mesh.vertices.size();
-  std::vector<char> has_capsule(vertex_count, 0), has_edge(vertex_count, 0);
-  std::vector<std::pair<int32_t, int32_t>> edges;  // unique, for the vertex cones
-  for (size_t i = 0; i < uses.size();) {
-    const size_t j = EdgeGroupEnd(uses, i);
-    const int32_t lo = uses[i].lo, hi = uses[i].hi;
-    edges.emplace_back(lo, hi);
-    has_edge[lo] = has_edge[hi] = 1;
-    auto capsule = [&] {
-      out.capsules.emplace_back(lo, hi);
-      has_capsule[lo] = has_capsule[hi] = 1;
-    };
-    const Vec3 &a = mesh.vertices[lo], &b = mesh.vertices[hi];
-    const Vec3 k = Normalized(b - a);
-    bool done = full_capsules || j - i != 2 || SquaredNorm(k) == 0.0;
-    if (done) {
-      capsule();
-    } else {
-      const int32_t f1 = uses[i].face, f2 = uses[i + 1].face;
-      Vec3 n1 = FaceNormal(mesh, f1), n2 = FaceNormal(mesh, f2);
-      auto third = [&](int32_t f) {
-        const Face& t = mesh.faces[f];
-        for (int c = 0; c < 3; ++c) {
-          if (t[c] != lo && t[c] != hi) return mesh.vertices[t[c]];
-        }
-        return a;  // repeated index: the face is degenerate and rejected below
-      };
-      const Vec3 t1 = InFaceDirection(a, k, third(f1)), t2 = InFaceDirection(a, k, third(f2));
-      // Faces traversing the edge the same way (possible only in two-sided scenes) describe the
-      // same two half-planes; flip one normal so n1 + n2 bisects a side.
-      if (uses[i].forward == uses[i + 1].forward) n2 = -n2;
-      const Vec3 bisector = PerpendicularPart(n1 + n2, k);
-      if (SquaredNorm(n1) == 0.0 || SquaredNorm(n2) == 0.0 || SquaredNorm(t1) == 0.0 || SquaredNorm(t2) == 0.0 ||
-          SquaredNorm(n1 + n2) < 1e-12 || SquaredNorm(bisector) == 0.0) {
-        capsule();
-      } else {
-        // The normal wedge {u perpendicular to k : u . t1 <= 0, u . t2 <= 0} spans n1 .. n2 on
-        // the side -(t1 + t2) points to; theta is its angle.
-        const double theta = AngleBetween(n1, n2);
-        const bool convex = Dot(-(t1 + t2), n1 + n2) > 0.0;
-        const double half = 0.5 * theta + margin;
-        if (2.0 * half > kMaxStripWedgeRad) {
-          capsule();
-        } else {
-          const Vec3 wedge_side = convex ? bisector : -bisector;
-          bool any = false;
-          // One-sided, the side -(n1 + n2) is inside the part: its points are never the first
-          // boundary point of a ray from outside.
-          if (two_sided || convex) {
-            out.strips.push_back({lo, hi, wedge_side, std::cos(half), a, b - a});
-            any = true;
-          }
-          // The other side has no normal wedge; its offset faces cross each other, each
-          // reaching about radius * theta / 2 past the crossing. When that is less than the
-          // overlap radius * margin the strips give elsewhere, a thin strip covers the crossing.
-          if ((two_sided || !convex) && theta <= 2.0 * margin) {
-            out.strips.push_back({lo, hi, -wedge_side, std::cos(half), a, b - a});
-            any = true;
-          }
-          if (!any) ++out.culled_edges;
-        }
+  // Edges, in ranges of whole edge groups processed in parallel.
+  const size_t range_count = std::max<size_t>(1, uses.size() / kUsesPerRange);
+  std::vector<size_t> bounds(range_count + 1, uses.size());
+  bounds[0] = 0;
+  for (size_t r = 1; r < range_count; ++r) {
+    size_t b = std::max(bounds[r - 1], uses.size() * r / range_count);
+    while (b > 0 && b < uses.size() && uses[b].lo == uses[b - 1].lo && uses[b].hi == uses[b - 1].hi) ++b;
+    bounds[r] = b;
+  }
+  std::vector<EdgePieces> edge_pieces(range_count);
+  SP_RETURN_IF_ERROR(ParallelForChunks(range_count, 1, stop, [&](size_t first_range, size_t last_range) {
+    for (size_t r = first_range; r < last_range; ++r) {
+      EdgePieces& piece = edge_pieces[r];
+      for (size_t i = bounds[r]; i < bounds[r + 1];) {
+        const size_t j = EdgeGroupEnd(uses, i);
+        AddEdgePieces(mesh, uses, i, j, two_sided, full_capsules, margin, &piece);
+        i = j;
       }
     }
-    i = j;
+  }));
+  std::vector<char> has_capsule(mesh.vertices.size(), 0);
+  for (const EdgePieces& piece : edge_pieces) {
+    out.capsules.insert(out.capsules.end(), piece.capsules.begin(), piece.capsules.end());
+    out.strips.insert(out.strips.end(), piece.strips.begin(), piece.strips.end());
+    out.culled_edges += piece.culled;
+    for (const auto& [lo, hi] : piece.capsules) has_capsule[lo] = has_capsule[hi] = 1;
   }
+  edge_pieces = {};
+  SP_RETURN_IF_ERROR(stop.Check());
 
   // Vertices: a native capsule's spherical end already is the whole ball.
-  std::vector<int32_t> offsets(vertex_count + 1, 0);
-  for (const auto& [lo, hi] : edges) {
-    ++offsets[lo + 1];
-    ++offsets[hi + 1];
-  }
-  for (size_t v = 0; v < vertex_count; ++v) offsets[v + 1] += offsets[v];
-  std::vector<int32_t> neighbours(offsets.back());
-  {
-    std::vector<int32_t> fill(offsets.begin(), offsets.end() - 1);
-    for (const auto& [lo, hi] : edges) {
-      neighbours[fill[lo]++] = hi;
-      neighbours[fill[hi]++] = lo;
+  SP_ASSIGN_OR_RETURN(const VertexFaces corners, BuildVertexFaces(mesh, stop));
+  const size_t vertex_count = mesh.vertices.size();
+  const size_t vertex_ranges = std::max<size_t>(1, (vertex_count + kVerticesPerRange - 1) / kVerticesPerRange);
+  std::vector<VertexPieces> vertex_pieces(vertex_ranges);
+  SP_RETURN_IF_ERROR(ParallelForChunks(vertex_ranges, 1, stop, [&](size_t first_range, size_t last_range) {
+    std::vector<int32_t> neighbours;
+    std::vector<Vec3> directions;
+    for (size_t r = first_range; r < last_range; ++r) {
+      VertexPieces& piece = vertex_pieces[r];
+      const size_t end = std::min(vertex_count, (r + 1) * kVerticesPerRange);
+      for (size_t v = r * kVerticesPerRange; v < end; ++v) {
+        const int64_t first = corners.offsets[v], last = corners.offsets[v + 1];
+        if (first == last || has_capsule[v]) continue;  // unreferenced, or a capsule's end covers it
+        // The vertex's neighbours in increasing order, and its faces' scaled normals summed in
+        // face order (once per corner).
+        neighbours.clear();
+        Vec3 normal_sum;
+        for (int64_t c = first; c < last; ++c) {
+          const int32_t f = corners.faces[c];
+          normal_sum += FaceNormalScaled(mesh, f);
+          for (int k = 0; k < 3; ++k) {
+            if (mesh.faces[f][k] != static_cast<int32_t>(v)) neighbours.push_back(mesh.faces[f][k]);
+          }
+        }
+        if (neighbours.empty()) {  // a point-like face (all three indices equal)
+          piece.spheres.push_back(static_cast<int32_t>(v));
+          continue;
+        }
+        std::sort(neighbours.begin(), neighbours.end());
+        neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+        directions.clear();
+        for (int32_t u : neighbours) directions.push_back(Normalized(mesh.vertices[u] - mesh.vertices[v]));
+        AddVertexPieces(static_cast<int32_t>(v), mesh.vertices[v], directions, normal_sum, two_sided, margin, &piece);
+      }
     }
-  }
-  std::vector<Vec3> normal_sum(vertex_count);
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Vec3 scaled = FaceNormalScaled(mesh, static_cast<int32_t>(f));
-    for (int k = 0; k < 3; ++k) normal_sum[mesh.faces[f][k]] += scaled;
-  }
-  std::vector<char> referenced(vertex_count, 0);
-  for (const Face& t : mesh.faces) referenced[t[0]] = referenced[t[1]] = referenced[t[2]] = 1;
-  std::vector<Vec3> directions;
-  for (size_t v = 0; v < vertex_count; ++v) {
-    if (!referenced[v] || has_capsule[v]) continue;
-    if (!has_edge[v]) {  // a point-like face (all three indices equal)
-      out.spheres.push_back(static_cast<int32_t>(v));
-      continue;
-    }
-    directions.clear();
-    for (int32_t k = offsets[v]; k < offsets[v + 1]; ++k) {
-      directions.push_back(Normalized(mesh.vertices[neighbours[k]] - mesh.vertices[v]));
-    }
-    AddVertexPieces(static_cast<int32_t>(v), directions, normal_sum[v], two_sided, &out);
+  }));
+  for (const VertexPieces& piece : vertex_pieces) {
+    out.patches.insert(out.patches.end(), piece.patches.begin(), piece.patches.end());
+    out.spheres.insert(out.spheres.end(), piece.spheres.begin(), piece.spheres.end());
+    out.culled_vertices += piece.culled;
   }
   return out;
+}
+
+InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent, bool two_sided,
+                                   bool full_capsules) {
+  absl::StatusOr<InflatedPieces> pieces =
+      BuildInflatedPieces(mesh, SortedEdgeUses(mesh), radius, extent, two_sided, full_capsules, StopToken{});
+  SP_CHECK(pieces.ok());  // a token nobody can stop
+  return *std::move(pieces);
 }
 
 bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3& o, const Vec3& d, double t_near,

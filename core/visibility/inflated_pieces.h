@@ -18,7 +18,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
 #include "core/common/vec3.h"
+#include "core/mesh/edge_uses.h"
 #include "core/mesh/triangle_mesh.h"
 
 namespace sp::visibility_internal {
@@ -64,10 +67,17 @@ struct InflatedPieces {
   int64_t culled_vertices = 0;  // vertices with an empty normal cone: no piece at all
 };
 
-// The pieces (except the offset faces) for `mesh` inflated by `radius` > 0. `extent` is the
-// oracle's E (it sets the float margin). `two_sided`: the mesh is not closed and consistently
-// oriented, so both sides are outside. `full_capsules`: one capsule per unique edge and nothing
-// else (the previous construction, kept for comparison in tests and benchmarks).
+// The pieces (except the offset faces) for `mesh` inflated by `radius` > 0. `uses` is
+// SortedEdgeUses(mesh). `extent` is the oracle's E (it sets the float margin). `two_sided`: the
+// mesh is not closed and consistently oriented, so both sides are outside. `full_capsules`: one
+// capsule per unique edge and nothing else (the previous construction, kept for comparison in
+// tests and benchmarks). Edges and vertices are processed in parallel ranges (oneTBB) and
+// concatenated in order: the result does not depend on scheduling. Errors: Cancelled /
+// DeadlineExceeded from `stop`, polled between ranges.
+absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses,
+                                                   double radius, double extent, bool two_sided, bool full_capsules,
+                                                   const StopToken& stop);
+// The same, computing the edge table, without a stop token (tests).
 InflatedPieces BuildInflatedPieces(const TriangleMesh& mesh, double radius, double extent, bool two_sided,
                                    bool full_capsules);
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/common/parallel_for.h"
+#include "core/common/status_macros.h"
 #include "core/sampling/sphere_directions.h"
 
 namespace sp::visibility_internal {
@@ -13,6 +15,10 @@ namespace {
 
 constexpr int32_t kLeafSize = 8;
 constexpr int32_t kExactSlabPoints = 4096;
+// Subtrees of at least this many points poll the stop token (a few milliseconds of work each).
+constexpr int32_t kPollPoints = 8192;
+// Points per parallel range of the extreme-vertex pass.
+constexpr size_t kExtremePoints = 16384;
 
 // Nodes of the subtree over `count` points (median splits down to leaves of kLeafSize): the
 // layout is fixed in advance, so both halves can be built in parallel into their own slots.
@@ -60,13 +66,24 @@ bool SolveSmall(double (&a)[N][N], double (&b)[N], double (&x)[N]) {
 }  // namespace
 
 VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget) : leaf_budget_(leaf_budget) {
+  SP_CHECK(Init(mesh, StopToken{}).ok());  // a token nobody can stop
+}
+
+absl::StatusOr<std::unique_ptr<VertexBoxTree>> VertexBoxTree::Create(const TriangleMesh& mesh, const StopToken& stop,
+                                                                     int64_t leaf_budget) {
+  std::unique_ptr<VertexBoxTree> tree(new VertexBoxTree(leaf_budget));
+  SP_RETURN_IF_ERROR(tree->Init(mesh, stop));
+  return tree;
+}
+
+absl::Status VertexBoxTree::Init(const TriangleMesh& mesh, const StopToken& stop) {
   std::vector<char> referenced(mesh.vertices.size(), 0);
   for (const Face& f : mesh.faces) {
     for (int k = 0; k < 3; ++k) referenced[f[k]] = 1;
   }
   size_t count = 0;
   for (char r : referenced) count += r != 0;
-  if (count == 0) return;
+  if (count == 0) return absl::OkStatus();
   points_.reserve(count);
   Vec3 lo = mesh.vertices[mesh.faces[0][0]], hi = lo;
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
@@ -79,25 +96,57 @@ VertexBoxTree::VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget) : le
       scale_ = std::max(scale_, std::fabs(x[k]));
     }
   }
+  SP_RETURN_IF_ERROR(stop.Check());
   nodes_.resize(static_cast<size_t>(NodeCount(static_cast<int64_t>(points_.size()))));
-  Build(0, 0, static_cast<int32_t>(points_.size()), lo, hi);
-  // The six axis directions and a near-uniform set of the others, in one pass over the points.
+  std::atomic<bool> stopped{false};
+  Build(0, 0, static_cast<int32_t>(points_.size()), lo, hi, stop, &stopped);
+  if (stopped.load()) return stop.Check();
+  // The six axis directions and a near-uniform set of the others. Each range of points keeps its
+  // first extreme vertex per direction; ranges are merged in order with the same strict
+  // comparison, so the first extreme vertex overall wins, as in one pass.
   std::vector<Vec3> directions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (const Vec3& d : SphereDirections(kExtremeDirections - 6)) directions.push_back(d);
-  std::vector<double> best(directions.size(), -std::numeric_limits<double>::infinity());
+  const size_t ranges = (points_.size() + kExtremePoints - 1) / kExtremePoints;
+  std::vector<double> best(ranges * directions.size(), -std::numeric_limits<double>::infinity());
+  std::vector<int32_t> best_point(ranges * directions.size(), 0);
+  SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t first_range, size_t last_range) {
+    for (size_t r = first_range; r < last_range; ++r) {
+      double* range_best = &best[r * directions.size()];
+      int32_t* range_point = &best_point[r * directions.size()];
+      const size_t end = std::min(points_.size(), (r + 1) * kExtremePoints);
+      for (size_t i = r * kExtremePoints; i < end; ++i) {
+        for (size_t k = 0; k < directions.size(); ++k) {
+          const double h = Dot(points_[i], directions[k]);
+          if (h > range_best[k]) {
+            range_best[k] = h;
+            range_point[k] = static_cast<int32_t>(i);
+          }
+        }
+      }
+    }
+  }));
   extremes_.assign(directions.size(), points_[0]);
-  for (const Vec3& v : points_) {
-    for (size_t k = 0; k < directions.size(); ++k) {
-      const double h = Dot(v, directions[k]);
-      if (h > best[k]) {
-        best[k] = h;
-        extremes_[k] = v;
+  for (size_t k = 0; k < directions.size(); ++k) {
+    double overall = -std::numeric_limits<double>::infinity();
+    for (size_t r = 0; r < ranges; ++r) {
+      if (best[r * directions.size() + k] > overall) {
+        overall = best[r * directions.size() + k];
+        extremes_[k] = points_[best_point[r * directions.size() + k]];
       }
     }
   }
+  return absl::OkStatus();
 }
 
-void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi) {
+void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi, const StopToken& stop,
+                          std::atomic<bool>* stopped) {
+  if (end - begin >= kPollPoints) {
+    if (stopped->load(std::memory_order_relaxed)) return;
+    if (stop.StopRequested()) {
+      stopped->store(true, std::memory_order_relaxed);
+      return;
+    }
+  }
   Node& node = nodes_[index];
   const auto first = points_.begin() + begin, last = points_.begin() + end;
   // Exact box, the exact slab about `axis`, and the cap.
@@ -150,14 +199,15 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   const int32_t left = index + 1;
   const int32_t right = left + static_cast<int32_t>(NodeCount(mid - begin));
   node.right = right;
-  auto build_left = [&] { Build(left, begin, mid, lo, left_hi); };
-  auto build_right = [&] { Build(right, mid, end, right_lo, hi); };
-  if (end - begin >= (1 << 16)) {
+  auto build_left = [&] { Build(left, begin, mid, lo, left_hi, stop, stopped); };
+  auto build_right = [&] { Build(right, mid, end, right_lo, hi, stop, stopped); };
+  if (end - begin >= kPollPoints) {
     tbb::parallel_invoke(build_left, build_right);
   } else {
     build_left();
     build_right();
   }
+  if (stopped->load(std::memory_order_relaxed)) return;  // the children may be unfilled
   const Node &a = nodes_[left], &b = nodes_[right];
   // The children's axes, sign-aligned and weighted by size (a slab bound ignores the sign).
   const Vec3 b_axis = Dot(a.axis, b.axis) >= 0.0 ? b.axis : -b.axis;

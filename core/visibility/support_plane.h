@@ -12,9 +12,13 @@
 #ifndef SETUP_PLANNER_CORE_VISIBILITY_SUPPORT_PLANE_H_
 #define SETUP_PLANNER_CORE_VISIBILITY_SUPPORT_PLANE_H_
 
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
 #include "core/common/vec3.h"
 #include "core/mesh/triangle_mesh.h"
 
@@ -30,6 +34,10 @@ class VertexBoxTree {
   // cost of a query stays bounded on parts with a long, nearly flat support (a large dome).
   explicit VertexBoxTree(const TriangleMesh& mesh, int64_t leaf_budget = kDefaultLeafBudget);
   static constexpr int64_t kDefaultLeafBudget = 256;
+  // The same, polling `stop` while it builds (subtrees are built in parallel with oneTBB; the
+  // tree does not depend on scheduling). Errors: Cancelled / DeadlineExceeded from `stop`.
+  static absl::StatusOr<std::unique_ptr<VertexBoxTree>> Create(const TriangleMesh& mesh, const StopToken& stop,
+                                                               int64_t leaf_budget = kDefaultLeafBudget);
 
   // True if every referenced vertex v has (v - p) . n <= tau as computed in double, with a
   // margin of 1e-12 times the coordinate scale subtracted from tau so that round-off in the dot
@@ -64,8 +72,13 @@ class VertexBoxTree {
     int32_t count = 0;                     // leaves: number of points; inner nodes: 0
     int32_t right = 0;                     // inner nodes: index of the second child (the first is this + 1)
   };
-  // Fills nodes_[index] and its subtree over points_[begin, end), which lie in [lo, hi].
-  void Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi);
+  VertexBoxTree(int64_t leaf_budget) : leaf_budget_(leaf_budget) {}
+  absl::Status Init(const TriangleMesh& mesh, const StopToken& stop);
+  // Fills nodes_[index] and its subtree over points_[begin, end), which lie in [lo, hi]. Once
+  // `stop` fires (polled at the nodes of kPollPoints or more points) it returns early and sets
+  // `*stopped`; the tree is then unusable.
+  void Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Vec3 hi, const StopToken& stop,
+             std::atomic<bool>* stopped);
   // An upper bound on (v - p) . n over the node's vertices (the box's alone once it is <= limit,
   // the slab's once that is).
   double NodeHeight(const Node& node, const Vec3& p, const Vec3& n, double limit) const;

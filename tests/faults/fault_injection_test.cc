@@ -5,6 +5,7 @@
 // threads are left behind, and under ASan/LSan no memory leaks (LSan fails the process at exit).
 #include <signal.h>
 #include <sys/wait.h>
+#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -73,9 +74,17 @@ server::ServerConfig Config(int max_concurrent = 4) {
   return config;
 }
 
-// gRPC keeps process-wide threads once it has started; measure after one server has lived.
+// gRPC keeps process-wide threads once it has started, and oneTBB its worker pool once a
+// parallel loop has asked for workers (plans do: the scene build runs in parallel); measure after
+// one server has lived and the pool has started.
 int BaselineThreads() {
   { TestServer warm_up(server::ProductionBackend(), Config()); }
+  std::atomic<uint64_t> sink{0};
+  tbb::parallel_for(0, 1 << 12, [&](int i) {
+    uint64_t x = static_cast<uint64_t>(i);
+    for (int k = 0; k < 20000; ++k) x = x * 6364136223846793005 + 1442695040888963407;
+    sink += x & 1;
+  });
   return ThreadCount();
 }
 

@@ -1,6 +1,6 @@
 sp_test(mesh_test
-  SOURCES mesh_reader_test.cc mesh_report_test.cc part_generators_test.cc
-  DEPS core_mesh)
+  SOURCES mesh_reader_test.cc mesh_report_test.cc part_generators_test.cc adjacency_test.cc
+  DEPS core_mesh TBB::tbb)
 sp_test(mesh_cli_test
   SOURCES mesh_cli_test.cc
   DEPS core_mesh nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 sp_test(mhp_test
-  SOURCES mhp_sweep_test.cc mhp_circle_test.cc
+  SOURCES mhp_sweep_test.cc mhp_circle_test.cc mhp_pieces_test.cc
   DEPS core_mhp core_spherical)
 
 # The CLI test runs the real binary.

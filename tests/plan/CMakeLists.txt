@@ -6,3 +6,6 @@ sp_test(plan_cli_test
   DEPS core_mesh nlohmann_json::nlohmann_json)
 add_dependencies(plan_cli_test setup-planner)
 target_compile_definitions(plan_cli_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")
+sp_test(plan_cancel_test
+  SOURCES plan_cancel_test.cc
+  DEPS core_plan core_mesh)

@@ -65,8 +65,9 @@ void CheckClosestHits(const TriangleMesh& mesh, double rho, int rays, Counts* ou
   EmbreeDevice device;
   EmbreeScene scene(device.get());
   InflatedCounts counts;
-  ASSERT_TRUE(AttachInflated(device.get(), &scene, mesh, rho, 30.0, /*two_sided=*/false,
-                             /*full_capsules=*/false, &counts));
+  ASSERT_TRUE(AttachInflated(device, &scene, mesh, SortedEdgeUses(mesh), rho, 30.0, /*two_sided=*/false,
+                             /*full_capsules=*/false, StopToken{}, &counts)
+                  .ok());
   rtcCommitScene(scene.get());
   ASSERT_TRUE(device.TakeError("test").ok());
   // Attached in this order: offset triangles (0), strips (1), patches (2); no capsules or

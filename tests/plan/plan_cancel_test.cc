@@ -1,0 +1,178 @@
+// Cancellation inside every stage of a real plan (issue 15): a cancel requested while stage S runs
+// must end the plan with CANCELLED before the next stage begins. Latencies are printed, never
+// asserted (bench/plan/plan_cancel_bench measures them at 1M faces for docs/PERFORMANCE.md).
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/common/progress.h"
+#include "core/common/stop_token.h"
+#include "core/plan/plan_setups.h"
+#include "gtest/gtest.h"
+#include "tests/plan/plan_test_util.h"
+
+namespace sp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using testing::PartMesh;
+
+// Records the order of stages and when each began; requests a stop at the first report of
+// `cancel_stage` (when `at_begin`), or lets a watcher thread wait for that stage's start.
+class StageProbe : public Progress {
+ public:
+  StageProbe(StopToken token, std::string cancel_stage, bool at_begin)
+      : token_(std::move(token)), cancel_stage_(std::move(cancel_stage)), at_begin_(at_begin) {}
+
+  void Report(const std::string& stage, double) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stages_.empty() || stages_.back() != stage) {
+      stages_.push_back(stage);
+      begins_.push_back(Clock::now());
+      if (stage == cancel_stage_) {
+        if (at_begin_) {
+          cancel_time_ = Clock::now();
+          token_.RequestStop();
+        }
+        started_.notify_all();
+      }
+    }
+  }
+  // Blocks until `cancel_stage` has begun (or the plan ended: `done`).
+  bool WaitForStage(const bool& done) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    started_.wait_for(lock, std::chrono::seconds(120), [&] { return done || Has(cancel_stage_); });
+    return Has(cancel_stage_);
+  }
+  void CancelNow(const bool& done) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (done) return;  // the plan already returned
+    cancel_time_ = Clock::now();
+    cancel_stage_seen_ = stages_.back();
+    token_.RequestStop();
+  }
+  // The stage that was running when CancelNow() requested the stop ("" if it did not).
+  std::string cancelled_in() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cancel_stage_seen_;
+  }
+  std::vector<std::string> stages() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stages_;
+  }
+  Clock::time_point cancel_time() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return cancel_time_;
+  }
+  std::mutex& mutex() { return mutex_; }
+  std::condition_variable& started() { return started_; }
+
+ private:
+  bool Has(const std::string& s) const { return std::find(stages_.begin(), stages_.end(), s) != stages_.end(); }
+  StopToken token_;
+  std::string cancel_stage_;
+  bool at_begin_;
+  std::mutex mutex_;
+  std::condition_variable started_;
+  std::vector<std::string> stages_;
+  std::vector<Clock::time_point> begins_;
+  Clock::time_point cancel_time_{};
+  std::string cancel_stage_seen_;
+};
+
+struct Case {
+  const char* part;
+  int resolution;
+  double radius;
+  int setups;
+};
+
+// The stages a full plan of `c` reports, and their durations in seconds.
+std::vector<std::pair<std::string, double>> StagesOf(const LoadedMesh& mesh, const PlanOptions& options) {
+  auto plan = PlanSetups(mesh, options);
+  EXPECT_TRUE(plan.ok()) << plan.status();
+  std::vector<std::pair<std::string, double>> stages;
+  if (plan.ok()) {
+    for (const auto& t : plan->stats.timings) stages.emplace_back(t.stage, t.seconds);
+  }
+  return stages;
+}
+
+PlanOptions OptionsFor(const Case& c) {
+  PlanOptions options;
+  options.tool.radius = c.radius;
+  options.setups = c.setups;
+  return options;
+}
+
+// Two setups (sample, scene, visibility, mhp, refine, assign, report) and three (also
+// more_setups) on a small torus, whose every stage does real work.
+const Case kCases[] = {{"torus", 2, 1.0, 2}, {"torus", 2, 1.0, 3}};
+
+TEST(PlanCancel, ACancelAtAStageStartEndsThePlanInThatStage) {
+  for (const Case& c : kCases) {
+    const LoadedMesh mesh = PartMesh(c.part, c.resolution);
+    const PlanOptions options = OptionsFor(c);
+    const auto stages = StagesOf(mesh, options);
+    ASSERT_GE(stages.size(), 7u);
+    for (const auto& [stage, seconds] : stages) {
+      StopToken token;
+      StageProbe probe(token, stage, /*at_begin=*/true);
+      auto plan = PlanSetups(mesh, options, token, &probe);
+      const double latency_ms = std::chrono::duration<double, std::milli>(Clock::now() - probe.cancel_time()).count();
+      ASSERT_FALSE(plan.ok()) << stage;
+      EXPECT_EQ(plan.status().code(), absl::StatusCode::kCancelled) << stage << ": " << plan.status();
+      // No later stage began: the stage itself saw the cancel.
+      EXPECT_EQ(probe.stages().back(), stage) << "the plan went on past " << stage;
+      std::printf("setups %d, cancel at the start of %-12s (runs %7.1f ms): returned after %6.2f ms\n", c.setups,
+                  stage.c_str(), 1e3 * seconds, latency_ms);
+    }
+  }
+}
+
+TEST(PlanCancel, ACancelHalfwayThroughAStageReturnsCancelled) {
+  for (const Case& c : {kCases[1]}) {
+    const LoadedMesh mesh = PartMesh(c.part, c.resolution);
+    const PlanOptions options = OptionsFor(c);
+    for (const auto& [stage, seconds] : StagesOf(mesh, options)) {
+      StopToken token;
+      StageProbe probe(token, stage, /*at_begin=*/false);
+      bool done = false;
+      std::thread watcher([&] {
+        if (!probe.WaitForStage(done)) return;
+        std::this_thread::sleep_for(std::chrono::duration<double>(0.5 * seconds));
+        probe.CancelNow(done);
+      });
+      auto plan = PlanSetups(mesh, options, token, &probe);
+      const Clock::time_point end = Clock::now();
+      {
+        std::lock_guard<std::mutex> lock(probe.mutex());
+        done = true;
+      }
+      probe.started().notify_all();
+      watcher.join();
+      // The plan may finish first if this run was faster than the measuring one, or the cancel
+      // came after the last stage's last poll; a cancel in any earlier stage must stop it.
+      const std::string cancelled_in = probe.cancelled_in();
+      if (plan.ok()) {
+        EXPECT_TRUE(cancelled_in.empty() || cancelled_in == "report")
+            << "a cancel during " << cancelled_in << " was ignored";
+        continue;
+      }
+      EXPECT_EQ(plan.status().code(), absl::StatusCode::kCancelled) << stage << ": " << plan.status();
+      ASSERT_FALSE(cancelled_in.empty());
+      std::printf("setups %d, cancel halfway through %-12s (runs %7.1f ms): returned after %6.2f ms, in %s\n", c.setups,
+                  cancelled_in.c_str(), 1e3 * seconds,
+                  std::chrono::duration<double, std::milli>(end - probe.cancel_time()).count(),
+                  probe.stages().back().c_str());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sp
