@@ -151,7 +151,7 @@ class PlanJobsTest(unittest.TestCase):
         alts = self.jobs.alternatives
         # Today's API offers the MHP answer before refinement; issue 13's served alternatives add more.
         self.assertGreaterEqual(len(alts), 2)
-        self.assertEqual(alts[0].label, "plan")
+        self.assertEqual(alts[0].label, "the plan")
         for k in list(range(1, len(alts))) + [0]:
             self.jobs.switch(k)
             for job, d in zip(self.jobs, alts[k].directions):
@@ -180,6 +180,37 @@ class ToolControllerTest(unittest.TestCase):
             self.assertEqual(spf._tool_radius(tc.Tool), 3.5)
             jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=tc, setups=2)
             self.assertEqual(len(jobs), 2)
+        finally:
+            FreeCAD.closeDocument(doc.Name)
+
+
+class UploadTest(unittest.TestCase):
+    """STEP bytes (when the server's API reads STEP) and our own tessellation name the same faces."""
+
+    def test_step_and_tessellation_agree_on_every_face(self):
+        from setup_planner_freecad import api_stubs, plan_request
+
+        pb2, _ = api_stubs.load()
+        doc, obj = new_doc_with_part("Uploads")
+        try:
+            mesh_jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=TOOL_RADIUS, setups=2, upload="mesh")
+            self.assertEqual(len(mesh_jobs.response.plan.face_setup), sum(f.triangles for f in mesh_jobs.cad_faces))
+            if not plan_request.step_supported(pb2):
+                before = object_names(doc)
+                with self.assertRaises(spf.PlanError) as ctx:
+                    spf.plan_jobs(doc, obj, server=SERVER, tool_radius=TOOL_RADIUS, upload="step")
+                self.assertIn("has no MESH_FORMAT_STEP", ctx.exception.message)
+                self.assertEqual(object_names(doc), before)
+                return
+            step_jobs = spf.plan_jobs(doc, obj, server=SERVER, tool_radius=TOOL_RADIUS, setups=2, upload="step")
+            self.assertEqual(step_jobs.response.mesh.faces, len(step_jobs.response.plan.face_setup))
+            by_name = {f.name: f for f in mesh_jobs.cad_faces}
+            self.assertEqual([f.name for f in step_jobs.cad_faces], [f.name for f in mesh_jobs.cad_faces])
+            for f in step_jobs.cad_faces:
+                self.assertAlmostEqual(f.area, by_name[f.name].area, delta=0.02 * f.area, msg=f.name)
+            # The faces no 3 mm ball reaches are the same whatever was sent.
+            self.assertIn("Face19", step_jobs[0].UnreachedFaces)
+            self.assertIn("Face19", mesh_jobs[0].UnreachedFaces)
         finally:
             FreeCAD.closeDocument(doc.Name)
 

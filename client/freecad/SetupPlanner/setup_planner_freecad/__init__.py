@@ -205,7 +205,11 @@ def _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
     not describe its faces)."""
     FreeCAD.Console.PrintMessage(
         f"setup-planner: planning {obj.Label} on {server} ("
-        + (f"{tess.triangle_count} triangles of {tess.face_count} faces" if tess else "STEP")
+        + (
+            f"{tess.triangle_count} triangles of {tess.face_count} faces"
+            if tess
+            else f"STEP, {len(request.mesh.file.data) / 1024:.0f} KiB"
+        )
         + f", tool radius {radius:g} mm)\n"
     )
     response = planner_call.plan(pb2_grpc, server, request, deadline_s)

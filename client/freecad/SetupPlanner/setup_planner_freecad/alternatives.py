@@ -64,7 +64,7 @@ def of_plan(plan, cad_faces):
         for d, s in zip(directions, plan.setups)
     ]
     first = Alternative(
-        "plan",
+        "the plan",
         directions,
         [rotation_of(s) for s in plan.setups],
         plan.coverage,
@@ -75,8 +75,8 @@ def of_plan(plan, cad_faces):
     result = [first]
     served = list(getattr(plan, "alternatives", []))
     if served:
-        for alt in served:
-            candidate = _of_served_alternative(len(result), alt)
+        for rank, alt in enumerate(served):
+            candidate = _of_served_alternative(rank + 1, alt)
             if not any(_same_directions(candidate.directions, r.directions) for r in result):
                 result.append(candidate)
         return result
@@ -95,7 +95,7 @@ def of_plan(plan, cad_faces):
     return result
 
 
-def _of_served_alternative(number, alt):
+def _of_served_alternative(rank, alt):
     """One SetupPlan.alternatives entry (PlanAlternative: directions, nearest_axes, axis_angles,
     coverage, served_quality)."""
     directions = [_vec(d) for d in alt.directions]
@@ -106,7 +106,7 @@ def _of_served_alternative(number, alt):
         for i, d in enumerate(directions)
     ]
     return Alternative(
-        f"alternative {number}",
+        f"ranked {rank} by the server",
         directions,
         [to_plus_z(d) for d in directions],
         getattr(alt, "coverage", None),
