@@ -248,7 +248,10 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     plan.unreachable_area += ctx.faces.areas[unassigned[i]];
   }
   plan.reachable_area = plan.total_area - plan.unreachable_area;
+  // FillSetups takes no token: the report stage polls before and after it.
+  SP_RETURN_IF_ERROR(stop.Check());
   plan_internal::FillSetups(loaded, ctx.faces, options, chosen.directions, chosen.frame, face_rows, plan);
+  SP_RETURN_IF_ERROR(stop.Check());
   plan.objective = plan_internal::ClusterObjective(duals, chosen.directions, &plan.clusters);
   if (options.alternatives > 0) {
     std::vector<std::vector<Vec3>> listed;

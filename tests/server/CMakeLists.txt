@@ -7,7 +7,7 @@ protobuf_generate(TARGET sp_test_reflection_proto LANGUAGE cpp
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
 sp_test(server_test
-  SOURCES server_mechanics_test.cc flag_spelling_test.cc
+  SOURCES server_mechanics_test.cc flag_spelling_test.cc upload_assembly_test.cc
   DEPS sp_server sp_cli core_mesh sp_test_reflection_proto)
 
 # ctest alone does not build: make the test's inputs part of building server_test.
@@ -38,3 +38,18 @@ add_test(NAME server_manifests
     --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
     --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_manifests PROPERTIES TIMEOUT 300)
+
+# examples/python_client.py (stubs generated from proto/ by the example itself) uploads a bundled
+# part to a real server; its plan must be the in-process one.
+add_test(NAME server_python_example
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_example_test.py
+    --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
+    --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(server_python_example PROPERTIES TIMEOUT 600)
+
+# A generated 1,000,000-face binary STL (50 MB) through plan --server on a 4 MiB message limit.
+# Label heavy: the plain pass only (scripts/test.sh leaves it out of the sanitizer pass).
+add_test(NAME server_upload_1m_faces
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/upload_large_test.py
+    --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>)
+set_tests_properties(server_upload_1m_faces PROPERTIES TIMEOUT 1800 LABELS heavy)
