@@ -276,6 +276,7 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
     for (int frames = 0; frames <= 2; ++frames) {
       double best_q = -1.0;
       for (size_t p : eligible) {
+        if (stop.StopRequested()) return {};
         if (cands.frame[pairs[p].a] + cands.frame[pairs[p].b] < frames) continue;
         if (bound(p) <= best_q) break;
         const PlanScore s = ScorePicks(ctx, cands, {pairs[p].a, pairs[p].b});

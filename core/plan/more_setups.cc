@@ -20,7 +20,7 @@ double ServableWeight(const PlanContext& ctx, const CandidateDirections& cands) 
 }
 
 std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& cands, std::vector<int> picks, int target,
-                           bool until_reached) {
+                           bool until_reached, const StopToken& stop) {
   const size_t w = ctx.reachable.size();
   double total = 0.0;
   for (double x : ctx.samples.weights) total += x;
@@ -37,7 +37,7 @@ std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& ca
     }
   };
   for (int c : picks) take(c);
-  while (static_cast<int>(picks.size()) < target) {
+  while (static_cast<int>(picks.size()) < target && !stop.StopRequested()) {
     if (until_reached && servable - covered <= kCoverageTolerance * total) break;
     std::vector<double> gain(cands.directions.size(), 0.0), gain_q(cands.directions.size(), 0.0);
     double best_gain = 0.0;

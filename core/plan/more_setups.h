@@ -21,9 +21,10 @@ double ServableWeight(const PlanContext& ctx, const CandidateDirections& cands);
 // pick serves yet, among those within kCoverageTolerance * area / kMaxSetups of that gain the one
 // raising Q most (then a frame direction, then the lower index). Stops at `target` directions;
 // with `until_reached`, also once what is left of the servable weight is within
-// kCoverageTolerance of the part's area (or nothing more can be served).
+// kCoverageTolerance of the part's area (or nothing more can be served). Once `stop` fires it
+// returns what it has (the caller checks the token).
 std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& cands, std::vector<int> picks, int target,
-                           bool until_reached);
+                           bool until_reached, const StopToken& stop);
 
 // `--setups auto` on the faces: `faces` are valid faces no pick reaches. Their exact rows over
 // every candidate are traced; while the area some candidate reaches among them exceeds

@@ -135,7 +135,8 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
       for (size_t k = 0; k < picks.size(); ++k) {
         if (options.auto_setups && picks[k].size() < 2) continue;
         picks[k] = plan_internal::AddSetups(ctx, cands, picks[k], options.auto_setups ? kMaxSetups : options.setups,
-                                            options.auto_setups);
+                                            options.auto_setups, stop);
+        SP_RETURN_IF_ERROR(stop.Check());
         clock.Report(static_cast<double>(k + 1) / static_cast<double>(picks.size()));
       }
       clock.End();
