@@ -2,6 +2,8 @@
 sp_test(page_test
   SOURCES plan_page_test.cc
   DEPS core_render_page core_render core_mesh nlohmann_json::nlohmann_json)
+add_dependencies(page_test setup-planner)
+target_compile_definitions(page_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")
 if(EXISTS "${SP_THREE_JS}")
   target_compile_definitions(page_test PRIVATE SP_HAVE_THREE_JS)
 endif()

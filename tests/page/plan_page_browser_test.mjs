@@ -262,9 +262,44 @@ try {
   await page.waitForTimeout(100);
   check(differingFraction(beforeZoom, await shot()) > 0.05, 'the wheel zooms');
 
+  // Alternatives, injected into a copy of the page (the data format of docs/USAGE.md): the one that
+  // is the plan shows the plan; another shows its own axes and views over an uncoloured part.
+  const pageText = readFileSync(html, 'utf8');
+  const marker = '<script type="application/json" id="plan-data">';
+  const start = pageText.indexOf(marker) + marker.length, end = pageText.indexOf('</script>', start);
+  const pageData = JSON.parse(pageText.slice(start, end));
+  pageData.alternatives = [
+    { is_plan: true, setups: pageData.setups.map(s => ({ direction: s.direction, rotation_to_z: s.rotation_to_z })),
+      summary: { coverage: plan.coverage, served_quality: plan.served_quality } },
+    { setups: [{ direction: [0, 0, 1], rotation_to_z: [1, 0, 0, 0, 1, 0, 0, 0, 1], nearest_axis: '+Z', axis_angle_deg: 0 },
+      { direction: [0, 0, -1], rotation_to_z: [1, 0, 0, 0, -1, 0, 0, 0, -1], nearest_axis: '-Z', axis_angle_deg: 0 }],
+      summary: { coverage: 0.8, served_quality: 9 } }];
+  const altHtml = path.join(out, 'alternatives.html');
+  writeFileSync(altHtml, pageText.slice(0, start) + JSON.stringify(pageData).replace(/</g, '\\u003c') + pageText.slice(end));
+  const altUrl = pathToFileURL(altHtml).href;
+  await page.goto(altUrl);
+  await page.waitForSelector('body[data-ready="1"]', { timeout: 60000 });
+  await page.locator('#toggle-arrows').uncheck();
+  check(await page.locator('#alternatives tr').count() === 3, 'the alternatives table lists both alternatives');
+  await page.locator('#alternative-2').click();
+  await page.locator('#view-setup-2').click();
+  await page.waitForTimeout(100);
+  const altBasis = await page.evaluate(() => planPage.cameraBasis());
+  check(Math.abs(altBasis.back[2] + 1) < 1e-6 && Math.abs(altBasis.up[1] + 1) < 1e-6,
+    "alternative 2's setup 2 view looks down its own axis (-Z)");
+  check(await page.evaluate(() => planPage.drawnFaces()) === faces, 'alternative 2 draws every face');
+  const altCounts = classify(await shot(), palette).counts;
+  check(altCounts.slice(0, K).every(n => n < 50), `alternative 2 (no per-face setups) shows no setup colour (${altCounts.join(' ')})`);
+  check((await page.locator('#summary').textContent()).includes('80.00 %'), "the summary shows alternative 2's coverage");
+  await page.locator('#alternative-1').click();
+  await page.locator('#view-setup-1').click();
+  await page.waitForTimeout(100);
+  const planAgain = classify(await shot(), palette).counts;
+  check(planAgain[0] > 0.3 * planAgain.reduce((a, b) => a + b, 0), 'alternative 1 (the plan) brings the setup colours back');
+
   check(errors.length === 0, 'no page error' + (errors.length ? ': ' + errors.join(' | ') : ''));
   check(leaving.length === 0, 'no request leaves the file' + (leaving.length ? ': ' + leaving.join(' ') : ''));
-  check(requests.every(u => u === url || u.startsWith('data:')), `only the file itself was requested (${requests.length} requests)`);
+  check(requests.every(u => u === url || u === altUrl), `only the two page files were requested (${requests.join(' ')})`);
 } finally {
   await browser.close();
 }

@@ -15,6 +15,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
+#include "tests/common/run_command.h"
 
 namespace sp {
 namespace {
@@ -248,6 +249,32 @@ TEST(PlanPage, HundredThousandFacesStayWellUnderSixteenMegabytes) {
   std::printf("100k-face page: %zu bytes\n", page->size());
   EXPECT_LT(page->size(), 8u << 20);
   EXPECT_EQ(PageData(*page)["face_count"], 100000);
+}
+
+// `plan --html` carries the plan `--json` reports: the same face setups, counts and scallops.
+TEST(PlanPage, CliPageCarriesTheJsonPlan) {
+  const std::string cli = SP_CLI_PATH, dir = SP_BINARY_DIR;
+  const std::string part = dir + "/page_cli_overhang.stl", json = dir + "/page_cli.json", html = dir + "/page_cli.html";
+  ASSERT_EQ(testing::RunCommand(cli + " generate overhang " + part).exit_code, 0);
+  const auto run =
+      testing::RunCommand(cli + " plan " + part + " --tool-radius 1 --stepover 0.5 --json " + json + " --html " + html);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto plan = nlohmann::json::parse(testing::ReadWholeFile(json));
+  const nlohmann::json data = PageData(testing::ReadWholeFile(html));
+  EXPECT_EQ(data["title"], part);
+  EXPECT_EQ(data["face_count"], plan["face_setup"].size());
+  const auto face_setup = Decode<int8_t>(data["face_setup_i8"]);
+  EXPECT_EQ(std::vector<int32_t>(face_setup.begin(), face_setup.end()), plan["face_setup"].get<std::vector<int32_t>>());
+  EXPECT_EQ(Decode<uint32_t>(data["unreachable_u32"]).size(), plan["unreachable_faces"].size());
+  ASSERT_EQ(data["setups"].size(), plan["setups"].size());
+  for (size_t k = 0; k < plan["setups"].size(); ++k) {
+    EXPECT_EQ(data["setups"][k]["face_count"], plan["setups"][k]["face_count"]);
+    EXPECT_EQ(data["setups"][k]["rotation_to_z"], plan["setups"][k]["rotation_to_z"]);
+    EXPECT_EQ(data["setups"][k]["max_scallop_height"], plan["setups"][k]["max_scallop_height"]);
+  }
+  EXPECT_EQ(data["summary"]["coverage"], plan["coverage"]);
+  EXPECT_EQ(data["summary"]["served_quality"], plan["served_quality"]);
+  EXPECT_EQ(Decode<float>(data["face_scallop_f32"]).size(), plan["face_scallop_height"].size());
 }
 
 #else  // SP_HAVE_THREE_JS

@@ -49,7 +49,17 @@
     };
   }
   const plans = [planView('plan', data, data.summary)];
-  (data.alternatives || []).forEach((alt, i) => plans.push(planView('alternative ' + (i + 1), alt, alt)));
+  // Each alternative: {setups: [{direction, rotation_to_z, nearest_axis, axis_angle_deg}],
+  // summary: {coverage, served_quality, assigned_area}, is_plan}. The one that is the plan itself
+  // shows the plan; the others their axes, views and figures over the part, whose faces keep only
+  // what does not depend on the directions (unreachable, invalid).
+  const alternativeView = [];
+  (data.alternatives || []).forEach((alt, i) => {
+    if (alt.is_plan) { alternativeView.push(0); return; }
+    alternativeView.push(plans.length);
+    plans.push(planView('alternative ' + (i + 1), alt, alt.summary));
+  });
+  const mainFaceSetup = plans[0].faceSetup;
 
   // ---- scene ---------------------------------------------------------------------------------
   const container = document.getElementById('view');
@@ -106,12 +116,13 @@
   }
 
   function faceStatus(plan, f) {
-    if (!plan.faceSetup) return -3;  // an alternative without per-face data
-    return plan.faceSetup[f];
+    if (plan.faceSetup) return plan.faceSetup[f];
+    // An alternative without per-face setups: invalid and unreachable faces are the plan's.
+    return mainFaceSetup[f] === -2 ? -2 : mainFaceSetup[f] === -1 ? -4 : -3;
   }
 
   function buildGroups(plan) {
-    groups.forEach(g => { scene.remove(g.mesh); g.mesh.geometry.dispose(); g.mesh.material.dispose(); });
+    groups.filter(g => g.mesh).forEach(g => { scene.remove(g.mesh); g.mesh.geometry.dispose(); g.mesh.material.dispose(); });
     arrows.forEach(a => { scene.remove(a); a.userData.dispose(); });
     groups = []; arrows = [];
     const unreachable = new Uint8Array(faceCount);
@@ -121,7 +132,7 @@
     for (let f = 0; f < faceCount; ++f) {
       const s = faceStatus(plan, f);
       if (s >= 0) push('setup' + s, f);
-      else if (s === -1) push(unreachable[f] ? 'unreachable' : 'unassigned', f);
+      else if (s === -1 || s === -4) push(unreachable[f] ? 'unreachable' : s === -1 ? 'unassigned' : 'part', f);
       else if (s === -2) push('invalid', f);
       else push('part', f);
     }
@@ -290,8 +301,8 @@
       if (faceScallop && current === 0) lines.push('scallop height ' + faceScallop[f].toPrecision(3));
     } else {
       const unreachable = plan.unreachable.indexOf(f) >= 0;
-      lines.push(s === -2 ? 'invalid (degenerate or duplicate)' : s === -3 ? 'no per-face data' :
-                 unreachable ? 'unreachable from any direction' : 'unassigned (no setup reaches it)');
+      lines.push(s === -2 ? 'invalid (degenerate or duplicate)' : unreachable ? 'unreachable from any direction' :
+                 s === -1 ? 'unassigned (no setup reaches it)' : 'setup not known for this alternative');
       if (s !== -2) {
         plan.setups.forEach((st, k) => lines.push('angle to setup ' + (k + 1) + ' axis ' + angleDeg(f, st.direction).toFixed(1) + '°'));
       }
@@ -325,6 +336,10 @@
   }
   function num(x, digits) { return typeof x === 'number' && isFinite(x) ? x.toPrecision(digits || 4) : '–'; }
   function pct(x) { return typeof x === 'number' && isFinite(x) ? (100 * x).toFixed(2) + ' %' : '–'; }
+  function axisText(s) {
+    if (typeof s.axis_angle_deg !== 'number') return '–';
+    return (s.nearest_axis ? s.nearest_axis + ' ' : '') + s.axis_angle_deg.toFixed(1) + '°';
+  }
   function swatch(rgb) { const s = el('span', { class: 'swatch' }); s.style.background = css(rgb); return s; }
 
   function fillSummary(plan) {
@@ -361,7 +376,7 @@
         el('td', { text: total > 0 && typeof s.area === 'number' ? (100 * s.area / total).toFixed(1) + ' %' : '–' }),
         el('td', { text: s.patch_count !== undefined ? String(s.patch_count) : '–' }),
         // Angle of the tool axis to the nearest axis of the part's frame, when the plan reports it.
-        el('td', { text: typeof s.axis_angle_deg === 'number' ? s.axis_angle_deg.toFixed(1) + '°' : '–' }),
+        el('td', { text: axisText(s) }),
         el('td', { text: typeof s.mean_angle_deg === 'number' ? s.mean_angle_deg.toFixed(0) + '° / ' + s.max_angle_deg.toFixed(0) + '°' : '–' }),
       ];
       if (scallop) cells.push(el('td', { text: num(s.max_scallop_height, 3) }));
@@ -411,18 +426,19 @@
   }
 
   function fillAlternatives() {
-    if (plans.length < 2) return;
+    if (!alternativeView.length) return;
     document.getElementById('alternatives-block').hidden = false;
     const table = document.getElementById('alternatives');
     table.textContent = '';
     table.appendChild(el('tr', {}, ['', 'coverage', 'Q', 'axes'].map(h => el('th', { text: h }))));
-    plans.forEach((p, i) => {
-      const b = el('button', { id: 'plan-' + i, text: i === 0 ? 'plan' : String(i) });
-      b.classList.toggle('active', i === current);
-      b.addEventListener('click', () => showPlan(i));
-      const axes = p.setups.map(s => typeof s.axis_angle_deg === 'number' ? s.axis_angle_deg.toFixed(1) + '°' : '–').join(' / ');
-      table.appendChild(el('tr', {}, [el('td', {}, [b]), el('td', { text: pct(p.summary.coverage) }),
-        el('td', { text: num(p.summary.served_quality, 5) }), el('td', { text: axes })]));
+    alternativeView.forEach((view, i) => {
+      const p = plans[view];
+      const b = el('button', { id: 'alternative-' + (i + 1), text: String(i + 1) + (view === 0 ? ' (plan)' : '') });
+      b.classList.toggle('active', view === current);
+      b.addEventListener('click', () => showPlan(view));
+      const alt = data.alternatives[i];
+      table.appendChild(el('tr', {}, [el('td', {}, [b]), el('td', { text: pct(alt.summary.coverage) }),
+        el('td', { text: num(alt.summary.served_quality, 5) }), el('td', { text: alt.setups.map(axisText).join(', ') })]));
     });
   }
 
