@@ -215,6 +215,42 @@ class UploadTest(unittest.TestCase):
             FreeCAD.closeDocument(doc.Name)
 
 
+class StreamedUploadTest(unittest.TestCase):
+    """With an API that has UploadPlan the request travels in chunks; the plan is Plan's."""
+
+    def test_upload_matches_plan(self):
+        import grpc
+        from setup_planner_freecad import api_stubs, planner_call, plan_request, upload
+
+        pb2, pb2_grpc = api_stubs.load()
+        shape = Part.read(STEP_PART)
+        request, tess = plan_request.build(pb2, shape, "PocketBlock", TOOL_RADIUS, 2, "mesh", None, {})
+        if not upload.has_upload(pb2):
+            # Without UploadPlan in the API, plan() is the unary Plan call.
+            self.assertFalse(hasattr(pb2_grpc.SetupPlannerStub(grpc.insecure_channel(SERVER)), "UploadPlan"))
+            return
+        msgs = list(upload.messages(pb2, request))
+        header = msgs[0].header
+        data = b"".join(m.chunk for m in msgs[1:])
+        self.assertTrue(all(0 < len(m.chunk) <= upload.CHUNK_BYTES for m in msgs[1:]))
+        self.assertEqual(header.total_size, len(data))
+        self.assertEqual(header.arrays.faces, tess.triangle_count)
+        self.assertFalse(header.request.HasField("mesh"))
+        coordinates, indices = upload.unpack_arrays(data, header.arrays.vertices, header.arrays.faces)
+        self.assertEqual(coordinates, list(request.mesh.arrays.coordinates))
+        self.assertEqual(indices, list(request.mesh.arrays.indices))
+        stages = []
+        streamed = planner_call.plan(pb2, pb2_grpc, SERVER, request, 120, lambda s, f: stages.append(s))
+        self.assertIn("load", stages)
+        with grpc.insecure_channel(SERVER) as channel:
+            unary = pb2_grpc.SetupPlannerStub(channel).Plan(request, timeout=120)
+        self.assertEqual(list(streamed.plan.face_setup), list(unary.plan.face_setup))
+        self.assertEqual(
+            [(s.direction.x, s.direction.y, s.direction.z) for s in streamed.plan.setups],
+            [(s.direction.x, s.direction.y, s.direction.z) for s in unary.plan.setups],
+        )
+
+
 class UndoTest(unittest.TestCase):
     def test_one_undo_step_removes_every_job(self):
         doc, obj = new_doc_with_part("Undo")

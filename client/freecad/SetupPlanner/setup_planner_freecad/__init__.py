@@ -168,14 +168,14 @@ def _plan_jobs(
         except ValueError as e:
             raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
         make_model = lambda d: mesh_model.add_model(d, obj, faces_shape)  # noqa: E731
-        response, cad_faces = _call(pb2_grpc, server, obj, request, tess, None, radius, deadline_s)
+        response, cad_faces = _call(pb2, pb2_grpc, server, obj, request, tess, None, radius, deadline_s)
     else:
         try:
             request, tess = plan_request.build(pb2, shape, obj.Label, radius, setups, upload, deflection, options)
         except ValueError as e:
             raise PlanError("client", f"setup-planner: {obj.Label}: {e}") from None
         try:
-            response, cad_faces = _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s)
+            response, cad_faces = _call(pb2, pb2_grpc, server, obj, request, tess, shape, radius, deadline_s)
         except _FacesMismatch as e:
             if upload == "step":
                 raise PlanError("server", f"setup-planner: {e}") from None
@@ -183,7 +183,7 @@ def _plan_jobs(
             # own tessellation instead, whose triangle -> face map is ours.
             FreeCAD.Console.PrintWarning(f"setup-planner: {e}; planning a tessellation instead\n")
             request, tess = plan_request.build(pb2, shape, obj.Label, radius, setups, "mesh", deflection, options)
-            response, cad_faces = _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s)
+            response, cad_faces = _call(pb2, pb2_grpc, server, obj, request, tess, shape, radius, deadline_s)
     try:
         alts = alternatives_mod.of_plan(response.plan, cad_faces)
     except ValueError as e:
@@ -199,7 +199,23 @@ class _FacesMismatch(Exception):
     pass
 
 
-def _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
+def _progress_printer():
+    """Prints each stage's start and end to the report view (FreeCAD's log shows the rest)."""
+    last = {"stage": None}
+
+    def progress(stage, fraction):
+        if stage != last["stage"]:
+            last["stage"] = stage
+            FreeCAD.Console.PrintLog(f"setup-planner: {stage}\n")
+        if FreeCAD.GuiUp:
+            from PySide import QtGui
+
+            QtGui.QApplication.processEvents()
+
+    return progress
+
+
+def _call(pb2, pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
     """One Plan call; returns (PlanResponse, CadFaces). tess: the tessellation sent, or None for
     STEP bytes (then the server's cad_faces, checked against `shape`: _FacesMismatch if they do
     not describe its faces)."""
@@ -212,7 +228,7 @@ def _call(pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
         )
         + f", tool radius {radius:g} mm)\n"
     )
-    response = planner_call.plan(pb2_grpc, server, request, deadline_s)
+    response = planner_call.plan(pb2, pb2_grpc, server, request, deadline_s, _progress_printer())
     plan = response.plan
     if not plan.setups:
         raise PlanError("server", "setup-planner: the server returned a plan without setups")

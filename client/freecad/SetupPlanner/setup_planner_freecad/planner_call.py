@@ -7,6 +7,8 @@ names the field), or the server failed.
 
 import grpc
 
+from . import upload
+
 # The server accepts requests up to --max-message-mb (default 512 MiB); a plan's reply carries one
 # entry per triangle, so the client's 4 MiB default receive limit is too small for large parts.
 _MAX_MESSAGE_BYTES = 512 * 1024 * 1024
@@ -22,8 +24,12 @@ class PlanError(Exception):
         self.message = message
 
 
-def plan(pb2_grpc, server, request, deadline_s):
-    """Sends `request` (a PlanRequest) to `server` ("HOST:PORT"); returns the PlanResponse."""
+def plan(pb2, pb2_grpc, server, request, deadline_s, progress=None):
+    """Sends `request` (a PlanRequest) to `server` ("HOST:PORT"); returns the PlanResponse.
+
+    When the API has UploadPlan the mesh is streamed in chunks (no message-size limit, progress
+    events passed to progress(stage, fraction)); a server without it (UNIMPLEMENTED) gets Plan.
+    """
     options = [
         ("grpc.max_receive_message_length", _MAX_MESSAGE_BYTES),
         ("grpc.max_send_message_length", _MAX_MESSAGE_BYTES),
@@ -31,11 +37,30 @@ def plan(pb2_grpc, server, request, deadline_s):
     channel = grpc.insecure_channel(server, options=options)
     try:
         stub = pb2_grpc.SetupPlannerStub(channel)
+        if upload.has_upload(pb2) and hasattr(stub, "UploadPlan"):
+            try:
+                return _upload_plan(pb2, stub, request, deadline_s, progress)
+            except grpc.RpcError as e:
+                if e.code() != grpc.StatusCode.UNIMPLEMENTED:
+                    raise
         return stub.Plan(request, timeout=deadline_s)
     except grpc.RpcError as e:
         raise _plan_error(e, server, deadline_s) from None
     finally:
         channel.close()
+
+
+def _upload_plan(pb2, stub, request, deadline_s, progress):
+    result = None
+    for event in stub.UploadPlan(upload.messages(pb2, request), timeout=deadline_s):
+        kind = event.WhichOneof("event")
+        if kind == "progress" and progress is not None:
+            progress(event.progress.stage, event.progress.fraction)
+        elif kind == "result":
+            result = event.result
+    if result is None:
+        raise PlanError("server", "setup-planner: the server's UploadPlan stream ended without a result")
+    return result
 
 
 def _plan_error(e, server, deadline_s):
