@@ -20,13 +20,7 @@ int EffectiveClusters(const PlanOptions& o) { return o.clusters > 0 ? o.clusters
 int EffectiveDirections(const PlanOptions& o) { return o.directions > 0 ? o.directions : kDefaultDirections; }
 
 absl::Status ValidatePlanOptions(const PlanOptions& o) {
-  if (!std::isfinite(o.tool.radius) || o.tool.radius < 0) return Bad("tool.radius", "must be a finite number >= 0");
-  if (!std::isfinite(o.tool.length) || o.tool.length < 0)
-    return Bad("tool.length", "must be a finite number >= 0 (0 = unlimited)");
-  if (!std::isfinite(o.tool.holder_radius) || o.tool.holder_radius < 0)
-    return Bad("tool.holder_radius", "must be a finite number >= 0");
-  if (o.tool.holder_radius > 0 && o.tool.length == 0)
-    return Bad("tool.holder_radius", "needs tool.length > 0 (the holder starts at the end of the tool)");
+  SP_RETURN_IF_ERROR(ValidateToolSpec(o.tool));
   if (!o.auto_setups && (o.setups < 1 || o.setups > kMaxSetups))
     return Bad("setups", absl::StrCat(o.setups, " is outside 1..", kMaxSetups));
   if (o.alternatives < 0 || o.alternatives > kMaxAlternatives)

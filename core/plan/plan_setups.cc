@@ -175,7 +175,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     SP_ASSIGN_OR_RETURN(s.faces, AssignFaces(ctx.faces, *ctx.oracle, s.directions, stop, &face_rows));
   }
   // A refinement replaces its source only when it covers no less and serves better, exactly.
-  std::vector<Shortlisted> ranked_input;
+  std::vector<size_t> ranked_input;  // indices into shortlist
   for (size_t k = 0; k < shortlist.size(); ++k) {
     const Shortlisted& s = shortlist[k];
     if (s.refined_from >= 0) {
@@ -185,13 +185,13 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
         continue;
       }
     }
-    ranked_input.push_back(s);
+    ranked_input.push_back(k);
   }
   std::vector<PlanScore> scores;
-  for (const Shortlisted& s : ranked_input) scores.push_back(FaceScore(s));
+  for (size_t k : ranked_input) scores.push_back(FaceScore(shortlist[k]));
   const std::vector<size_t> order = plan_internal::RankPlans(scores, plan.total_area);
   Shortlisted chosen;
-  if (!order.empty()) chosen = ranked_input[order[0]];
+  if (!order.empty()) chosen = shortlist[ranked_input[order[0]]];
   if (chosen.directions.empty()) {
     chosen.faces.face_setup = plan.face_setup;
     for (size_t f = 0; f < valid.size(); ++f) {
@@ -258,7 +258,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     std::vector<std::vector<Vec3>> listed;
     for (size_t k : order) {
       if (static_cast<int>(plan.alternatives.size()) >= options.alternatives) break;
-      const Shortlisted& s = k == order[0] ? chosen : ranked_input[k];
+      const Shortlisted& s = k == order[0] ? chosen : shortlist[ranked_input[k]];
       bool distinct = true;
       for (const auto& other : listed) distinct = distinct && plan_internal::DistinctPlans(s.directions, other);
       if (!distinct) continue;

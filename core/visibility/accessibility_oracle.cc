@@ -171,20 +171,8 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
                                                                                 const AccessTolerance& tolerance,
                                                                                 const AccessSceneOptions& scene,
                                                                                 const StopToken& stop) {
+  SP_RETURN_IF_ERROR(ValidateToolSpec(tool));
   auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (!finite_nonneg(tool.radius)) {
-    return absl::InvalidArgumentError(absl::StrCat("tool.radius is ", tool.radius, "; expected a finite value >= 0"));
-  }
-  if (!finite_nonneg(tool.length)) {
-    return absl::InvalidArgumentError(absl::StrCat("tool.length is ", tool.length, "; expected a finite value >= 0"));
-  }
-  if (!finite_nonneg(tool.holder_radius)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("tool.holder_radius is ", tool.holder_radius, "; expected a finite value >= 0"));
-  }
-  if (tool.holder_radius > 0.0 && tool.length == 0.0) {
-    return absl::InvalidArgumentError("tool.holder_radius > 0 needs tool.length > 0 (the holder starts at the length)");
-  }
   if (!finite_nonneg(tolerance.relative_to_radius) || !finite_nonneg(tolerance.relative_to_extent) ||
       !finite_nonneg(tolerance.absolute) || tolerance.relative_to_radius >= 1.0) {
     return absl::InvalidArgumentError("AccessTolerance: every field must be finite and >= 0, relative_to_radius < 1");

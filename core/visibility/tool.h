@@ -5,6 +5,8 @@
 #ifndef SETUP_PLANNER_CORE_VISIBILITY_TOOL_H_
 #define SETUP_PLANNER_CORE_VISIBILITY_TOOL_H_
 
+#include "absl/status/status.h"
+
 namespace sp {
 
 struct ToolSpec {
@@ -12,6 +14,11 @@ struct ToolSpec {
   double length = 0.0;         // cutting length L from the ball centre; 0 = infinitely long
   double holder_radius = 0.0;  // holder radius beyond L; 0 = no holder (only with length > 0)
 };
+
+// The one check of a tool's fields (AccessibilityOracle::Build and ValidatePlanOptions call it):
+// InvalidArgument naming the field ("tool.radius: ...") for a negative or non-finite value, or a
+// holder without a length.
+absl::Status ValidateToolSpec(const ToolSpec& tool);
 
 }  // namespace sp
 
