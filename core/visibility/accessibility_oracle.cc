@@ -218,7 +218,7 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     impl->clearance = std::max(tool.radius - impl->delta, 0.0);
     impl->offset = std::max(tool.radius, impl->delta);
     impl->holder_clearance = impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
-    SP_ASSIGN_OR_RETURN(const std::vector<EdgeUse> uses, SortedEdgeUses(mesh, {}, stop));
+    SP_ASSIGN_OR_RETURN(std::vector<EdgeUse> uses, SortedEdgeUses(mesh, {}, stop));
     impl->stats.two_sided = !visibility_internal::IsClosedConsistent(mesh, uses);
     SP_RETURN_IF_ERROR(stop.Check());
     if (scene.support_plane_culling) {
@@ -234,17 +234,15 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     SP_RETURN_IF_ERROR(
         visibility_internal::CommitScene(impl->device, impl->plain->get(), stop, "AccessibilityOracle: plain scene"));
 
-    auto inflated = [&](double radius, std::unique_ptr<EmbreeScene>* out,
-                        visibility_internal::InflatedCounts* counts) -> absl::Status {
+    auto attach = [&](double radius, std::unique_ptr<EmbreeScene>* out,
+                      visibility_internal::InflatedCounts* counts) -> absl::Status {
       *out = std::make_unique<EmbreeScene>(device);
-      SP_RETURN_IF_ERROR(visibility_internal::AttachInflated(impl->device, out->get(), mesh, uses, radius, extent,
-                                                             impl->stats.two_sided, scene.full_capsules, stop, counts));
-      return visibility_internal::CommitScene(impl->device, (*out)->get(), stop,
-                                              "AccessibilityOracle: inflated scene commit");
+      return visibility_internal::AttachInflated(impl->device, out->get(), mesh, uses, radius, extent,
+                                                 impl->stats.two_sided, scene.full_capsules, stop, counts);
     };
     visibility_internal::InflatedCounts counts;
     if (impl->clearance > 0.0) {
-      SP_RETURN_IF_ERROR(inflated(impl->clearance, &impl->tool_scene, &counts));
+      SP_RETURN_IF_ERROR(attach(impl->clearance, &impl->tool_scene, &counts));
       impl->stats.triangles = counts.triangles;
       impl->stats.capsules = counts.capsules;
       impl->stats.spheres = counts.spheres;
@@ -257,7 +255,14 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     }
     if (impl->holder_clearance > 0.0) {
       visibility_internal::InflatedCounts holder_counts;
-      SP_RETURN_IF_ERROR(inflated(impl->holder_clearance, &impl->holder_scene, &holder_counts));
+      SP_RETURN_IF_ERROR(attach(impl->holder_clearance, &impl->holder_scene, &holder_counts));
+    }
+    // The edge table is not needed by the commits, whose BVH builds are the peak of memory.
+    std::vector<EdgeUse>().swap(uses);
+    for (const std::unique_ptr<EmbreeScene>* inflated : {&impl->tool_scene, &impl->holder_scene}) {
+      if (*inflated == nullptr) continue;
+      SP_RETURN_IF_ERROR(visibility_internal::CommitScene(impl->device, (*inflated)->get(), stop,
+                                                          "AccessibilityOracle: inflated scene commit"));
     }
     return std::unique_ptr<AccessibilityOracle>(new AccessibilityOracle(std::move(impl)));
   } catch (const std::bad_alloc&) {

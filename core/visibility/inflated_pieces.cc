@@ -259,12 +259,22 @@ absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, con
       }
     }
   }));
-  std::vector<char> has_capsule(mesh.vertices.size(), 0);
+  // Concatenated in range order into vectors of the exact size, each range freed once copied:
+  // the pieces are held about once, not twice.
+  size_t capsule_total = 0, strip_total = 0;
   for (const EdgePieces& piece : edge_pieces) {
+    capsule_total += piece.capsules.size();
+    strip_total += piece.strips.size();
+  }
+  out.capsules.reserve(capsule_total);
+  out.strips.reserve(strip_total);
+  std::vector<char> has_capsule(mesh.vertices.size(), 0);
+  for (EdgePieces& piece : edge_pieces) {
     out.capsules.insert(out.capsules.end(), piece.capsules.begin(), piece.capsules.end());
     out.strips.insert(out.strips.end(), piece.strips.begin(), piece.strips.end());
     out.culled_edges += piece.culled;
     for (const auto& [lo, hi] : piece.capsules) has_capsule[lo] = has_capsule[hi] = 1;
+    piece = EdgePieces{};
   }
   edge_pieces = {};
   SP_RETURN_IF_ERROR(stop.Check());
@@ -306,10 +316,18 @@ absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, con
       }
     }
   }));
+  size_t patch_total = 0, sphere_total = 0;
   for (const VertexPieces& piece : vertex_pieces) {
+    patch_total += piece.patches.size();
+    sphere_total += piece.spheres.size();
+  }
+  out.patches.reserve(patch_total);
+  out.spheres.reserve(sphere_total);
+  for (VertexPieces& piece : vertex_pieces) {
     out.patches.insert(out.patches.end(), piece.patches.begin(), piece.patches.end());
     out.spheres.insert(out.spheres.end(), piece.spheres.begin(), piece.spheres.end());
     out.culled_vertices += piece.culled;
+    piece = VertexPieces{};
   }
   return out;
 }

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Several plans side by side through one server against one plan alone (docs/PERFORMANCE.md,
+# "Plans side by side"): the parallel stages share oneTBB's one worker pool, so N concurrent plans
+# should take about N times one plan's wall time on a saturated machine, not more.
+#   bench/plan/concurrent_plans.sh [BUILD_DIR] [PART] [N] [WORKERS]
+# Defaults: build/, a generated 101,120-face height-field block (heightfield.py 158), N = 4,
+# --workers N. Tool radius 1.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build}
+part=${2:-}
+n=${3:-4}
+workers=${4:-$n}
+work=$(mktemp -d)
+server_pid=
+cleanup() {
+  if [[ -n "$server_pid" ]]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+if [[ -z "$part" ]]; then
+  part="$work/heightfield158.ply"
+  /usr/bin/python3 bench/plan/heightfield.py "$part" 158 >/dev/null
+fi
+port=$((50000 + RANDOM % 10000))
+"$build"/server/setup-planner-server --listen 127.0.0.1:$port --workers "$workers" --max-concurrent "$n" \
+  2>"$work/server.log" &
+server_pid=$!
+for _ in $(seq 100); do
+  "$build"/client/setup-planner health --server 127.0.0.1:$port >/dev/null 2>&1 && break
+  sleep 0.1
+done
+plan() { "$build"/client/setup-planner plan "$part" --tool-radius 1 --server 127.0.0.1:$port --json "$1" >/dev/null; }
+now() { date +%s.%N; }
+t0=$(now); plan "$work/one.json"; t1=$(now)
+for i in $(seq "$n"); do plan "$work/c$i.json" & done
+wait
+t2=$(now)
+/usr/bin/python3 - "$t0" "$t1" "$t2" "$n" "$workers" "$(uptime)" <<'PY'
+import sys
+t0, t1, t2, n = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
+one, many = t1 - t0, t2 - t1
+print(f"one plan {one:.2f} s; {n} side by side {many:.2f} s = {many / one:.2f} x one plan "
+      f"(ideal on a saturated machine: {n}); --workers {sys.argv[5]}; {sys.argv[6].strip()}")
+PY
+for i in $(seq "$n"); do cmp -s <(/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['stats'].pop('timings_s'); print(json.dumps(j, sort_keys=True))" "$work/one.json") \
+  <(/usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); j['stats'].pop('timings_s'); print(json.dumps(j, sort_keys=True))" "$work/c$i.json") \
+  || echo "plan $i differs from the single plan"; done
