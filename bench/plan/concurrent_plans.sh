@@ -33,8 +33,12 @@ done
 plan() { "$build"/client/setup-planner plan "$part" --tool-radius 1 --server 127.0.0.1:$port --json "$1" >/dev/null; }
 now() { date +%s.%N; }
 t0=$(now); plan "$work/one.json"; t1=$(now)
-for i in $(seq "$n"); do plan "$work/c$i.json" & done
-wait
+pids=()
+for i in $(seq "$n"); do
+  plan "$work/c$i.json" &
+  pids+=($!)
+done
+wait "${pids[@]}"  # not the server's
 t2=$(now)
 /usr/bin/python3 - "$t0" "$t1" "$t2" "$n" "$workers" "$(uptime)" <<'PY'
 import sys
