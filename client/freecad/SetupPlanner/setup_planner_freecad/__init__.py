@@ -260,6 +260,8 @@ def report_view(result):
             out(f"  no setup reaches: {', '.join(job.UnreachedFaces)}\n")
         if job.PartlyReachedFaces:
             out(f"  partly reached: {', '.join(job.PartlyReachedFaces)}\n")
+    if getattr(plan, "selection_note", ""):
+        out(f"  why these directions: {plan.selection_note}\n")
     if not plan.mhp_feasible and plan.mhp_note:
         out(f"  note: {plan.mhp_note}\n")
     for i, a in enumerate(result.alternatives):
