@@ -251,6 +251,57 @@ class StreamedUploadTest(unittest.TestCase):
         )
 
 
+class AlternativesTest(unittest.TestCase):
+    """alternatives.of_plan on hand-made plans: served alternatives, or the unrefined fallback."""
+
+    def plan(self, directions):
+        from setup_planner_freecad import api_stubs
+
+        pb2, _ = api_stubs.load()
+        plan = pb2.SetupPlan()
+        for d in directions:
+            s = plan.setups.add()
+            s.direction.x, s.direction.y, s.direction.z = d
+            m = FreeCAD.Rotation(FreeCAD.Vector(*d), FreeCAD.Vector(0, 0, 1)).toMatrix()
+            s.rotation.extend([m.A11, m.A12, m.A13, m.A21, m.A22, m.A23, m.A31, m.A32, m.A33])
+        return plan
+
+    def test_unrefined_directions_are_the_fallback_alternative(self):
+        from setup_planner_freecad import alternatives
+
+        plan = self.plan([(0, 0, 1), (0, 0, -1)])
+        for d in ((0, 0.6, 0.8), (0, 0, -1)):
+            v = plan.unrefined_directions.add()
+            v.x, v.y, v.z = d
+        alts = alternatives.of_plan(plan, None)
+        self.assertEqual([a.label for a in alts], ["the plan", "before local refinement (MHP answer)"])
+        self.assertLess((alts[1].rotations[0].multVec(FreeCAD.Vector(0, 0.6, 0.8)) - FreeCAD.Vector(0, 0, 1)).Length,
+                        1e-12)
+        # Unrefined directions equal to the plan's are no alternative.
+        same = self.plan([(0, 0, 1), (0, 0, -1)])
+        same.unrefined_directions.extend(s.direction for s in same.setups)
+        self.assertEqual(len(alternatives.of_plan(same, None)), 1)
+
+    def test_served_alternatives_skip_the_plan_itself(self):
+        from setup_planner_freecad import alternatives
+
+        plan = self.plan([(0, 0, 1), (1, 0, 0)])
+        if "alternatives" not in plan.DESCRIPTOR.fields_by_name:
+            self.assertEqual(len(alternatives.of_plan(plan, None)), 1)
+            return
+        for dirs in (((0, 0, 1), (1, 0, 0)), ((0, 0, 1), (-1, 0, 0))):
+            a = plan.alternatives.add()
+            for d in dirs:
+                v = a.directions.add()
+                v.x, v.y, v.z = d
+            a.coverage = 0.5
+        alts = alternatives.of_plan(plan, None)
+        self.assertEqual([a.label for a in alts], ["the plan", "ranked 2 by the server"])
+        self.assertEqual(alts[1].axis_labels, ["+Z", "-X"])
+        self.assertLess((alts[1].rotations[1].multVec(FreeCAD.Vector(-1, 0, 0)) - FreeCAD.Vector(0, 0, 1)).Length,
+                        1e-12)
+
+
 class UndoTest(unittest.TestCase):
     def test_one_undo_step_removes_every_job(self):
         doc, obj = new_doc_with_part("Undo")
