@@ -215,6 +215,93 @@ class UploadTest(unittest.TestCase):
             FreeCAD.closeDocument(doc.Name)
 
 
+class StreamedUploadTest(unittest.TestCase):
+    """With an API that has UploadPlan the request travels in chunks; the plan is Plan's."""
+
+    def test_upload_matches_plan(self):
+        import grpc
+        from setup_planner_freecad import api_stubs, planner_call, plan_request, upload
+
+        pb2, pb2_grpc = api_stubs.load()
+        shape = Part.read(STEP_PART)
+        request, tess = plan_request.build(pb2, shape, "PocketBlock", TOOL_RADIUS, 2, "mesh", None, {})
+        if not upload.has_upload(pb2):
+            # Without UploadPlan in the API, plan() is the unary Plan call.
+            self.assertFalse(hasattr(pb2_grpc.SetupPlannerStub(grpc.insecure_channel(SERVER)), "UploadPlan"))
+            return
+        msgs = list(upload.messages(pb2, request))
+        header = msgs[0].header
+        data = b"".join(m.chunk for m in msgs[1:])
+        self.assertTrue(all(0 < len(m.chunk) <= upload.CHUNK_BYTES for m in msgs[1:]))
+        self.assertEqual(header.total_size, len(data))
+        self.assertEqual(header.arrays.faces, tess.triangle_count)
+        self.assertFalse(header.request.HasField("mesh"))
+        coordinates, indices = upload.unpack_arrays(data, header.arrays.vertices, header.arrays.faces)
+        self.assertEqual(coordinates, list(request.mesh.arrays.coordinates))
+        self.assertEqual(indices, list(request.mesh.arrays.indices))
+        stages = []
+        streamed = planner_call.plan(pb2, pb2_grpc, SERVER, request, 120, lambda s, f: stages.append(s))
+        self.assertIn("load", stages)
+        with grpc.insecure_channel(SERVER) as channel:
+            unary = pb2_grpc.SetupPlannerStub(channel).Plan(request, timeout=120)
+        self.assertEqual(list(streamed.plan.face_setup), list(unary.plan.face_setup))
+        self.assertEqual(
+            [(s.direction.x, s.direction.y, s.direction.z) for s in streamed.plan.setups],
+            [(s.direction.x, s.direction.y, s.direction.z) for s in unary.plan.setups],
+        )
+
+
+class AlternativesTest(unittest.TestCase):
+    """alternatives.of_plan on hand-made plans: served alternatives, or the unrefined fallback."""
+
+    def plan(self, directions):
+        from setup_planner_freecad import api_stubs
+
+        pb2, _ = api_stubs.load()
+        plan = pb2.SetupPlan()
+        for d in directions:
+            s = plan.setups.add()
+            s.direction.x, s.direction.y, s.direction.z = d
+            m = FreeCAD.Rotation(FreeCAD.Vector(*d), FreeCAD.Vector(0, 0, 1)).toMatrix()
+            s.rotation.extend([m.A11, m.A12, m.A13, m.A21, m.A22, m.A23, m.A31, m.A32, m.A33])
+        return plan
+
+    def test_unrefined_directions_are_the_fallback_alternative(self):
+        from setup_planner_freecad import alternatives
+
+        plan = self.plan([(0, 0, 1), (0, 0, -1)])
+        for d in ((0, 0.6, 0.8), (0, 0, -1)):
+            v = plan.unrefined_directions.add()
+            v.x, v.y, v.z = d
+        alts = alternatives.of_plan(plan, None)
+        self.assertEqual([a.label for a in alts], ["the plan", "before local refinement (MHP answer)"])
+        self.assertLess((alts[1].rotations[0].multVec(FreeCAD.Vector(0, 0.6, 0.8)) - FreeCAD.Vector(0, 0, 1)).Length,
+                        1e-12)
+        # Unrefined directions equal to the plan's are no alternative.
+        same = self.plan([(0, 0, 1), (0, 0, -1)])
+        same.unrefined_directions.extend(s.direction for s in same.setups)
+        self.assertEqual(len(alternatives.of_plan(same, None)), 1)
+
+    def test_served_alternatives_skip_the_plan_itself(self):
+        from setup_planner_freecad import alternatives
+
+        plan = self.plan([(0, 0, 1), (1, 0, 0)])
+        if "alternatives" not in plan.DESCRIPTOR.fields_by_name:
+            self.assertEqual(len(alternatives.of_plan(plan, None)), 1)
+            return
+        for dirs in (((0, 0, 1), (1, 0, 0)), ((0, 0, 1), (-1, 0, 0))):
+            a = plan.alternatives.add()
+            for d in dirs:
+                v = a.directions.add()
+                v.x, v.y, v.z = d
+            a.coverage = 0.5
+        alts = alternatives.of_plan(plan, None)
+        self.assertEqual([a.label for a in alts], ["the plan", "ranked 2 by the server"])
+        self.assertEqual(alts[1].axis_labels, ["+Z", "-X"])
+        self.assertLess((alts[1].rotations[1].multVec(FreeCAD.Vector(-1, 0, 0)) - FreeCAD.Vector(0, 0, 1)).Length,
+                        1e-12)
+
+
 class UndoTest(unittest.TestCase):
     def test_one_undo_step_removes_every_job(self):
         doc, obj = new_doc_with_part("Undo")
