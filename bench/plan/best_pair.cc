@@ -1,9 +1,11 @@
 // best_pair: the exhaustive reference of docs/QUALITY.md.
-//   best_pair MESH --tool-radius R [--weld-tolerance T] [--candidates N] [--coverage-tolerance F]
+//   best_pair MESH --tool-radius R [--weld-tolerance T] [--candidates N] [--circle-step-deg S]
+//             [--coverage-tolerance F]
 //             [--direction x,y,z ...] [--plan PLAN.json] [--json OUT.json]
-// Scores every pair of candidate directions (the part's axes, its large planar normals and N
-// evenly spread directions) exactly on every valid face, and prints the best pair: the most area
-// covered, then the most Q among the pairs within F (default 0.25 %) of the area of that coverage.
+// Scores every pair of candidate directions (the part's axes, its large planar normals, the great
+// circles perpendicular to them every S degrees (default 5), and N evenly spread directions) exactly on every valid
+// face, and prints the best pair: the most area covered, then the most Q among the pairs within F (default 0.25 %) of
+// the area of that coverage.
 // --direction (repeatable) or --plan (the "setups" of a `setup-planner plan --json` file) are
 // scored on the same table with the same sums. The "frame pair" is the best pair of the part's
 // axes and planar normals among those within the coverage tolerance and 99 % of the best Q. Exit status 1 with a
@@ -38,6 +40,7 @@ struct Options {
   double weld_tolerance = 0;
   int candidates = 300;
   double coverage_tolerance = 0.0025;
+  double circle_step_deg = 5;
   std::vector<Vec3> directions;
   std::string plan;
   std::string json;
@@ -78,6 +81,11 @@ absl::StatusOr<Options> ParseOptions(int argc, char** argv) {
       SP_ASSIGN_OR_RETURN(o.tool_radius, ParseDouble(name, value));
     } else if (name == "weld-tolerance") {
       SP_ASSIGN_OR_RETURN(o.weld_tolerance, ParseDouble(name, value));
+    } else if (name == "circle-step-deg") {
+      SP_ASSIGN_OR_RETURN(o.circle_step_deg, ParseDouble(name, value));
+      if (o.circle_step_deg != 0 && !(o.circle_step_deg >= 0.5 && o.circle_step_deg <= 180)) {
+        return absl::InvalidArgumentError("--circle-step-deg must be 0 (none) or in [0.5, 180]");
+      }
     } else if (name == "coverage-tolerance") {
       SP_ASSIGN_OR_RETURN(o.coverage_tolerance, ParseDouble(name, value));
     } else if (name == "candidates") {
@@ -160,7 +168,7 @@ absl::Status Run(const Options& o) {
     scored.insert(scored.end(), plan.begin(), plan.end());
   }
   const std::vector<bool> valid = ValidFaceMask(loaded.report);
-  const CandidateOptions candidate_options{.spread = o.candidates};
+  const CandidateOptions candidate_options{.spread = o.candidates, .circle_step_deg = o.circle_step_deg};
   const int frame = static_cast<int>(FrameDirections(loaded.mesh, valid, candidate_options).size());
   std::vector<Vec3> directions = CandidateDirections(loaded.mesh, valid, candidate_options);
   const int candidates = static_cast<int>(directions.size());

@@ -10,6 +10,8 @@
 namespace sp::reference {
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 bool IsValid(const std::vector<bool>& valid, size_t f) { return valid.empty() || valid[f]; }
 
 // Unit normals grouped by rounding to a 1e-6 grid (so equal normals of one plane, or of parallel
@@ -76,7 +78,31 @@ std::vector<Vec3> FrameDirections(const TriangleMesh& mesh, const std::vector<bo
 
 std::vector<Vec3> CandidateDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
                                       const CandidateOptions& options) {
-  std::vector<Vec3> out = FrameDirections(mesh, valid, options);
+  const std::vector<Vec3> frame = FrameDirections(mesh, valid, options);
+  std::vector<Vec3> out = frame;
+  if (options.circle_step_deg > 0) {
+    const int steps = std::max(1, static_cast<int>(std::lround(360.0 / options.circle_step_deg)));
+    std::vector<Vec3> axes_done;
+    for (const Vec3& a : frame) {
+      const bool done = std::any_of(axes_done.begin(), axes_done.end(),
+                                    [&](const Vec3& b) { return std::fabs(Dot(a, b)) >= 1.0 - 1e-12; });
+      if (done) continue;
+      axes_done.push_back(a);
+      // Basis of the plane perpendicular to a, from the coordinate axis least aligned with a.
+      const int least = std::fabs(a.x) <= std::fabs(a.y) && std::fabs(a.x) <= std::fabs(a.z)
+                            ? 0
+                            : (std::fabs(a.y) <= std::fabs(a.z) ? 1 : 2);
+      Vec3 e{0, 0, 0};
+      e[least] = 1;
+      const Vec3 u = Normalized(Cross(a, e)), v = Cross(a, u);
+      std::vector<Vec3> circle;
+      for (int i = 0; i < steps; ++i) {
+        const double t = 2 * kPi * i / steps;
+        circle.push_back(Normalized(u * std::cos(t) + v * std::sin(t)));
+      }
+      AppendDistinct(circle, options.duplicate_angle_rad, out);
+    }
+  }
   AppendDistinct(SphereDirections(options.spread), options.duplicate_angle_rad, out);
   return out;
 }

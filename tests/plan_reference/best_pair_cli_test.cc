@@ -33,8 +33,8 @@ TEST(BestPairCli, PlanDirectionsAreScoredOnTheSameTableAsThePairs) {
   const std::string plan = kDir + "/best_pair_cli_plan.json", out = kDir + "/best_pair_cli_out.json";
   // The known answer and a tilted pair, as a plan JSON's setups.
   std::ofstream(plan) << R"({"setups": [{"direction": [0, -1, 0]}, {"direction": [0, 0, 1]}]})";
-  const auto run =
-      RunCommand(kTool + " " + part + " --tool-radius 1 --candidates 40 --plan " + plan + " --json " + out);
+  const auto run = RunCommand(kTool + " " + part + " --tool-radius 1 --candidates 40 --circle-step-deg 0 --plan " +
+                              plan + " --json " + out);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_THAT(run.out, HasSubstr("best pair"));
   const auto j = nlohmann::json::parse(ReadWholeFile(out));
@@ -70,6 +70,9 @@ TEST(BestPairCli, BadInputIsReportedWithItsName) {
   const auto garbage = RunCommand(kTool + " " + part + " --tool-radius 1 --plan " + plan);
   EXPECT_EQ(garbage.exit_code, 1);
   EXPECT_THAT(garbage.err, HasSubstr("not a plan JSON"));
+  const auto bad_step = RunCommand(kTool + " " + part + " --tool-radius 1 --circle-step-deg 0.1");
+  EXPECT_EQ(bad_step.exit_code, 1);
+  EXPECT_THAT(bad_step.err, HasSubstr("--circle-step-deg"));
   const auto bad_direction = RunCommand(kTool + " " + part + " --tool-radius 1 --direction 1,2");
   EXPECT_EQ(bad_direction.exit_code, 1);
   EXPECT_THAT(bad_direction.err, HasSubstr("--direction '1,2'"));

@@ -258,7 +258,7 @@ TEST(KnownAnswers, BestPairRotatesWithThePart) {
 
 TEST(CandidateDirections, AxesFirstThenPlanarNormalsThenSpreadWithoutDuplicates) {
   const TriangleMesh box = Part("box", 1);
-  const std::vector<Vec3> d = CandidateDirections(box, {}, {.spread = 40});
+  const std::vector<Vec3> d = CandidateDirections(box, {}, {.spread = 40, .circle_step_deg = 0});
   ASSERT_EQ(d.size(), 46u);  // a box's planar normals are its axes: dropped as duplicates
   EXPECT_EQ(d[0], (Vec3{1, 0, 0}));
   EXPECT_EQ(d[5], (Vec3{0, 0, -1}));
@@ -268,10 +268,18 @@ TEST(CandidateDirections, AxesFirstThenPlanarNormalsThenSpreadWithoutDuplicates)
   }
   TriangleMesh tilted = box;
   for (Vec3& v : tilted.vertices) v = Vec3{v.x, 0.6 * v.y - 0.8 * v.z, 0.8 * v.y + 0.6 * v.z};
-  const std::vector<Vec3> t = CandidateDirections(tilted, {}, {.spread = 0});
+  const std::vector<Vec3> t = CandidateDirections(tilted, {}, {.spread = 0, .circle_step_deg = 0});
   // Axes, then four tilted face normals (the +-X faces keep theirs).
   ASSERT_EQ(t.size(), 10u);
   EXPECT_NEAR(AxisAngle(t[6]), std::acos(0.8), 1e-9);
+  // Circles: the three coordinate planes every 5 degrees, each holding four axes already listed.
+  const std::vector<Vec3> c = CandidateDirections(box, {}, {.spread = 0, .circle_step_deg = 5});
+  ASSERT_EQ(c.size(), 6u + 3 * (72 - 4));
+  for (size_t i = 6; i < c.size(); ++i) {
+    const double smallest = std::min({std::fabs(c[i].x), std::fabs(c[i].y), std::fabs(c[i].z)});
+    EXPECT_LT(smallest, 1e-15) << i;        // on a coordinate plane
+    EXPECT_GT(AxisAngle(c[i]), 0.08) << i;  // 5 degrees from the axes at least
+  }
 }
 
 }  // namespace
