@@ -12,9 +12,14 @@ COPY scripts/install-deps.sh scripts/install-deps.sh
 # Root in the container: install-deps.sh calls apt-get without sudo.
 RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
+# Empty by default. scripts/container-test.sh passes a compiler cache it mounts at /ccache
+# (SP_CMAKE_ARGS=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache), so a rebuild recompiles only what changed.
+ARG SP_CMAKE_ARGS=
+ARG CCACHE_DIR=
+ARG CCACHE_BASEDIR=
 # SP_BUILD_DIR pins the folder scripts/build.sh prints, so the COPY below finds it.
 RUN SP_BUILD_DIR=/src/build SP_JOBS=2 SP_TARGETS="setup-planner-server setup-planner" \
-    scripts/build.sh -DSP_BUILD_TESTS=OFF -DSP_BUILD_BENCH=OFF
+    scripts/build.sh -DSP_BUILD_TESTS=OFF -DSP_BUILD_BENCH=OFF $SP_CMAKE_ARGS
 
 FROM debian:bookworm-slim AS runtime
 COPY scripts/install-deps.sh /tmp/install-deps.sh

@@ -83,21 +83,26 @@ fi
 
 # 2. Build on a clean checkout of HEAD.
 git -C "$repo" archive --format=tar HEAD | tar -C "$work" --one-top-level=src -xf -
-volumes=()
-# apt inside the build reuses (and fills) the host's package cache when there is one.
+# apt inside the build reuses (and fills) the host's package cache when there is one; the
+# compiler cache of the build stage lives in $cache/ccache, so a new commit recompiles only what
+# changed (the Dockerfile's SP_CMAKE_ARGS and CCACHE_* arguments; empty, i.e. no cache, elsewhere).
+mkdir -p "$cache/ccache"
+volumes=(--volume "$cache/ccache:/ccache")
 [[ -d /var/cache/apt/archives ]] && volumes+=(--volume /var/cache/apt/archives:/var/cache/apt/archives)
 say "building docker/Dockerfile at $(git -C "$repo" rev-parse --short HEAD)"
 build_start=$(date +%s)
-"${bah[@]}" bud --isolation chroot --network host --pull=never --layers "${volumes[@]}" \
-  -f "$work/src/docker/Dockerfile" -t "$image" "$work/src" >"$work/build.log" 2>&1 ||
+"${bah[@]}" bud --isolation chroot --network host --pull=never --layers --format docker "${volumes[@]}" \
+  --build-arg SP_CMAKE_ARGS=-DCMAKE_CXX_COMPILER_LAUNCHER=ccache --build-arg CCACHE_DIR=/ccache \
+  --build-arg CCACHE_BASEDIR=/src -f "$work/src/docker/Dockerfile" -t "$image" "$work/src" >"$work/build.log" 2>&1 ||
   { tail -40 "$work/build.log" >&2; fail "buildah bud (log above)"; }
 build_seconds=$(($(date +%s) - build_start))
+grep -E "^\[[12]/2\] STEP|Using cache" "$work/build.log" | sed 's/^/container-test:   /' >&2 || true
 
 # 3. Checks.
 config() { "${bah[@]}" inspect --type image --format "$1" "$image"; }
 [[ "$(config '{{.OCIv1.Config.User}}')" == "10001" ]] || fail "image user is '$(config '{{.OCIv1.Config.User}}')', not 10001"
-[[ "$(config '{{json .OCIv1.Config.Entrypoint}}')" == '["setup-planner-server"]' ]] ||
-  fail "entry point is $(config '{{json .OCIv1.Config.Entrypoint}}')"
+[[ "$(config '{{.OCIv1.Config.Entrypoint}}')" == '[setup-planner-server]' ]] ||
+  fail "entry point is $(config '{{.OCIv1.Config.Entrypoint}}')"
 ctr=$("${bah[@]}" from --pull=never "$image")
 run=("${bah[@]}" run --isolation chroot --network host "$ctr" --)
 [[ "$("${run[@]}" id -u)" == "10001" ]] || fail "a process in the image does not run as uid 10001"
@@ -196,4 +201,6 @@ say "SIGTERM: drained and exited 0 in $stop_seconds s (grace $grace s)"
 
 size=$("${bah[@]}" images --noheading --format '{{.Size}}' "$image")
 say "image $image: $size, build ${build_seconds} s"
+# Layers of earlier builds that no tag uses any more (vfs copies every layer in full).
+"${bah[@]}" rmi --prune >/dev/null 2>&1 || true
 echo "container-test: OK"

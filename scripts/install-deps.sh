@@ -17,7 +17,7 @@ build_packages=(
   libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-modeling-data-dev libocct-foundation-dev
   lib3mf-dev
   python3 python3-grpcio python3-protobuf
-  clang libclang-rt-14-dev clang-format
+  clang libclang-rt-14-dev clang-format ccache
 )
 runtime_packages=(
   libembree3-3 libtbb12 libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623
