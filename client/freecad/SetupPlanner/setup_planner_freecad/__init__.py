@@ -15,7 +15,7 @@ import math
 import FreeCAD
 
 from . import alternatives as alternatives_mod
-from . import api_stubs, face_results, jobs as jobs_mod, mesh_model, plan_request, planner_call, preferences
+from . import api_stubs, face_results, jobs as jobs_mod, mesh_model, plan_request, planner_call, preferences, report_view
 from .planner_call import PlanError
 
 __all__ = ["plan_jobs", "PlanError", "PlannedJobs"]
@@ -49,7 +49,7 @@ class PlannedJobs(list):
             jobs_mod.set_setup(job, i, alt, self._allowance)
         self[0].Document.recompute()
         self.current = index
-        report_view(self)
+        report_view.report(self)
 
 
 def _tool_radius(tool):
@@ -191,28 +191,12 @@ def _plan_jobs(
 
     made = jobs_mod.create(doc, obj, alts[0], allowance, make_model)
     result = PlannedJobs(made, response, cad_faces, alts, allowance)
-    report_view(result)
+    report_view.report(result)
     return result
 
 
 class _FacesMismatch(Exception):
     pass
-
-
-def _progress_printer():
-    """Prints each stage's start and end to the report view (FreeCAD's log shows the rest)."""
-    last = {"stage": None}
-
-    def progress(stage, fraction):
-        if stage != last["stage"]:
-            last["stage"] = stage
-            FreeCAD.Console.PrintLog(f"setup-planner: {stage}\n")
-        if FreeCAD.GuiUp:
-            from PySide import QtGui
-
-            QtGui.QApplication.processEvents()
-
-    return progress
 
 
 def _call(pb2, pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
@@ -228,7 +212,7 @@ def _call(pb2, pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
         )
         + f", tool radius {radius:g} mm)\n"
     )
-    response = planner_call.plan(pb2, pb2_grpc, server, request, deadline_s, _progress_printer())
+    response = planner_call.plan(pb2, pb2_grpc, server, request, deadline_s, report_view.progress_printer())
     plan = response.plan
     if not plan.setups:
         raise PlanError("server", "setup-planner: the server returned a plan without setups")
@@ -243,27 +227,3 @@ def _call(pb2, pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
     except ValueError as e:
         raise PlanError("server", f"setup-planner: the server's plan does not fit the part: {e}") from None
     return response, cad_faces
-
-
-def report_view(result):
-    """Prints the Jobs, their face lists and the alternatives to FreeCAD's report view."""
-    out = FreeCAD.Console.PrintMessage
-    plan = result.response.plan
-    alt = result.alternatives[result.current]
-    out(f"setup-planner: {alternatives_mod.describe(alt, axes=False)}\n")
-    for job in result:
-        faces = ", ".join(job.SetupFaces) if job.SetupFaces else "(no per-face result for this alternative)"
-        out(f"  {job.Label}: Job {job.Name}, machines {faces}\n")
-    if result:
-        job = result[0]
-        if job.UnreachedFaces:
-            out(f"  no setup reaches: {', '.join(job.UnreachedFaces)}\n")
-        if job.PartlyReachedFaces:
-            out(f"  partly reached: {', '.join(job.PartlyReachedFaces)}\n")
-    if getattr(plan, "selection_note", ""):
-        out(f"  why these directions: {plan.selection_note}\n")
-    if not plan.mhp_feasible and plan.mhp_note:
-        out(f"  note: {plan.mhp_note}\n")
-    for i, a in enumerate(result.alternatives):
-        mark = "*" if i == result.current else " "
-        out(f"  {mark} alternative {i}: {alternatives_mod.describe(a)}\n")
