@@ -117,6 +117,33 @@ struct ScoredPlan {
 
 }  // namespace
 
+std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces) {
+  constexpr double kPi = 3.14159265358979323846;
+  // Area of the faces whose normal is +-axis (to 1e-6, the planar grouping of FrameDirections).
+  double along[3] = {0, 0, 0}, total = 0;
+  for (size_t f = 0; f < faces.areas.size(); ++f) {
+    if (!faces.valid[f]) continue;
+    const Vec3& n = faces.normals[f];
+    const double c[3] = {n.x, n.y, n.z};
+    for (int axis = 0; axis < 3; ++axis) {
+      if (std::abs(c[axis]) >= 1.0 - 5e-13) along[axis] += faces.areas[f];
+    }
+    total += faces.areas[f];
+  }
+  std::vector<Vec3> out;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (along[axis] < 0.01 * total) continue;
+    for (int k = 0; k < kAxisCircleSteps; ++k) {
+      if (k % (kAxisCircleSteps / 4) == 0) continue;  // the axes themselves are frame directions
+      const double t = 2 * kPi * k / kAxisCircleSteps;
+      const double c = std::cos(t), s = std::sin(t);
+      // The component along `axis` is exactly 0: walls whose normal is that axis stay grazing.
+      out.push_back(axis == 0 ? Vec3{0, c, s} : axis == 1 ? Vec3{s, 0, c} : Vec3{c, s, 0});
+    }
+  }
+  return out;
+}
+
 std::vector<Vec3> FrameDirections(const FaceFrame& faces) {
   std::vector<Vec3> out = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   struct Group {
@@ -173,6 +200,7 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
   };
   for (const Vec3& d : frame) add(d, 1);
   for (const Vec3& d : engine) add(d, 0);
+  for (const Vec3& d : AxisCircleDirections(ctx.faces)) add(d, 0);
   const size_t d_count = ctx.directions.size();
   out.served.assign(out.directions.size() * out.words, 0);
   for (size_t i = 0; i < w; ++i) {

@@ -24,6 +24,14 @@ namespace sp::plan_internal {
 // none repeated.
 std::vector<Vec3> FrameDirections(const FaceFrame& faces);
 
+// Directions on the great circle perpendicular to each part axis whose faces (normal +-axis to
+// 1e-6) cover at least 1 % of the area, every 360 / kAxisCircleSteps degrees (the axes left
+// out): a direction there is exactly perpendicular to that axis, so it reaches both walls of a
+// slot or pocket across it at 90 degrees, which no evenly spread direction does. Parts without
+// such walls (a torus, a sphere) get none.
+inline constexpr int kAxisCircleSteps = 72;
+std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces);
+
 struct CandidateDirections {
   std::vector<Vec3> directions;  // #C unit vectors, sampled ones first (index = map direction)
   std::vector<uint8_t> frame;    // #C: 1 for a frame direction
@@ -34,7 +42,8 @@ struct CandidateDirections {
   bool Served(size_t c, size_t i) const { return (served[c * words + (i >> 6)] >> (i & 63)) & 1u; }
 };
 
-// `frame` and `engine` directions are added after the sampled ones (exact duplicates dropped);
+// `frame`, `engine` and AxisCircleDirections() are added after the sampled ones (exact duplicates
+// dropped);
 // their served bits cost one oracle pass over the reachable samples. Errors: from `stop`.
 absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std::vector<Vec3>& frame,
                                                     const std::vector<Vec3>& engine, const StopToken& stop);

@@ -274,10 +274,8 @@ TEST(PlanSetups, ProgressReportsEveryStageInOrderEndingAtOne) {
 
 // The plan against the best pair of a few hundred candidate directions and the part's axes, each
 // pair scored exactly on every face (the test-only exhaustive reference): coverage within
-// kCoverageTolerance of the best pair, and Q close to the best pair covering as much as the plan.
-// The target is 0.99; the overhang's plan reaches 0.982 (its best pair is two tilted directions
-// that no pair of the planner's candidates comes near with full coverage, docs/MHP.md), so 0.98
-// is asserted. Prints the figures for the docs.
+// kCoverageTolerance of the best pair, and Q at least 0.99 of the best pair covering as much as
+// the plan. Prints the figures for the docs.
 TEST(PlanSetups, CoverageAndQualityAreCloseToTheBestCandidatePair) {
   std::vector<Vec3> candidates = SphereDirections(300);
   for (const Vec3& a : std::vector<Vec3>{{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}) {
@@ -329,7 +327,7 @@ TEST(PlanSetups, CoverageAndQualityAreCloseToTheBestCandidatePair) {
         part, plan.coverage, plan.served_quality, candidates.size(), best_covered / plan.total_area, best_covering,
         ratio);
     EXPECT_GE(plan.assigned_area, best_covered - kCoverageTolerance * plan.total_area) << part;
-    EXPECT_GE(ratio, 0.98) << part;
+    EXPECT_GE(ratio, 1 - kQualityTolerance) << part;
   }
 }
 
