@@ -201,6 +201,11 @@ say "SIGTERM: drained and exited 0 in $stop_seconds s (grace $grace s)"
 
 size=$("${bah[@]}" images --noheading --format '{{.Size}}' "$image")
 say "image $image: $size, build ${build_seconds} s"
-# Layers of earlier builds that no tag uses any more (vfs copies every layer in full).
-"${bah[@]}" rmi --prune >/dev/null 2>&1 || true
+# vfs stores every layer as a full copy, so drop the untagged images of this and earlier builds,
+# except the ones the next build reuses: each stage's steps up to its install-deps.sh RUN.
+keep=$(awk '/STEP [0-9]+\/[0-9]+:/ {step = $0; next}
+            /^--> / && step ~ /FROM|WORKDIR|install-deps/ {id = $NF; print substr(id, 1, 11)}' "$work/build.log")
+for id in $("${bah[@]}" images --noheading --filter dangling=true --format '{{.ID}}'); do
+  grep -qx "${id:0:11}" <<<"$keep" || "${bah[@]}" rmi "$id" >/dev/null 2>&1 || true
+done
 echo "container-test: OK"
