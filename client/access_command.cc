@@ -11,8 +11,9 @@
 #include "absl/strings/str_split.h"
 #include "client/args.h"
 #include "client/command.h"
+#include "client/part_options.h"
+#include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
-#include "core/mesh/load_mesh.h"
 #include "core/visibility/accessibility_oracle.h"
 #include "core/visibility/face_access.h"
 #include "nlohmann/json.hpp"
@@ -53,10 +54,9 @@ absl::Status Run(const Args& args, std::ostream& out) {
     SP_ASSIGN_OR_RETURN(const Vec3 d, ParseDirection(t));
     directions.push_back(d);
   }
-  LoadOptions load;
-  SP_ASSIGN_OR_RETURN(load.weld.relative_tolerance, args.GetDouble("weld-tolerance", 0.0));
-  SP_ASSIGN_OR_RETURN(const LoadedMesh loaded, LoadMeshFile(args.positional()[0], load));
-  const TriangleMesh& mesh = loaded.mesh;
+  SP_ASSIGN_OR_RETURN(const PartLoadOptions load, ParsePartLoadOptions(args));
+  SP_ASSIGN_OR_RETURN(const LoadedPart part, LoadPartFile(args.positional()[0], load));
+  const TriangleMesh& mesh = part.loaded.mesh;
   SP_ASSIGN_OR_RETURN(const auto oracle, AccessibilityOracle::Build(mesh, tool));
 
   const int64_t faces = static_cast<int64_t>(mesh.faces.size());
@@ -73,6 +73,12 @@ absl::Status Run(const Args& args, std::ostream& out) {
       for (uint8_t a : row) r.push_back(static_cast<int>(a));
       j["accessible"].push_back(std::move(r));
     }
+    // STEP: the B-rep face (FreeCAD name) of every triangle, so rows can be read per CAD face.
+    if (part.source.has_cad_faces()) {
+      nlohmann::json names = nlohmann::json::array();
+      for (int32_t f : part.source.triangle_face) names.push_back(CadFaceName(f));
+      j["cad_face"] = std::move(names);
+    }
     out << j.dump() << "\n";
     return absl::OkStatus();
   }
@@ -86,11 +92,12 @@ absl::Status Run(const Args& args, std::ostream& out) {
     out << "  direction " << k << " (" << directions[k].x << ", " << directions[k].y << ", " << directions[k].z
         << "): " << count << " of " << faces << " faces accessible\n";
   }
-  out << "face";
+  out << (part.source.has_cad_faces() ? "face cad_face" : "face");
   for (size_t k = 0; k < directions.size(); ++k) out << " d" << k;
   out << "\n";
   for (int64_t f = 0; f < faces; ++f) {
     out << f;
+    if (part.source.has_cad_faces()) out << ' ' << CadFaceName(part.source.triangle_face[f]);
     for (const auto& row : rows) out << ' ' << static_cast<int>(row[f]);
     out << "\n";
   }
@@ -100,8 +107,10 @@ absl::Status Run(const Args& args, std::ostream& out) {
 }  // namespace
 
 int RunAccess(const CommandArgs& argv) {
-  auto args =
-      Args::Parse(argv, {{"tool-radius", "tool-length", "holder-radius", "direction", "weld-tolerance"}, {"json"}});
+  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "direction"}, {"json"}};
+  spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
+  spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
+  auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("access", args.status());
   const absl::Status status = Run(*args, std::cout);
   return status.ok() ? 0 : ReportError("access", status);

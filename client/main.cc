@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "client/command.h"
+#include "core/cad/step_subprocess.h"
 
 namespace {
 
@@ -49,6 +50,8 @@ void PrintUsage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A child started by core/cad/step_subprocess.h to read one STEP file.
+  if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   if (argc < 2) {
     PrintUsage(stderr);
     return 2;

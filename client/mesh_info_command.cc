@@ -6,7 +6,8 @@
 #include "client/args.h"
 #include "client/command.h"
 #include "client/mesh_json.h"
-#include "core/mesh/load_mesh.h"
+#include "client/part_options.h"
+#include "core/cad/load_part.h"
 
 namespace sp::cli {
 
@@ -70,24 +71,27 @@ void PrintReport(const std::string& path, const LoadedMesh& loaded) {
 }  // namespace
 
 int RunMeshInfo(const CommandArgs& argv) {
-  auto args = Args::Parse(argv, {{"weld-tolerance"}, {"json"}});
+  OptionSpec spec{{}, {"json"}};
+  spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
+  spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
+  auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("mesh-info", args.status());
   if (args->positional().size() != 1) {
     return ReportError("mesh-info", absl::InvalidArgumentError("expected exactly one mesh FILE"));
   }
-  auto tol = args->GetDouble("weld-tolerance", 0.0);
-  if (!tol.ok()) return ReportError("mesh-info", tol.status());
-  LoadOptions options;
-  options.weld.relative_tolerance = *tol;
+  auto options = ParsePartLoadOptions(*args);
+  if (!options.ok()) return ReportError("mesh-info", options.status());
   const std::string path = args->positional()[0];
-  auto loaded = LoadMeshFile(path, options);
-  if (!loaded.ok()) return ReportError("mesh-info", loaded.status());
+  auto part = LoadPartFile(path, *options);
+  if (!part.ok()) return ReportError("mesh-info", part.status());
   if (args->Has("json")) {
-    nlohmann::json j = MeshReportJson(*loaded);
+    nlohmann::json j = MeshReportJson(part->loaded);
     j["file"] = path;
+    j["source"] = PartSourceJson(part->source);
     std::cout << j.dump(2) << "\n";
   } else {
-    PrintReport(path, *loaded);
+    PrintReport(path, part->loaded);
+    std::cout << PartSourceSummary(part->source);
   }
   return 0;
 }

@@ -8,11 +8,14 @@
 #include "absl/strings/str_cat.h"
 #include "client/args.h"
 #include "client/command.h"
+#include "client/part_options.h"
 #include "client/plan_json.h"
 #include "client/remote_plan.h"
-#include "core/mesh/load_mesh.h"
+#include "core/cad/cad_face_results.h"
+#include "core/cad/load_part.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
+#include "core/render/cad_face_colors.h"
 #include "core/render/plan_render.h"
 
 namespace sp::cli {
@@ -96,10 +99,11 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 }  // namespace
 
 int RunPlan(const CommandArgs& argv) {
-  const OptionSpec spec{
-      {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
-       "seed", "stepover", "algorithm", "weld-tolerance", "json", "ply", "png", "server", "timeout"},
-      {"no-refine"}};
+  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions",
+                   "samples", "seed", "stepover", "algorithm", "json", "ply", "png", "color-by", "server", "timeout"},
+                  {"no-refine"}};
+  spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
+  spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("plan", args.status());
   if (args->positional().size() != 1) {
@@ -108,8 +112,13 @@ int RunPlan(const CommandArgs& argv) {
   const std::string path = args->positional()[0];
   auto options = ParsePlanOptions(*args);
   if (!options.ok()) return ReportError("plan", options.status());
-  auto weld = args->GetDouble("weld-tolerance", 0.0);
-  if (!weld.ok()) return ReportError("plan", weld.status());
+  auto load = ParsePartLoadOptions(*args);
+  if (!load.ok()) return ReportError("plan", load.status());
+  const std::string color_by = args->Get("color-by", "setup");
+  if (color_by != "setup" && color_by != "cad-face") {
+    return ReportError(
+        "plan", absl::InvalidArgumentError(absl::StrCat("--color-by: '", color_by, "' (expected setup or cad-face)")));
+  }
   auto timeout = args->GetDouble("timeout", 0.0);
   if (!timeout.ok()) return ReportError("plan", timeout.status());
   // A negative timeout was silently "no deadline"; it is a mistake (docs/ERRORS.md).
@@ -117,16 +126,19 @@ int RunPlan(const CommandArgs& argv) {
     return ReportError("plan", absl::InvalidArgumentError(absl::StrCat(
                                    "--timeout: ", *timeout, " must be a finite number of seconds >= 0 (0 = none)")));
   }
-  LoadOptions load;
-  load.weld.relative_tolerance = *weld;
-  auto loaded = LoadMeshFile(path, load);
-  if (!loaded.ok()) return ReportError("plan", loaded.status());
+  auto part = LoadPartFile(path, *load);
+  if (!part.ok()) return ReportError("plan", part.status());
+  if (color_by == "cad-face" && !part->source.has_cad_faces()) {
+    return ReportError("plan", absl::InvalidArgumentError(
+                                   absl::StrCat("--color-by cad-face: ", path, " has no B-rep faces (only STEP has)")));
+  }
+  const LoadedMesh* loaded = &part->loaded;
 
   std::unique_ptr<TerminalProgress> progress;
   if (::isatty(STDERR_FILENO)) progress = std::make_unique<TerminalProgress>();
   absl::StatusOr<SetupPlan> plan;
   if (args->Has("server")) {
-    plan = PlanViaServer(args->Get("server"), path, load, *options, progress.get(), *timeout);
+    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout);
   } else {
     StopToken stop;
     if (*timeout > 0) {
@@ -137,11 +149,21 @@ int RunPlan(const CommandArgs& argv) {
   }
   progress.reset();
   if (!plan.ok()) return ReportError("plan", plan.status());
+  // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
+  std::vector<CadFaceResult> cad_faces;
+  if (part->source.has_cad_faces()) {
+    auto faces = CadFaceResults(loaded->mesh, plan->face_setup, static_cast<int32_t>(plan->setups.size()),
+                                part->source.triangle_face, part->source.face_count);
+    if (!faces.ok()) return ReportError("plan", faces.status());
+    cad_faces = std::move(*faces);
+  }
 
   const std::string json_target = args->Get("json");
   if (!json_target.empty()) {
     nlohmann::json j = PlanJson(*plan, *options);
     j["file"] = path;
+    j["source"] = PartSourceJson(part->source);
+    if (part->source.has_cad_faces()) j["cad_faces"] = CadFacesJson(cad_faces);
     const std::string text = j.dump(1) + "\n";
     if (json_target == "-") {
       std::cout << text;
@@ -149,15 +171,21 @@ int RunPlan(const CommandArgs& argv) {
       return ReportError("plan", s);
     }
   }
+  RenderOptions render;
+  if (color_by == "cad-face") render.face_colors = CadFaceColors(part->source.triangle_face);
   if (args->Has("ply")) {
-    if (absl::Status s = WritePlanPly(args->Get("ply"), loaded->mesh, *plan); !s.ok()) return ReportError("plan", s);
+    if (absl::Status s = WritePlanPly(args->Get("ply"), loaded->mesh, *plan, render.face_colors); !s.ok()) {
+      return ReportError("plan", s);
+    }
   }
   if (args->Has("png")) {
-    auto image = RenderPlan(loaded->mesh, *plan);
+    auto image = RenderPlan(loaded->mesh, *plan, render);
     if (!image.ok()) return ReportError("plan", image.status());
     if (absl::Status s = WritePng(args->Get("png"), *image); !s.ok()) return ReportError("plan", s);
   }
-  if (json_target != "-") std::cout << PlanSummary(*plan, *options, path);
+  if (json_target != "-") {
+    std::cout << PartSourceSummary(part->source) << PlanSummary(*plan, *options, path) << CadFacesSummary(cad_faces);
+  }
   return 0;
 }
 

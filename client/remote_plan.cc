@@ -45,7 +45,7 @@ absl::Status WithAddress(const std::string& address, absl::Status status) {
 }  // namespace
 
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
-                                        const LoadOptions& load, const PlanOptions& options, Progress* progress,
+                                        const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds) {
   SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(mesh_path));
   SP_ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(mesh_path));
@@ -54,7 +54,8 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
   file->set_format(server::MeshFormatToProto(format));
   file->set_data(std::move(bytes));
   file->set_name(mesh_path);
-  server::LoadOptionsToProto(load, request.mutable_load());
+  server::LoadOptionsToProto(load.mesh, request.mutable_load());
+  server::StepOptionsToProto(load.step, request.mutable_load());
   server::PlanOptionsToProto(options, request.mutable_tool(), request.mutable_options());
 
   auto stub = v1::SetupPlanner::NewStub(MakeChannel(address));

@@ -9,22 +9,22 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "core/cad/load_part.h"
 #include "core/common/progress.h"
-#include "core/mesh/load_mesh.h"
 #include "core/plan/setup_plan.h"
 
 namespace sp::cli {
 
 // Sends the bytes of `mesh_path` (format from its extension) with StreamPlan to `address`
-// (host:port) and converts the result back. `load` travels as weld tolerance and orientation
-// repair; the server applies its own size limits. `progress` (may be null) receives the server's
+// (host:port) and converts the result back. `load` travels as weld tolerance, orientation repair
+// and the STEP options; the server applies its own size limits. `progress` (may be null) receives the server's
 // progress events in order. `timeout_seconds` > 0 sets the call's deadline (the server stops the
 // plan when it expires); <= 0 waits without a deadline.
 // Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
 // code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy,
 // DeadlineExceeded, Unavailable when nothing answers at `address`).
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
-                                        const LoadOptions& load, const PlanOptions& options, Progress* progress,
+                                        const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds);
 
 // The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole

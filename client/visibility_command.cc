@@ -7,8 +7,9 @@
 #include "absl/strings/str_cat.h"
 #include "client/args.h"
 #include "client/command.h"
+#include "client/part_options.h"
+#include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
-#include "core/mesh/load_mesh.h"
 #include "core/visibility/visibility_cone.h"
 #include "core/visibility/visibility_map.h"
 #include "nlohmann/json.hpp"
@@ -40,10 +41,9 @@ absl::Status Run(const Args& args, std::ostream& out) {
   }
   options.directions = static_cast<int>(count);
   options.refine_levels = static_cast<int>(refine);
-  LoadOptions load;
-  SP_ASSIGN_OR_RETURN(load.weld.relative_tolerance, args.GetDouble("weld-tolerance", 0.0));
-  SP_ASSIGN_OR_RETURN(const LoadedMesh loaded, LoadMeshFile(args.positional()[0], load));
-  const TriangleMesh& mesh = loaded.mesh;
+  SP_ASSIGN_OR_RETURN(const PartLoadOptions load, ParsePartLoadOptions(args));
+  SP_ASSIGN_OR_RETURN(const LoadedPart part, LoadPartFile(args.positional()[0], load));
+  const TriangleMesh& mesh = part.loaded.mesh;
   const int64_t faces = static_cast<int64_t>(mesh.faces.size());
   if (face < 0 || face >= faces) {
     return absl::InvalidArgumentError(
@@ -124,9 +124,10 @@ absl::Status Run(const Args& args, std::ostream& out) {
 }  // namespace
 
 int RunVisibility(const CommandArgs& argv) {
-  auto args = Args::Parse(
-      argv,
-      {{"tool-radius", "tool-length", "holder-radius", "face", "directions", "refine", "weld-tolerance"}, {"json"}});
+  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "face", "directions", "refine"}, {"json"}};
+  spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
+  spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
+  auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("visibility", args.status());
   const absl::Status status = Run(*args, std::cout);
   return status.ok() ? 0 : ReportError("visibility", status);

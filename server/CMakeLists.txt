@@ -4,7 +4,7 @@
 # proto <-> core conversion and status conversion, shared with the client (client/remote_plan.cc).
 add_library(sp_plan_convert STATIC plan_convert.cc status_convert.cc)
 target_include_directories(sp_plan_convert PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sp_plan_convert PUBLIC sp_proto core_mesh gRPC::grpc++ absl::status
+target_link_libraries(sp_plan_convert PUBLIC sp_proto core_cad core_mesh gRPC::grpc++ absl::status
   absl::statusor PRIVATE absl::strings sp_options sp_sanitizers)
 
 # Service mechanics: worker pool, admission, deadlines, cancellation, streaming, health, reflection.

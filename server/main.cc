@@ -12,6 +12,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "core/cad/step_subprocess.h"
 #include "server/production_backend.h"
 #include "server/server_runner.h"
 #include "server/worker_pool.h"
@@ -23,11 +24,16 @@ ABSL_FLAG(int, max_concurrent, 8,
           "plans (and MHP solves) admitted at once, running or waiting for a worker; one more "
           "gets RESOURCE_EXHAUSTED");
 ABSL_FLAG(int64_t, max_faces, 5'000'000, "largest mesh accepted, in faces (0 = no limit)");
+ABSL_FLAG(double, step_timeout, 120.0,
+          "wall-clock seconds one STEP file may take to read and tessellate (in a child process)");
+ABSL_FLAG(int64_t, step_memory_mb, 4096, "address-space limit of the child process that reads a STEP file, MiB");
 ABSL_FLAG(int, workers, 0, "worker threads for the computations (0 = one per hardware thread)");
 ABSL_FLAG(double, shutdown_grace_seconds, 10.0,
           "on SIGTERM/SIGINT, time running calls get to finish before they are cancelled");
 
 int main(int argc, char** argv) {
+  // A child started by core/cad/step_subprocess.h to read one STEP file of a request.
+  if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   absl::SetProgramUsageMessage(
       "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-concurrent N] "
       "[--max-faces N] [--workers N] [--shutdown-grace-seconds S]");
@@ -47,6 +53,12 @@ int main(int argc, char** argv) {
   config.service.max_concurrent = absl::GetFlag(FLAGS_max_concurrent);
   config.service.max_faces = absl::GetFlag(FLAGS_max_faces);
   config.service.worker_threads = absl::GetFlag(FLAGS_workers);
+  config.service.step_worker.seconds = absl::GetFlag(FLAGS_step_timeout);
+  config.service.step_worker.memory_mb = absl::GetFlag(FLAGS_step_memory_mb);
+  if (!(config.service.step_worker.seconds > 0) || config.service.step_worker.memory_mb < 64) {
+    std::fprintf(stderr, "setup-planner-server: --step_timeout must be > 0 and --step_memory_mb >= 64\n");
+    return 2;
+  }
   const double grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
   if (absl::GetFlag(FLAGS_max_message_mb) < 1 || absl::GetFlag(FLAGS_max_message_mb) > 2047) {
     std::fprintf(stderr, "setup-planner-server: --max-message-mb must be in 1 .. 2047\n");

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 
@@ -44,6 +45,10 @@ v1::MeshFormat MeshFormatToProto(MeshFormat format) {
       return v1::MESH_FORMAT_PLY;
     case MeshFormat::kOff:
       return v1::MESH_FORMAT_OFF;
+    case MeshFormat::kStep:
+      return v1::MESH_FORMAT_STEP;
+    case MeshFormat::k3mf:
+      return v1::MESH_FORMAT_3MF;
   }
   return v1::MESH_FORMAT_UNSPECIFIED;
 }
@@ -58,8 +63,13 @@ absl::StatusOr<MeshFormat> MeshFormatFromProto(int format, const char* field) {
       return MeshFormat::kPly;
     case v1::MESH_FORMAT_OFF:
       return MeshFormat::kOff;
+    case v1::MESH_FORMAT_STEP:
+      return MeshFormat::kStep;
+    case v1::MESH_FORMAT_3MF:
+      return MeshFormat::k3mf;
     case v1::MESH_FORMAT_UNSPECIFIED:
-      return absl::InvalidArgumentError(absl::StrCat(field, ": the file format is not set (STL, OBJ, PLY or OFF)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": the file format is not set (STL, OBJ, PLY, OFF, STEP or 3MF)"));
     default:
       return absl::InvalidArgumentError(absl::StrCat(field, ": unknown file format ", format));
   }
@@ -82,13 +92,45 @@ absl::StatusOr<LoadOptions> LoadOptionsFromProto(const v1::LoadOptions& options)
   return out;
 }
 
+void StepOptionsToProto(const StepOptions& options, v1::LoadOptions* out) {
+  out->set_step_deflection(options.deflection);
+  out->set_step_angular_deflection_deg(options.angular_deflection_deg);
+  out->set_step_solid(options.solid);
+  out->set_step_all_solids(options.all_solids);
+}
+
+absl::StatusOr<StepOptions> StepOptionsFromProto(const v1::LoadOptions& options) {
+  StepOptions out;
+  out.deflection = options.step_deflection();
+  if (options.step_angular_deflection_deg() != 0) out.angular_deflection_deg = options.step_angular_deflection_deg();
+  out.solid = options.step_solid();
+  out.all_solids = options.step_all_solids();
+  absl::Status valid = ValidateStepOptions(out);
+  if (!valid.ok()) {
+    // The core names CLI options; the API names its fields.
+    std::string message(valid.message());
+    for (const auto& [flag, field] :
+         {std::pair<std::string, std::string>{"--angular-deflection", "load.step_angular_deflection_deg"},
+          {"--deflection", "load.step_deflection"},
+          {"--all-solids", "load.step_all_solids"},
+          {"--solid", "load.step_solid"}}) {
+      for (size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at + field.size())) {
+        message.replace(at, flag.size(), field);
+      }
+    }
+    return absl::InvalidArgumentError(message);
+  }
+  return out;
+}
+
 int64_t RequestFaceCount(const v1::Mesh& mesh) {
   if (mesh.has_arrays()) return mesh.arrays().indices_size() / 3;
   return -1;
 }
 
-absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces) {
-  LoadOptions options = load;
+absl::StatusOr<LoadedPart> LoadRequestPart(const v1::Mesh& mesh, const PartLoadOptions& load, int64_t max_faces,
+                                           const StopToken& stop) {
+  PartLoadOptions options = load;
   auto too_many = [max_faces](int64_t faces) {
     return absl::InvalidArgumentError(
         absl::StrCat("mesh: ", faces, " faces exceed this server's limit of ", max_faces, " (--max-faces)"));
@@ -102,8 +144,12 @@ absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptio
         return absl::InvalidArgumentError("mesh.arrays.indices: the mesh has no triangle");
       }
       // The core loader takes std::vector; the copy is small next to the welding it does.
-      return LoadMeshArrays(ToVector<double>(arrays.coordinates()), ToVector<int64_t>(arrays.indices()), "mesh.arrays",
-                            options);
+      LoadedPart part;
+      SP_ASSIGN_OR_RETURN(part.loaded,
+                          LoadMeshArrays(ToVector<double>(arrays.coordinates()), ToVector<int64_t>(arrays.indices()),
+                                         "mesh.arrays", options.mesh));
+      part.source.format = "arrays";
+      return part;
     }
     case v1::Mesh::kFile: {
       const v1::MeshFile& file = mesh.file();
@@ -113,10 +159,10 @@ absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptio
       }
       // A triangle costs at most three points (STL) and one polygon, so this bounds the reader
       // before it allocates for a hostile header.
-      if (max_faces > 0) options.limits.max_elements = 3 * max_faces;
+      if (max_faces > 0) options.mesh.limits.max_elements = 3 * max_faces;
       const std::string name = file.name().empty() ? std::string("mesh.file") : absl::StrCat("mesh.file ", file.name());
-      SP_ASSIGN_OR_RETURN(LoadedMesh loaded, LoadMeshBytes(file.data(), format, name, options));
-      const int64_t faces = static_cast<int64_t>(loaded.mesh.faces.size());
+      SP_ASSIGN_OR_RETURN(LoadedPart loaded, LoadPartBytes(file.data(), format, name, options, stop));
+      const int64_t faces = static_cast<int64_t>(loaded.loaded.mesh.faces.size());
       if (max_faces > 0 && faces > max_faces) return too_many(faces);
       return loaded;
     }
@@ -124,6 +170,13 @@ absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptio
       break;
   }
   return absl::InvalidArgumentError("mesh: neither arrays nor file is set");
+}
+
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces) {
+  PartLoadOptions options;
+  options.mesh = load;
+  SP_ASSIGN_OR_RETURN(LoadedPart part, LoadRequestPart(mesh, options, max_faces));
+  return std::move(part.loaded);
 }
 
 void PlanOptionsToProto(const PlanOptions& options, v1::Tool* tool, v1::PlanOptions* out) {
@@ -301,6 +354,67 @@ void MeshSummaryToProto(const LoadedMesh& mesh, v1::MeshSummary* out) {
   out->set_duplicate_faces(static_cast<int64_t>(r.duplicate_faces.size()));
   out->set_faces_reoriented(r.faces_reoriented);
   out->set_flipped_outward(r.flipped_outward);
+}
+
+void PartSourceToProto(const PartSource& source, v1::MeshSummary* out) {
+  out->set_format(source.format);
+  out->set_unit(source.unit.name);
+  out->set_unit_mm(source.unit.millimetres);
+  out->set_topology(CadTopologyName(source.topology));
+  out->set_cad_faces(source.face_count);
+  for (const CadSolid& s : source.solids) {
+    v1::CadSolid* p = out->add_solids();
+    p->set_index(s.index);
+    p->set_name(s.name);
+    p->set_faces(s.faces);
+    Vec3ToProto(s.bounds.min, p->mutable_bbox_min());
+    Vec3ToProto(s.bounds.max, p->mutable_bbox_max());
+  }
+  out->mutable_planned_solids()->Add(source.planned_solids.begin(), source.planned_solids.end());
+  out->set_deflection(source.deflection);
+  out->set_angular_deflection_deg(source.angular_deflection_rad * 180.0 / 3.14159265358979323846);
+  out->set_note(source.note);
+}
+
+void CadFacesToProto(const std::vector<CadFaceResult>& faces, const std::vector<int32_t>& triangle_face,
+                     v1::SetupPlan* out) {
+  for (const CadFaceResult& f : faces) {
+    v1::CadFace* p = out->add_cad_faces();
+    p->set_name(CadFaceName(f.face));
+    p->set_setup(f.setup);
+    p->set_split(f.split);
+    p->set_area(f.area);
+    p->set_triangles(f.triangles);
+    p->mutable_area_per_setup()->Add(f.area_per_setup.begin(), f.area_per_setup.end());
+    p->set_unassigned_area(f.unassigned_area);
+  }
+  out->mutable_triangle_cad_face()->Add(triangle_face.begin(), triangle_face.end());
+}
+
+absl::StatusOr<std::vector<CadFaceResult>> CadFacesFromProto(const v1::SetupPlan& plan) {
+  std::vector<CadFaceResult> out;
+  for (int i = 0; i < plan.cad_faces_size(); ++i) {
+    const v1::CadFace& p = plan.cad_faces(i);
+    const std::string field = absl::StrCat("plan.cad_faces[", i, "]");
+    int index = 0;
+    if (p.name().rfind("Face", 0) != 0 || !absl::SimpleAtoi(p.name().substr(4), &index) || index < 1) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".name: '", p.name(), "' is not Face<k>"));
+    }
+    if (p.area_per_setup_size() != plan.setups_size()) {
+      return absl::InvalidArgumentError(absl::StrCat(field, ".area_per_setup has ", p.area_per_setup_size(),
+                                                     " values for ", plan.setups_size(), " setups"));
+    }
+    CadFaceResult f;
+    f.face = index - 1;
+    f.setup = p.setup();
+    f.split = p.split();
+    f.area = p.area();
+    f.triangles = p.triangles();
+    f.area_per_setup = ToVector<double>(p.area_per_setup());
+    f.unassigned_area = p.unassigned_area();
+    out.push_back(std::move(f));
+  }
+  return out;
 }
 
 }  // namespace sp::server

@@ -11,6 +11,8 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/cad/cad_face_results.h"
+#include "core/cad/load_part.h"
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/mesh_reader.h"
 #include "core/plan/setup_plan.h"
@@ -28,6 +30,15 @@ void LoadOptionsToProto(const LoadOptions& options, v1::LoadOptions* out);
 // InvalidArgument naming "load.weld_relative_tolerance" when negative or not finite.
 absl::StatusOr<LoadOptions> LoadOptionsFromProto(const v1::LoadOptions& options);
 
+// STEP fields of LoadOptions (step_*). Zero values mean the defaults; out-of-range values are
+// InvalidArgument naming "load.step_<field>".
+void StepOptionsToProto(const StepOptions& options, v1::LoadOptions* out);
+absl::StatusOr<StepOptions> StepOptionsFromProto(const v1::LoadOptions& options);
+
+// Reads the request's mesh (arrays or file bytes, any MeshFormat including STEP and 3MF) with
+// `load`. Limits and errors as LoadRequestMesh below; Cancelled / DeadlineExceeded from `stop`.
+absl::StatusOr<LoadedPart> LoadRequestPart(const v1::Mesh& mesh, const PartLoadOptions& load, int64_t max_faces,
+                                           const StopToken& stop = {});
 // Reads the request's mesh (arrays or file bytes) with `load`. `max_faces` > 0 bounds the face
 // count before anything large is allocated: more is InvalidArgument naming "mesh". Other errors are
 // InvalidArgument from the core loader, prefixed with "mesh.arrays" or "mesh.file" (or the file
@@ -49,6 +60,15 @@ void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out);
 absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan);
 
 void MeshSummaryToProto(const LoadedMesh& mesh, v1::MeshSummary* out);
+// The reader's side of the summary: format, unit, solids, B-rep faces, tessellation.
+void PartSourceToProto(const PartSource& source, v1::MeshSummary* out);
+
+// SetupPlan.cad_faces and triangle_cad_face (STEP input only).
+void CadFacesToProto(const std::vector<CadFaceResult>& faces, const std::vector<int32_t>& triangle_face,
+                     v1::SetupPlan* out);
+// InvalidArgument naming the field when a name is not "Face<k>" or the areas do not match the
+// plan's setup count.
+absl::StatusOr<std::vector<CadFaceResult>> CadFacesFromProto(const v1::SetupPlan& plan);
 
 }  // namespace sp::server
 

@@ -279,17 +279,29 @@ void PlannerService::Log(const std::string& line) const {
 absl::Status PlannerService::RunPlan(const v1::PlanRequest& request, const StopToken& stop, Progress* progress,
                                      v1::PlanResponse* response, int64_t* faces) const {
   *faces = RequestFaceCount(request.mesh());
-  SP_ASSIGN_OR_RETURN(LoadOptions load, LoadOptionsFromProto(request.load()));
+  PartLoadOptions load;
+  SP_ASSIGN_OR_RETURN(load.mesh, LoadOptionsFromProto(request.load()));
+  SP_ASSIGN_OR_RETURN(load.step, StepOptionsFromProto(request.load()));
+  load.step_in_child = options_.step_in_child;
+  load.step_worker = options_.step_worker;
   SP_ASSIGN_OR_RETURN(PlanOptions options, PlanOptionsFromProto(request.tool(), request.options()));
   if (progress != nullptr) progress->Report("load", 0.0);
-  SP_ASSIGN_OR_RETURN(LoadedMesh mesh, LoadRequestMesh(request.mesh(), load, options_.max_faces));
+  SP_ASSIGN_OR_RETURN(LoadedPart part, LoadRequestPart(request.mesh(), load, options_.max_faces, stop));
+  const LoadedMesh& mesh = part.loaded;
   *faces = static_cast<int64_t>(mesh.mesh.faces.size());
   if (progress != nullptr) progress->Report("load", 1.0);
   SP_RETURN_IF_ERROR(stop.Check());
   SP_RETURN_IF_ERROR(backend_.validate(options, mesh));
   SP_ASSIGN_OR_RETURN(SetupPlan plan, backend_.plan(mesh, options, stop, progress));
   SetupPlanToProto(plan, response->mutable_plan());
+  if (part.source.has_cad_faces()) {
+    SP_ASSIGN_OR_RETURN(const std::vector<CadFaceResult> cad_faces,
+                        CadFaceResults(mesh.mesh, plan.face_setup, static_cast<int32_t>(plan.setups.size()),
+                                       part.source.triangle_face, part.source.face_count));
+    CadFacesToProto(cad_faces, part.source.triangle_face, response->mutable_plan());
+  }
   MeshSummaryToProto(mesh, response->mutable_mesh());
+  PartSourceToProto(part.source, response->mutable_mesh());
   return absl::OkStatus();
 }
 

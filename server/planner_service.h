@@ -14,6 +14,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/cad/step_subprocess.h"
 #include "core/common/progress.h"
 #include "core/common/stop_token.h"
 #include "core/mesh/load_mesh.h"
@@ -43,6 +44,10 @@ struct ServiceOptions {
   int worker_threads = 0;
   // Receives one line per request; null writes it to stderr.
   std::function<void(const std::string&)> log;
+  // STEP files are read in a child process with these limits (core/cad/step_subprocess.h);
+  // false reads them in the server's own process (tests only).
+  bool step_in_child = true;
+  StepWorkerLimits step_worker;
 };
 
 class PlannerService final : public setupplanner::v1::SetupPlanner::CallbackService {

@@ -21,6 +21,11 @@ absl::StatusOr<LoadedMesh> FinishLoad(const PolygonSoup& soup, const std::string
 
 }  // namespace
 
+absl::StatusOr<LoadedMesh> LoadMeshSoup(const PolygonSoup& soup, const std::string& source_name,
+                                        const LoadOptions& options) {
+  return FinishLoad(soup, source_name, options);
+}
+
 absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                          const LoadOptions& options) {
   SP_ASSIGN_OR_RETURN(PolygonSoup soup, ParsePolygonSoup(bytes, format, source_name, options.limits));

@@ -31,6 +31,9 @@ struct LoadedMesh {
 absl::StatusOr<LoadedMesh> LoadMeshFile(const std::string& path, const LoadOptions& options = {});
 absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                          const LoadOptions& options = {});
+// From a reader's soup (e.g. a tessellated CAD file, core/cad): welds, triangulates, analyses.
+absl::StatusOr<LoadedMesh> LoadMeshSoup(const PolygonSoup& soup, const std::string& source_name,
+                                        const LoadOptions& options = {});
 // From packed arrays (#V*3 coordinates, #F*3 indices), e.g. from a gRPC request.
 absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates, const std::vector<int64_t>& indices,
                                           const std::string& source_name, const LoadOptions& options = {});

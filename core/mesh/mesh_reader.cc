@@ -593,9 +593,15 @@ const char* MeshFormatName(MeshFormat format) {
       return "ply";
     case MeshFormat::kOff:
       return "off";
+    case MeshFormat::kStep:
+      return "step";
+    case MeshFormat::k3mf:
+      return "3mf";
   }
   return "?";
 }
+
+bool IsCadFormat(MeshFormat format) { return format == MeshFormat::kStep || format == MeshFormat::k3mf; }
 
 absl::StatusOr<MeshFormat> MeshFormatFromName(absl::string_view name) {
   const std::string lower = absl::AsciiStrToLower(name);
@@ -603,19 +609,23 @@ absl::StatusOr<MeshFormat> MeshFormatFromName(absl::string_view name) {
   if (lower == "obj") return MeshFormat::kObj;
   if (lower == "ply") return MeshFormat::kPly;
   if (lower == "off") return MeshFormat::kOff;
-  return absl::InvalidArgumentError(absl::StrCat("unknown mesh format '", name, "' (expected stl, obj, ply or off)"));
+  if (lower == "step" || lower == "stp") return MeshFormat::kStep;
+  if (lower == "3mf") return MeshFormat::k3mf;
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown mesh format '", name, "' (expected stl, obj, ply, off, step, stp or 3mf)"));
 }
 
 absl::StatusOr<MeshFormat> MeshFormatFromPath(const std::string& path) {
   const size_t dot = path.find_last_of('.');
   const size_t slash = path.find_last_of('/');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": no file extension (expected .stl, .obj, .ply or .off)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": no file extension (expected .stl, .obj, .ply, .off, .step, .stp or .3mf)"));
   }
   auto format = MeshFormatFromName(path.substr(dot + 1));
   if (!format.ok()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(path, ": unknown extension '", path.substr(dot), "' (expected .stl, .obj, .ply or .off)"));
+    return absl::InvalidArgumentError(absl::StrCat(path, ": unknown extension '", path.substr(dot),
+                                                   "' (expected .stl, .obj, .ply, .off, .step, .stp or .3mf)"));
   }
   return format;
 }
@@ -632,6 +642,9 @@ absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat
       return ParsePly(bytes, source_name, limits);
     case MeshFormat::kOff:
       return ParseOff(bytes, source_name, limits);
+    case MeshFormat::kStep:
+    case MeshFormat::k3mf:
+      return Error(source_name, absl::StrCat(MeshFormatName(format), " is a CAD format, read by core/cad (LoadPart)"));
   }
   return Error(source_name, "unknown format");
 }

@@ -1,4 +1,6 @@
 // File readers for STL (ASCII and binary), OBJ, PLY (ASCII, binary little/big endian) and OFF.
+// STEP and 3MF are named here so every caller picks formats by one extension table, but they are
+// read by core/cad (load_part.h): ParsePolygonSoup refuses them.
 // They return the polygons exactly as listed (no welding, no triangulation); build_mesh.h turns
 // them into a TriangleMesh. Errors are absl::InvalidArgumentError (NotFoundError for a missing
 // file) whose message starts with the source name and says the line, element or index at fault.
@@ -14,13 +16,14 @@
 
 namespace sp {
 
-enum class MeshFormat { kStl, kObj, kPly, kOff };
+enum class MeshFormat { kStl, kObj, kPly, kOff, kStep, k3mf };
 
-// Lower-case name: "stl", "obj", "ply", "off".
+// Lower-case name: "stl", "obj", "ply", "off", "step", "3mf".
 const char* MeshFormatName(MeshFormat format);
-// Format from a file name's extension (case-insensitive); InvalidArgument names the file.
+// Format from a file name's extension (case-insensitive; .stp and .step are STEP); InvalidArgument
+// names the file.
 absl::StatusOr<MeshFormat> MeshFormatFromPath(const std::string& path);
-// Format from a name such as "stl" or "STL"; InvalidArgument otherwise.
+// Format from a name such as "stl", "STL", "step", "stp" or "3mf"; InvalidArgument otherwise.
 absl::StatusOr<MeshFormat> MeshFormatFromName(absl::string_view name);
 
 struct ReadLimits {
@@ -28,8 +31,11 @@ struct ReadLimits {
   int64_t max_elements = 50'000'000;
 };
 
-// Parses `bytes` in `format`. `source_name` (a path, or e.g. "request.mesh_file") prefixes
-// every error message.
+// True for the formats core/cad reads (STEP, 3MF).
+bool IsCadFormat(MeshFormat format);
+
+// Parses `bytes` in a mesh format (not STEP or 3MF: InvalidArgument). `source_name` (a path, or e.g.
+// "request.mesh_file") prefixes every error message.
 absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                              const ReadLimits& limits = {});
 

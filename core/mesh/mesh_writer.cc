@@ -136,6 +136,10 @@ absl::Status WriteMeshFile(const std::string& path, const TriangleMesh& mesh) {
       return WriteFileBytes(path, SerializeOff(mesh));
     case MeshFormat::kPly:
       return WriteFileBytes(path, SerializePly(mesh, PlyEncoding::kBinaryLittleEndian));
+    case MeshFormat::kStep:
+    case MeshFormat::k3mf:
+      return absl::InvalidArgumentError(absl::StrCat(path, ": writing ", MeshFormatName(format),
+                                                     " is not supported (write .stl, .obj, .ply or .off)"));
   }
   return absl::InvalidArgumentError(path + ": unknown format");
 }

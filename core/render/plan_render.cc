@@ -106,8 +106,7 @@ Camera MakeCamera(const Vec3& view_from, const Vec3& centre, double radius, int 
 }
 
 void DrawPanel(Canvas& canvas, const RayCaster& caster, const TriangleMesh& mesh, const SetupPlan& plan,
-               const Camera& cam, const std::string& title) {
-  const std::vector<Rgb> colors = FaceColors(plan);
+               const std::vector<Rgb>& colors, const Camera& cam, const std::string& title) {
   const double back = 4.0 * cam.half_extent;
   tbb::parallel_for(0, cam.height, [&](int y) {
     for (int x = 0; x < cam.width; ++x) {
@@ -161,12 +160,18 @@ std::vector<Rgb> FaceColors(const SetupPlan& plan) {
   return colors;
 }
 
-absl::Status WritePlanPly(const std::string& path, const TriangleMesh& mesh, const SetupPlan& plan) {
+absl::Status WritePlanPly(const std::string& path, const TriangleMesh& mesh, const SetupPlan& plan,
+                          const std::vector<Rgb>& face_colors) {
   if (plan.face_setup.size() != mesh.faces.size()) {
     return absl::InvalidArgumentError(
         absl::StrCat(path, ": the plan has ", plan.face_setup.size(), " faces but the mesh ", mesh.faces.size()));
   }
-  return WriteFileBytes(path, SerializePly(mesh, PlyEncoding::kBinaryLittleEndian, FaceColors(plan)));
+  if (!face_colors.empty() && face_colors.size() != mesh.faces.size()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": ", face_colors.size(), " face colours for ", mesh.faces.size(), " faces"));
+  }
+  return WriteFileBytes(
+      path, SerializePly(mesh, PlyEncoding::kBinaryLittleEndian, face_colors.empty() ? FaceColors(plan) : face_colors));
 }
 
 absl::StatusOr<Image> RenderPlan(const TriangleMesh& mesh, const SetupPlan& plan, const RenderOptions& options) {
@@ -177,6 +182,10 @@ absl::StatusOr<Image> RenderPlan(const TriangleMesh& mesh, const SetupPlan& plan
       options.panel_height > 8192) {
     return absl::InvalidArgumentError("render: panel size outside 64..8192 pixels");
   }
+  if (!options.face_colors.empty() && options.face_colors.size() != mesh.faces.size()) {
+    return absl::InvalidArgumentError("render: face_colors must have one colour per face");
+  }
+  const std::vector<Rgb> colors = options.face_colors.empty() ? FaceColors(plan) : options.face_colors;
   SP_ASSIGN_OR_RETURN(std::unique_ptr<RayCaster> caster, RayCaster::Build(mesh));
   Vec3 lo = mesh.vertices.empty() ? Vec3{} : mesh.vertices[0], hi = lo;
   for (const Vec3& v : mesh.vertices) {
@@ -209,7 +218,7 @@ absl::StatusOr<Image> RenderPlan(const TriangleMesh& mesh, const SetupPlan& plan
     const Vec3 from = Normalized(d * std::cos(tilt) + side * std::sin(tilt) + Vec3{0, 0, 0.2});
     Canvas canvas(&image, p * options.panel_width, options.panel_width);
     const Camera cam = MakeCamera(from, centre, radius, options.panel_width, options.panel_height);
-    DrawPanel(canvas, *caster, mesh, plan, cam,
+    DrawPanel(canvas, *caster, mesh, plan, colors, cam,
               plan.setups.empty() ? std::string("NO SETUP") : absl::StrCat("VIEW NEAR SETUP ", p + 1));
     if (p > 0) canvas.Rect(0, 0, 2, image.height, {200, 200, 200});
   }
@@ -221,13 +230,17 @@ absl::StatusOr<Image> RenderPlan(const TriangleMesh& mesh, const SetupPlan& plan
     legend.Rect(x, y, 20, 20, SetupColor(setup));
     x += 28 + legend.Text(x + 28, y + 3, label, 2, kInk) + 16;
   };
-  for (size_t k = 0; k < plan.setups.size(); ++k) {
-    entry(static_cast<int32_t>(k), absl::StrCat("SETUP ", k + 1));
+  if (!options.face_colors.empty()) {
+    x += legend.Text(x, y + 3, "COLOURED BY CAD FACE", 2, kInk) + 16;
+  } else {
+    for (size_t k = 0; k < plan.setups.size(); ++k) {
+      entry(static_cast<int32_t>(k), absl::StrCat("SETUP ", k + 1));
+    }
+    if (std::count(plan.face_setup.begin(), plan.face_setup.end(), kUnassignedFace) > 0) {
+      entry(kUnassignedFace, "UNASSIGNED");
+    }
+    if (std::count(plan.face_setup.begin(), plan.face_setup.end(), kInvalidFace) > 0) entry(kInvalidFace, "INVALID");
   }
-  if (std::count(plan.face_setup.begin(), plan.face_setup.end(), kUnassignedFace) > 0) {
-    entry(kUnassignedFace, "UNASSIGNED");
-  }
-  if (std::count(plan.face_setup.begin(), plan.face_setup.end(), kInvalidFace) > 0) entry(kInvalidFace, "INVALID");
   legend.Text(x + 8, y + 3, absl::StrCat("COVERAGE ", static_cast<int>(plan.coverage * 1000) / 10.0, "%"), 2, kInk);
   return image;
 }

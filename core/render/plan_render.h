@@ -27,11 +27,16 @@ std::vector<Rgb> FaceColors(const SetupPlan& plan);
 // Binary PLY of `mesh` with each face coloured by its setup. InvalidArgument naming the path
 // when it cannot be written; FailedPrecondition-free: sizes are checked (InvalidArgument when
 // plan.face_setup does not have #F entries).
-absl::Status WritePlanPly(const std::string& path, const TriangleMesh& mesh, const SetupPlan& plan);
+// `face_colors` (#F, e.g. CadFaceColors) replaces the setup colours when not empty.
+absl::Status WritePlanPly(const std::string& path, const TriangleMesh& mesh, const SetupPlan& plan,
+                          const std::vector<Rgb>& face_colors = {});
 
 struct RenderOptions {
   int panel_width = 640;  // pixels per view
   int panel_height = 520;
+  // #F colours instead of the setup colours (e.g. CadFaceColors); empty = by setup. The legend
+  // then says what the colours mean instead of listing setups.
+  std::vector<Rgb> face_colors;
 };
 
 // An RGB raster, row-major from the top-left, 3 bytes per pixel.

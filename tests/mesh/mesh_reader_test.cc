@@ -203,10 +203,19 @@ TEST(MeshReader, DirectoryIsRejectedAsUnreadable) {
 }
 
 TEST(MeshReader, UnknownExtensionIsRejected) {
-  const std::string path = testing::WriteScratch("part.step", "ISO-10303-21;");
+  const std::string path = testing::WriteScratch("part.iges", "IGES");
   auto loaded = LoadMeshFile(path);
   ASSERT_FALSE(loaded.ok());
-  EXPECT_THAT(std::string(loaded.status().message()), HasSubstr("unknown extension '.step'"));
+  EXPECT_THAT(std::string(loaded.status().message()), HasSubstr("unknown extension '.iges'"));
+}
+
+TEST(MeshReader, CadFormatsAreLeftToCoreCad) {
+  EXPECT_EQ(*MeshFormatFromPath("a/part.STP"), MeshFormat::kStep);
+  EXPECT_EQ(*MeshFormatFromPath("part.step"), MeshFormat::kStep);
+  EXPECT_EQ(*MeshFormatFromPath("part.3mf"), MeshFormat::k3mf);
+  auto loaded = LoadMeshFile(testing::WriteScratch("part.step", "ISO-10303-21;"));
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_THAT(std::string(loaded.status().message()), HasSubstr("CAD format"));
 }
 
 TEST(MeshReader, ArraysWithBadIndexOrNanAreRejected) {

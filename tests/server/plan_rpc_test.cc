@@ -131,7 +131,7 @@ TEST_F(PlanRpc, PlanViaServerEqualsTheInProcessRunOnAnExampleFile) {
       if (stages.empty() || stages.back() != stage) stages.push_back(stage);
     }
   } progress;
-  auto remote = cli::PlanViaServer(server_.address(), path, load, options, &progress, 120);
+  auto remote = cli::PlanViaServer(server_.address(), path, PartLoadOptions{load}, options, &progress, 120);
   ASSERT_TRUE(remote.ok()) << remote.status();
   v1::SetupPlan actual;
   server::SetupPlanToProto(*remote, &actual);

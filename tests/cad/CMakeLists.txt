@@ -1,0 +1,6 @@
+# OpenCASCADE is linked here only as the reference the reader is checked against.
+find_package(OpenCASCADE CONFIG REQUIRED)
+sp_test(cad_test
+  SOURCES step_reader_test.cc step_face_reference_test.cc threemf_test.cc cad_face_results_test.cc
+  DEPS core_cad core_plan TKSTEP TKXSBase TKTopAlgo TKBRep TKGeomAlgo TKG3d TKGeomBase TKMath TKernel)
+target_include_directories(cad_test SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
