@@ -8,18 +8,22 @@
 #include <csignal>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "core/cad/step_subprocess.h"
+#include "server/flag_spelling.h"
 #include "server/production_backend.h"
 #include "server/server_runner.h"
 #include "server/worker_pool.h"
 
 ABSL_FLAG(std::string, listen, "0.0.0.0:50051", "host:port to listen on (port 0 picks a free one)");
-ABSL_FLAG(int, max_message_mb, 512,
-          "largest request or response in MiB (a million-face mesh as arrays is about 40 MiB)");
+ABSL_FLAG(int, max_message_mb, 64,
+          "largest single request message in MiB (Plan, StreamPlan, SolveMhp, one UploadPlan message); "
+          "large meshes travel in chunks with UploadPlan");
+ABSL_FLAG(int, max_upload_mb, 1024, "largest mesh one UploadPlan call may stream, in MiB");
 ABSL_FLAG(int, max_concurrent, 8,
           "plans (and MHP solves) admitted at once, running or waiting for a worker; one more "
           "gets RESOURCE_EXHAUSTED");
@@ -35,9 +39,16 @@ int main(int argc, char** argv) {
   // A child started by core/cad/step_subprocess.h to read one STEP file of a request.
   if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   absl::SetProgramUsageMessage(
-      "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-concurrent N] "
-      "[--max-faces N] [--workers N] [--shutdown-grace-seconds S]");
-  absl::ParseCommandLine(argc, argv);
+      "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-upload-mb N] "
+      "[--max-concurrent N] [--max-faces N] [--workers N] [--shutdown-grace-seconds S] [--step-timeout S] "
+      "[--step-memory-mb N]\n"
+      "(flag names may also be written with underscores: --max_message_mb)");
+  // The documented spelling is --max-message-mb; Abseil's flag names are max_message_mb.
+  std::vector<std::string> args = sp::server::UnderscoreFlagNames(std::vector<std::string>(argv, argv + argc));
+  std::vector<char*> arg_pointers;
+  for (std::string& arg : args) arg_pointers.push_back(arg.data());
+  arg_pointers.push_back(nullptr);
+  absl::ParseCommandLine(static_cast<int>(args.size()), arg_pointers.data());
 
   // Block the signals in every thread (gRPC's and the workers inherit this mask) and take them
   // synchronously below, so no handler runs in the middle of gRPC code.
@@ -52,16 +63,21 @@ int main(int argc, char** argv) {
   config.max_message_bytes = int64_t{absl::GetFlag(FLAGS_max_message_mb)} << 20;
   config.service.max_concurrent = absl::GetFlag(FLAGS_max_concurrent);
   config.service.max_faces = absl::GetFlag(FLAGS_max_faces);
+  config.service.max_upload_bytes = int64_t{absl::GetFlag(FLAGS_max_upload_mb)} << 20;
   config.service.worker_threads = absl::GetFlag(FLAGS_workers);
   config.service.step_worker.seconds = absl::GetFlag(FLAGS_step_timeout);
   config.service.step_worker.memory_mb = absl::GetFlag(FLAGS_step_memory_mb);
   if (!(config.service.step_worker.seconds > 0) || config.service.step_worker.memory_mb < 64) {
-    std::fprintf(stderr, "setup-planner-server: --step_timeout must be > 0 and --step_memory_mb >= 64\n");
+    std::fprintf(stderr, "setup-planner-server: --step-timeout must be > 0 and --step-memory-mb >= 64\n");
     return 2;
   }
   const double grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
   if (absl::GetFlag(FLAGS_max_message_mb) < 1 || absl::GetFlag(FLAGS_max_message_mb) > 2047) {
     std::fprintf(stderr, "setup-planner-server: --max-message-mb must be in 1 .. 2047\n");
+    return 2;
+  }
+  if (absl::GetFlag(FLAGS_max_upload_mb) < 1 || absl::GetFlag(FLAGS_max_upload_mb) > 65535) {
+    std::fprintf(stderr, "setup-planner-server: --max-upload-mb must be in 1 .. 65535\n");
     return 2;
   }
   if (config.service.worker_threads < 0 || !(grace_seconds >= 0.0)) {
@@ -78,10 +94,12 @@ int main(int argc, char** argv) {
       config.service.worker_threads > 0 ? config.service.worker_threads : sp::server::WorkerPool::DefaultSize();
   // Tests and scripts read the port from this line.
   std::fprintf(stderr,
-               "setup-planner-server: listening on port %d (max message %d MiB, max concurrent "
-               "%d, max faces %lld, %d workers)\n",
-               (*server)->port(), absl::GetFlag(FLAGS_max_message_mb), config.service.max_concurrent,
-               static_cast<long long>(config.service.max_faces), workers);
+               "setup-planner-server: listening on port %d (max message %d MiB, max upload %d MiB, max "
+               "concurrent %d, max faces %lld, %d workers, shutdown grace %g s, step timeout %g s, step memory "
+               "%lld MiB)\n",
+               (*server)->port(), absl::GetFlag(FLAGS_max_message_mb), absl::GetFlag(FLAGS_max_upload_mb),
+               config.service.max_concurrent, static_cast<long long>(config.service.max_faces), workers, grace_seconds,
+               config.service.step_worker.seconds, static_cast<long long>(config.service.step_worker.memory_mb));
 
   int signal_number = 0;
   sigwait(&signals, &signal_number);

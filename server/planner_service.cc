@@ -10,9 +10,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "api/plan_convert.h"
+#include "api/status_convert.h"
 #include "core/common/status_macros.h"
-#include "server/plan_convert.h"
-#include "server/status_convert.h"
 
 namespace sp::server {
 namespace {
@@ -102,7 +102,7 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
 
   void FinishAndLog(const absl::Status& status) {
     service_->Log(LogLine(record_, status));
-    Finish(ToGrpcStatus(status));
+    Finish(api::ToGrpcStatus(status));
   }
 
   PlannerService* service_;
@@ -224,7 +224,7 @@ class StreamReactor final : public grpc::ServerWriteReactor<v1::PlanEvent>, publ
       StartWrite(&in_flight_);
     } else if (action == Action::kFinish) {
       service_->Log(LogLine(record_, final_status_));
-      Finish(ToGrpcStatus(final_status_));
+      Finish(api::ToGrpcStatus(final_status_));
     }
   }
 
@@ -278,30 +278,30 @@ void PlannerService::Log(const std::string& line) const {
 
 absl::Status PlannerService::RunPlan(const v1::PlanRequest& request, const StopToken& stop, Progress* progress,
                                      v1::PlanResponse* response, int64_t* faces) const {
-  *faces = RequestFaceCount(request.mesh());
+  *faces = api::RequestFaceCount(request.mesh());
   PartLoadOptions load;
-  SP_ASSIGN_OR_RETURN(load.mesh, LoadOptionsFromProto(request.load()));
-  SP_ASSIGN_OR_RETURN(load.step, StepOptionsFromProto(request.load()));
+  SP_ASSIGN_OR_RETURN(load.mesh, api::LoadOptionsFromProto(request.load()));
+  SP_ASSIGN_OR_RETURN(load.step, api::StepOptionsFromProto(request.load()));
   load.step_in_child = options_.step_in_child;
   load.step_worker = options_.step_worker;
-  SP_ASSIGN_OR_RETURN(PlanOptions options, PlanOptionsFromProto(request.tool(), request.options()));
+  SP_ASSIGN_OR_RETURN(PlanOptions options, api::PlanOptionsFromProto(request.tool(), request.options()));
   if (progress != nullptr) progress->Report("load", 0.0);
-  SP_ASSIGN_OR_RETURN(LoadedPart part, LoadRequestPart(request.mesh(), load, options_.max_faces, stop));
+  SP_ASSIGN_OR_RETURN(LoadedPart part, api::LoadRequestPart(request.mesh(), load, options_.max_faces, stop));
   const LoadedMesh& mesh = part.loaded;
   *faces = static_cast<int64_t>(mesh.mesh.faces.size());
   if (progress != nullptr) progress->Report("load", 1.0);
   SP_RETURN_IF_ERROR(stop.Check());
   SP_RETURN_IF_ERROR(backend_.validate(options, mesh));
   SP_ASSIGN_OR_RETURN(SetupPlan plan, backend_.plan(mesh, options, stop, progress));
-  SetupPlanToProto(plan, response->mutable_plan());
+  api::SetupPlanToProto(plan, response->mutable_plan());
   if (part.source.has_cad_faces()) {
     SP_ASSIGN_OR_RETURN(const std::vector<CadFaceResult> cad_faces,
                         CadFaceResults(mesh.mesh, plan.face_setup, static_cast<int32_t>(plan.setups.size()),
                                        part.source.triangle_face, part.source.face_count));
-    CadFacesToProto(cad_faces, part.source.triangle_face, response->mutable_plan());
+    api::CadFacesToProto(cad_faces, part.source.triangle_face, response->mutable_plan());
   }
-  MeshSummaryToProto(mesh, response->mutable_mesh());
-  PartSourceToProto(part.source, response->mutable_mesh());
+  api::MeshSummaryToProto(mesh, response->mutable_mesh());
+  api::PartSourceToProto(part.source, response->mutable_mesh());
   return absl::OkStatus();
 }
 

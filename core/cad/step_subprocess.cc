@@ -164,13 +164,13 @@ absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const s
   if (!stopped.ok()) return stopped;
   if (timed_out) {
     return Error(source_name, absl::StrCat("reading the STEP file took longer than the limit of ", limits.seconds,
-                                           " s, --step_timeout)"));
+                                           " s, --step-timeout)"));
   }
   if (WIFSIGNALED(wait_status)) {
     const int sig = WTERMSIG(wait_status);
     if (sig == SIGXCPU) {
       return Error(source_name, absl::StrCat("reading the STEP file used more CPU time than the limit of ",
-                                             limits.seconds, " s, --step_timeout)"));
+                                             limits.seconds, " s, --step-timeout)"));
     }
     return Error(source_name, absl::StrCat("OpenCASCADE crashed reading the STEP file (signal ", sig, ", ",
                                            strsignal(sig), "; memory limit ", limits.memory_mb, " MB)"));
@@ -181,7 +181,7 @@ absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const s
   absl::StatusOr<CadTessellation> decoded = DecodeStepReply(reply, source_name);
   if (!decoded.ok() && decoded.status().code() == absl::StatusCode::kResourceExhausted) {
     return Error(source_name, absl::StrCat(decoded.status().message(), " (memory limit ", limits.memory_mb,
-                                           " MB, --step_memory_mb)"));
+                                           " MB, --step-memory-mb)"));
   }
   return decoded;
 }

@@ -1,4 +1,4 @@
-#include "server/plan_convert.h"
+#include "api/plan_convert.h"
 
 #include <cmath>
 #include <string>
@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 
-namespace sp::server {
+namespace sp::api {
 namespace {
 
 void Vec3ToProto(const Vec3& v, v1::Vec3* out) {
@@ -417,4 +417,4 @@ absl::StatusOr<std::vector<CadFaceResult>> CadFacesFromProto(const v1::SetupPlan
   return out;
 }
 
-}  // namespace sp::server
+}  // namespace sp::api
