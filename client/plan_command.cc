@@ -163,7 +163,10 @@ int RunPlan(const CommandArgs& argv) {
     nlohmann::json j = PlanJson(*plan, *options);
     j["file"] = path;
     j["source"] = PartSourceJson(part->source);
-    if (part->source.has_cad_faces()) j["cad_faces"] = CadFacesJson(cad_faces);
+    if (part->source.has_cad_faces()) {
+      j["cad_faces"] = CadFacesJson(cad_faces);
+      j["triangle_cad_face"] = part->source.triangle_face;
+    }
     const std::string text = j.dump(1) + "\n";
     if (json_target == "-") {
       std::cout << text;

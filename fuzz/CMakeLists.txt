@@ -13,6 +13,8 @@ add_library(sp_fuzz_mhp_json STATIC mhp_json_fuzz_entry.cc
   ${PROJECT_SOURCE_DIR}/client/mhp_instance_json.cc)
 target_link_libraries(sp_fuzz_mhp_json PUBLIC core_mhp nlohmann_json::nlohmann_json
   absl::strings PRIVATE sp_options sp_sanitizers)
+add_library(sp_fuzz_cad STATIC cad_fuzz_entry.cc)
+target_link_libraries(sp_fuzz_cad PUBLIC core_cad PRIVATE sp_options sp_sanitizers)
 add_library(sp_fuzz_plan_request STATIC plan_request_fuzz_entry.cc)
 target_link_libraries(sp_fuzz_plan_request PUBLIC sp_api core_plan
   PRIVATE sp_options sp_sanitizers)
@@ -32,10 +34,12 @@ sp_fuzzer(ply sp_fuzz_mesh)
 sp_fuzzer(off sp_fuzz_mesh)
 sp_fuzzer(mhp_json sp_fuzz_mhp_json)
 sp_fuzzer(plan_request sp_fuzz_plan_request)
+sp_fuzzer(step sp_fuzz_cad)
+sp_fuzzer(threemf sp_fuzz_cad)
 
 add_custom_target(sp_fuzzers DEPENDS fuzz_stl_ascii fuzz_stl_binary fuzz_obj fuzz_ply fuzz_off
-  fuzz_mhp_json fuzz_plan_request)
+  fuzz_mhp_json fuzz_plan_request fuzz_step fuzz_threemf)
 
 # The generated seed corpora (scripts/fuzz.sh runs it into build-fuzz/seeds/).
 add_executable(fuzz_make_seeds make_seed_corpus.cc)
-target_link_libraries(fuzz_make_seeds PRIVATE core_mesh sp_proto sp_options sp_sanitizers)
+target_link_libraries(fuzz_make_seeds PRIVATE core_cad core_mesh sp_proto sp_options sp_sanitizers)

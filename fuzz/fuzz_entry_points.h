@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 #include "core/mesh/mesh_reader.h"
 
@@ -25,6 +26,16 @@ void FuzzMeshFile(MeshFormat format, const uint8_t* data, size_t size);
 // `data` is the body of a binary STL (50-byte records); the 84-byte header announcing exactly
 // size / 50 triangles is made up here, so every input reaches the binary reader.
 void FuzzBinaryStlBody(const uint8_t* data, size_t size);
+
+// `data` is a whole STEP file (or a 3MF package), read with the default options (at most 2 million
+// triangles): STEP in a child process as the server does (core/cad/step_subprocess.h; the worker
+// binary is SetStepWorkerExecutable's, default this process's own, whose main must call
+// MaybeRunStepWorker), 3MF in this process. Checks: every failure is InvalidArgument or
+// ResourceExhausted naming the source; an accepted part has finite vertices, indices in range
+// and (STEP) one B-rep face label in range per triangle.
+void SetStepWorkerExecutable(const std::string& executable);
+void FuzzStepFile(const uint8_t* data, size_t size);
+void Fuzz3mfFile(const uint8_t* data, size_t size);
 
 // `data` is an MHP instance JSON document. Accepted instances with at most 6 normals are also
 // solved by the sweep and the brute-force reference, which must agree on feasibility and E.

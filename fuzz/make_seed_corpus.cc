@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cad/threemf_io.h"
 #include "core/common/vec3.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/mesh/part_generators.h"
@@ -64,6 +65,12 @@ int main(int argc, char** argv) {
     ok &= Write(out + "/ply", part + "_ascii.ply", sp::SerializePly(*mesh, sp::PlyEncoding::kAscii));
     ok &= Write(out + "/ply", part + "_le.ply", sp::SerializePly(*mesh, sp::PlyEncoding::kBinaryLittleEndian));
     ok &= Write(out + "/ply", part + "_be.ply", sp::SerializePly(*mesh, sp::PlyEncoding::kBinaryBigEndian));
+    sp::ThreeMfModel model;
+    model.objects.push_back({*mesh, {}});
+    model.objects.push_back({{}, {{0, sp::kIdentityAffine}, {0, {0, -1, 0, 3, 1, 0, 0, 0, 0, 0, 1, 1}}}});
+    model.build.push_back({1, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 2}});
+    absl::StatusOr<std::string> threemf = sp::Write3mf(model);
+    ok &= threemf.ok() && Write(out + "/threemf", part + ".3mf", *threemf);
     ok &= Write(out + "/mhp_json", part + "_6.json", MhpJson(*mesh, 6, false));
     ok &= Write(out + "/mhp_json", part + "_6_duals.json", MhpJson(*mesh, 6, true));
     ok &= Write(out + "/mhp_json", part + "_40.json", MhpJson(*mesh, 40, false));

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs dependencies if missing, builds (Release) into build/, and plans the setups of a bundled
-# real part, printing a readable summary and writing the plan as JSON, a coloured PLY and a PNG.
+# real part, printing a readable summary and writing the plan as JSON, a coloured PLY and a PNG;
+# then plans a STEP part (a CAx-IF test model) and prints its results per B-rep face.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,3 +21,11 @@ echo "== setup-planner plan $part --weld-tolerance 1e-6 --tool-radius 0.03 --ste
   --json "$out"/plan.json --ply "$out"/plan.ply --png "$out"/plan.png
 echo
 echo "wrote $out/plan.json, $out/plan.ply (open in MeshLab) and $out/plan.png"
+
+step=tests/data/step/l_bracket_caxif.stp
+echo
+echo "== setup-planner plan $step --tool-radius 2 --color-by cad-face"
+"$cli" plan "$step" --tool-radius 2 --color-by cad-face \
+  --json "$out"/step_plan.json --ply "$out"/step_faces.ply --png "$out"/step_faces.png
+echo
+echo "wrote $out/step_plan.json (\"cad_faces\": one entry per FreeCAD FaceN), $out/step_faces.ply and $out/step_faces.png"

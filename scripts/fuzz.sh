@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in build-fuzz/ and runs each
 # one for SECONDS (default 30). Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]
-# Targets: stl_ascii stl_binary obj ply off mhp_json plan_request (default: all).
+# Targets: stl_ascii stl_binary obj ply off mhp_json plan_request step threemf (default: all).
+# The step target runs OpenCASCADE on every input (milliseconds to a second each): with a run count
+# (SP_FUZZ_RUNS) it does at most SP_FUZZ_STEP_RUNS (default 300) runs.
 # Seeds: fuzz_make_seeds (generated parts) plus the real parts in examples/. The growing corpus
 # stays in build-fuzz/corpus/<target>/. A crash leaves build-fuzz/artifacts/<target>/crash-*,
 # makes this script exit 1, and is to be kept as tests/data/fuzz/<target>/<name> once fixed
@@ -13,7 +15,7 @@ seconds=${1:-30}
 shift || true
 targets=("$@")
 if [[ ${#targets[@]} -eq 0 ]]; then
-  targets=(stl_ascii stl_binary obj ply off mhp_json plan_request)
+  targets=(stl_ascii stl_binary obj ply off mhp_json plan_request step threemf)
 fi
 dir=${SP_FUZZ_BUILD_DIR:-build-fuzz}
 
@@ -42,6 +44,7 @@ for t in "${targets[@]}"; do
   [[ -d tests/data/fuzz/$t ]] && seeds+=("tests/data/fuzz/$t")
   case $t in
     obj) seeds+=(examples/fandisk.obj) ;;
+    step) seeds+=(tests/data/step/l_bracket_caxif.stp tests/data/step/pr2_four_solids.stp) ;;
   esac
   # libFuzzer takes seed files only inside folders: copy the example parts into one.
   extra="$dir/seeds/$t-examples"
@@ -61,7 +64,11 @@ for t in "${targets[@]}"; do
   # A fixed seed makes a pass repeatable; SP_FUZZ_RUNS (a run count instead of a time budget, as
   # CI uses) makes it exactly repeatable on any machine speed.
   budget=(-max_total_time="$seconds")
-  [[ -n "${SP_FUZZ_RUNS:-}" ]] && budget=(-runs="$SP_FUZZ_RUNS")
+  if [[ -n "${SP_FUZZ_RUNS:-}" ]]; then
+    runs=$SP_FUZZ_RUNS
+    [[ $t == step ]] && runs=$((runs < ${SP_FUZZ_STEP_RUNS:-300} ? runs : ${SP_FUZZ_STEP_RUNS:-300}))
+    budget=(-runs="$runs")
+  fi
   if ! "$dir/fuzz/fuzz_$t" "${budget[@]}" -seed="${SP_FUZZ_SEED:-1}" -max_len=65536 -rss_limit_mb=2048 \
       -timeout=25 -print_final_stats=1 -artifact_prefix="$artifacts/" \
       "$corpus" "${dirs[@]}" "$extra" >"$dir/fuzz_$t.log" 2>&1; then

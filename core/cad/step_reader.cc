@@ -285,7 +285,7 @@ absl::StatusOr<CadTessellation> ReadStepLocked(absl::string_view bytes, const st
   const int solid_count = solids.Extent();
   if (options.solid > 0) {
     if (options.solid > solid_count) {
-      return Error(source, absl::StrCat("--solid ", options.solid, " (load.solid): the file has ", solid_count,
+      return Error(source, absl::StrCat("--solid ", options.solid, " (load.step_solid): the file has ", solid_count,
                                         solid_count == 1 ? " solid" : " solids"));
     }
     planned = solids(options.solid);
@@ -303,8 +303,8 @@ absl::StatusOr<CadTessellation> ReadStepLocked(absl::string_view bytes, const st
                         s.faces, " faces, bounding box ", BoxText(s.bounds));
       }
       return Error(source, absl::StrCat("the file has ", solid_count,
-                                        " solids; pick one with --solid I (load.solid) or plan them together with "
-                                        "--all-solids (load.all_solids):",
+                                        " solids; pick one with --solid I (load.step_solid) or plan them together with "
+                                        "--all-solids (load.step_all_solids):",
                                         list));
     }
     BRep_Builder builder;
@@ -348,6 +348,15 @@ absl::StatusOr<CadTessellation> ReadStepLocked(absl::string_view bytes, const st
   BRepMesh_IncrementalMesh mesher(planned, params, indicator->Start());
   SP_RETURN_IF_ERROR(stop.Check());
   builder.Build(&result);
+  if (!out.faces_without_triangles.empty()) {
+    std::string names;
+    for (size_t k = 0; k < out.faces_without_triangles.size() && k < 20; ++k) {
+      absl::StrAppend(&names, k == 0 ? "" : ", ", CadFaceName(out.faces_without_triangles[k]));
+    }
+    if (out.faces_without_triangles.size() > 20) absl::StrAppend(&names, ", ...");
+    absl::StrAppend(&out.note, out.note.empty() ? "" : "; ", out.faces_without_triangles.size(),
+                    " B-rep faces got no triangles from OpenCASCADE and are not planned (", names, ")");
+  }
   if (result.soup.polygon_count() == 0) {
     return Error(source,
                  absl::StrCat("OpenCASCADE produced no triangle for the ", builder.face_count(), " B-rep faces"));

@@ -172,8 +172,10 @@ absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const s
       return Error(source_name, absl::StrCat("reading the STEP file used more CPU time than the limit of ",
                                              limits.seconds, " s, --step-timeout)"));
     }
-    return Error(source_name, absl::StrCat("OpenCASCADE crashed reading the STEP file (signal ", sig, ", ",
-                                           strsignal(sig), "; memory limit ", limits.memory_mb, " MB)"));
+    return Error(
+        source_name,
+        absl::StrCat("OpenCASCADE crashed reading the STEP file (signal ", sig, ", ", strsignal(sig),
+                     limits.memory_mb > 0 ? absl::StrCat("; memory limit ", limits.memory_mb, " MB") : "", ")"));
   }
   if (!WIFEXITED(wait_status) || WEXITSTATUS(wait_status) != 0) {
     return Error(source_name, absl::StrCat("the STEP worker failed (exit status ", WEXITSTATUS(wait_status), ")"));

@@ -22,8 +22,8 @@ inline constexpr char kStepWorkerFlag[] = "--sp-step-worker";
 struct StepWorkerLimits {
   // Binary to start (its main() calls MaybeRunStepWorker); "" = this process's own executable.
   std::string executable;
-  double seconds = 120.0;    // wall-clock limit of one read (the CPU limit is one second more)
-  int64_t memory_mb = 4096;  // address-space limit (RLIMIT_AS); not applied in sanitizer builds
+  double seconds = 120.0;    // wall-clock limit of one read (the CPU limit is one second more); 0 = none
+  int64_t memory_mb = 4096;  // address-space limit (RLIMIT_AS); 0 = none; not applied in sanitizer builds
 };
 
 // When argv[1] is kStepWorkerFlag: reads one request on stdin, writes the reply on stdout and

@@ -4,3 +4,9 @@ sp_test(cad_test
   SOURCES step_reader_test.cc step_face_reference_test.cc threemf_test.cc cad_face_results_test.cc
   DEPS core_cad core_plan TKSTEP TKXSBase TKTopAlgo TKBRep TKGeomAlgo TKG3d TKGeomBase TKMath TKernel)
 target_include_directories(cad_test SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+
+sp_test(cad_cli_test
+  SOURCES cad_cli_test.cc
+  DEPS core_cad core_render nlohmann_json::nlohmann_json)
+add_dependencies(cad_cli_test setup-planner)
+target_compile_definitions(cad_cli_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")

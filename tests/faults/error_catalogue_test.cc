@@ -297,7 +297,7 @@ TEST(ErrorCatalogue, BadMeshArraysAndLimitsGiveTheDocumentedServiceError) {
   no_format.mutable_mesh()->mutable_file()->set_data("OFF\n");
   const grpc::Status status = CallPlan(server, no_format);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_EQ(status.error_message(), "mesh.file.format: the file format is not set (STL, OBJ, PLY or OFF)");
+  EXPECT_EQ(status.error_message(), "mesh.file.format: the file format is not set (STL, OBJ, PLY, OFF, STEP or 3MF)");
 }
 
 TEST(ErrorCatalogue, ExpiredDeadlineIsDeadlineExceeded) {

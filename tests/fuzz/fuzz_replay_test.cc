@@ -31,8 +31,15 @@ struct Target {
 };
 
 constexpr Target kTargets[] = {
-    {"stl_ascii", Stl},        {"stl_binary", FuzzBinaryStlBody}, {"obj", Obj}, {"ply", Ply}, {"off", Off},
-    {"mhp_json", FuzzMhpJson}, {"plan_request", FuzzPlanRequest},
+    {"stl_ascii", Stl},
+    {"stl_binary", FuzzBinaryStlBody},
+    {"obj", Obj},
+    {"ply", Ply},
+    {"off", Off},
+    {"mhp_json", FuzzMhpJson},
+    {"plan_request", FuzzPlanRequest},
+    {"step", FuzzStepFile},
+    {"threemf", Fuzz3mfFile},
 };
 
 std::string ReadAll(const fs::path& path) {
@@ -44,6 +51,14 @@ std::string ReadAll(const fs::path& path) {
 void Feed(Entry entry, const std::string& bytes) {
   entry(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
 }
+
+// The STEP target's child process is the CLI binary (its main() runs the worker).
+class StepWorkerEnvironment : public ::testing::Environment {
+ public:
+  void SetUp() override { SetStepWorkerExecutable(SP_CLI_PATH); }
+};
+[[maybe_unused]] const ::testing::Environment* const kStepWorker =
+    ::testing::AddGlobalTestEnvironment(new StepWorkerEnvironment);
 
 TEST(FuzzReplay, EveryKeptInputOfEveryTargetIsHandled) {
   const fs::path root = fs::path(SP_SOURCE_DIR) / "tests/data/fuzz";
@@ -89,6 +104,20 @@ TEST(FuzzReplay, TruncatedAndFlippedExamplePartsAreHandled) {
   Mutate(Stl, stl, 1);
   Mutate(FuzzBinaryStlBody, stl.substr(84), 2);
   Mutate(Obj, ReadAll(examples / "fandisk.obj"), 3);
+}
+
+// OpenCASCADE reads each STEP input in milliseconds to a second, so fewer mutations: cuts at
+// eight places and eight files with flipped bytes in the entity section.
+TEST(FuzzReplay, TruncatedAndFlippedStepFilesAreHandled) {
+  const std::string step = ReadAll(fs::path(SP_SOURCE_DIR) / "tests/data/step/l_bracket_caxif.stp");
+  ASSERT_GT(step.size(), 1000u);
+  std::mt19937 rng(4);
+  for (int k = 1; k <= 8; ++k) Feed(FuzzStepFile, step.substr(0, step.size() * k / 9));
+  for (int trial = 0; trial < 8; ++trial) {
+    std::string bytes = step;
+    for (int k = 0; k < 4; ++k) bytes[800 + rng() % (bytes.size() - 800)] = static_cast<char>(rng() & 0xff);
+    Feed(FuzzStepFile, bytes);
+  }
 }
 
 }  // namespace

@@ -35,3 +35,10 @@ add_test(NAME server_manifests
     --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
     --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_manifests PROPERTIES TIMEOUT 300)
+
+# STEP and 3MF through the service; the STEP child process is the CLI binary.
+sp_test(server_step_test
+  SOURCES step_rpc_test.cc
+  DEPS sp_server_production sp_server sp_cli core_cad core_plan)
+add_dependencies(server_step_test setup-planner)
+target_compile_definitions(server_step_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")
