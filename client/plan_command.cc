@@ -16,6 +16,7 @@
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
 #include "core/render/cad_face_colors.h"
+#include "core/render/page/plan_page.h"
 #include "core/render/plan_render.h"
 
 namespace sp::cli {
@@ -100,7 +101,8 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 
 int RunPlan(const CommandArgs& argv) {
   OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions",
-                   "samples", "seed", "stepover", "algorithm", "json", "ply", "png", "color-by", "server", "timeout"},
+                   "samples", "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server",
+                   "timeout"},
                   {"no-refine"}};
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
@@ -185,6 +187,17 @@ int RunPlan(const CommandArgs& argv) {
     auto image = RenderPlan(loaded->mesh, *plan, render);
     if (!image.ok()) return ReportError("plan", image.status());
     if (absl::Status s = WritePng(args->Get("png"), *image); !s.ok()) return ReportError("plan", s);
+  }
+  if (args->Has("html")) {
+    PlanPageOptions page;
+    page.title = path;
+    page.tool_radius = options->tool.radius;
+    page.stepover = options->stepover;
+    // The page names a triangle's B-rep face 1-based (FreeCAD's FaceN), 0 = none.
+    for (int32_t f : part->source.triangle_face) page.triangle_cad_face.push_back(f + 1);
+    auto html = PlanPageHtml(loaded->mesh, *plan, page);
+    if (!html.ok()) return ReportError("plan", html.status());
+    if (absl::Status s = WriteFileBytes(args->Get("html"), *html); !s.ok()) return ReportError("plan", s);
   }
   if (json_target != "-") {
     std::cout << PartSourceSummary(part->source) << PlanSummary(*plan, *options, path) << CadFacesSummary(cad_faces);
