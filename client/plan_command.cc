@@ -100,10 +100,10 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 }  // namespace
 
 int RunPlan(const CommandArgs& argv) {
-  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions",
-                   "samples", "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server",
-                   "timeout"},
-                  {"no-refine"}};
+  OptionSpec spec{
+      {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
+       "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server", "timeout"},
+      {"no-refine"}};
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);

@@ -2,8 +2,9 @@
 # Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in build-fuzz/ and runs each
 # one for SECONDS (default 30). Usage: scripts/fuzz.sh [SECONDS] [TARGET ...]
 # Targets: stl_ascii stl_binary obj ply off mhp_json plan_request step threemf (default: all).
-# The step target runs OpenCASCADE on every input (milliseconds to a second each): with a run count
-# (SP_FUZZ_RUNS) it does at most SP_FUZZ_STEP_RUNS (default 300) runs.
+# The step target starts a child process and runs OpenCASCADE on every input (a tenth of a second
+# to a second each) and threemf unzips a package: with a run count (SP_FUZZ_RUNS) they do at most
+# SP_FUZZ_STEP_RUNS (default 100) and SP_FUZZ_3MF_RUNS (default 5000) runs.
 # Seeds: fuzz_make_seeds (generated parts) plus the real parts in examples/. The growing corpus
 # stays in build-fuzz/corpus/<target>/. A crash leaves build-fuzz/artifacts/<target>/crash-*,
 # makes this script exit 1, and is to be kept as tests/data/fuzz/<target>/<name> once fixed
@@ -66,7 +67,8 @@ for t in "${targets[@]}"; do
   budget=(-max_total_time="$seconds")
   if [[ -n "${SP_FUZZ_RUNS:-}" ]]; then
     runs=$SP_FUZZ_RUNS
-    [[ $t == step ]] && runs=$((runs < ${SP_FUZZ_STEP_RUNS:-300} ? runs : ${SP_FUZZ_STEP_RUNS:-300}))
+    [[ $t == step ]] && runs=$((runs < ${SP_FUZZ_STEP_RUNS:-100} ? runs : ${SP_FUZZ_STEP_RUNS:-100}))
+    [[ $t == threemf ]] && runs=$((runs < ${SP_FUZZ_3MF_RUNS:-5000} ? runs : ${SP_FUZZ_3MF_RUNS:-5000}))
     budget=(-runs="$runs")
   fi
   if ! "$dir/fuzz/fuzz_$t" "${budget[@]}" -seed="${SP_FUZZ_SEED:-1}" -max_len=65536 -rss_limit_mb=2048 \

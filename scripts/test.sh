@@ -13,9 +13,12 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp}
 # The FreeCAD add-on test (label freecad) runs once, in the plain pass: the sanitizer pass would
 # only repeat it against an instrumented server that the other tests already exercise.
+# The STEP / 3MF command-line and service tests (CadCli, StepRpc, StepSubprocess) run once too:
+# they drive the binaries and OpenCASCADE (uninstrumented) in child processes, and the code they
+# reach is run under the sanitizers by cad_test and fuzz_replay_test.
 exclude=()
 if [[ "${SP_SANITIZE:-0}" == "1" ]]; then
-  exclude=(-LE freecad)
+  exclude=(-LE freecad -E '^(CadCli|StepRpc|StepSubprocess)\.')
 fi
 ctest --test-dir "$dir" --output-on-failure -j"${SP_JOBS:-2}" --timeout 1200 "${exclude[@]}"
 

@@ -160,6 +160,8 @@ TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
   for (int i = 1; i <= 4; ++i) {
     PartLoadOptions one;
     one.step.solid = i;
+    one.step.deflection = 1.0;  // coarse: this loop checks the choice, not the tessellation
+    one.step.angular_deflection_deg = 30;
     auto solid = LoadPartFile(path, one);
     ASSERT_TRUE(solid.ok()) << solid.status();
     EXPECT_EQ(solid->source.topology, CadTopology::kSolid);

@@ -132,7 +132,9 @@ TEST_F(PlanRpc, PlanViaServerEqualsTheInProcessRunOnAnExampleFile) {
       if (stages.empty() || stages.back() != stage) stages.push_back(stage);
     }
   } progress;
-  auto remote = cli::PlanViaServer(server_.address(), path, PartLoadOptions{load}, options, &progress, 120);
+  PartLoadOptions part_load;
+  part_load.mesh = load;
+  auto remote = cli::PlanViaServer(server_.address(), path, part_load, options, &progress, 120);
   ASSERT_TRUE(remote.ok()) << remote.status();
   v1::SetupPlan actual;
   api::SetupPlanToProto(*remote, &actual);
