@@ -129,11 +129,11 @@ int64_t RequestFaceCount(const v1::Mesh& mesh) {
 }
 
 absl::StatusOr<LoadedPart> LoadRequestPart(const v1::Mesh& mesh, const PartLoadOptions& load, int64_t max_faces,
-                                           const StopToken& stop) {
+                                           const StopToken& stop, absl::StatusCode over_limit) {
   PartLoadOptions options = load;
-  auto too_many = [max_faces](int64_t faces) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("mesh: ", faces, " faces exceed this server's limit of ", max_faces, " (--max-faces)"));
+  auto too_many = [max_faces, over_limit](int64_t faces) {
+    return absl::Status(over_limit, absl::StrCat("mesh: ", faces, " faces exceed this server's limit of ", max_faces,
+                                                 " (--max-faces)"));
   };
   switch (mesh.source_case()) {
     case v1::Mesh::kArrays: {
@@ -172,10 +172,11 @@ absl::StatusOr<LoadedPart> LoadRequestPart(const v1::Mesh& mesh, const PartLoadO
   return absl::InvalidArgumentError("mesh: neither arrays nor file is set");
 }
 
-absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces) {
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces,
+                                           absl::StatusCode over_limit) {
   PartLoadOptions options;
   options.mesh = load;
-  SP_ASSIGN_OR_RETURN(LoadedPart part, LoadRequestPart(mesh, options, max_faces));
+  SP_ASSIGN_OR_RETURN(LoadedPart part, LoadRequestPart(mesh, options, max_faces, {}, over_limit));
   return std::move(part.loaded);
 }
 

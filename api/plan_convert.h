@@ -38,12 +38,14 @@ absl::StatusOr<StepOptions> StepOptionsFromProto(const v1::LoadOptions& options)
 // Reads the request's mesh (arrays or file bytes, any MeshFormat including STEP and 3MF) with
 // `load`. Limits and errors as LoadRequestMesh below; Cancelled / DeadlineExceeded from `stop`.
 absl::StatusOr<LoadedPart> LoadRequestPart(const v1::Mesh& mesh, const PartLoadOptions& load, int64_t max_faces,
-                                           const StopToken& stop = {});
+                                           const StopToken& stop = {},
+                                           absl::StatusCode over_limit = absl::StatusCode::kInvalidArgument);
 // Reads the request's mesh (arrays or file bytes) with `load`. `max_faces` > 0 bounds the face
-// count before anything large is allocated: more is InvalidArgument naming "mesh". Other errors are
-// InvalidArgument from the core loader, prefixed with "mesh.arrays" or "mesh.file" (or the file
-// name the client gave).
-absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces);
+// count before anything large is allocated: more is an error of code `over_limit` naming "mesh".
+// Other errors are InvalidArgument from the core loader, prefixed with "mesh.arrays" or
+// "mesh.file" (or the file name the client gave).
+absl::StatusOr<LoadedMesh> LoadRequestMesh(const v1::Mesh& mesh, const LoadOptions& load, int64_t max_faces,
+                                           absl::StatusCode over_limit = absl::StatusCode::kInvalidArgument);
 // Face count of the request's mesh without parsing it: exact for arrays, -1 for file bytes.
 int64_t RequestFaceCount(const v1::Mesh& mesh);
 

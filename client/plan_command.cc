@@ -15,8 +15,8 @@
 #include "core/cad/load_part.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
-#include "core/render/cad_face_colors.h"
 #include "core/render/page/plan_page.h"
+#include "core/render/cad_face_colors.h"
 #include "core/render/plan_render.h"
 
 namespace sp::cli {
@@ -100,10 +100,10 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 }  // namespace
 
 int RunPlan(const CommandArgs& argv) {
-  OptionSpec spec{
-      {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
-       "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server", "timeout"},
-      {"no-refine"}};
+  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions",
+                   "samples", "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server",
+                   "timeout"},
+                  {"no-refine"}};
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);
@@ -116,10 +116,16 @@ int RunPlan(const CommandArgs& argv) {
   if (!options.ok()) return ReportError("plan", options.status());
   auto load = ParsePartLoadOptions(*args);
   if (!load.ok()) return ReportError("plan", load.status());
+  auto format = MeshFormatFromPath(path);
+  if (!format.ok()) return ReportError("plan", format.status());
   const std::string color_by = args->Get("color-by", "setup");
   if (color_by != "setup" && color_by != "cad-face") {
     return ReportError(
         "plan", absl::InvalidArgumentError(absl::StrCat("--color-by: '", color_by, "' (expected setup or cad-face)")));
+  }
+  if (color_by == "cad-face" && *format != MeshFormat::kStep) {
+    return ReportError("plan", absl::InvalidArgumentError(
+                                   absl::StrCat("--color-by cad-face: ", path, " has no B-rep faces (only STEP has)")));
   }
   auto timeout = args->GetDouble("timeout", 0.0);
   if (!timeout.ok()) return ReportError("plan", timeout.status());
@@ -128,46 +134,53 @@ int RunPlan(const CommandArgs& argv) {
     return ReportError("plan", absl::InvalidArgumentError(absl::StrCat(
                                    "--timeout: ", *timeout, " must be a finite number of seconds >= 0 (0 = none)")));
   }
-  auto part = LoadPartFile(path, *load);
-  if (!part.ok()) return ReportError("plan", part.status());
-  if (color_by == "cad-face" && !part->source.has_cad_faces()) {
-    return ReportError("plan", absl::InvalidArgumentError(
-                                   absl::StrCat("--color-by cad-face: ", path, " has no B-rep faces (only STEP has)")));
-  }
-  const LoadedMesh* loaded = &part->loaded;
 
   std::unique_ptr<TerminalProgress> progress;
   if (::isatty(STDERR_FILENO)) progress = std::make_unique<TerminalProgress>();
   absl::StatusOr<SetupPlan> plan;
+  // With --server the file is streamed unparsed and the server reads it; the mesh is read here
+  // only to draw --ply / --png / --html, after the plan (--timeout covers the upload and the plan).
+  // A STEP or 3MF file is also read here with --server, for what the reader found (unit, solids).
+  absl::StatusOr<LoadedPart> part = absl::UnknownError("not loaded");
+  std::vector<CadFaceResult> cad_faces;   // STEP: per B-rep face, from the server or computed below
+  std::vector<int32_t> triangle_cad_face;  // STEP: the B-rep face of each triangle
   if (args->Has("server")) {
-    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout);
+    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces,
+                         &triangle_cad_face);
   } else {
+    part = LoadPartFile(path, *load);
+    if (!part.ok()) return ReportError("plan", part.status());
     StopToken stop;
     if (*timeout > 0) {
       stop.SetDeadline(StopToken::Clock::now() +
                        std::chrono::duration_cast<StopToken::Clock::duration>(std::chrono::duration<double>(*timeout)));
     }
-    plan = PlanSetups(*loaded, *options, stop, progress.get());
+    plan = PlanSetups(part->loaded, *options, stop, progress.get());
   }
   progress.reset();
   if (!plan.ok()) return ReportError("plan", plan.status());
-  // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
-  std::vector<CadFaceResult> cad_faces;
-  if (part->source.has_cad_faces()) {
-    auto faces = CadFaceResults(loaded->mesh, plan->face_setup, static_cast<int32_t>(plan->setups.size()),
+  if ((args->Has("ply") || args->Has("png") || args->Has("html") || IsCadFormat(*format)) && !part.ok()) {
+    part = LoadPartFile(path, *load);
+    if (!part.ok()) return ReportError("plan", part.status());
+  }
+  if (!args->Has("server") && part->source.has_cad_faces()) {
+    // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
+    auto faces = CadFaceResults(part->loaded.mesh, plan->face_setup, static_cast<int32_t>(plan->setups.size()),
                                 part->source.triangle_face, part->source.face_count);
     if (!faces.ok()) return ReportError("plan", faces.status());
     cad_faces = std::move(*faces);
+    triangle_cad_face = part->source.triangle_face;
   }
+  const LoadedMesh* loaded = part.ok() ? &part->loaded : nullptr;
 
   const std::string json_target = args->Get("json");
   if (!json_target.empty()) {
     nlohmann::json j = PlanJson(*plan, *options);
     j["file"] = path;
-    j["source"] = PartSourceJson(part->source);
-    if (part->source.has_cad_faces()) {
+    if (part.ok()) j["source"] = PartSourceJson(part->source);
+    if (!triangle_cad_face.empty()) {
       j["cad_faces"] = CadFacesJson(cad_faces);
-      j["triangle_cad_face"] = part->source.triangle_face;
+      j["triangle_cad_face"] = triangle_cad_face;
     }
     const std::string text = j.dump(1) + "\n";
     if (json_target == "-") {
@@ -177,7 +190,7 @@ int RunPlan(const CommandArgs& argv) {
     }
   }
   RenderOptions render;
-  if (color_by == "cad-face") render.face_colors = CadFaceColors(part->source.triangle_face);
+  if (color_by == "cad-face") render.face_colors = CadFaceColors(triangle_cad_face);
   if (args->Has("ply")) {
     if (absl::Status s = WritePlanPly(args->Get("ply"), loaded->mesh, *plan, render.face_colors); !s.ok()) {
       return ReportError("plan", s);
@@ -194,13 +207,14 @@ int RunPlan(const CommandArgs& argv) {
     page.tool_radius = options->tool.radius;
     page.stepover = options->stepover;
     // The page names a triangle's B-rep face 1-based (FreeCAD's FaceN), 0 = none.
-    for (int32_t f : part->source.triangle_face) page.triangle_cad_face.push_back(f + 1);
+    for (int32_t f : triangle_cad_face) page.triangle_cad_face.push_back(f + 1);
     auto html = PlanPageHtml(loaded->mesh, *plan, page);
     if (!html.ok()) return ReportError("plan", html.status());
     if (absl::Status s = WriteFileBytes(args->Get("html"), *html); !s.ok()) return ReportError("plan", s);
   }
   if (json_target != "-") {
-    std::cout << PartSourceSummary(part->source) << PlanSummary(*plan, *options, path) << CadFacesSummary(cad_faces);
+    std::cout << (part.ok() ? PartSourceSummary(part->source) : std::string()) << PlanSummary(*plan, *options, path)
+              << CadFacesSummary(cad_faces);
   }
   return 0;
 }

@@ -9,23 +9,28 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "core/cad/load_part.h"
 #include "core/common/progress.h"
+#include "core/cad/cad_face_results.h"
+#include "core/cad/load_part.h"
 #include "core/plan/setup_plan.h"
 
 namespace sp::cli {
 
-// Sends the bytes of `mesh_path` (format from its extension) with StreamPlan to `address`
-// (host:port) and converts the result back. `load` travels as weld tolerance, orientation repair
-// and the STEP options; the server applies its own size limits. `progress` (may be null) receives the server's
-// progress events in order. `timeout_seconds` > 0 sets the call's deadline (the server stops the
-// plan when it expires); <= 0 waits without a deadline.
+// Streams the bytes of `mesh_path` (format from its extension) with UploadPlan to `address`
+// (host:port) in 1 MiB chunks, with its size and SHA-256, and converts the result back. The mesh is
+// never parsed here: the server reads it. `load` travels as weld tolerance and orientation repair;
+// the server applies its own size limits. `progress` (may be null) receives the server's progress
+// events in order. `timeout_seconds` > 0 sets the call's deadline, which covers reading the file,
+// the upload and the plan (the server stops the plan when it expires); <= 0 waits without one.
 // Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
-// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy,
-// DeadlineExceeded, Unavailable when nothing answers at `address`).
+// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy or
+// the mesh is over its limits, DeadlineExceeded, Unavailable when nothing answers at `address`).
+// For a STEP file the server also returns its results per B-rep face: `cad_faces` and
+// `triangle_cad_face` (when not null) receive them (empty for mesh files).
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
-                                        double timeout_seconds);
+                                        double timeout_seconds, std::vector<CadFaceResult>* cad_faces = nullptr,
+                                        std::vector<int32_t>* triangle_cad_face = nullptr);
 
 // The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole
 // server): "SERVING", "NOT_SERVING", "UNKNOWN"; or the call's error (Unavailable, NotFound for an

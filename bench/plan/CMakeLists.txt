@@ -9,3 +9,8 @@ target_link_libraries(plan_reference PUBLIC core_visibility core_sampling core_m
 add_executable(best_pair best_pair.cc)
 target_link_libraries(best_pair PRIVATE plan_reference nlohmann_json::nlohmann_json absl::strings sp_options
   sp_sanitizers)
+
+# Cancel latency of a real plan, stage by stage (docs/PERFORMANCE.md, "Cancellation"); the shell
+# scripts beside this file drive the CLI.
+add_executable(plan_cancel_bench plan_cancel_bench.cc)
+target_link_libraries(plan_cancel_bench PRIVATE core_plan core_mesh sp_options sp_sanitizers)
