@@ -15,8 +15,8 @@
 #include "core/cad/load_part.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
-#include "core/render/page/plan_page.h"
 #include "core/render/cad_face_colors.h"
+#include "core/render/page/plan_page.h"
 #include "core/render/plan_render.h"
 
 namespace sp::cli {
@@ -100,10 +100,10 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 }  // namespace
 
 int RunPlan(const CommandArgs& argv) {
-  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions",
-                   "samples", "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server",
-                   "timeout"},
-                  {"no-refine"}};
+  OptionSpec spec{
+      {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
+       "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server", "timeout"},
+      {"no-refine"}};
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);
@@ -142,7 +142,7 @@ int RunPlan(const CommandArgs& argv) {
   // only to draw --ply / --png / --html, after the plan (--timeout covers the upload and the plan).
   // A STEP or 3MF file is also read here with --server, for what the reader found (unit, solids).
   absl::StatusOr<LoadedPart> part = absl::UnknownError("not loaded");
-  std::vector<CadFaceResult> cad_faces;   // STEP: per B-rep face, from the server or computed below
+  std::vector<CadFaceResult> cad_faces;    // STEP: per B-rep face, from the server or computed below
   std::vector<int32_t> triangle_cad_face;  // STEP: the B-rep face of each triangle
   if (args->Has("server")) {
     plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces,

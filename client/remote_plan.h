@@ -9,9 +9,9 @@
 #include <string>
 
 #include "absl/status/statusor.h"
-#include "core/common/progress.h"
 #include "core/cad/cad_face_results.h"
 #include "core/cad/load_part.h"
+#include "core/common/progress.h"
 #include "core/plan/setup_plan.h"
 
 namespace sp::cli {

@@ -25,8 +25,8 @@ absl::Status PlanRequest(const PlannerBackend& backend, const RequestLimits& lim
   load.step_worker = limits.step_worker;
   SP_ASSIGN_OR_RETURN(PlanOptions options, api::PlanOptionsFromProto(request.tool(), request.options()));
   if (progress != nullptr) progress->Report("load", 0.0);
-  SP_ASSIGN_OR_RETURN(LoadedPart part, api::LoadRequestPart(request.mesh(), load, limits.max_faces, stop,
-                                                            limits.over_face_limit));
+  SP_ASSIGN_OR_RETURN(LoadedPart part,
+                      api::LoadRequestPart(request.mesh(), load, limits.max_faces, stop, limits.over_face_limit));
   const LoadedMesh& mesh = part.loaded;
   *faces = static_cast<int64_t>(mesh.mesh.faces.size());
   if (progress != nullptr) progress->Report("load", 1.0);
