@@ -1,8 +1,10 @@
 // `setup-planner plan MESH --tool-radius R [options]`: the main job, in-process or through a server.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <mutex>
 
 #include "absl/strings/str_cat.h"
@@ -13,6 +15,7 @@
 #include "client/remote_plan.h"
 #include "core/cad/cad_face_results.h"
 #include "core/cad/load_part.h"
+#include "core/common/status_macros.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
 #include "core/render/cad_face_colors.h"
@@ -43,7 +46,14 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
   PlanOptions o;
   if (!args.Has("tool-radius")) return absl::InvalidArgumentError("--tool-radius is required");
   auto number = [&](const char* name, double fallback) { return args.GetDouble(name, fallback); };
-  auto integer = [&](const char* name, int64_t fallback) { return args.GetInt(name, fallback); };
+  // Integers that fit an int; ranges are ValidatePlanOptions' business.
+  auto integer = [&](const char* name, int64_t fallback) -> absl::StatusOr<int64_t> {
+    absl::StatusOr<int64_t> v = args.GetInt(name, fallback);
+    if (v.ok() && (*v < std::numeric_limits<int>::min() || *v > std::numeric_limits<int>::max())) {
+      return absl::InvalidArgumentError(absl::StrCat("--", name, ": ", *v, " does not fit a 32-bit integer"));
+    }
+    return v;
+  };
   absl::StatusOr<double> d;
   absl::StatusOr<int64_t> i;
   if (!(d = number("tool-radius", 0)).ok()) return d.status();
@@ -54,28 +64,23 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
   o.tool.holder_radius = *d;
   if (!(d = number("stepover", 0)).ok()) return d.status();
   o.stepover = *d;
-  if (!(i = integer("setups", o.setups)).ok()) return i.status();
-  if (*i < 1 || *i > kMaxSetups) {
-    return absl::InvalidArgumentError(absl::StrCat("--setups: ", *i, " is outside 1..", kMaxSetups));
+  // Ranges are checked by ValidatePlanOptions (core/plan/plan_options.h), the one validator the
+  // server and the pipeline use too; here only what the flags' syntax decides.
+  if (args.Get("setups", "") == "auto") {
+    o.auto_setups = true;
+  } else {
+    if (!(i = integer("setups", o.setups)).ok()) return i.status();
+    o.setups = static_cast<int>(*i);
   }
-  o.setups = static_cast<int>(*i);
+  if (!(i = integer("alternatives", 0)).ok()) return i.status();
+  o.alternatives = static_cast<int>(*i);
   if (!(i = integer("clusters", 0)).ok()) return i.status();
-  if (*i < 0 || *i > kMaxClusters) {
-    return absl::InvalidArgumentError(absl::StrCat("--clusters: ", *i, " is outside 0..", kMaxClusters));
-  }
   o.clusters = static_cast<int>(*i);
   if (!(i = integer("directions", 0)).ok()) return i.status();
-  if (*i != 0 && (*i < kMinDirections || *i > kMaxDirections)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("--directions: ", *i, " is outside ", kMinDirections, "..", kMaxDirections));
-  }
   o.directions = static_cast<int>(*i);
   if (!(i = integer("samples", 0)).ok()) return i.status();
-  if (*i < 0 || *i > kMaxSamples) {
-    return absl::InvalidArgumentError(absl::StrCat("--samples: ", *i, " is outside 0..", kMaxSamples));
-  }
   o.samples = static_cast<int>(*i);
-  if (!(i = integer("seed", 1)).ok()) return i.status();
+  if (!(i = args.GetInt("seed", 1)).ok()) return i.status();
   o.seed = static_cast<uint64_t>(*i);
   const std::string method = args.Get("cluster-method", "kmeans");
   if (method == "kmeans") {
@@ -94,6 +99,7 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
     return absl::InvalidArgumentError(absl::StrCat("--algorithm: '", algorithm, "' (expected sweep or brute)"));
   }
   o.refine = !args.Has("no-refine");
+  SP_RETURN_IF_ERROR(ValidatePlanOptions(o));
   return o;
 }
 
@@ -102,7 +108,7 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 int RunPlan(const CommandArgs& argv) {
   OptionSpec spec{
       {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
-       "seed", "stepover", "algorithm", "json", "ply", "png", "html", "color-by", "server", "timeout"},
+       "seed", "stepover", "algorithm", "alternatives", "json", "ply", "png", "html", "color-by", "server", "timeout"},
       {"no-refine"}};
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
