@@ -29,6 +29,9 @@ void FuzzPart(MeshFormat format, const uint8_t* data, size_t size) {
     SP_CHECK(part.status().code() == absl::StatusCode::kInvalidArgument ||
              part.status().code() == absl::StatusCode::kResourceExhausted);
     SP_CHECK(std::string(part.status().message()).rfind("fuzz", 0) == 0);
+    // A worker that exits with an error code (a sanitizer's leak report, a bad reply) is a bug of
+    // ours, unlike a crash inside OpenCASCADE, which ends the child by a signal.
+    SP_CHECK(std::string(part.status().message()).find("the STEP worker failed") == std::string::npos);
     return;
   }
   const TriangleMesh& mesh = part->loaded.mesh;

@@ -146,11 +146,13 @@ print("container-test: reflection lists", ", ".join(names), file=sys.stderr)
 sys.exit(0 if "setupplanner.v1.SetupPlanner" in names else 1)
 EOF
 
-part=examples/block_featuretype.stl
+# An STL, and a STEP part: the image's server reads STEP with its OpenCASCADE in a child process
+# and returns the results per B-rep face ("cad_faces") that the host computes in-process.
+for part in examples/block_featuretype.stl tests/data/step/l_bracket_caxif.stp; do
 plan_args=(plan "$part" --weld-tolerance 1e-6 --tool-radius 0.5 --json -)
-"$client" "${plan_args[@]}" >"$work/local.json" || fail "in-process plan"
-"$client" "${plan_args[@]}" --server "127.0.0.1:$port" --timeout 300 >"$work/remote.json" || fail "plan --server"
-/usr/bin/python3 - "$work/local.json" "$work/remote.json" <<'EOF' || fail "plan --server differs from the in-process plan"
+"$client" "${plan_args[@]}" >"$work/local.json" || fail "in-process plan of $part"
+"$client" "${plan_args[@]}" --server "127.0.0.1:$port" --timeout 300 >"$work/remote.json" || fail "plan --server of $part"
+/usr/bin/python3 - "$work/local.json" "$work/remote.json" <<'EOF' || fail "plan --server of $part differs from the in-process plan"
 import json, sys
 def load(path):
     plan = json.load(open(path))
@@ -165,6 +167,7 @@ local, remote = load(sys.argv[1]), load(sys.argv[2])
 sys.exit(0 if local == remote else 1)
 EOF
 say "plan --server on $part: same JSON as in-process (timings aside)"
+done
 
 stop_start=$(date +%s.%N)
 # SIGTERM to the server process itself (a child of buildah run), as a container runtime would send.

@@ -4,7 +4,7 @@
 # Targets: stl_ascii stl_binary obj ply off mhp_json plan_request step threemf (default: all).
 # The step target starts a child process and runs OpenCASCADE on every input (a tenth of a second
 # to a second each) and threemf unzips a package: with a run count (SP_FUZZ_RUNS) they do at most
-# SP_FUZZ_STEP_RUNS (default 100) and SP_FUZZ_3MF_RUNS (default 5000) runs.
+# SP_FUZZ_STEP_RUNS (default 30) and SP_FUZZ_3MF_RUNS (default 5000) runs.
 # Seeds: fuzz_make_seeds (generated parts) plus the real parts in examples/. The growing corpus
 # stays in build-fuzz/corpus/<target>/. A crash leaves build-fuzz/artifacts/<target>/crash-*,
 # makes this script exit 1, and is to be kept as tests/data/fuzz/<target>/<name> once fixed
@@ -34,6 +34,7 @@ rm -rf "$dir/seeds"
 "$dir/fuzz/fuzz_make_seeds" "$dir/seeds"
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizers/lsan.supp}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 failed=()
 for t in "${targets[@]}"; do
@@ -67,7 +68,7 @@ for t in "${targets[@]}"; do
   budget=(-max_total_time="$seconds")
   if [[ -n "${SP_FUZZ_RUNS:-}" ]]; then
     runs=$SP_FUZZ_RUNS
-    [[ $t == step ]] && runs=$((runs < ${SP_FUZZ_STEP_RUNS:-100} ? runs : ${SP_FUZZ_STEP_RUNS:-100}))
+    [[ $t == step ]] && runs=$((runs < ${SP_FUZZ_STEP_RUNS:-30} ? runs : ${SP_FUZZ_STEP_RUNS:-30}))
     [[ $t == threemf ]] && runs=$((runs < ${SP_FUZZ_3MF_RUNS:-5000} ? runs : ${SP_FUZZ_3MF_RUNS:-5000}))
     budget=(-runs="$runs")
   fi

@@ -9,6 +9,8 @@ scripts/install-deps.sh
 dir=$(scripts/build.sh | tail -n 1)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# Leaks inside Debian's uninstrumented libraries (libzip under lib3mf) are suppressed, ours are not.
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/sanitizers/lsan.supp}
 # SP_TSAN=1: races inside Debian's uninstrumented libraries are suppressed, ours are not.
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp}
 # The FreeCAD add-on test (label freecad) and the heavy end-to-end tests (label heavy: the
