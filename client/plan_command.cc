@@ -10,12 +10,15 @@
 #include "absl/strings/str_cat.h"
 #include "client/args.h"
 #include "client/command.h"
+#include "client/part_options.h"
 #include "client/plan_json.h"
 #include "client/remote_plan.h"
+#include "core/cad/cad_face_results.h"
+#include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
-#include "core/mesh/load_mesh.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/plan/plan_setups.h"
+#include "core/render/cad_face_colors.h"
 #include "core/render/page/plan_page.h"
 #include "core/render/plan_render.h"
 
@@ -103,10 +106,12 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 }  // namespace
 
 int RunPlan(const CommandArgs& argv) {
-  const OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method",
-                         "directions", "samples", "seed", "stepover", "algorithm", "alternatives", "weld-tolerance",
-                         "json", "ply", "png", "html", "server", "timeout"},
-                        {"no-refine"}};
+  OptionSpec spec{
+      {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
+       "seed", "stepover", "algorithm", "alternatives", "json", "ply", "png", "html", "color-by", "server", "timeout"},
+      {"no-refine"}};
+  spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
+  spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);
   if (!args.ok()) return ReportError("plan", args.status());
   if (args->positional().size() != 1) {
@@ -115,8 +120,19 @@ int RunPlan(const CommandArgs& argv) {
   const std::string path = args->positional()[0];
   auto options = ParsePlanOptions(*args);
   if (!options.ok()) return ReportError("plan", options.status());
-  auto weld = args->GetDouble("weld-tolerance", 0.0);
-  if (!weld.ok()) return ReportError("plan", weld.status());
+  auto load = ParsePartLoadOptions(*args);
+  if (!load.ok()) return ReportError("plan", load.status());
+  auto format = MeshFormatFromPath(path);
+  if (!format.ok()) return ReportError("plan", format.status());
+  const std::string color_by = args->Get("color-by", "setup");
+  if (color_by != "setup" && color_by != "cad-face") {
+    return ReportError(
+        "plan", absl::InvalidArgumentError(absl::StrCat("--color-by: '", color_by, "' (expected setup or cad-face)")));
+  }
+  if (color_by == "cad-face" && *format != MeshFormat::kStep) {
+    return ReportError("plan", absl::InvalidArgumentError(
+                                   absl::StrCat("--color-by cad-face: ", path, " has no B-rep faces (only STEP has)")));
+  }
   auto timeout = args->GetDouble("timeout", 0.0);
   if (!timeout.ok()) return ReportError("plan", timeout.status());
   // A negative timeout was silently "no deadline"; it is a mistake (docs/ERRORS.md).
@@ -124,38 +140,54 @@ int RunPlan(const CommandArgs& argv) {
     return ReportError("plan", absl::InvalidArgumentError(absl::StrCat(
                                    "--timeout: ", *timeout, " must be a finite number of seconds >= 0 (0 = none)")));
   }
-  LoadOptions load;
-  load.weld.relative_tolerance = *weld;
 
   std::unique_ptr<TerminalProgress> progress;
   if (::isatty(STDERR_FILENO)) progress = std::make_unique<TerminalProgress>();
   absl::StatusOr<SetupPlan> plan;
   // With --server the file is streamed unparsed and the server reads it; the mesh is read here
   // only to draw --ply / --png / --html, after the plan (--timeout covers the upload and the plan).
-  absl::StatusOr<LoadedMesh> loaded = absl::UnknownError("not loaded");
+  // A STEP or 3MF file is also read here with --server, for what the reader found (unit, solids).
+  absl::StatusOr<LoadedPart> part = absl::UnknownError("not loaded");
+  std::vector<CadFaceResult> cad_faces;    // STEP: per B-rep face, from the server or computed below
+  std::vector<int32_t> triangle_cad_face;  // STEP: the B-rep face of each triangle
   if (args->Has("server")) {
-    plan = PlanViaServer(args->Get("server"), path, load, *options, progress.get(), *timeout);
+    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces,
+                         &triangle_cad_face);
   } else {
-    loaded = LoadMeshFile(path, load);
-    if (!loaded.ok()) return ReportError("plan", loaded.status());
+    part = LoadPartFile(path, *load);
+    if (!part.ok()) return ReportError("plan", part.status());
     StopToken stop;
     if (*timeout > 0) {
       stop.SetDeadline(StopToken::Clock::now() +
                        std::chrono::duration_cast<StopToken::Clock::duration>(std::chrono::duration<double>(*timeout)));
     }
-    plan = PlanSetups(*loaded, *options, stop, progress.get());
+    plan = PlanSetups(part->loaded, *options, stop, progress.get());
   }
   progress.reset();
   if (!plan.ok()) return ReportError("plan", plan.status());
-  if ((args->Has("ply") || args->Has("png") || args->Has("html")) && !loaded.ok()) {
-    loaded = LoadMeshFile(path, load);
-    if (!loaded.ok()) return ReportError("plan", loaded.status());
+  if ((args->Has("ply") || args->Has("png") || args->Has("html") || IsCadFormat(*format)) && !part.ok()) {
+    part = LoadPartFile(path, *load);
+    if (!part.ok()) return ReportError("plan", part.status());
   }
+  if (!args->Has("server") && part->source.has_cad_faces()) {
+    // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
+    auto faces = CadFaceResults(part->loaded.mesh, plan->face_setup, static_cast<int32_t>(plan->setups.size()),
+                                part->source.triangle_face, part->source.face_count);
+    if (!faces.ok()) return ReportError("plan", faces.status());
+    cad_faces = std::move(*faces);
+    triangle_cad_face = part->source.triangle_face;
+  }
+  const LoadedMesh* loaded = part.ok() ? &part->loaded : nullptr;
 
   const std::string json_target = args->Get("json");
   if (!json_target.empty()) {
     nlohmann::json j = PlanJson(*plan, *options);
     j["file"] = path;
+    if (part.ok()) j["source"] = PartSourceJson(part->source);
+    if (!triangle_cad_face.empty()) {
+      j["cad_faces"] = CadFacesJson(cad_faces);
+      j["triangle_cad_face"] = triangle_cad_face;
+    }
     const std::string text = j.dump(1) + "\n";
     if (json_target == "-") {
       std::cout << text;
@@ -163,11 +195,15 @@ int RunPlan(const CommandArgs& argv) {
       return ReportError("plan", s);
     }
   }
+  RenderOptions render;
+  if (color_by == "cad-face") render.face_colors = CadFaceColors(triangle_cad_face);
   if (args->Has("ply")) {
-    if (absl::Status s = WritePlanPly(args->Get("ply"), loaded->mesh, *plan); !s.ok()) return ReportError("plan", s);
+    if (absl::Status s = WritePlanPly(args->Get("ply"), loaded->mesh, *plan, render.face_colors); !s.ok()) {
+      return ReportError("plan", s);
+    }
   }
   if (args->Has("png")) {
-    auto image = RenderPlan(loaded->mesh, *plan);
+    auto image = RenderPlan(loaded->mesh, *plan, render);
     if (!image.ok()) return ReportError("plan", image.status());
     if (absl::Status s = WritePng(args->Get("png"), *image); !s.ok()) return ReportError("plan", s);
   }
@@ -176,11 +212,16 @@ int RunPlan(const CommandArgs& argv) {
     page.title = path;
     page.tool_radius = options->tool.radius;
     page.stepover = options->stepover;
+    // The page names a triangle's B-rep face 1-based (FreeCAD's FaceN), 0 = none.
+    for (int32_t f : triangle_cad_face) page.triangle_cad_face.push_back(f + 1);
     auto html = PlanPageHtml(loaded->mesh, *plan, page);
     if (!html.ok()) return ReportError("plan", html.status());
     if (absl::Status s = WriteFileBytes(args->Get("html"), *html); !s.ok()) return ReportError("plan", s);
   }
-  if (json_target != "-") std::cout << PlanSummary(*plan, *options, path);
+  if (json_target != "-") {
+    std::cout << (part.ok() ? PartSourceSummary(part->source) : std::string()) << PlanSummary(*plan, *options, path)
+              << CadFacesSummary(cad_faces);
+  }
   return 0;
 }
 

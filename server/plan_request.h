@@ -21,7 +21,13 @@ struct RequestLimits {
   // The code a mesh over max_faces gets: INVALID_ARGUMENT for Plan and StreamPlan (as documented
   // since v1), RESOURCE_EXHAUSTED for UploadPlan.
   absl::StatusCode over_face_limit = absl::StatusCode::kInvalidArgument;
+  // How STEP files are read (ServiceOptions::step_in_child, step_worker).
+  bool step_in_child = true;
+  StepWorkerLimits step_worker;
 };
+
+// The limits of one request under `options`, with `over_face_limit` for the face count.
+RequestLimits LimitsOf(const ServiceOptions& options, absl::StatusCode over_face_limit);
 
 // `progress` may be null; `faces` receives the mesh's face count once known (-1 before).
 // Errors: InvalidArgument naming the field, the backend's status (Cancelled, DeadlineExceeded
