@@ -9,8 +9,9 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "core/cad/cad_face_results.h"
+#include "core/cad/load_part.h"
 #include "core/common/progress.h"
-#include "core/mesh/load_mesh.h"
 #include "core/plan/setup_plan.h"
 
 namespace sp::cli {
@@ -24,9 +25,12 @@ namespace sp::cli {
 // Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
 // code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy or
 // the mesh is over its limits, DeadlineExceeded, Unavailable when nothing answers at `address`).
+// For a STEP file the server also returns its results per B-rep face: `cad_faces` and
+// `triangle_cad_face` (when not null) receive them (empty for mesh files).
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
-                                        const LoadOptions& load, const PlanOptions& options, Progress* progress,
-                                        double timeout_seconds);
+                                        const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
+                                        double timeout_seconds, std::vector<CadFaceResult>* cad_faces = nullptr,
+                                        std::vector<int32_t>* triangle_cad_face = nullptr);
 
 // The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole
 // server): "SERVING", "NOT_SERVING", "UNKNOWN"; or the call's error (Unavailable, NotFound for an

@@ -163,7 +163,7 @@ class PlanEventWriter : public Base, public Progress {
     absl::Status status = stop_.Check();
     if (status.ok()) {
       status = Guarded(record_.method, [&] {
-        RequestLimits limits{shared_->options().max_faces, over_face_limit_};
+        const RequestLimits limits = LimitsOf(shared_->options(), over_face_limit_);
         return PlanRequest(shared_->backend(), limits, request, stop_, this, &response, &record_.faces);
       });
     }

@@ -5,15 +5,29 @@
 
 namespace sp::server {
 
+RequestLimits LimitsOf(const ServiceOptions& options, absl::StatusCode over_face_limit) {
+  RequestLimits limits;
+  limits.max_faces = options.max_faces;
+  limits.over_face_limit = over_face_limit;
+  limits.step_in_child = options.step_in_child;
+  limits.step_worker = options.step_worker;
+  return limits;
+}
+
 absl::Status PlanRequest(const PlannerBackend& backend, const RequestLimits& limits,
                          const setupplanner::v1::PlanRequest& request, const StopToken& stop, Progress* progress,
                          setupplanner::v1::PlanResponse* response, int64_t* faces) {
   *faces = api::RequestFaceCount(request.mesh());
-  SP_ASSIGN_OR_RETURN(LoadOptions load, api::LoadOptionsFromProto(request.load()));
+  PartLoadOptions load;
+  SP_ASSIGN_OR_RETURN(load.mesh, api::LoadOptionsFromProto(request.load()));
+  SP_ASSIGN_OR_RETURN(load.step, api::StepOptionsFromProto(request.load()));
+  load.step_in_child = limits.step_in_child;
+  load.step_worker = limits.step_worker;
   SP_ASSIGN_OR_RETURN(PlanOptions options, api::PlanOptionsFromProto(request.tool(), request.options()));
   if (progress != nullptr) progress->Report("load", 0.0);
-  SP_ASSIGN_OR_RETURN(LoadedMesh mesh,
-                      api::LoadRequestMesh(request.mesh(), load, limits.max_faces, limits.over_face_limit));
+  SP_ASSIGN_OR_RETURN(LoadedPart part,
+                      api::LoadRequestPart(request.mesh(), load, limits.max_faces, stop, limits.over_face_limit));
+  const LoadedMesh& mesh = part.loaded;
   *faces = static_cast<int64_t>(mesh.mesh.faces.size());
   if (progress != nullptr) progress->Report("load", 1.0);
   SP_RETURN_IF_ERROR(stop.Check());
@@ -28,7 +42,15 @@ absl::Status PlanRequest(const PlannerBackend& backend, const RequestLimits& lim
                         backend.render_page(mesh, plan, options, named ? request.mesh().file().name() : "mesh"));
   }
   api::SetupPlanToProto(plan, response->mutable_plan());
+  // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
+  if (part.source.has_cad_faces()) {
+    SP_ASSIGN_OR_RETURN(const std::vector<CadFaceResult> cad_faces,
+                        CadFaceResults(mesh.mesh, plan.face_setup, static_cast<int32_t>(plan.setups.size()),
+                                       part.source.triangle_face, part.source.face_count));
+    api::CadFacesToProto(cad_faces, part.source.triangle_face, response->mutable_plan());
+  }
   api::MeshSummaryToProto(mesh, response->mutable_mesh());
+  api::PartSourceToProto(part.source, response->mutable_mesh());
   return absl::OkStatus();
 }
 
