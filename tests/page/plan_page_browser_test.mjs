@@ -261,6 +261,20 @@ try {
   await page.mouse.wheel(0, -400);
   await page.waitForTimeout(100);
   check(differingFraction(beforeZoom, await shot()) > 0.05, 'the wheel zooms');
+  // Pan: shift + drag moves the picture and keeps the camera's orientation.
+  const beforePan = await shot();
+  const basisBeforePan = await page.evaluate(() => planPage.cameraBasis());
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 90, box.y + box.height / 2 - 60, { steps: 4 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  await page.waitForTimeout(100);
+  const basisAfterPan = await page.evaluate(() => planPage.cameraBasis());
+  check(differingFraction(beforePan, await shot()) > 0.05 &&
+    ['right', 'up', 'back'].every(a => Math.hypot(...basisAfterPan[a].map((x, i) => x - basisBeforePan[a][i])) < 1e-9),
+    'shift + drag pans without turning');
 
   // Alternatives, injected into a copy of the page (the data format of docs/USAGE.md): the one that
   // is the plan shows the plan; another shows its own axes and views over an uncoloured part.
