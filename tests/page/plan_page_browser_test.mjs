@@ -11,7 +11,7 @@
 // the wheel; a setup's toggle removes its colour; hovering a face of a setup names that face and
 // setup with an angle within the setup's maximum. Exits non-zero with a message on the first failure.
 import { execFileSync } from 'node:child_process';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -143,7 +143,8 @@ mkdirSync(out, { recursive: true });
 const html = path.join(out, 'plan.html');
 const jsonFile = path.join(out, 'plan.json');
 execFileSync(cli, ['plan', path.join('examples', 'bracket_idler_riser.stl'), '--weld-tolerance', '1e-6',
-  '--tool-radius', '0.03', '--json', jsonFile, '--html', html], { cwd: source, stdio: ['ignore', 'ignore', 'inherit'] });
+  '--tool-radius', '0.03', '--alternatives', '3', '--json', jsonFile, '--html', html],
+  { cwd: source, stdio: ['ignore', 'ignore', 'inherit'] });
 const plan = JSON.parse(readFileSync(jsonFile, 'utf8'));
 const faces = plan.face_setup.length;
 const K = plan.setups.length;
@@ -276,44 +277,38 @@ try {
     ['right', 'up', 'back'].every(a => Math.hypot(...basisAfterPan[a].map((x, i) => x - basisBeforePan[a][i])) < 1e-9),
     'shift + drag pans without turning');
 
-  // Alternatives, injected into a copy of the page (the data format of docs/USAGE.md): the one that
-  // is the plan shows the plan; another shows its own axes and views over an uncoloured part.
-  const pageText = readFileSync(html, 'utf8');
-  const marker = '<script type="application/json" id="plan-data">';
-  const start = pageText.indexOf(marker) + marker.length, end = pageText.indexOf('</script>', start);
-  const pageData = JSON.parse(pageText.slice(start, end));
-  pageData.alternatives = [
-    { is_plan: true, setups: pageData.setups.map(s => ({ direction: s.direction, rotation_to_z: s.rotation_to_z })),
-      summary: { coverage: plan.coverage, served_quality: plan.served_quality } },
-    { setups: [{ direction: [0, 0, 1], rotation_to_z: [1, 0, 0, 0, 1, 0, 0, 0, 1], nearest_axis: '+Z', axis_angle_deg: 0 },
-      { direction: [0, 0, -1], rotation_to_z: [1, 0, 0, 0, -1, 0, 0, 0, -1], nearest_axis: '-Z', axis_angle_deg: 0 }],
-      summary: { coverage: 0.8, served_quality: 9 } }];
-  const altHtml = path.join(out, 'alternatives.html');
-  writeFileSync(altHtml, pageText.slice(0, start) + JSON.stringify(pageData).replace(/</g, '\\u003c') + pageText.slice(end));
-  const altUrl = pathToFileURL(altHtml).href;
-  await page.goto(altUrl);
-  await page.waitForSelector('body[data-ready="1"]', { timeout: 60000 });
-  await page.locator('#toggle-arrows').uncheck();
-  check(await page.locator('#alternatives tr').count() === 3, 'the alternatives table lists both alternatives');
-  await page.locator('#alternative-2').click();
-  await page.locator('#view-setup-2').click();
-  await page.waitForTimeout(100);
-  const altBasis = await page.evaluate(() => planPage.cameraBasis());
-  check(Math.abs(altBasis.back[2] + 1) < 1e-6 && Math.abs(altBasis.up[1] + 1) < 1e-6,
-    "alternative 2's setup 2 view looks down its own axis (-Z)");
-  check(await page.evaluate(() => planPage.drawnFaces()) === faces, 'alternative 2 draws every face');
-  const altCounts = classify(await shot(), palette).counts;
-  check(altCounts.slice(0, K).every(n => n < 50), `alternative 2 (no per-face setups) shows no setup colour (${altCounts.join(' ')})`);
-  check((await page.locator('#summary').textContent()).includes('80.00 %'), "the summary shows alternative 2's coverage");
-  await page.locator('#alternative-1').click();
-  await page.locator('#view-setup-1').click();
-  await page.waitForTimeout(100);
-  const planAgain = classify(await shot(), palette).counts;
-  check(planAgain[0] > 0.3 * planAgain.reduce((a, b) => a + b, 0), 'alternative 1 (the plan) brings the setup colours back');
+  // The alternatives (--alternatives 3): the one that is the plan shows the plan; another shows
+  // its own axes and spindle views over the part without setup colours (no per-face setups).
+  const alternatives = plan.alternatives || [];
+  check(alternatives.length >= 2, `the plan has ${alternatives.length} alternatives`);
+  check(await page.locator('#alternatives tr').count() === alternatives.length + 1, 'the alternatives table lists each');
+  const same = (a, b) => a.length === b.length && a.every((d, i) => d.every((x, j) => x === b[i][j]));
+  const other = alternatives.findIndex(a => !same(a.directions, plan.setups.map(s => s.direction)));
+  const mine = alternatives.findIndex(a => same(a.directions, plan.setups.map(s => s.direction)));
+  check(other >= 0 && mine >= 0, `alternative ${mine + 1} is the plan, ${other + 1} is not`);
+  if (other >= 0 && mine >= 0) {
+    await page.locator('#alternative-' + (other + 1)).click();
+    await page.locator('#view-setup-1').click();
+    await page.waitForTimeout(100);
+    const altBasis = await page.evaluate(() => planPage.cameraBasis());
+    const d = alternatives[other].directions[0];
+    check(Math.hypot(altBasis.back[0] - d[0], altBasis.back[1] - d[1], altBasis.back[2] - d[2]) < 1e-6,
+      `alternative ${other + 1}'s setup 1 view looks down its own first axis`);
+    check(await page.evaluate(() => planPage.drawnFaces()) === faces, `alternative ${other + 1} draws every face`);
+    const altCounts = classify(await shot(), palette).counts;
+    check(altCounts.slice(0, K).every(n => n < 50), `alternative ${other + 1} shows no setup colour (${altCounts.join(' ')})`);
+    const coverageText = (100 * alternatives[other].coverage).toFixed(2) + ' %';
+    check((await page.locator('#summary').textContent()).includes(coverageText), `the summary shows its coverage ${coverageText}`);
+    await page.locator('#alternative-' + (mine + 1)).click();
+    await page.locator('#view-setup-1').click();
+    await page.waitForTimeout(100);
+    const planAgain = classify(await shot(), palette).counts;
+    check(planAgain[0] > 0.3 * planAgain.reduce((a, b) => a + b, 0), `alternative ${mine + 1} (the plan) brings the setup colours back`);
+  }
 
   check(errors.length === 0, 'no page error' + (errors.length ? ': ' + errors.join(' | ') : ''));
   check(leaving.length === 0, 'no request leaves the file' + (leaving.length ? ': ' + leaving.join(' ') : ''));
-  check(requests.every(u => u === url || u === altUrl), `only the two page files were requested (${requests.join(' ')})`);
+  check(requests.every(u => u === url), `only the file itself was requested (${requests.length} requests)`);
 } finally {
   await browser.close();
 }

@@ -4,6 +4,7 @@
 // tests/page/plan_page_browser_test.mjs.
 #include "core/render/page/plan_page.h"
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
@@ -249,6 +250,48 @@ TEST(PlanPage, HundredThousandFacesStayWellUnderSixteenMegabytes) {
   std::printf("100k-face page: %zu bytes\n", page->size());
   EXPECT_LT(page->size(), 8u << 20);
   EXPECT_EQ(PageData(*page)["face_count"], 100000);
+}
+
+// The ranked alternatives travel with their spindle rotations and nearest axes; the one equal to
+// the plan is marked, so the page shows the plan for it.
+TEST(PlanPage, AlternativesTravelWithRotationsAndAxisAngles) {
+  Fixture f = SpherePlan(1, {0, 0, 0});
+  f.plan.setups[0].nearest_axis = "+Z";
+  f.plan.setups[0].axis_angle = 0.0;
+  f.plan.setups[1].nearest_axis = "-Z";
+  f.plan.setups[1].axis_angle = 0.0;
+  PlanAlternative same;
+  same.directions = {f.plan.setups[0].direction, f.plan.setups[1].direction};
+  same.nearest_axes = {"+Z", "-Z"};
+  same.axis_angles = {0.0, 0.0};
+  same.coverage = 0.9;
+  same.served_quality = 12.5;
+  PlanAlternative other;
+  const Vec3 tilted = Normalized(Vec3{0.1, 0, 1});
+  other.directions = {tilted, Vec3{1, 0, 0}};
+  other.nearest_axes = {"+Z", "+X"};
+  other.axis_angles = {std::atan(0.1), 0.0};
+  other.coverage = 0.8;
+  other.served_quality = 11;
+  f.plan.alternatives = {same, other};
+  const nlohmann::json data = PageData(*PlanPageHtml(f.mesh, f.plan));
+  EXPECT_EQ(data["setups"][1]["nearest_axis"], "-Z");
+  EXPECT_EQ(data["setups"][1]["axis_angle_deg"], 0.0);
+  ASSERT_EQ(data["alternatives"].size(), 2u);
+  EXPECT_TRUE(data["alternatives"][0]["is_plan"]);
+  EXPECT_FALSE(data["alternatives"][1]["is_plan"]);
+  const nlohmann::json& alt = data["alternatives"][1];
+  EXPECT_EQ(alt["summary"]["coverage"], 0.8);
+  EXPECT_EQ(alt["summary"]["served_quality"], 11);
+  ASSERT_EQ(alt["setups"].size(), 2u);
+  EXPECT_EQ(alt["setups"][1]["nearest_axis"], "+X");
+  EXPECT_NEAR(alt["setups"][0]["axis_angle_deg"].get<double>(), std::atan(0.1) * 180 / 3.14159265358979323846, 1e-12);
+  // The rotation turns the alternative's direction to +Z, as Setup::rotation does for the plan.
+  const auto r = alt["setups"][0]["rotation_to_z"].get<std::vector<double>>();
+  ASSERT_EQ(r.size(), 9u);
+  EXPECT_NEAR(r[0] * tilted.x + r[1] * tilted.y + r[2] * tilted.z, 0.0, 1e-12);
+  EXPECT_NEAR(r[3] * tilted.x + r[4] * tilted.y + r[5] * tilted.z, 0.0, 1e-12);
+  EXPECT_NEAR(r[6] * tilted.x + r[7] * tilted.y + r[8] * tilted.z, 1.0, 1e-12);
 }
 
 // `plan --html` carries the plan `--json` reports: the same face setups, counts and scallops.

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
+#include "core/plan/setup_geometry.h"
 #include "core/render/page/base64.h"
 #include "core/render/plan_render.h"
 #include "nlohmann/json.hpp"
@@ -72,6 +73,30 @@ absl::Status CheckPlan(const TriangleMesh& mesh, const SetupPlan& plan, const Pl
   return absl::OkStatus();
 }
 
+// The ranked alternatives (plan.alternatives, best first): per direction its spindle rotation
+// (as Setup::rotation) and nearest part axis; `is_plan` marks the one that is the plan itself.
+// They carry no per-face setups: the page shows their axes, views and figures.
+nlohmann::json AlternativesJson(const SetupPlan& plan) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const PlanAlternative& a : plan.alternatives) {
+    nlohmann::json setups = nlohmann::json::array();
+    bool is_plan = a.directions.size() == plan.setups.size();
+    for (size_t d = 0; d < a.directions.size(); ++d) {
+      nlohmann::json s = {{"direction", VecJson(a.directions[d])}, {"rotation_to_z", RotationToPlusZ(a.directions[d])}};
+      if (d < a.nearest_axes.size()) s["nearest_axis"] = a.nearest_axes[d];
+      if (d < a.axis_angles.size()) s["axis_angle_deg"] = a.axis_angles[d] * kRadToDeg;
+      setups.push_back(std::move(s));
+      is_plan = is_plan && a.directions[d] == plan.setups[d].direction;
+    }
+    out.push_back(
+        {{"setups", setups},
+         {"is_plan", is_plan},
+         {"summary",
+          {{"coverage", a.coverage}, {"served_quality", a.served_quality}, {"assigned_area", a.assigned_area}}}});
+  }
+  return out;
+}
+
 // Everything the page's script reads (plan_page.js, `data`): docs/USAGE.md lists the fields.
 nlohmann::json PageData(const TriangleMesh& mesh, const SetupPlan& plan, const PlanPageOptions& options) {
   Vec3 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
@@ -112,6 +137,10 @@ nlohmann::json PageData(const TriangleMesh& mesh, const SetupPlan& plan, const P
                         {"mean_angle_deg", s.mean_angle * kRadToDeg},
                         {"max_angle_deg", s.max_angle * kRadToDeg}};
     if (options.stepover > 0) j["max_scallop_height"] = s.max_scallop_height;
+    if (!s.nearest_axis.empty()) {
+      j["nearest_axis"] = s.nearest_axis;
+      j["axis_angle_deg"] = s.axis_angle * kRadToDeg;
+    }
     setups.push_back(std::move(j));
     colors.push_back(ColorJson(SetupColor(static_cast<int32_t>(k))));
   }
@@ -154,8 +183,7 @@ nlohmann::json PageData(const TriangleMesh& mesh, const SetupPlan& plan, const P
         {"invalid", ColorJson(SetupColor(kInvalidFace))}}},
       {"setups", setups},
       {"summary", summary},
-      // Filled when the plan carries ranked alternatives; the page lists each with a button.
-      {"alternatives", nlohmann::json::array()},
+      {"alternatives", AlternativesJson(plan)},
   };
   if (options.stepover > 0 && plan.face_scallop_height.size() == mesh.faces.size()) {
     std::vector<float> scallop(plan.face_scallop_height.begin(), plan.face_scallop_height.end());
