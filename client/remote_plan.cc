@@ -46,8 +46,9 @@ absl::Status WithAddress(const std::string& address, absl::Status status) {
 }  // namespace
 
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
-                                        const LoadOptions& load, const PlanOptions& options, Progress* progress,
-                                        double timeout_seconds) {
+                                        const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
+                                        double timeout_seconds, std::vector<CadFaceResult>* cad_faces,
+                                        std::vector<int32_t>* triangle_cad_face) {
   // The deadline starts before the file is read, so --timeout covers everything the client does:
   // the digest, the upload and the wait for the plan.
   grpc::ClientContext context;
@@ -57,7 +58,8 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
 
   v1::UploadRequest header_message;
   v1::UploadHeader* header = header_message.mutable_header();
-  api::LoadOptionsToProto(load, header->mutable_request()->mutable_load());
+  api::LoadOptionsToProto(load.mesh, header->mutable_request()->mutable_load());
+  api::StepOptionsToProto(load.step, header->mutable_request()->mutable_load());
   api::PlanOptionsToProto(options, header->mutable_request()->mutable_tool(),
                           header->mutable_request()->mutable_options());
   header->mutable_file()->set_format(api::MeshFormatToProto(format));
@@ -104,6 +106,12 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
   SP_RETURN_IF_ERROR(WithAddress(address, status));
   if (!have_result) {
     return absl::InternalError(absl::StrCat(address, ": the stream ended without a result"));
+  }
+  if (cad_faces != nullptr) {
+    SP_ASSIGN_OR_RETURN(*cad_faces, api::CadFacesFromProto(result.plan()));
+  }
+  if (triangle_cad_face != nullptr) {
+    triangle_cad_face->assign(result.plan().triangle_cad_face().begin(), result.plan().triangle_cad_face().end());
   }
   return api::SetupPlanFromProto(result.plan());
 }

@@ -151,11 +151,13 @@ print("container-test: reflection lists", ", ".join(names), file=sys.stderr)
 sys.exit(0 if "setupplanner.v1.SetupPlanner" in names else 1)
 EOF
 
-part=examples/block_featuretype.stl
+# An STL, and a STEP part: the image's server reads STEP with its OpenCASCADE in a child process
+# and returns the results per B-rep face ("cad_faces") that the host computes in-process.
+for part in examples/block_featuretype.stl tests/data/step/l_bracket_caxif.stp; do
 plan_args=(plan "$part" --weld-tolerance 1e-6 --tool-radius 0.5 --json -)
-"$client" "${plan_args[@]}" >"$work/local.json" || fail "in-process plan"
-"$client" "${plan_args[@]}" --server "127.0.0.1:$port" --timeout 300 >"$work/remote.json" || fail "plan --server"
-/usr/bin/python3 - "$work/local.json" "$work/remote.json" <<'EOF' || fail "plan --server differs from the in-process plan"
+"$client" "${plan_args[@]}" >"$work/local.json" || fail "in-process plan of $part"
+"$client" "${plan_args[@]}" --server "127.0.0.1:$port" --timeout 300 >"$work/remote.json" || fail "plan --server of $part"
+/usr/bin/python3 - "$work/local.json" "$work/remote.json" <<'EOF' || fail "plan --server of $part differs from the in-process plan"
 import json, sys
 def load(path):
     plan = json.load(open(path))
@@ -170,6 +172,7 @@ local, remote = load(sys.argv[1]), load(sys.argv[2])
 sys.exit(0 if local == remote else 1)
 EOF
 say "plan --server on $part: same JSON as in-process (timings aside)"
+done
 
 stop_start=$(date +%s.%N)
 # SIGTERM to the server process itself (a child of buildah run), as a container runtime would send.
@@ -201,6 +204,11 @@ say "SIGTERM: drained and exited 0 in $stop_seconds s (grace $grace s)"
 
 size=$("${bah[@]}" images --noheading --format '{{.Size}}' "$image")
 say "image $image: $size, build ${build_seconds} s"
-# Layers of earlier builds that no tag uses any more (vfs copies every layer in full).
-"${bah[@]}" rmi --prune >/dev/null 2>&1 || true
+# vfs stores every layer as a full copy, so drop the untagged images of this and earlier builds,
+# except the ones the next build reuses: each stage's steps up to its install-deps.sh RUN.
+keep=$(awk '/STEP [0-9]+\/[0-9]+:/ {step = $0; next}
+            /^--> / && step ~ /FROM|WORKDIR|install-deps/ {id = $NF; print substr(id, 1, 11)}' "$work/build.log")
+for id in $("${bah[@]}" images --noheading --filter dangling=true --format '{{.ID}}'); do
+  grep -qx "${id:0:11}" <<<"$keep" || "${bah[@]}" rmi "$id" >/dev/null 2>&1 || true
+done
 echo "container-test: OK"

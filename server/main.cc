@@ -13,6 +13,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "core/cad/step_subprocess.h"
 #include "server/flag_spelling.h"
 #include "server/production_backend.h"
 #include "server/server_runner.h"
@@ -27,14 +28,20 @@ ABSL_FLAG(int, max_concurrent, 8,
           "plans (and MHP solves) admitted at once, running or waiting for a worker; one more "
           "gets RESOURCE_EXHAUSTED");
 ABSL_FLAG(int64_t, max_faces, 5'000'000, "largest mesh accepted, in faces (0 = no limit)");
+ABSL_FLAG(double, step_timeout, 120.0,
+          "wall-clock seconds one STEP file may take to read and tessellate (in a child process)");
+ABSL_FLAG(int64_t, step_memory_mb, 4096, "address-space limit of the child process that reads a STEP file, MiB");
 ABSL_FLAG(int, workers, 0, "worker threads for the computations (0 = one per hardware thread)");
 ABSL_FLAG(double, shutdown_grace_seconds, 10.0,
           "on SIGTERM/SIGINT, time running calls get to finish before they are cancelled");
 
 int main(int argc, char** argv) {
+  // A child started by core/cad/step_subprocess.h to read one STEP file of a request.
+  if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   absl::SetProgramUsageMessage(
       "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-upload-mb N] "
-      "[--max-concurrent N] [--max-faces N] [--workers N] [--shutdown-grace-seconds S]\n"
+      "[--max-concurrent N] [--max-faces N] [--workers N] [--shutdown-grace-seconds S] [--step-timeout S] "
+      "[--step-memory-mb N]\n"
       "(flag names may also be written with underscores: --max_message_mb)");
   // The documented spelling is --max-message-mb; Abseil's flag names are max_message_mb.
   std::vector<std::string> args = sp::server::UnderscoreFlagNames(std::vector<std::string>(argv, argv + argc));
@@ -58,6 +65,12 @@ int main(int argc, char** argv) {
   config.service.max_faces = absl::GetFlag(FLAGS_max_faces);
   config.service.max_upload_bytes = int64_t{absl::GetFlag(FLAGS_max_upload_mb)} << 20;
   config.service.worker_threads = absl::GetFlag(FLAGS_workers);
+  config.service.step_worker.seconds = absl::GetFlag(FLAGS_step_timeout);
+  config.service.step_worker.memory_mb = absl::GetFlag(FLAGS_step_memory_mb);
+  if (!(config.service.step_worker.seconds > 0) || config.service.step_worker.memory_mb < 64) {
+    std::fprintf(stderr, "setup-planner-server: --step-timeout must be > 0 and --step-memory-mb >= 64\n");
+    return 2;
+  }
   const double grace_seconds = absl::GetFlag(FLAGS_shutdown_grace_seconds);
   if (absl::GetFlag(FLAGS_max_message_mb) < 1 || absl::GetFlag(FLAGS_max_message_mb) > 2047) {
     std::fprintf(stderr, "setup-planner-server: --max-message-mb must be in 1 .. 2047\n");
@@ -82,9 +95,11 @@ int main(int argc, char** argv) {
   // Tests and scripts read the port from this line.
   std::fprintf(stderr,
                "setup-planner-server: listening on port %d (max message %d MiB, max upload %d MiB, max "
-               "concurrent %d, max faces %lld, %d workers, shutdown grace %g s)\n",
+               "concurrent %d, max faces %lld, %d workers, shutdown grace %g s, step timeout %g s, step memory "
+               "%lld MiB)\n",
                (*server)->port(), absl::GetFlag(FLAGS_max_message_mb), absl::GetFlag(FLAGS_max_upload_mb),
-               config.service.max_concurrent, static_cast<long long>(config.service.max_faces), workers, grace_seconds);
+               config.service.max_concurrent, static_cast<long long>(config.service.max_faces), workers, grace_seconds,
+               config.service.step_worker.seconds, static_cast<long long>(config.service.step_worker.memory_mb));
 
   int signal_number = 0;
   sigwait(&signals, &signal_number);

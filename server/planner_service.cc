@@ -18,7 +18,7 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* cont
   return NewUnaryReactor(
       &shared_, context, "Plan", [this, request, response](const StopToken& stop, RequestRecord* record) {
         record->request_bytes = static_cast<int64_t>(request->ByteSizeLong());
-        const RequestLimits limits{shared_.options().max_faces};
+        const RequestLimits limits = LimitsOf(shared_.options(), absl::StatusCode::kInvalidArgument);
         return PlanRequest(shared_.backend(), limits, *request, stop, nullptr, response, &record->faces);
       });
 }

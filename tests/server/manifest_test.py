@@ -171,6 +171,8 @@ class ManifestTest(unittest.TestCase):
                         "max-concurrent": r"max concurrent (\d+)",
                         "max-faces": r"max faces (\d+)",
                         "shutdown-grace-seconds": r"shutdown grace ([\d.]+) s",
+                        "step-timeout": r"step timeout ([\d.]+) s",
+                        "step-memory-mb": r"step memory (\d+) MiB",
                     }
                     for flag, pattern in reported.items():
                         if flag in expected:
