@@ -38,8 +38,10 @@ absl::Status PlanRequest(const PlannerBackend& backend, const RequestLimits& lim
   SP_ASSIGN_OR_RETURN(SetupPlan plan, backend.plan(mesh, options, stop, progress));
   if (request.html_page()) {
     const bool named = request.mesh().has_file() && !request.mesh().file().name().empty();
-    SP_ASSIGN_OR_RETURN(*response->mutable_html_page(),
-                        backend.render_page(mesh, plan, options, named ? request.mesh().file().name() : "mesh"));
+    SP_ASSIGN_OR_RETURN(
+        *response->mutable_html_page(),
+        backend.render_page(mesh, plan, options, named ? request.mesh().file().name() : "mesh",
+                            part.source.has_cad_faces() ? part.source.triangle_face : std::vector<int32_t>{}));
   }
   api::SetupPlanToProto(plan, response->mutable_plan());
   // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).

@@ -42,12 +42,13 @@ PlannerBackend ProductionBackend() {
     return PlanSetups(mesh, options, stop, progress);
   };
   backend.render_page = [](const LoadedMesh& mesh, const SetupPlan& plan, const PlanOptions& options,
-                           const std::string& title) {
+                           const std::string& title, const std::vector<int32_t>& triangle_cad_face) {
     // The CLI's `plan --html` options, so both give the same bytes.
     PlanPageOptions page;
     page.title = title;
     page.tool_radius = options.tool.radius;
     page.stepover = options.stepover;
+    for (int32_t f : triangle_cad_face) page.triangle_cad_face.push_back(f + 1);  // "FaceN" is 1-based
     return PlanPageHtml(mesh.mesh, plan, page);
   };
   backend.solve_mhp = SolveMhpRequest;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -27,8 +28,9 @@ struct PlannerBackend {
   std::function<absl::StatusOr<SetupPlan>(const LoadedMesh&, const PlanOptions&, const StopToken&, Progress*)> plan;
   // The HTML page of a plan for PlanRequest.html_page (null: such requests are UNIMPLEMENTED).
   // `title` names the mesh (the client's file name, or "mesh").
+  // `triangle_cad_face`: #F 0-based B-rep face per triangle for STEP input, else empty.
   std::function<absl::StatusOr<std::string>(const LoadedMesh&, const SetupPlan&, const PlanOptions&,
-                                            const std::string& title)>
+                                            const std::string& title, const std::vector<int32_t>& triangle_cad_face)>
       render_page;
   // The bare MHP solver with its proto conversion (null: SolveMhp is UNIMPLEMENTED).
   std::function<absl::Status(const setupplanner::v1::MhpRequest&, const StopToken&, setupplanner::v1::MhpResponse*)>

@@ -42,7 +42,10 @@ set_tests_properties(server_manifests PROPERTIES TIMEOUT 300)
 # STEP and 3MF through the service; the STEP child process is the CLI binary.
 sp_test(server_step_test
   SOURCES step_rpc_test.cc
-  DEPS sp_server_production sp_server sp_cli core_cad core_plan)
+  DEPS sp_server_production sp_server sp_cli core_cad core_plan core_render_page nlohmann_json::nlohmann_json)
+if(EXISTS "${SP_THREE_JS}")
+  target_compile_definitions(server_step_test PRIVATE SP_HAVE_THREE_JS)
+endif()
 add_dependencies(server_step_test setup-planner)
 target_compile_definitions(server_step_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")
 

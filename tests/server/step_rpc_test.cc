@@ -4,7 +4,9 @@
 // the server keeps serving; a 3MF plans like the same mesh as STL.
 #include <sys/stat.h>
 
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include "api/plan_convert.h"
 #include "core/cad/cad_face_results.h"
@@ -13,8 +15,10 @@
 #include "core/mesh/mesh_writer.h"
 #include "core/mesh/part_generators.h"
 #include "core/plan/plan_setups.h"
+#include "core/render/page/base64.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 #include "server/production_backend.h"
 #include "tests/server/test_server.h"
 
@@ -64,6 +68,35 @@ std::string Script(const std::string& name, const std::string& body) {
   EXPECT_TRUE(WriteFileBytes(path, "#!/bin/sh\n" + body + "\n").ok());
   ::chmod(path.c_str(), 0755);
   return path;
+}
+
+// PlanRequest.html_page on a STEP part: the page's per-triangle CAD faces (1-based "FaceN") are the
+// response's triangle_cad_face + 1, so hovering names the B-rep face.
+TEST(StepRpc, HtmlPageOfAStepPartCarriesItsCadFaces) {
+  TestServer server(server::ProductionBackend(), WorkerConfig(SP_CLI_PATH));
+  ASSERT_TRUE(server.ok());
+  v1::PlanRequest request = FileRequest(v1::MESH_FORMAT_STEP, StepFile("l_bracket_caxif.stp"), "bracket.stp");
+  request.set_html_page(true);
+  v1::PlanResponse response;
+  const grpc::Status status = Call(server, request, &response);
+#ifdef SP_HAVE_THREE_JS
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const std::string& page = response.html_page();
+  const std::string open = "<script type=\"application/json\" id=\"plan-data\">";
+  const size_t start = page.find(open);
+  ASSERT_NE(start, std::string::npos);
+  const size_t end = page.find("</script>", start);
+  const auto data = nlohmann::json::parse(page.substr(start + open.size(), end - start - open.size()));
+  EXPECT_EQ(data["title"], "bracket.stp");
+  const auto bytes = Base64Decode(data["cad_face_i32"].get<std::string>());
+  ASSERT_TRUE(bytes.ok());
+  std::vector<int32_t> cad(bytes->size() / 4);
+  std::memcpy(cad.data(), bytes->data(), bytes->size());
+  ASSERT_EQ(static_cast<int>(cad.size()), response.plan().triangle_cad_face_size());
+  for (size_t i = 0; i < cad.size(); ++i) EXPECT_EQ(cad[i], response.plan().triangle_cad_face(i) + 1) << i;
+#else
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << status.error_message();
+#endif
 }
 
 TEST(StepRpc, PlanOfAStepPartReturnsItsCadFacesLikeTheInProcessRun) {
