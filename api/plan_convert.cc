@@ -6,6 +6,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "core/common/angles.h"
 #include "core/common/status_macros.h"
 
 namespace sp::api {
@@ -420,8 +421,42 @@ void PartSourceToProto(const PartSource& source, v1::MeshSummary* out) {
   }
   out->mutable_planned_solids()->Add(source.planned_solids.begin(), source.planned_solids.end());
   out->set_deflection(source.deflection);
-  out->set_angular_deflection_deg(source.angular_deflection_rad * 180.0 / 3.14159265358979323846);
+  out->set_angular_deflection_deg(source.angular_deflection_rad * kRadToDeg);
   out->set_note(source.note);
+  out->mutable_faces_without_triangles()->Add(source.faces_without_triangles.begin(),
+                                              source.faces_without_triangles.end());
+}
+
+absl::StatusOr<PartSource> PartSourceFromProto(const v1::MeshSummary& summary, const v1::SetupPlan& plan) {
+  PartSource source;
+  source.format = summary.format();
+  source.unit.name = summary.unit();
+  source.unit.millimetres = summary.unit_mm();
+  bool known = false;
+  for (CadTopology t : {CadTopology::kMesh, CadTopology::kSolid, CadTopology::kSolids, CadTopology::kFacesOnly}) {
+    if (summary.topology() == CadTopologyName(t)) {
+      source.topology = t;
+      known = true;
+    }
+  }
+  if (!known) return absl::InvalidArgumentError(absl::StrCat("mesh.topology: '", summary.topology(), "' is unknown"));
+  source.face_count = summary.cad_faces();
+  for (const v1::CadSolid& p : summary.solids()) {
+    CadSolid s;
+    s.index = p.index();
+    s.name = p.name();
+    s.faces = p.faces();
+    s.bounds.min = Vec3FromProto(p.bbox_min());
+    s.bounds.max = Vec3FromProto(p.bbox_max());
+    source.solids.push_back(std::move(s));
+  }
+  source.planned_solids = ToVector<int32_t>(summary.planned_solids());
+  source.deflection = summary.deflection();
+  source.angular_deflection_rad = summary.angular_deflection_deg() * kDegToRad;
+  source.faces_without_triangles = ToVector<int32_t>(summary.faces_without_triangles());
+  source.note = summary.note();
+  source.triangle_face = ToVector<int32_t>(plan.triangle_cad_face());
+  return source;
 }
 
 void CadFacesToProto(const std::vector<CadFaceResult>& faces, const std::vector<int32_t>& triangle_face,

@@ -64,6 +64,9 @@ absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan);
 void MeshSummaryToProto(const LoadedMesh& mesh, v1::MeshSummary* out);
 // The reader's side of the summary: format, unit, solids, B-rep faces, tessellation.
 void PartSourceToProto(const PartSource& source, v1::MeshSummary* out);
+// The reverse, for a client that let the server read the file: the summary's reader fields and the
+// plan's triangle_cad_face. InvalidArgument naming "mesh.topology" for a topology it does not know.
+absl::StatusOr<PartSource> PartSourceFromProto(const v1::MeshSummary& summary, const v1::SetupPlan& plan);
 
 // SetupPlan.cad_faces and triangle_cad_face (STEP input only).
 void CadFacesToProto(const std::vector<CadFaceResult>& faces, const std::vector<int32_t>& triangle_face,

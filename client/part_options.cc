@@ -3,14 +3,11 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/mesh_json.h"
+#include "core/common/angles.h"
 #include "core/common/status_macros.h"
 
 namespace sp::cli {
-namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-
-}  // namespace
+namespace {}  // namespace
 
 const std::set<std::string>& PartOptionsWithValue() {
   static const std::set<std::string> names{"weld-tolerance", "deflection", "angular-deflection", "solid"};

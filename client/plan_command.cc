@@ -146,13 +146,12 @@ int RunPlan(const CommandArgs& argv) {
   absl::StatusOr<SetupPlan> plan;
   // With --server the file is streamed unparsed and the server reads it; the mesh is read here
   // only to draw --ply / --png / --html, after the plan (--timeout covers the upload and the plan).
-  // A STEP or 3MF file is also read here with --server, for what the reader found (unit, solids).
+  // What the reader found (format, unit, solids, B-rep faces) comes from the server then.
   absl::StatusOr<LoadedPart> part = absl::UnknownError("not loaded");
-  std::vector<CadFaceResult> cad_faces;    // STEP: per B-rep face, from the server or computed below
-  std::vector<int32_t> triangle_cad_face;  // STEP: the B-rep face of each triangle
+  PartSource source;                     // from the server, or from the local reader below
+  std::vector<CadFaceResult> cad_faces;  // STEP: per B-rep face, from the server or computed below
   if (args->Has("server")) {
-    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces,
-                         &triangle_cad_face);
+    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces, &source);
   } else {
     part = LoadPartFile(path, *load);
     if (!part.ok()) return ReportError("plan", part.status());
@@ -165,25 +164,28 @@ int RunPlan(const CommandArgs& argv) {
   }
   progress.reset();
   if (!plan.ok()) return ReportError("plan", plan.status());
-  if ((args->Has("ply") || args->Has("png") || args->Has("html") || IsCadFormat(*format)) && !part.ok()) {
+  if ((args->Has("ply") || args->Has("png") || args->Has("html")) && !part.ok()) {
     part = LoadPartFile(path, *load);
     if (!part.ok()) return ReportError("plan", part.status());
   }
-  if (!args->Has("server") && part->source.has_cad_faces()) {
-    // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
-    auto faces = CadFaceResults(part->loaded.mesh, plan->face_setup, static_cast<int32_t>(plan->setups.size()),
-                                part->source.triangle_face, part->source.face_count);
-    if (!faces.ok()) return ReportError("plan", faces.status());
-    cad_faces = std::move(*faces);
-    triangle_cad_face = part->source.triangle_face;
+  if (!args->Has("server")) {
+    source = part->source;
+    if (source.has_cad_faces()) {
+      // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
+      auto faces = CadFaceResults(part->loaded.mesh, plan->face_setup, static_cast<int32_t>(plan->setups.size()),
+                                  source.triangle_face, source.face_count);
+      if (!faces.ok()) return ReportError("plan", faces.status());
+      cad_faces = std::move(*faces);
+    }
   }
+  const std::vector<int32_t>& triangle_cad_face = source.triangle_face;
   const LoadedMesh* loaded = part.ok() ? &part->loaded : nullptr;
 
   const std::string json_target = args->Get("json");
   if (!json_target.empty()) {
     nlohmann::json j = PlanJson(*plan, *options);
     j["file"] = path;
-    if (part.ok()) j["source"] = PartSourceJson(part->source);
+    j["source"] = PartSourceJson(source);
     if (!triangle_cad_face.empty()) {
       j["cad_faces"] = CadFacesJson(cad_faces);
       j["triangle_cad_face"] = triangle_cad_face;
@@ -219,8 +221,7 @@ int RunPlan(const CommandArgs& argv) {
     if (absl::Status s = WriteFileBytes(args->Get("html"), *html); !s.ok()) return ReportError("plan", s);
   }
   if (json_target != "-") {
-    std::cout << (part.ok() ? PartSourceSummary(part->source) : std::string()) << PlanSummary(*plan, *options, path)
-              << CadFacesSummary(cad_faces);
+    std::cout << PartSourceSummary(source) << PlanSummary(*plan, *options, path) << CadFacesSummary(cad_faces);
   }
   return 0;
 }

@@ -5,11 +5,10 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/mesh_json.h"
+#include "core/common/angles.h"
 
 namespace sp::cli {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 nlohmann::json VecList(const std::vector<Vec3>& v) {
   nlohmann::json out = nlohmann::json::array();

@@ -48,7 +48,7 @@ absl::Status WithAddress(const std::string& address, absl::Status status) {
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds, std::vector<CadFaceResult>* cad_faces,
-                                        std::vector<int32_t>* triangle_cad_face) {
+                                        PartSource* source) {
   // The deadline starts before the file is read, so --timeout covers everything the client does:
   // the digest, the upload and the wait for the plan.
   grpc::ClientContext context;
@@ -110,8 +110,8 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
   if (cad_faces != nullptr) {
     SP_ASSIGN_OR_RETURN(*cad_faces, api::CadFacesFromProto(result.plan()));
   }
-  if (triangle_cad_face != nullptr) {
-    triangle_cad_face->assign(result.plan().triangle_cad_face().begin(), result.plan().triangle_cad_face().end());
+  if (source != nullptr) {
+    SP_ASSIGN_OR_RETURN(*source, api::PartSourceFromProto(result.mesh(), result.plan()));
   }
   return api::SetupPlanFromProto(result.plan());
 }

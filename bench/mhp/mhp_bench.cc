@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "benchmark/benchmark.h"
+#include "core/common/angles.h"
 #include "core/mhp/mhp.h"
 #include "nlohmann/json.hpp"
 
@@ -166,11 +167,11 @@ enum class CircleKind { kLunes, kWide, kLabelled, kPrism };
 
 MhpInstance MakeCircle(CircleKind kind, int k) {
   std::mt19937_64 rng(9000 + k + 1000 * static_cast<int>(kind));
-  std::uniform_real_distribution<double> uni(0.0, 2 * M_PI), wd(0.2, 2.0), bd(0.3, 1.3);
+  std::uniform_real_distribution<double> uni(0.0, 2 * kPi), wd(0.2, 2.0), bd(0.3, 1.3);
   auto in_plane = [](double a) { return Vec3{std::cos(a), std::sin(a), 0.0}; };
   MhpInstance in;
   for (int u = 0; u < k; ++u) {
-    const double a = kind == CircleKind::kPrism ? 2 * M_PI * u / k + 0.1 : uni(rng);
+    const double a = kind == CircleKind::kPrism ? 2 * kPi * u / k + 0.1 : uni(rng);
     const Vec3 n = in_plane(a);
     in.normals.push_back(n);
     in.weights.push_back(kind == CircleKind::kPrism ? 1.0 : wd(rng));
@@ -188,7 +189,7 @@ MhpInstance MakeCircle(CircleKind kind, int k) {
         const Vec3 e1 = AnyOrthogonal(c), e2 = Cross(c, e1);
         hs.clear();
         for (int q = 0; q < 4; ++q) {
-          hs.push_back(c + (e1 * std::cos(q * M_PI / 2) + e2 * std::sin(q * M_PI / 2)) * -0.5);
+          hs.push_back(c + (e1 * std::cos(q * kPi / 2) + e2 * std::sin(q * kPi / 2)) * -0.5);
         }
         break;
       }

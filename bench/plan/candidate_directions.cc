@@ -5,12 +5,11 @@
 #include <map>
 #include <tuple>
 
+#include "core/common/angles.h"
 #include "core/sampling/sphere_directions.h"
 
 namespace sp::reference {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool IsValid(const std::vector<bool>& valid, size_t f) { return valid.empty() || valid[f]; }
 

@@ -36,12 +36,11 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/common/angles.h"
 #include "core/common/status_macros.h"
 
 namespace sp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // OpenCASCADE's STEP translator and its unit factors are process-wide (StepData_GlobalFactors,
 // Interface_Static): one read at a time.

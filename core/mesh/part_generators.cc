@@ -6,12 +6,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "core/common/angles.h"
 #include "core/mesh/mesh_report.h"
 
 namespace sp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Splits [a, b] into n equal cells, appending the inner and end coordinates.
 void AppendRange(std::vector<double>& out, double a, double b, int n) {

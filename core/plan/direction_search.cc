@@ -6,6 +6,7 @@
 #include <numeric>
 #include <tuple>
 
+#include "core/common/angles.h"
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/plan/plan_options.h"
@@ -118,7 +119,6 @@ struct ScoredPlan {
 }  // namespace
 
 std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces) {
-  constexpr double kPi = 3.14159265358979323846;
   // Area of the faces whose normal is +-axis (to 1e-6, the planar grouping of FrameDirections).
   double along[3] = {0, 0, 0}, total = 0;
   for (size_t f = 0; f < faces.areas.size(); ++f) {

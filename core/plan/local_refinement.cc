@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/angles.h"
 #include "core/common/status_macros.h"
 
 namespace sp::plan_internal {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
   const Vec3 u = AnyOrthogonal(d);

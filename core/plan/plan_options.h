@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "absl/status/status.h"
+#include "core/common/angles.h"
 #include "core/mesh/load_mesh.h"
 #include "core/plan/setup_plan.h"
 
@@ -30,7 +31,7 @@ inline constexpr double kMaxToolRadiusPerDiagonal = 100.0;
 // best matching.
 inline constexpr double kCoverageTolerance = 0.0025;
 inline constexpr double kQualityTolerance = 0.01;
-inline constexpr double kDistinctPlanAngle = 10.0 * 3.14159265358979323846 / 180.0;
+inline constexpr double kDistinctPlanAngle = 10.0 * kDegToRad;
 
 int EffectiveClusters(const PlanOptions& options);
 int EffectiveDirections(const PlanOptions& options);

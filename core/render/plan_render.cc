@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/angles.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/render/bitmap_font.h"
@@ -216,7 +217,7 @@ absl::StatusOr<Image> RenderPlan(const TriangleMesh& mesh, const SetupPlan& plan
   for (int p = 0; p < panels; ++p) {
     const Vec3 d = views[p];
     const Vec3 side = AnyOrthogonal(d);
-    const double tilt = 35.0 * 3.14159265358979323846 / 180.0;
+    const double tilt = 35.0 * kDegToRad;
     const Vec3 from = Normalized(d * std::cos(tilt) + side * std::sin(tilt) + Vec3{0, 0, 0.2});
     Canvas canvas(&image, p * options.panel_width, options.panel_width);
     const Camera cam = MakeCamera(from, centre, radius, options.panel_width, options.panel_height);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "core/common/angles.h"
+
 namespace sp {
 
 std::vector<Vec3> SphereDirections(int count) {
@@ -12,7 +14,7 @@ std::vector<Vec3> SphereDirections(int count) {
   out.reserve(count);
   // Golden angle pi (3 - sqrt 5): successive points never line up, so the lattice has no
   // preferred meridian.
-  const double golden = 3.14159265358979323846 * (3.0 - std::sqrt(5.0));
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < count; ++i) {
     const double z = 1.0 - (2.0 * i + 1.0) / count;
     const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));

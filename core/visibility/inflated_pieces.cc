@@ -4,14 +4,13 @@
 #include <cfloat>
 #include <cmath>
 
+#include "core/common/angles.h"
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/vertex_faces.h"
 
 namespace sp::visibility_internal {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Unit vector in the plane of a face, perpendicular to the edge direction k (unit), pointing
 // from the edge into the face (towards its third vertex c). Zero if the face is degenerate.

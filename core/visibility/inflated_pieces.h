@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/common/angles.h"
 #include "core/common/stop_token.h"
 #include "core/common/vec3.h"
 #include "core/mesh/edge_uses.h"
@@ -28,9 +29,9 @@ namespace sp::visibility_internal {
 
 // Wedges wider than this keep a native capsule: a wide strip's box is almost a capsule's and a
 // user primitive costs more per test than Embree's native curve.
-inline constexpr double kMaxStripWedgeRad = 60.0 * 3.14159265358979323846 / 180.0;
+inline constexpr double kMaxStripWedgeRad = 60.0 * kDegToRad;
 // Vertex cones not inside a cap of this half-angle get a native sphere.
-inline constexpr double kMaxPatchCapRad = 60.0 * 3.14159265358979323846 / 180.0;
+inline constexpr double kMaxPatchCapRad = 60.0 * kDegToRad;
 // Vertices with more incident edges get a native sphere (the cone's extreme rays are found by
 // testing all pairs of edges, O(valence^3)).
 inline constexpr int kMaxPatchValence = 48;

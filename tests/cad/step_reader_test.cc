@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/cad/load_part.h"
+#include "core/common/angles.h"
 #include "core/mesh/mesh_reader.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -90,7 +91,7 @@ TEST(StepReader, FinerDeflectionGivesMoreTrianglesAndACloserArea) {
   auto b = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), fine);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_EQ(a->source.deflection, 1.0);
-  EXPECT_NEAR(a->source.angular_deflection_rad, 30 * M_PI / 180, 1e-15);
+  EXPECT_NEAR(a->source.angular_deflection_rad, 30 * kPi / 180, 1e-15);
   EXPECT_LT(a->loaded.mesh.faces.size(), b->loaded.mesh.faces.size());
   EXPECT_LT(std::abs(b->loaded.report.surface_area - 24628.3256671),
             std::abs(a->loaded.report.surface_area - 24628.3256671));

@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 
+#include "core/common/angles.h"
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/mesh/part_generators.h"
@@ -16,8 +17,6 @@
 
 namespace sp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TriangleMesh Box() {
   auto box = MakePart("box", {.resolution = 1});

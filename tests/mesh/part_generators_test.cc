@@ -3,13 +3,12 @@
 
 #include <cmath>
 
+#include "core/common/angles.h"
 #include "core/mesh/mesh_report.h"
 #include "gtest/gtest.h"
 
 namespace sp {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 struct PartCase {
   const char* name;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/angles.h"
 #include "core/mhp/mhp.h"
 #include "gtest/gtest.h"
 #include "tests/mhp/mhp_test_util.h"
@@ -29,7 +30,7 @@ MhpInstance EquatorInstance(std::mt19937_64& rng, int k, int extra) {
   std::shuffle(steps.begin(), steps.end(), rng);
   MhpInstance in;
   for (int i = 0; i < k; ++i) {
-    const double a = 2 * M_PI * steps[i] / 72.0;
+    const double a = 2 * kPi * steps[i] / 72.0;
     in.normals.push_back({std::cos(a), std::sin(a), 0.0});
   }
   for (int i = 0; i < extra; ++i) in.normals.push_back(RandomUnit(rng));
@@ -164,7 +165,7 @@ TEST(MhpCircle, RegularPrismWithCapsReachesTheAnalyticOptimum) {
   std::shuffle(order.begin(), order.end(), rng);
   MhpInstance in;
   for (int i : order) {
-    const double a = 2 * M_PI * i / k + 0.1;  // no facet normal on an axis
+    const double a = 2 * kPi * i / k + 0.1;  // no facet normal on an axis
     in.normals.push_back({std::cos(a), std::sin(a), 0.0});
     in.weights.push_back(1.0);
   }
@@ -175,7 +176,7 @@ TEST(MhpCircle, RegularPrismWithCapsReachesTheAnalyticOptimum) {
   auto s = SolveMhpSweep(in);
   ASSERT_TRUE(s.ok()) << s.status();
   ASSERT_TRUE(s->feasible);
-  const double side_sum = 1.0 / std::sin(M_PI / k);
+  const double side_sum = 1.0 / std::sin(kPi / k);
   EXPECT_NEAR(s->objective, 2 * std::sqrt(cap * cap + side_sum * side_sum), 1e-9);
   EXPECT_EQ(s->stats.truncated_circles, 0);
   EXPECT_TRUE(s->proven_optimal);
@@ -198,8 +199,8 @@ double PlanarSideValue(const std::vector<double>& angles, const std::vector<doub
   // Candidates for the maximiser of t . u: the direction of t and every half-circle endpoint.
   std::vector<double> candidates = {std::atan2(ty, tx)};
   for (int i : side) {
-    candidates.push_back(angles[i] + M_PI / 2);
-    candidates.push_back(angles[i] - M_PI / 2);
+    candidates.push_back(angles[i] + kPi / 2);
+    candidates.push_back(angles[i] - kPi / 2);
   }
   double best = 0.0;  // the pole (0, 0, 1) is always feasible
   for (double c : candidates) {
@@ -214,7 +215,7 @@ TEST(MhpCircle, SixtyRandomNormalsOnOneCircleMatchAnIndependentPlanarOptimum) {
   std::mt19937_64 rng(60);
   for (int trial = 0; trial < 3; ++trial) {
     const int k = 60;
-    std::uniform_real_distribution<double> uni(0.0, 2 * M_PI), wd(0.2, 2.0);
+    std::uniform_real_distribution<double> uni(0.0, 2 * kPi), wd(0.2, 2.0);
     std::vector<double> angles(k), w(k);
     MhpInstance in;
     for (int i = 0; i < k; ++i) {
@@ -277,7 +278,7 @@ PlanarArc IntersectArc(const PlanarArc& c, double lo, double hi) {
     return r;
   }
   // Both arcs are shorter than pi: shifted next to c, the intersection is one arc or empty.
-  const double shift = 2 * M_PI * std::round((c.lo - lo) / (2 * M_PI));
+  const double shift = 2 * kPi * std::round((c.lo - lo) / (2 * kPi));
   r.lo = std::max(c.lo, lo + shift);
   r.hi = std::min(c.hi, hi + shift);
   r.empty = r.lo > r.hi;
@@ -290,7 +291,7 @@ double ArcSupport(const PlanarArc& c, double tx, double ty) {
   if (r == 0.0 || c.empty) return 0.0;
   if (c.full) return r;
   const double phi = std::atan2(ty, tx);
-  const double d = phi - c.lo - 2 * M_PI * std::floor((phi - c.lo) / (2 * M_PI));
+  const double d = phi - c.lo - 2 * kPi * std::floor((phi - c.lo) / (2 * kPi));
   if (d <= c.hi - c.lo) return r;
   return std::max({0.0, tx * std::cos(c.lo) + ty * std::sin(c.lo), tx * std::cos(c.hi) + ty * std::sin(c.hi)});
 }
@@ -301,15 +302,15 @@ struct PlanarLunes {
 };
 
 PlanarLunes RandomPlanarLunes(std::mt19937_64& rng, int k) {
-  std::uniform_real_distribution<double> uni(0.0, 2 * M_PI), wd(0.2, 2.0), bd(0.3, 1.3);
+  std::uniform_real_distribution<double> uni(0.0, 2 * kPi), wd(0.2, 2.0), bd(0.3, 1.3);
   PlanarLunes p;
   for (int u = 0; u < k; ++u) {
     const double a = uni(rng);
     const double beta = rng() % 2 ? bd(rng) : -bd(rng);
     p.angle.push_back(a);
     p.weight.push_back(wd(rng));
-    p.lo.push_back(a - M_PI / 2 + std::max(beta, 0.0));
-    p.hi.push_back(a + M_PI / 2 + std::min(beta, 0.0));
+    p.lo.push_back(a - kPi / 2 + std::max(beta, 0.0));
+    p.hi.push_back(a + kPi / 2 + std::min(beta, 0.0));
     const Vec3 n{std::cos(a), std::sin(a), 0.0};
     p.instance.normals.push_back(n);
     p.instance.weights.push_back(p.weight.back());
@@ -408,7 +409,7 @@ struct LabelledCircle {
 };
 
 LabelledCircle RandomLabelledCircle(std::mt19937_64& rng, int k) {
-  std::uniform_real_distribution<double> uni(0.0, 2 * M_PI), wd(0.2, 2.0);
+  std::uniform_real_distribution<double> uni(0.0, 2 * kPi), wd(0.2, 2.0);
   const Vec3 up{0, 0, 1}, down{0, 0, -1};
   LabelledCircle lc;
   Vec3 t[2];

@@ -9,6 +9,7 @@
 #include <set>
 #include <vector>
 
+#include "core/common/angles.h"
 #include "core/mhp/circle_candidates.h"
 #include "core/mhp/circle_order.h"
 #include "core/mhp/merged_instance.h"
@@ -69,7 +70,7 @@ struct PlanarCircle {
 PlanarCircle MakeCircle(std::mt19937_64& rng, int k) {
   PlanarCircle c;
   c.dirs = {{1, 0, 0}, {0, 1, 0}};
-  std::uniform_real_distribution<double> angle(0.0, 2 * M_PI);
+  std::uniform_real_distribution<double> angle(0.0, 2 * kPi);
   for (int i = 0; i < k; ++i) {
     Vec3 u;
     if (i > 0 && rng() % 4 == 0) {
@@ -100,8 +101,8 @@ TEST(CircleOrder, IsTheAtan2OrderStartingAtUnitZero) {
       const Vec3& u = c.dirs[c.units[p]];
       const Vec3& u0 = c.dirs[c.units[0]];
       double a = std::atan2(u.y, u.x) - std::atan2(u0.y, u0.x);
-      while (a < 0) a += 2 * M_PI;
-      while (a >= 2 * M_PI) a -= 2 * M_PI;
+      while (a < 0) a += 2 * kPi;
+      while (a >= 2 * kPi) a -= 2 * kPi;
       return a;
     };
     EXPECT_EQ(order.order()[0], 0u);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/angles.h"
 #include "core/mhp/mhp.h"
 #include "core/spherical/exact_predicates.h"
 #include "gtest/gtest.h"
@@ -148,7 +149,7 @@ MhpInstance ManyOnOneGreatCircle(std::mt19937_64& rng) {
   MhpInstance in;
   const int k = 3 + static_cast<int>(rng() % 7);
   for (int i = 0; i < k; ++i) {
-    const double a = 2 * M_PI * (rng() % 12) / 12.0;  // repeats and antipodes happen
+    const double a = 2 * kPi * (rng() % 12) / 12.0;  // repeats and antipodes happen
     in.normals.push_back({std::cos(a), std::sin(a), 0.0});
   }
   const int extra = static_cast<int>(rng() % 4);
@@ -160,7 +161,7 @@ MhpInstance AllCoplanar(std::mt19937_64& rng) {
   MhpInstance in;
   const int k = 1 + static_cast<int>(rng() % 9);
   for (int i = 0; i < k; ++i) {
-    const double a = 2 * M_PI * (rng() % 8) / 8.0;
+    const double a = 2 * kPi * (rng() % 8) / 8.0;
     in.normals.push_back({0.0, std::cos(a), std::sin(a)});
   }
   return in;
@@ -304,7 +305,7 @@ TEST(MhpSweep, DisjointDualsOnEveryCircleAreInfeasible) {
     std::vector<Vec3> hs;
     const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
     for (int k = 0; k < 4; ++k) {
-      const double a = k * M_PI / 2;
+      const double a = k * kPi / 2;
       hs.push_back(Normalized(c * 0.1 + (u * std::cos(a) + v * std::sin(a)) * -1.0) * -1.0);
     }
     in.duals.push_back(SphericalPolygon::FromHalfspaces(hs));

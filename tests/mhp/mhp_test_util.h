@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "core/common/angles.h"
 #include "core/mhp/mhp.h"
 
 namespace sp::testing_util {
@@ -37,7 +38,7 @@ inline SphericalPolygon SquareCap(const Vec3& c) {
   std::vector<Vec3> hs;
   const Vec3 u = AnyOrthogonal(c), v = Cross(c, u);
   for (int k = 0; k < 4; ++k) {
-    const double a = k * M_PI / 2;
+    const double a = k * kPi / 2;
     hs.push_back(c + (u * std::cos(a) + v * std::sin(a)) * -0.5);
   }
   return SphericalPolygon::FromHalfspaces(hs);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/angles.h"
 #include "core/mesh/part_generators.h"
 #include "core/render/page/base64.h"
 #include "core/render/plan_render.h"
@@ -285,7 +286,7 @@ TEST(PlanPage, AlternativesTravelWithRotationsAndAxisAngles) {
   EXPECT_EQ(alt["summary"]["served_quality"], 11);
   ASSERT_EQ(alt["setups"].size(), 2u);
   EXPECT_EQ(alt["setups"][1]["nearest_axis"], "+X");
-  EXPECT_NEAR(alt["setups"][0]["axis_angle_deg"].get<double>(), std::atan(0.1) * 180 / 3.14159265358979323846, 1e-12);
+  EXPECT_NEAR(alt["setups"][0]["axis_angle_deg"].get<double>(), std::atan(0.1) * kRadToDeg, 1e-12);
   // The rotation turns the alternative's direction to +Z, as Setup::rotation does for the plan.
   const auto r = alt["setups"][0]["rotation_to_z"].get<std::vector<double>>();
   ASSERT_EQ(r.size(), 9u);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "core/common/angles.h"
 #include "core/plan/plan_setups.h"
 #include "core/sampling/sphere_directions.h"
 #include "gtest/gtest.h"
@@ -30,7 +31,7 @@ LoadedMesh Loaded(TriangleMesh mesh) {
 // the rounding of their normals once turned); every other pair loses Q (the sides' tilt terms
 // cancel at the symmetric optimum) or coverage.
 TriangleMesh DraftedFrustumWithPocket() {
-  const double t = std::tan(15 * 3.14159265358979323846 / 180);
+  const double t = std::tan(15 * kDegToRad);
   auto rect = [](double x0, double y0, double x1, double y1, double z) {
     return std::vector<Vec3>{{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}};
   };
@@ -192,7 +193,7 @@ TEST(CoverageFirst, RotatedPartGetsTheRotatedAnswerNotTheInputAxes) {
     EXPECT_DOUBLE_EQ(plan.coverage, 1.0);
   }
   const Vec3 axis = Normalized(Vec3{1, 2, 0.5});
-  const double angle = 25 * 3.14159265358979323846 / 180;
+  const double angle = 25 * kDegToRad;
   TriangleMesh rotated = DraftedFrustumWithPocket();
   for (Vec3& p : rotated.vertices) p = RotateAbout(axis, angle, p);
   const LoadedMesh mesh = Loaded(std::move(rotated));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/common/angles.h"
 #include "gtest/gtest.h"
 
 namespace sp {
@@ -40,7 +41,7 @@ TEST(SphereDirections, CoveringRadiusShrinksLikeOneOverSqrtD) {
       for (const Vec3& d : dirs) best = std::max(best, Dot(p, d));
       worst = std::max(worst, std::acos(std::min(1.0, best)));
     }
-    EXPECT_LT(worst, 1.2 * std::sqrt(4 * M_PI / count)) << count;
+    EXPECT_LT(worst, 1.2 * std::sqrt(4 * kPi / count)) << count;
   }
 }
 

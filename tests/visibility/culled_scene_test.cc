@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "core/common/angles.h"
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/part_generators.h"
 #include "core/sampling/sphere_directions.h"
@@ -50,7 +51,7 @@ std::vector<Vec3> DirectionsFor(const TriangleMesh& mesh, int32_t f,
   const Vec3 n = FaceNormal(mesh, f);
   const Vec3 e1 = AnyOrthogonal(n), e2 = Cross(n, e1);
   for (int k = 0; k < 8; ++k) {
-    const double phi = 0.7 + k * 2.0 * M_PI / 8;
+    const double phi = 0.7 + k * 2.0 * kPi / 8;
     const Vec3 t = e1 * std::cos(phi) + e2 * std::sin(phi);
     for (double s : {0.0, 1e-3, 0.02, 0.1}) out.push_back(Normalized(t + n * s));
   }
@@ -468,7 +469,7 @@ TEST(InflatedPieces, SampledPointsAreInBoundsAndFoundByTheirRays) {
       const auto& p = pieces.patches[i];
       const double beta = std::acos(p.cos_limit);
       const Vec3 e1 = AnyOrthogonal(p.axis), e2 = Cross(p.axis, e1);
-      const double polar = beta * std::sqrt(unit(rng)), az = 2 * M_PI * unit(rng);
+      const double polar = beta * std::sqrt(unit(rng)), az = 2 * kPi * unit(rng);
       const Vec3 u = p.axis * std::cos(polar) + (e1 * std::cos(az) + e2 * std::sin(az)) * std::sin(polar);
       const Vec3 x = mesh.vertices[p.v] + u * rho;
       Vec3 lo, hi;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "core/common/angles.h"
 #include "core/mesh/part_generators.h"
 #include "core/sampling/surface_samples.h"
 #include "core/visibility/cluster_dual.h"
@@ -55,7 +56,7 @@ VisibilityMapOptions Options(int directions, int refine_levels) {
 TEST(VisibilityMap, BitsAreTheOracleAnswersAndRefinementStaysNearTheBoundary) {
   Stage s = RunStage("pocket_box", 2.0, Options(128, 3));
   const auto& dirs = s.directions->directions();
-  const double spacing = std::sqrt(4 * M_PI / 128);
+  const double spacing = std::sqrt(4 * kPi / 128);
   int64_t refined = 0;
   for (int64_t i = 0; i < s.samples.size(); i += 3) {
     const Vec3 p = s.samples.points[i], n = s.samples.normals[i];

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
+#include "core/common/angles.h"
 #include "core/plan/setup_geometry.h"
 #include "core/render/page/base64.h"
 #include "core/render/plan_render.h"
@@ -24,7 +25,6 @@ extern const size_t sp_page_script_size;
 namespace sp {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 // face_setup travels as int8.
 constexpr size_t kMaxPageSetups = 127;
 
