@@ -6,6 +6,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/install-deps.sh
+# Every test runs, so what the browser test (Chromium, Node, three.js from web/package-lock.json)
+# and the FreeCAD add-on test need is installed too, and a missing piece fails the build.
+scripts/install-deps.sh --browser --freecad
+export SP_REQUIRE_BROWSER=${SP_REQUIRE_BROWSER:-1}
 dir=$(scripts/build.sh | tail -n 1)
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
