@@ -2,7 +2,7 @@
 # Plan quality against the exhaustive best pair (docs/QUALITY.md).
 #   bench/plan/quality_table.sh [REF_BUILD_DIR] [PLAN_BUILD_DIR]
 # REF_BUILD_DIR (default build/) supplies bench/plan/best_pair and the generator; PLAN_BUILD_DIR
-# (default REF_BUILD_DIR) the `setup-planner` whose plans are judged, e.g. /work/wt/base/build for
+# (default REF_BUILD_DIR) the `setup-planner` whose plans are judged, e.g. the build of an older commit for
 # the baseline. Parts: every mesh of examples/, of the shared corpus and its step/ folder when
 # present (the same file only once; STEP only when the loader reads it), and generated parts.
 # The corpus is $SP_CORPUS, else ../shared/corpus or ../../shared/corpus (from a worktree).
