@@ -116,7 +116,7 @@ std::vector<T> Decode(const nlohmann::json& text) {
   const std::string bytes = *Base64Decode(text.get<std::string>());
   EXPECT_EQ(bytes.size() % sizeof(T), 0u);
   std::vector<T> out(bytes.size() / sizeof(T));
-  std::memcpy(out.data(), bytes.data(), bytes.size());
+  if (!bytes.empty()) std::memcpy(out.data(), bytes.data(), bytes.size());  // an empty array is valid
   return out;
 }
 
