@@ -337,7 +337,7 @@ absl::StatusOr<CadTessellation> ReadStepLocked(absl::string_view bytes, const st
     return Error(source, absl::StrFormat("--deflection %g is below the limit %g x the part's diagonal (%g)",
                                          out.deflection, kMinRelativeDeflection, kMinRelativeDeflection * diagonal));
   }
-  out.angular_deflection_rad = options.angular_deflection_deg * kPi / 180.0;
+  out.angular_deflection_rad = options.angular_deflection_deg * kDegToRad;
 
   IMeshTools_Parameters params;
   params.Deflection = out.deflection;

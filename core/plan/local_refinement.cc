@@ -22,12 +22,11 @@ Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
 // per batch rather than once per candidate.
 absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service,
                               const StopToken& stop, StageClock& clock) {
-  constexpr double kDeg = kPi / 180.0;
   constexpr int kAzimuths = 6;
   constexpr int kMaxTrials = 48;
   SampleScore best = ScoreSamples(ctx, directions, service);
   int trials = 0;
-  const double steps[] = {4 * kDeg, 2 * kDeg, 1 * kDeg, 0.5 * kDeg};
+  const double steps[] = {4 * kDegToRad, 2 * kDegToRad, 1 * kDegToRad, 0.5 * kDegToRad};
   for (size_t step = 0; step < 4 && trials < kMaxTrials; ++step) {
     bool improved = true;
     while (improved && trials < kMaxTrials) {

@@ -91,7 +91,7 @@ TEST(StepReader, FinerDeflectionGivesMoreTrianglesAndACloserArea) {
   auto b = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), fine);
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_EQ(a->source.deflection, 1.0);
-  EXPECT_NEAR(a->source.angular_deflection_rad, 30 * kPi / 180, 1e-15);
+  EXPECT_NEAR(a->source.angular_deflection_rad, 30 * kDegToRad, 1e-15);
   EXPECT_LT(a->loaded.mesh.faces.size(), b->loaded.mesh.faces.size());
   EXPECT_LT(std::abs(b->loaded.report.surface_area - 24628.3256671),
             std::abs(a->loaded.report.surface_area - 24628.3256671));

@@ -16,6 +16,8 @@ namespace sp {
 namespace {
 
 using testing::ExpectConsistentPlan;
+using testing::MustPlan;
+using testing::Tool;
 
 LoadedMesh Loaded(TriangleMesh mesh) {
   LoadedMesh loaded;
@@ -124,18 +126,6 @@ std::vector<Vec3> Candidates(int sphere, const std::vector<Vec3>& extra) {
   for (const Vec3& a : Axes()) out.push_back(a);
   out.insert(out.end(), extra.begin(), extra.end());
   return out;
-}
-
-PlanOptions Tool(double radius) {
-  PlanOptions o;
-  o.tool.radius = radius;
-  return o;
-}
-
-SetupPlan MustPlan(const LoadedMesh& mesh, const PlanOptions& options) {
-  auto plan = PlanSetups(mesh, options);
-  EXPECT_TRUE(plan.ok()) << plan.status();
-  return plan.ok() ? *plan : SetupPlan{};
 }
 
 // The plan's directions match `expected` as a set, each within `tolerance` radians.

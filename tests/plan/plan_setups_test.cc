@@ -14,19 +14,9 @@ namespace sp {
 namespace {
 
 using testing::ExpectConsistentPlan;
+using testing::MustPlan;
 using testing::PartMesh;
-
-PlanOptions Tool(double radius) {
-  PlanOptions o;
-  o.tool.radius = radius;
-  return o;
-}
-
-SetupPlan MustPlan(const LoadedMesh& mesh, const PlanOptions& options) {
-  auto plan = PlanSetups(mesh, options);
-  EXPECT_TRUE(plan.ok()) << plan.status();
-  return plan.ok() ? *plan : SetupPlan{};
-}
+using testing::Tool;
 
 struct PartCase {
   const char* part;

@@ -10,11 +10,26 @@
 #include "core/mesh/load_mesh.h"
 #include "core/mesh/part_generators.h"
 #include "core/plan/plan_options.h"
+#include "core/plan/plan_setups.h"
 #include "core/plan/setup_plan.h"
 #include "core/visibility/accessibility_oracle.h"
 #include "gtest/gtest.h"
 
 namespace sp::testing {
+
+// Default options with this ball radius.
+inline PlanOptions Tool(double radius) {
+  PlanOptions o;
+  o.tool.radius = radius;
+  return o;
+}
+
+// The plan, or an empty one after a test failure naming the status.
+inline SetupPlan MustPlan(const LoadedMesh& mesh, const PlanOptions& options) {
+  auto plan = PlanSetups(mesh, options);
+  EXPECT_TRUE(plan.ok()) << plan.status();
+  return plan.ok() ? *plan : SetupPlan{};
+}
 
 inline LoadedMesh PartMesh(const std::string& name, int resolution = 1, double slot_width = 4.0) {
   auto part = MakePart(name, {.resolution = resolution, .slot_width = slot_width});
