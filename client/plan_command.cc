@@ -183,14 +183,21 @@ int RunPlan(const CommandArgs& argv) {
 
   const std::string json_target = args->Get("json");
   if (!json_target.empty()) {
-    nlohmann::json j = PlanJson(*plan, *options);
-    j["file"] = path;
-    j["source"] = PartSourceJson(source);
-    if (!triangle_cad_face.empty()) {
-      j["cad_faces"] = CadFacesJson(cad_faces);
-      j["triangle_cad_face"] = triangle_cad_face;
-    }
-    const std::string text = j.dump(1) + "\n";
+    auto document = [&](SplicedArrays* arrays) {
+      nlohmann::json j = PlanJson(*plan, *options, arrays);
+      j["file"] = path;
+      j["source"] = PartSourceJson(source);
+      if (!triangle_cad_face.empty()) {
+        j["cad_faces"] = CadFacesJson(cad_faces);
+        j["triangle_cad_face"] =
+            arrays != nullptr ? arrays->Hold(triangle_cad_face) : nlohmann::json(triangle_cad_face);
+      }
+      return j;
+    };
+    std::string text;
+    SplicedArrays arrays;
+    if (!arrays.Dump(document(&arrays), &text)) text = document(nullptr).dump(1);
+    text += "\n";
     if (json_target == "-") {
       std::cout << text;
     } else if (absl::Status s = WriteFileBytes(json_target, text); !s.ok()) {

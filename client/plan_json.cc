@@ -1,7 +1,10 @@
 #include "client/plan_json.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/mesh_json.h"
@@ -16,15 +19,89 @@ nlohmann::json VecList(const std::vector<Vec3>& v) {
   return out;
 }
 
+// The placeholder of array k as a JSON string value, and its text in j.dump() (a control
+// character is written as \u0001).
+constexpr char kPlaceholderStart[] = "\"\\u0001sp-array-";
+constexpr char kPlaceholderEnd[] = "\\u0001\"";
+
 }  // namespace
 
-nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
+nlohmann::json SplicedArrays::Hold(const std::vector<int32_t>& values) {
+  arrays_.push_back(&values);
+  return absl::StrCat("\x01sp-array-", arrays_.size() - 1, "\x01");
+}
+
+bool SplicedArrays::Dump(const nlohmann::json& j, std::string* out) const {
+  const std::string tree = j.dump(1);
+  const size_t start_size = sizeof(kPlaceholderStart) - 1;
+  const size_t end_size = sizeof(kPlaceholderEnd) - 1;
+  // Where each array goes, and its indentation: that of the line it is on (dump(1) indents a
+  // value's elements one deeper and its closing bracket as deep as that line).
+  struct Site {
+    size_t begin, end, indent;
+  };
+  std::vector<Site> sites(arrays_.size(), {std::string::npos, 0, 0});
+  size_t total = tree.size();
+  for (size_t at = tree.find(kPlaceholderStart); at != std::string::npos; at = tree.find(kPlaceholderStart, at + 1)) {
+    const size_t digits = at + start_size;
+    const size_t close = tree.find(kPlaceholderEnd, digits);
+    if (close == std::string::npos) return false;
+    size_t k = 0;
+    if (close == digits || !absl::SimpleAtoi(absl::string_view(tree).substr(digits, close - digits), &k) ||
+        k >= arrays_.size() || sites[k].begin != std::string::npos) {
+      return false;
+    }
+    const size_t line = tree.rfind('\n', at);
+    const size_t line_start = line == std::string::npos ? 0 : line + 1;
+    size_t indent = 0;
+    while (tree[line_start + indent] == ' ') ++indent;
+    sites[k] = {at, close + end_size, indent};
+    total += 8 * arrays_[k]->size() + 4 * indent;
+  }
+  std::vector<size_t> order;
+  for (size_t k = 0; k < sites.size(); ++k) {
+    if (sites[k].begin == std::string::npos) return false;
+    order.push_back(k);
+  }
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return sites[a].begin < sites[b].begin; });
+  out->clear();
+  out->reserve(total);
+  size_t copied = 0;
+  for (size_t k : order) {
+    const Site& site = sites[k];
+    out->append(tree, copied, site.begin - copied);
+    const std::vector<int32_t>& values = *arrays_[k];
+    if (values.empty()) {
+      out->append("[]");
+    } else {
+      const std::string element_indent(site.indent + 1, ' ');
+      out->append("[\n");
+      char digits[16];
+      for (size_t i = 0; i < values.size(); ++i) {
+        out->append(element_indent);
+        out->append(digits, std::to_chars(digits, digits + sizeof(digits), values[i]).ptr);
+        out->append(i + 1 < values.size() ? ",\n" : "\n");
+      }
+      out->append(site.indent, ' ');
+      out->push_back(']');
+    }
+    copied = site.end;
+  }
+  out->append(tree, copied, std::string::npos);
+  return true;
+}
+
+nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options, SplicedArrays* arrays) {
+  auto list = [&](const std::vector<int32_t>& values) -> nlohmann::json {
+    if (arrays != nullptr) return arrays->Hold(values);
+    return values;
+  };
   nlohmann::json setups = nlohmann::json::array();
   for (size_t k = 0; k < plan.setups.size(); ++k) {
     const Setup& s = plan.setups[k];
     nlohmann::json patches = nlohmann::json::array();
     for (const Patch& p : s.patches) {
-      patches.push_back({{"face_count", p.face_count}, {"area", p.area}, {"faces", p.faces}});
+      patches.push_back({{"face_count", p.face_count}, {"area", p.area}, {"faces", list(p.faces)}});
     }
     nlohmann::json j = {{"index", k},
                         {"direction", ToJson(s.direction)},
@@ -41,7 +118,7 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
                         {"frame_direction", s.frame_direction},
                         {"exclusive_face_count", s.exclusive_face_count},
                         {"exclusive_area", s.exclusive_area},
-                        {"exclusive_faces", s.exclusive_faces}};
+                        {"exclusive_faces", list(s.exclusive_faces)}};
     if (options.stepover > 0) j["max_scallop_height"] = s.max_scallop_height;
     setups.push_back(std::move(j));
   }
@@ -69,14 +146,14 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options) {
         {"length", options.tool.length},
         {"holder_radius", options.tool.holder_radius}}},
       {"setups", setups},
-      {"face_setup", plan.face_setup},
+      {"face_setup", list(plan.face_setup)},
       {"objective", plan.objective},
       {"served_quality", plan.served_quality},
       {"total_area", plan.total_area},
       {"assigned_area", plan.assigned_area},
       {"coverage", plan.coverage},
       {"unreachable_area", plan.unreachable_area},
-      {"unreachable_faces", plan.unreachable_faces},
+      {"unreachable_faces", list(plan.unreachable_faces)},
       {"reachable_area", plan.reachable_area},
       {"auto_setups", options.auto_setups},
       {"selection_note", plan.selection_note},

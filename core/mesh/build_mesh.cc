@@ -30,14 +30,44 @@ uint64_t Bits(double v) {
   return b;
 }
 
-// Representative point index for every input point, bit-exact.
+// A finaliser (MurmurHash3's fmix64) so that the low bits, which index the table, depend on all
+// bits: coordinates on a coarse grid leave the low bits of BitKeyHash nearly constant.
+uint64_t Mix(uint64_t h) {
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDull;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ull;
+  h ^= h >> 33;
+  return h;
+}
+
+// Representative point index for every input point, bit-exact: the first point with the same
+// position. An open-addressing table of point indices (linear probing, at most half full): the
+// representative depends only on the input order, never on the hash.
 std::vector<int32_t> WeldExact(const std::vector<Vec3>& points) {
-  std::unordered_map<BitKey, int32_t, BitKeyHash> first;
-  first.reserve(points.size());
+  size_t slots = 16;
+  while (slots < 2 * points.size()) slots *= 2;
+  const size_t mask = slots - 1;
+  std::vector<int32_t> table(slots, -1);
   std::vector<int32_t> rep(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
     const Vec3& p = points[i];
-    rep[i] = first.emplace(BitKey{Bits(p.x), Bits(p.y), Bits(p.z)}, static_cast<int32_t>(i)).first->second;
+    const BitKey key{Bits(p.x), Bits(p.y), Bits(p.z)};
+    size_t slot = Mix(BitKeyHash()(key)) & mask;
+    while (true) {
+      const int32_t r = table[slot];
+      if (r < 0) {
+        table[slot] = static_cast<int32_t>(i);
+        rep[i] = static_cast<int32_t>(i);
+        break;
+      }
+      const Vec3& q = points[r];
+      if (BitKey{Bits(q.x), Bits(q.y), Bits(q.z)} == key) {
+        rep[i] = r;
+        break;
+      }
+      slot = (slot + 1) & mask;
+    }
   }
   return rep;
 }
@@ -115,7 +145,22 @@ absl::StatusOr<BuiltMesh> BuildTriangleMesh(const PolygonSoup& soup, const WeldO
   BuiltMesh out;
   out.input_points = static_cast<int64_t>(soup.points.size());
   out.polygons = soup.polygon_count();
+  // Exact sizes up front: no growth copies, no slack capacity kept for the whole plan.
+  int64_t triangles = 0;
+  for (int64_t k = 0; k < soup.polygon_count(); ++k) {
+    triangles += std::max<int64_t>(0, soup.polygon_offsets[k + 1] - soup.polygon_offsets[k] - 2);
+  }
+  out.mesh.faces.reserve(static_cast<size_t>(triangles));
+  out.face_polygon.reserve(static_cast<size_t>(triangles));
   std::vector<int32_t> new_index(soup.points.size(), -1);
+  size_t used = 0;
+  for (int32_t point : soup.polygon_indices) {
+    int32_t& slot = new_index[rep[point]];
+    used += slot < 0;
+    slot = 0;
+  }
+  out.mesh.vertices.reserve(used);
+  std::fill(new_index.begin(), new_index.end(), -1);
   auto vertex_of = [&](int32_t point) {
     const int32_t r = rep[point];
     if (new_index[r] < 0) {

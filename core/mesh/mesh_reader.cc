@@ -50,13 +50,15 @@ std::vector<absl::string_view> Tokens(absl::string_view line) {
   return absl::StrSplit(line, absl::ByAnyChar(" \t\f\v"), absl::SkipEmpty());
 }
 
-absl::Status ParseCoordinate(absl::string_view token, const std::string& where, double* out) {
+// `where()` names the line for the error message; it is built only on an error.
+template <typename Where>
+absl::Status ParseCoordinate(absl::string_view token, const Where& where, double* out) {
   if (!absl::SimpleAtod(token, out)) {
-    return absl::InvalidArgumentError(absl::StrCat(where, ": '", token, "' is not a number"));
+    return absl::InvalidArgumentError(absl::StrCat(where(), ": '", token, "' is not a number"));
   }
   if (!std::isfinite(*out)) {
     return absl::InvalidArgumentError(
-        absl::StrCat(where, ": coordinate '", token, "' is not finite (NaN or infinity)"));
+        absl::StrCat(where(), ": coordinate '", token, "' is not finite (NaN or infinity)"));
   }
   return absl::OkStatus();
 }
@@ -108,28 +110,28 @@ absl::StatusOr<PolygonSoup> ParseAsciiStl(absl::string_view bytes, const std::st
   while (lines.Next(&line)) {
     const auto tok = Tokens(line);
     if (tok.empty()) continue;
-    const std::string where = absl::StrCat(source, ": line ", lines.line_number());
+    auto where = [&] { return absl::StrCat(source, ": line ", lines.line_number()); };
     const std::string key = absl::AsciiStrToLower(tok[0]);
     if (key == "solid" || key == "endsolid" || key == "outer" || key == "endloop") continue;
     if (key == "facet") {
-      if (in_facet) return absl::InvalidArgumentError(where + ": 'facet' inside another facet");
+      if (in_facet) return absl::InvalidArgumentError(where() + ": 'facet' inside another facet");
       in_facet = true;
       facet_line = lines.line_number();
       loop.clear();
     } else if (key == "vertex") {
-      if (!in_facet) return absl::InvalidArgumentError(where + ": 'vertex' outside a facet");
+      if (!in_facet) return absl::InvalidArgumentError(where() + ": 'vertex' outside a facet");
       if (tok.size() != 4) {
-        return absl::InvalidArgumentError(where + ": 'vertex' needs exactly three coordinates");
+        return absl::InvalidArgumentError(where() + ": 'vertex' needs exactly three coordinates");
       }
       Vec3 v;
       for (int c = 0; c < 3; ++c) SP_RETURN_IF_ERROR(ParseCoordinate(tok[1 + c], where, &v[c]));
       if (static_cast<int64_t>(soup.points.size()) >= limits.max_elements) {
-        return absl::InvalidArgumentError(where + ": more vertices than the accepted limit");
+        return absl::InvalidArgumentError(where() + ": more vertices than the accepted limit");
       }
       loop.push_back(static_cast<int32_t>(soup.points.size()));
       soup.points.push_back(v);
     } else if (key == "endfacet") {
-      if (!in_facet) return absl::InvalidArgumentError(where + ": 'endfacet' without 'facet'");
+      if (!in_facet) return absl::InvalidArgumentError(where() + ": 'endfacet' without 'facet'");
       if (loop.size() < 3) {
         return absl::InvalidArgumentError(absl::StrCat(source, ": facet starting on line ", facet_line, " has ",
                                                        loop.size(), " vertices; a polygon needs at least three"));
@@ -137,7 +139,7 @@ absl::StatusOr<PolygonSoup> ParseAsciiStl(absl::string_view bytes, const std::st
       soup.AddPolygon(loop.data(), loop.data() + loop.size());
       in_facet = false;
     } else {
-      return absl::InvalidArgumentError(absl::StrCat(where, ": unexpected '", tok[0], "' in an ASCII STL"));
+      return absl::InvalidArgumentError(absl::StrCat(where(), ": unexpected '", tok[0], "' in an ASCII STL"));
     }
   }
   if (in_facet) {
@@ -186,13 +188,13 @@ absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string&
     if (hash != absl::string_view::npos) line = line.substr(0, hash);
     const auto tok = Tokens(line);
     if (tok.empty()) continue;
-    const std::string where = absl::StrCat(source, ": line ", lines.line_number());
+    auto where = [&] { return absl::StrCat(source, ": line ", lines.line_number()); };
     if (tok[0] == "v") {
-      if (tok.size() < 4) return absl::InvalidArgumentError(where + ": 'v' needs three coordinates");
+      if (tok.size() < 4) return absl::InvalidArgumentError(where() + ": 'v' needs three coordinates");
       Vec3 v;
       for (int c = 0; c < 3; ++c) SP_RETURN_IF_ERROR(ParseCoordinate(tok[1 + c], where, &v[c]));
       if (static_cast<int64_t>(soup.points.size()) >= limits.max_elements) {
-        return absl::InvalidArgumentError(where + ": more vertices than the accepted limit");
+        return absl::InvalidArgumentError(where() + ": more vertices than the accepted limit");
       }
       soup.points.push_back(v);
     } else if (tok[0] == "f") {
@@ -201,22 +203,23 @@ absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string&
         const absl::string_view first = tok[k].substr(0, tok[k].find('/'));
         int64_t index = 0;
         if (!absl::SimpleAtoi(first, &index) || index == 0) {
-          return absl::InvalidArgumentError(absl::StrCat(where, ": face corner '", tok[k], "' is not a vertex index"));
+          return absl::InvalidArgumentError(
+              absl::StrCat(where(), ": face corner '", tok[k], "' is not a vertex index"));
         }
         const int64_t n = static_cast<int64_t>(soup.points.size());
         const int64_t zero_based = index > 0 ? index - 1 : n + index;  // negative: relative
         if (zero_based < 0 || zero_based >= n) {
           return absl::InvalidArgumentError(
-              absl::StrCat(where, ": vertex index ", index, " is out of range (", n, " vertices defined so far)"));
+              absl::StrCat(where(), ": vertex index ", index, " is out of range (", n, " vertices defined so far)"));
         }
         poly.push_back(static_cast<int32_t>(zero_based));
       }
       if (poly.size() < 3) {
         return absl::InvalidArgumentError(
-            absl::StrCat(where, ": face has ", poly.size(), " vertices; a polygon needs at least three"));
+            absl::StrCat(where(), ": face has ", poly.size(), " vertices; a polygon needs at least three"));
       }
       if (soup.polygon_count() >= limits.max_elements) {
-        return absl::InvalidArgumentError(where + ": more faces than the accepted limit");
+        return absl::InvalidArgumentError(where() + ": more faces than the accepted limit");
       }
       soup.AddPolygon(poly.data(), poly.data() + poly.size());
     }
@@ -261,8 +264,8 @@ absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string&
     if (!next_tokens(&tok)) {
       return Error(source, absl::StrCat("file ends after ", i, " of ", nv, " vertices (truncated?)"));
     }
-    const std::string where = absl::StrCat(source, ": line ", lines.line_number(), " (vertex ", i, ")");
-    if (tok.size() < 3) return absl::InvalidArgumentError(where + ": needs three coordinates");
+    auto where = [&] { return absl::StrCat(source, ": line ", lines.line_number(), " (vertex ", i, ")"); };
+    if (tok.size() < 3) return absl::InvalidArgumentError(where() + ": needs three coordinates");
     Vec3 v;
     for (int c = 0; c < 3; ++c) SP_RETURN_IF_ERROR(ParseCoordinate(tok[c], where, &v[c]));
     soup.points.push_back(v);
@@ -272,24 +275,25 @@ absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string&
     if (!next_tokens(&tok)) {
       return Error(source, absl::StrCat("file ends after ", f, " of ", nf, " faces (truncated?)"));
     }
-    const std::string where = absl::StrCat(source, ": line ", lines.line_number(), " (face ", f, ")");
+    auto where = [&] { return absl::StrCat(source, ": line ", lines.line_number(), " (face ", f, ")"); };
     int64_t k = 0;
     if (!absl::SimpleAtoi(tok[0], &k) || k < 0) {
-      return absl::InvalidArgumentError(where + ": expected the corner count first");
+      return absl::InvalidArgumentError(where() + ": expected the corner count first");
     }
     if (k < 3) {
       return absl::InvalidArgumentError(
-          absl::StrCat(where, ": face has ", k, " vertices; a polygon needs at least three"));
+          absl::StrCat(where(), ": face has ", k, " vertices; a polygon needs at least three"));
     }
     if (static_cast<int64_t>(tok.size()) < 1 + k) {
-      return absl::InvalidArgumentError(absl::StrCat(where, ": announces ", k, " corners but lists ", tok.size() - 1));
+      return absl::InvalidArgumentError(
+          absl::StrCat(where(), ": announces ", k, " corners but lists ", tok.size() - 1));
     }
     poly.clear();
     for (int64_t c = 0; c < k; ++c) {
       int64_t index = 0;
       if (!absl::SimpleAtoi(tok[1 + c], &index) || index < 0 || index >= nv) {
         return absl::InvalidArgumentError(
-            absl::StrCat(where, ": vertex index '", tok[1 + c], "' is out of range (", nv, " vertices)"));
+            absl::StrCat(where(), ": vertex index '", tok[1 + c], "' is out of range (", nv, " vertices)"));
       }
       poly.push_back(static_cast<int32_t>(index));
     }
@@ -533,17 +537,18 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
       poly.clear();
       for (size_t k = 0; k < e.properties.size(); ++k) {
         const auto& p = e.properties[k];
-        const std::string where = absl::StrCat(source, ": element '", e.name, "' ", i, " property '", p.name, "'");
+        // Built only for an error message: per value it cost more than the parsing.
+        auto where = [&] { return absl::StrCat(source, ": element '", e.name, "' ", i, " property '", p.name, "'"); };
         double value = 0;
         if (!values.Read(p.is_list ? p.count_type : p.value_type, &value)) {
-          return absl::InvalidArgumentError(where + ": missing or malformed value (truncated?)");
+          return absl::InvalidArgumentError(where() + ": missing or malformed value (truncated?)");
         }
         if (!p.is_list) {
           if (is_vertex) {
             for (int c = 0; c < 3; ++c) {
               if (xyz_index[c] == static_cast<int>(k)) {
                 if (!std::isfinite(value)) {
-                  return absl::InvalidArgumentError(where + ": coordinate is not finite (NaN or infinity)");
+                  return absl::InvalidArgumentError(where() + ": coordinate is not finite (NaN or infinity)");
                 }
                 v[c] = value;
               }
@@ -553,13 +558,13 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
         }
         // Checked before the conversion: a float count type can hold NaN, infinity or 1e30.
         if (!(value >= 0.0) || value > static_cast<double>(limits.max_elements) || value != std::floor(value)) {
-          return absl::InvalidArgumentError(absl::StrCat(where, ": bad list length ", value));
+          return absl::InvalidArgumentError(absl::StrCat(where(), ": bad list length ", value));
         }
         const int64_t n = static_cast<int64_t>(value);
         for (int64_t j = 0; j < n; ++j) {
           double item = 0;
           if (!values.Read(p.value_type, &item)) {
-            return absl::InvalidArgumentError(where + ": list ends early (truncated?)");
+            return absl::InvalidArgumentError(where() + ": list ends early (truncated?)");
           }
           if (!is_face || static_cast<int>(k) != face_list) continue;
           const int64_t vertex_count = std::max<int64_t>(vertex_base_count, 0);

@@ -5,10 +5,15 @@
 #include <deque>
 #include <utility>
 
+#include "core/common/parallel_for.h"
+#include "core/common/status_macros.h"
 #include "core/mesh/edge_uses.h"
+#include "tbb/parallel_sort.h"
 
 namespace sp {
 namespace {
+
+constexpr size_t kUseGrain = 65536;
 
 // The uses of the valid faces' edges, and group_of[3 f + k] = the first use of the k-th edge
 // face f had when the table was built (-1 for invalid faces).
@@ -23,17 +28,23 @@ EdgeTable BuildEdgeTable(const TriangleMesh& mesh, const std::vector<bool>& vali
   EdgeTable table;
   table.uses = SortedEdgeUses(mesh, valid);
   table.group_of.assign(mesh.faces.size() * 3, -1);
-  for (size_t begin = 0, end = 0; begin < table.uses.size(); begin = end) {
-    end = EdgeGroupEnd(table.uses, begin);
-    for (size_t i = begin; i < end; ++i) {
-      const Face& t = mesh.faces[table.uses[i].face];
-      for (int k = 0; k < 3; ++k) {
-        if (SameEdge(table.uses[i], t[k], t[(k + 1) % 3])) {
-          table.group_of[3 * static_cast<size_t>(table.uses[i].face) + k] = static_cast<int64_t>(begin);
+  // Each use finds its group's first use by walking back over the (few) uses of its edge. Faces
+  // with a repeated vertex are degenerate and not in the table, so every slot has one writer.
+  const std::vector<EdgeUse>& uses = table.uses;
+  const absl::Status done =
+      ParallelForChunks(uses.size(), kUseGrain, StopToken{}, [&](size_t chunk_begin, size_t chunk_end) {
+        for (size_t i = chunk_begin; i < chunk_end; ++i) {
+          size_t begin = i;
+          while (begin > 0 && uses[begin - 1].lo == uses[i].lo && uses[begin - 1].hi == uses[i].hi) --begin;
+          const Face& t = mesh.faces[uses[i].face];
+          for (int k = 0; k < 3; ++k) {
+            if (SameEdge(uses[i], t[k], t[(k + 1) % 3])) {
+              table.group_of[3 * static_cast<size_t>(uses[i].face) + k] = static_cast<int64_t>(begin);
+            }
+          }
         }
-      }
-    }
-  }
+      });
+  SP_CHECK(done.ok());  // a token nobody can stop
   return table;
 }
 
@@ -89,7 +100,8 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
     std::sort(s.begin(), s.end());
     sorted_faces.push_back({s, f});
   }
-  std::sort(sorted_faces.begin(), sorted_faces.end());
+  // (vertex set, face) pairs are distinct, so any sort gives this one order.
+  tbb::parallel_sort(sorted_faces.begin(), sorted_faces.end());
   for (size_t i = 1; i < sorted_faces.size(); ++i) {
     if (sorted_faces[i].first != sorted_faces[i - 1].first) continue;
     const int32_t f = sorted_faces[i].second;

@@ -249,6 +249,9 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     plan.unreachable_area += ctx.faces.areas[unassigned[i]];
   }
   plan.reachable_area = plan.total_area - plan.unreachable_area;
+  // The last ray is cast: the scenes go before FillSetups allocates its edge table and patches,
+  // which would otherwise sit on top of them at the plan's peak memory.
+  ctx.oracle.reset();
   // FillSetups takes no token: the report stage polls before and after it.
   SP_RETURN_IF_ERROR(stop.Check());
   plan_internal::FillSetups(loaded, ctx.faces, options, chosen.directions, chosen.frame, face_rows, plan);
