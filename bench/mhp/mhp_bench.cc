@@ -108,43 +108,56 @@ BENCHMARK_CAPTURE(BM_Planner, block_mixed_duals, "block_featuretype_mixed_duals.
 BENCHMARK_CAPTURE(BM_Planner, block_hemisphere_duals, "block_featuretype_mixed_duals.json", true)
     ->Unit(benchmark::kMillisecond);
 
-void BM_Mhp(benchmark::State& state, Duals duals, bool brute) {
+enum class Solver { kSweep, kSerialSweep, kBrute };
+
+void BM_Mhp(benchmark::State& state, Duals duals, Solver solver) {
   const MhpInstance in = MakeInstance(static_cast<int>(state.range(0)), duals);
-  double objective = 0.0;
+  MhpOptions options;
+  options.parallel = solver == Solver::kSweep;
+  MhpSolution last;
   for (auto _ : state) {
-    auto s = brute ? SolveMhpBruteForce(in) : SolveMhpSweep(in);
+    auto s = solver == Solver::kBrute ? SolveMhpBruteForce(in) : SolveMhpSweep(in, StopToken{}, options);
     if (!s.ok()) {
       state.SkipWithError(std::string(s.status().message()).c_str());
       return;
     }
-    objective = s->objective;
+    last = *std::move(s);
   }
-  state.counters["E"] = objective;
+  state.counters["E"] = last.objective;
+  state.counters["circles"] = static_cast<double>(last.stats.circles);
+  state.counters["evaluated"] = static_cast<double>(last.stats.evaluated);
   state.SetComplexityN(state.range(0));
 }
 
-// Per dual family: Sweep/<family> over m = 50..2000, Brute/<family> over m = 50..200 and
-// Brute/<family>/once at m = 500 and 1000 (one iteration: tens of seconds each).
+// Per dual family: Sweep/<family> (the default, parallel sweep) and SerialSweep/<family>
+// (MhpOptions::parallel = false) over m = 50..2000, Brute/<family> over m = 50..200 and
+// Brute/<family>/once at m = 500 and 1000 (one iteration: tens of seconds each). The sweeps
+// report wall time ("Time") and the CPU time of every thread of the process ("CPU").
 const bool kMhpFamiliesRegistered = [] {
   for (const auto& [family, duals] : {std::pair{"hemisphere", Duals::kHemisphere},
                                       std::pair{"convex", Duals::kPentagon}, std::pair{"table", Duals::kTable}}) {
     const std::string name(family);
-    benchmark::RegisterBenchmark(("Sweep/" + name).c_str(), BM_Mhp, duals, false)
+    for (const auto& [prefix, solver] :
+         {std::pair{"Sweep/", Solver::kSweep}, std::pair{"SerialSweep/", Solver::kSerialSweep}}) {
+      benchmark::RegisterBenchmark((prefix + name).c_str(), BM_Mhp, duals, solver)
+          ->Arg(50)
+          ->Arg(100)
+          ->Arg(200)
+          ->Arg(500)
+          ->Arg(1000)
+          ->Arg(2000)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->MeasureProcessCPUTime()
+          ->Complexity();
+    }
+    benchmark::RegisterBenchmark(("Brute/" + name).c_str(), BM_Mhp, duals, Solver::kBrute)
         ->Arg(50)
         ->Arg(100)
         ->Arg(200)
-        ->Arg(500)
-        ->Arg(1000)
-        ->Arg(2000)
         ->Unit(benchmark::kMillisecond)
         ->Complexity();
-    benchmark::RegisterBenchmark(("Brute/" + name).c_str(), BM_Mhp, duals, true)
-        ->Arg(50)
-        ->Arg(100)
-        ->Arg(200)
-        ->Unit(benchmark::kMillisecond)
-        ->Complexity();
-    benchmark::RegisterBenchmark(("Brute/" + name + "/once").c_str(), BM_Mhp, duals, true)
+    benchmark::RegisterBenchmark(("Brute/" + name + "/once").c_str(), BM_Mhp, duals, Solver::kBrute)
         ->Arg(500)
         ->Arg(1000)
         ->Iterations(1)

@@ -23,7 +23,7 @@ void OnCircle::Set(const MergedInstance& merged, int a, int b, const std::vector
 void CandidateEvaluator::Evaluate(const OnCircle& circle, const SideBase& base, const Vec3& t1_base,
                                   const Vec3& t2_base, const std::vector<size_t>& set,
                                   const std::vector<Separable>& candidates, bool sorted,
-                                  const std::vector<int>& assigned) {
+                                  const std::vector<int>& assigned, const SplitKey& at) {
   scored_.clear();
   Vec3 total;
   for (size_t p : set) total += circle.weighted[p];
@@ -40,7 +40,10 @@ void CandidateEvaluator::Evaluate(const OnCircle& circle, const SideBase& base, 
   stats_->assignments += static_cast<int64_t>(scored_.size());
   int base_empty = -1;  // not known yet
   for (size_t r = 0; r < scored_.size(); ++r) {
-    if (best_->feasible && scored_[r].bound <= best_->objective) {
+    SplitKey key = at;
+    key.rank += static_cast<int64_t>(r);
+    // The margin covers the rounding of the norms and of t . N (|N| = 1 up to an ulp).
+    if (best_->Dominates(scored_[r].bound * (1.0 + 1e-12), key)) {
       if (sorted) {
         stats_->pruned += static_cast<int64_t>(scored_.size() - r);  // the rest too
         break;
@@ -68,8 +71,9 @@ void CandidateEvaluator::Evaluate(const OnCircle& circle, const SideBase& base, 
       feasible = SideOptimum(c, side == 0 ? scored_[r].t1 : scored_[r].t2, &e[side], &n[side]);
     }
     if (!feasible) continue;
-    if (!best_->feasible || e[0] + e[1] > best_->objective) {
+    if (best_->IsBeatenBy(e[0] + e[1], key)) {
       best_->feasible = true;
+      best_->key = key;
       best_->objective = e[0] + e[1];
       best_->split.a = circle.pole_a;
       best_->split.b = circle.pole_b;
@@ -79,6 +83,7 @@ void CandidateEvaluator::Evaluate(const OnCircle& circle, const SideBase& base, 
       for (size_t q = 0; q < set.size(); ++q) best_->split.on_side1[set[q]] = flags_[q];
       best_->n1 = n[0];
       best_->n2 = n[1];
+      best_->Publish();
     }
   }
 }

@@ -47,12 +47,13 @@ class CandidateEvaluator {
   // Evaluates the assignments `candidates` (from SeparableAssignments::Enumerate over `set`) of
   // `circle` on top of the side intersections `base` and the side sums t1_base, t2_base; the
   // units outside `set` are on the sides in `assigned` (per position: 0 side 1, 1 side 2).
-  // E of a side is at most |t| (N is a unit vector), so a candidate whose |t1| + |t2| does not
-  // beat the best E is skipped; `sorted`: most promising first, so that once the best E reaches
-  // the next candidate's bound the rest are pruned at once. Updates *best and the stats.
+  // E of a side is at most |t| (N is a unit vector), so a candidate whose |t1| + |t2| cannot
+  // beat the best (Best::Dominates) is skipped; `sorted`: most promising first, so that once the
+  // best E reaches the next candidate's bound the rest are pruned at once. The r-th candidate
+  // tried has the key `at` with rank at.rank + r. Updates *best and the stats.
   void Evaluate(const OnCircle& circle, const SideBase& base, const Vec3& t1_base, const Vec3& t2_base,
                 const std::vector<size_t>& set, const std::vector<Separable>& candidates, bool sorted,
-                const std::vector<int>& assigned);
+                const std::vector<int>& assigned, const SplitKey& at);
 
   // |t1| + |t2| of a candidate, with the candidate's index: the order Evaluate and the search's
   // bounds try candidates in.

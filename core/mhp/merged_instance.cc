@@ -117,6 +117,13 @@ absl::StatusOr<MergedInstance> MergeInstance(const MhpInstance& instance) {
   return merged;
 }
 
+void Best::Publish() {
+  if (shared == nullptr) return;
+  double seen = shared->load(std::memory_order_relaxed);
+  while (objective > seen && !shared->compare_exchange_weak(seen, objective, std::memory_order_relaxed)) {
+  }
+}
+
 bool SideOptimum(const SphericalPolygon& c, const Vec3& t, double* value, Vec3* direction) {
   const std::optional<Vec3> n = c.ClosestPoint(t);
   if (!n) return false;

@@ -5,8 +5,10 @@
 #ifndef SETUP_PLANNER_CORE_MHP_MERGED_INSTANCE_H_
 #define SETUP_PLANNER_CORE_MHP_MERGED_INSTANCE_H_
 
+#include <atomic>
 #include <cstdint>
 #include <limits>
+#include <tuple>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -42,6 +44,20 @@ struct Split {
   std::vector<uint8_t> on_side1;  // same length as on_circle
 };
 
+// Where a split stands in the serial sweep's order: the pivot, the circle about it (its ray
+// index), the stage (0: separable assignments, 1: the on-circle search) and the rank within the
+// stage. The sweep returns the largest E and, among splits with the same E (equal doubles), the
+// one with the smallest key: the serial order's first best, whatever order the pivots ran in.
+struct SplitKey {
+  int64_t pivot = 0;
+  int64_t circle = 0;
+  int64_t stage = 0;
+  int64_t rank = 0;
+  bool operator<(const SplitKey& o) const {
+    return std::tie(pivot, circle, stage, rank) < std::tie(o.pivot, o.circle, o.stage, o.rank);
+  }
+};
+
 // Best split found so far.
 struct Best {
   bool feasible = false;
@@ -49,6 +65,23 @@ struct Best {
   Split split;
   Vec3 n1;
   Vec3 n2;
+  SplitKey key;
+  // The largest E that any pivot has found so far (the parallel sweep's other workers included),
+  // or null. Its split may come later in the serial order, so it only cuts bounds strictly below.
+  std::atomic<double>* shared = nullptr;
+
+  // Whether a split of E `e` at `at` replaces this one.
+  bool IsBeatenBy(double e, const SplitKey& at) const {
+    return !feasible || e > objective || (e == objective && at < key);
+  }
+  // Whether no split whose E is at most `bound` and whose key is at least `from` can replace
+  // this one or win over the shared value. `bound` must already include its rounding margin.
+  bool Dominates(double bound, const SplitKey& from) const {
+    if (shared != nullptr && bound < shared->load(std::memory_order_relaxed)) return true;
+    return feasible && (bound < objective || (bound == objective && key < from));
+  }
+  // Raises `shared` to `objective` (after this best improved).
+  void Publish();
 };
 
 // max over N in c of t . N, and that N; false when c is empty.

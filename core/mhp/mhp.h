@@ -85,6 +85,11 @@ struct MhpOptions {
   // pathological solve to under a minute at k <= 60 and a few minutes at k = 100-200 (the
   // StopToken applies as well).
   int64_t max_branch_nodes = 200'000;
+  // Sweeps the pivots in parallel (oneTBB, core/common/parallel_for.h). The answer is the same
+  // either way, bit for bit (E, directions, split, proven_optimal: docs/MHP.md, "The parallel
+  // sweep"); only the pruning counters of MhpStats (evaluated, pruned, branch_nodes, forced) may
+  // differ, and they may differ between parallel runs.
+  bool parallel = true;
 };
 
 // InvalidArgument naming the field and index ("normals[3]: zero vector", "weights[2]: negative",

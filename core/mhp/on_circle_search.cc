@@ -20,7 +20,7 @@ double Support(const SphericalPolygon& c, const Vec3& x) {
 
 absl::Status OnCircleSearch::Run(const OnCircle& circle, std::array<SphericalPolygon, 2> root, const Vec3& up_sum,
                                  const Vec3& down_sum, const std::vector<Separable>& hemi_candidates,
-                                 const StopToken& stop, bool* truncated) {
+                                 const StopToken& stop, const SplitKey& at, bool* truncated) {
   circle_ = &circle;
   hemi_candidates_ = &hemi_candidates;
   stop_ = &stop;
@@ -30,6 +30,7 @@ absl::Status OnCircleSearch::Run(const OnCircle& circle, std::array<SphericalPol
   root_node.t = {up_sum, down_sum};
   root_node.free = circle.general;
   budget_hit_ = false;
+  next_key_ = at;
   SP_RETURN_IF_ERROR(Search(std::move(root_node)));
   *truncated = budget_hit_;
   return absl::OkStatus();
@@ -45,7 +46,8 @@ absl::Status OnCircleSearch::Search(Node node) {
   ++stats_->branch_nodes;
   if ((stats_->branch_nodes & 1023) == 0) SP_RETURN_IF_ERROR(stop_->Check());
   // The cheapest bound first: most nodes of a circle that cannot win die here.
-  if (best_->feasible && ZonotopeBound(node) <= best_->objective) {
+  // Leaves are evaluated in depth-first order, so every leaf below comes at or after next_key_.
+  if (best_->Dominates(ZonotopeBound(node), next_key_)) {
     ++stats_->pruned;
     return absl::OkStatus();
   }
@@ -81,11 +83,11 @@ absl::Status OnCircleSearch::Search(Node node) {
   }
   // Rounded support values are at most a few ulps of `scale` below the true ones.
   const double slack = 1e-12 * scale;
-  if (best_->feasible && bound + slack <= best_->objective) {
+  if (best_->Dominates(bound + slack, next_key_)) {
     ++stats_->pruned;
     return absl::OkStatus();
   }
-  if (best_->feasible && !SupportZonotopeBoundBeatsBest(node, slack)) {
+  if ((best_->feasible || best_->shared != nullptr) && !SupportZonotopeBoundBeatsBest(node, slack)) {
     ++stats_->pruned;
     return absl::OkStatus();
   }
@@ -93,7 +95,8 @@ absl::Status OnCircleSearch::Search(Node node) {
     const auto& c = node.c;
     evaluator_->Evaluate(
         circle, [&c](int side) -> const SphericalPolygon& { return c[side]; }, node.t[0], node.t[1], circle.hemi,
-        *hemi_candidates_, /*sorted=*/false, assigned_);
+        *hemi_candidates_, /*sorted=*/false, assigned_, next_key_);
+    next_key_.rank += static_cast<int64_t>(hemi_candidates_->size());
     return absl::OkStatus();
   }
   // Branch on the unit whose support terms differ most between the sides (weight breaks
@@ -209,10 +212,10 @@ bool OnCircleSearch::SupportZonotopeBoundBeatsBest(const Node& node, double slac
               return x.bound != y.bound ? x.bound > y.bound : x.index < y.index;
             });
   for (const CandidateEvaluator::Scored& o : bound_order_) {
-    if (o.bound * (1.0 + 1e-12) + slack <= best_->objective) return false;
+    if (best_->Dominates(o.bound * (1.0 + 1e-12) + slack, next_key_)) return false;
     const Vec3& s1 = bound_candidates_[o.index].s1;
     const double h = Support(node.c[0], node.t[0] + s1) + Support(node.c[1], node.t[1] + total - s1);
-    if (h + slack > best_->objective) return true;
+    if (!best_->Dominates(h + slack, next_key_)) return true;
   }
   return false;
 }

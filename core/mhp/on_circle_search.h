@@ -32,10 +32,12 @@ class OnCircleSearch {
   // `root` (both non-empty) and sums up_sum, down_sum; `hemi_candidates` are the separable
   // assignments of circle.hemi. Stops at options.max_branch_nodes (counted in stats, over all
   // circles): *truncated then says the circle was not searched to the end. Errors: Cancelled /
-  // DeadlineExceeded from `stop` (polled every 1024 nodes).
+  // DeadlineExceeded from `stop` (polled every 1024 nodes). `at`: the key of the search's first
+  // leaf candidate (stage 1); later leaves follow it in the serial order, and a node is cut only
+  // when the best dominates every leaf below it (Best::Dominates).
   absl::Status Run(const OnCircle& circle, std::array<SphericalPolygon, 2> root, const Vec3& up_sum,
                    const Vec3& down_sum, const std::vector<Separable>& hemi_candidates, const StopToken& stop,
-                   bool* truncated);
+                   const SplitKey& at, bool* truncated);
 
  private:
   // One node: the general units outside `free` are assigned (their sides in assigned_), `c` and
@@ -77,6 +79,7 @@ class OnCircleSearch {
   std::vector<int> prefer_;    // per free unit: side tried first
   std::vector<double> gap_;    // per free unit: |a_u - b_u|
   bool budget_hit_ = false;    // max_branch_nodes reached during this run
+  SplitKey next_key_;          // of the next leaf candidate
 };
 
 // h_C(x) = max over N in C of N . x, for a non-empty C (Appendix B's optimum).

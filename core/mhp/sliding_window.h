@@ -17,6 +17,7 @@ namespace sp::mhp_internal {
 struct Ray {
   std::vector<int> members;  // unique-direction indices with this angle about the pivot
   Vec3 sum;                  // their weighted normals, summed in member order
+  double weight = 0.0;       // their weights, summed
   SphericalPolygon dual;     // the intersection of their duals
   int min_index = 0;
 };

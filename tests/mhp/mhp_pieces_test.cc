@@ -30,7 +30,7 @@ TEST(SlidingWindow, SumAndDualMatchTheWindowRecomputedFromScratch) {
   std::vector<Ray> rays;
   for (int i = 0; i < 12; ++i) {
     const Vec3 n = RandomUnit(rng);
-    rays.push_back({{i}, n * (1.0 + i), RandomConvexDual(rng, Vec3{0, 0, 1} + n * 0.3), i});
+    rays.push_back({{i}, n * (1.0 + i), 1.0 + i, RandomConvexDual(rng, Vec3{0, 0, 1} + n * 0.3), i});
   }
   std::vector<Vec3> probes;
   for (int i = 0; i < 200; ++i) probes.push_back(RandomUnit(rng));
@@ -251,7 +251,7 @@ TEST(OnCircleSearch, FindsTheBestOfAllAssignments) {
       }
       every.push_back({s1, SIZE_MAX, 0, mask, SIZE_MAX});
     }
-    all_evaluator.Evaluate(circle, base, Vec3{}, Vec3{}, circle.all, every, /*sorted=*/false, none);
+    all_evaluator.Evaluate(circle, base, Vec3{}, Vec3{}, circle.all, every, /*sorted=*/false, none, SplitKey{});
 
     MhpStats stats;
     Best best;
@@ -260,13 +260,16 @@ TEST(OnCircleSearch, FindsTheBestOfAllAssignments) {
     std::vector<Separable> candidates, hemi_candidates;
     Vec3 total;
     separable.Enumerate(circle.order, circle.weighted, circle.all, &candidates, &total);
-    evaluator.Evaluate(circle, base, Vec3{}, Vec3{}, circle.all, candidates, /*sorted=*/true, none);
+    evaluator.Evaluate(circle, base, Vec3{}, Vec3{}, circle.all, candidates, /*sorted=*/true, none, SplitKey{});
     if (!circle.general.empty()) {
       separable.Enumerate(circle.order, circle.weighted, circle.hemi, &hemi_candidates, &total);
       MhpOptions options;
       OnCircleSearch search(*merged, options, &evaluator, &best, &stats);
       bool truncated = true;
-      ASSERT_TRUE(search.Run(circle, {whole, whole}, Vec3{}, Vec3{}, hemi_candidates, StopToken{}, &truncated).ok());
+      ASSERT_TRUE(search
+                      .Run(circle, {whole, whole}, Vec3{}, Vec3{}, hemi_candidates, StopToken{}, SplitKey{0, 0, 1, 0},
+                           &truncated)
+                      .ok());
       EXPECT_FALSE(truncated);
       searched += stats.branch_nodes > 0;
     }

@@ -1,13 +1,16 @@
 // Property and degenerate-family tests of SolveMhpSweep against SolveMhpBruteForce.
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/common/angles.h"
 #include "core/mhp/mhp.h"
 #include "core/spherical/exact_predicates.h"
 #include "gtest/gtest.h"
+#include "tbb/task_arena.h"
 #include "tests/mhp/mhp_test_util.h"
 
 namespace sp {
@@ -236,6 +239,124 @@ INSTANTIATE_TEST_SUITE_P(
                       Family{"GridDirections", GridDirections}, Family{"GridWithConvexDuals", GridWithConvexDuals}),
     [](const ::testing::TestParamInfo<Family>& info) { return std::string(info.param.name); });
 
+// The parallel sweep (the default) against MhpOptions::parallel = false, bit for bit: E, both
+// directions, both sides' members, feasibility and proven_optimal. Run in an arena of four
+// threads (more than the cores of a small machine) so that runs of pivots interleave.
+void ExpectParallelEqualsSerial(const MhpInstance& instance, const std::string& label) {
+  MhpOptions serial_options;
+  serial_options.parallel = false;
+  auto serial = SolveMhpSweep(instance, StopToken{}, serial_options);
+  ASSERT_TRUE(serial.ok()) << label << ": " << serial.status();
+  tbb::task_arena arena(4);
+  absl::StatusOr<MhpSolution> parallel;
+  arena.execute([&] { parallel = SolveMhpSweep(instance); });
+  ASSERT_TRUE(parallel.ok()) << label << ": " << parallel.status();
+  ASSERT_EQ(parallel->feasible, serial->feasible) << label;
+  EXPECT_EQ(parallel->proven_optimal, serial->proven_optimal) << label;
+  EXPECT_EQ(parallel->reason, serial->reason) << label;
+  EXPECT_EQ(parallel->objective, serial->objective) << label;
+  for (int side = 0; side < 2; ++side) {
+    const Vec3& p = parallel->sides[side].direction;
+    const Vec3& q = serial->sides[side].direction;
+    EXPECT_TRUE(p.x == q.x && p.y == q.y && p.z == q.z) << label << " side " << side;
+    EXPECT_EQ(parallel->sides[side].members, serial->sides[side].members) << label << " side " << side;
+  }
+  // The structural counters do not depend on pruning.
+  EXPECT_EQ(parallel->stats.circles, serial->stats.circles) << label;
+  EXPECT_EQ(parallel->stats.degenerate_circles, serial->stats.degenerate_circles) << label;
+  EXPECT_EQ(parallel->stats.truncated_circles, serial->stats.truncated_circles) << label;
+}
+
+TEST_P(MhpDegenerate, ParallelSweepEqualsSerialSweep) {
+  std::mt19937_64 rng(54321);
+  for (int trial = 0; trial < 60; ++trial) {
+    const MhpInstance instance = GetParam().make(rng);
+    ExpectParallelEqualsSerial(instance, std::string(GetParam().name) + " trial " + std::to_string(trial));
+    if (HasFatalFailure()) return;
+  }
+}
+
+// Hundreds of normals, so that the pivots split into many runs: hemisphere duals, lunes (the
+// machine table), random convex duals (mostly infeasible: no incumbent at all), grid directions
+// with many exact ties of E between circles (the tie-break decides), and a circle of 30 lune
+// duals plus off-circle normals (the deferred on-circle search).
+TEST(MhpSweep, ParallelSweepEqualsSerialSweepOnLargeInstances) {
+  std::mt19937_64 rng(2026);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int m = 100 + static_cast<int>(rng() % 200);
+    MhpInstance instance;
+    for (int i = 0; i < m; ++i) {
+      Vec3 n = RandomUnit(rng);
+      if (trial == 3 || trial == 4) {  // integer directions: exact coplanarities and equal E
+        n = {double(int(rng() % 5) - 2), double(int(rng() % 5) - 2), double(int(rng() % 3) - 1)};
+        if (Norm(n) == 0) n = {0, 0, 1};
+      }
+      if (trial >= 8 && i < 30) {  // one circle of general duals
+        const double a = 2 * kPi * (rng() % 1000) / 1000.0;
+        n = {std::cos(a), std::sin(a), 0.0};
+      }
+      instance.normals.push_back(n);
+      instance.weights.push_back(trial == 4 ? 1.0 : 0.5 + (rng() % 100) / 50.0);
+      switch (trial % 4) {
+        case 1:
+          instance.duals.push_back(SphericalPolygon::FromHalfspaces({n, Vec3{0, 0, 1}}));
+          break;
+        case 2:
+          instance.duals.push_back(RandomConvexDual(rng, Normalized(n)));
+          break;
+        default:
+          instance.duals.push_back(SphericalPolygon::Hemisphere(n));
+          break;
+      }
+      if (trial >= 8 && i < 30) {
+        const double b = (rng() % 2 ? 1.0 : -1.0) * (0.3 + (rng() % 100) / 100.0);
+        const Vec3 g{n.x * std::cos(b) - n.y * std::sin(b), n.x * std::sin(b) + n.y * std::cos(b), 0.0};
+        instance.duals.back() = SphericalPolygon::FromHalfspaces({n, g});
+      }
+    }
+    ExpectParallelEqualsSerial(instance, "trial " + std::to_string(trial));
+    if (HasFatalFailure()) return;
+  }
+}
+
+// A node budget that cuts the on-circle search short: the searches run after the pivots, in the
+// serial order, so the truncated answer is the same with threads too.
+TEST(MhpSweep, ParallelSweepEqualsSerialSweepWhenTheNodeBudgetRunsOut) {
+  std::mt19937_64 rng(99);
+  MhpInstance instance;
+  for (int i = 0; i < 40; ++i) {
+    const double a = 2 * kPi * (rng() % 1000) / 1000.0;
+    const Vec3 n{std::cos(a), std::sin(a), 0.0};
+    const double b = (rng() % 2 ? 1.0 : -1.0) * (0.3 + (rng() % 100) / 100.0);
+    instance.normals.push_back(n);
+    instance.weights.push_back(0.2 + (rng() % 100) / 50.0);
+    instance.duals.push_back(SphericalPolygon::FromHalfspaces({n, Vec3{std::cos(a + b), std::sin(a + b), 0.0}}));
+  }
+  for (int i = 0; i < 20; ++i) instance.normals.push_back(RandomUnit(rng));
+  instance.weights.resize(instance.normals.size(), 1.0);
+  for (size_t i = 40; i < instance.normals.size(); ++i) {
+    instance.duals.push_back(SphericalPolygon::Hemisphere(instance.normals[i]));
+  }
+  for (const int64_t budget : {int64_t{3}, int64_t{40}}) {
+    MhpOptions options;
+    options.max_branch_nodes = budget;
+    options.parallel = false;
+    auto serial = SolveMhpSweep(instance, StopToken{}, options);
+    ASSERT_TRUE(serial.ok()) << serial.status();
+    EXPECT_FALSE(serial->proven_optimal) << budget;
+    options.parallel = true;
+    tbb::task_arena arena(4);
+    absl::StatusOr<MhpSolution> parallel;
+    arena.execute([&] { parallel = SolveMhpSweep(instance, StopToken{}, options); });
+    ASSERT_TRUE(parallel.ok()) << parallel.status();
+    EXPECT_EQ(parallel->proven_optimal, serial->proven_optimal) << budget;
+    EXPECT_EQ(parallel->objective, serial->objective) << budget;
+    EXPECT_EQ(parallel->sides[0].members, serial->sides[0].members) << budget;
+    EXPECT_EQ(parallel->stats.truncated_circles, serial->stats.truncated_circles) << budget;
+    EXPECT_EQ(parallel->stats.branch_nodes, serial->stats.branch_nodes) << budget;
+  }
+}
+
 TEST(MhpSweep, BoxFacesSplitIntoOppositeCorners) {
   std::mt19937_64 rng(1);
   MhpInstance box = BoxFaces(rng);
@@ -356,6 +477,22 @@ TEST(MhpSweep, HonoursCancellation) {
   StopToken stop;
   stop.RequestStop();
   EXPECT_EQ(SolveMhpSweep(in, stop).status().code(), absl::StatusCode::kCancelled);
+}
+
+// A cancel from another thread while the parallel pivots run ends the sweep with Cancelled (the
+// runs poll the token at every pivot); m = 3000 takes far longer than the cancel's delay.
+TEST(MhpSweep, HonoursCancellationDuringTheParallelPivots) {
+  std::mt19937_64 rng(5);
+  MhpInstance in;
+  for (int i = 0; i < 3000; ++i) in.normals.push_back(RandomUnit(rng));
+  StopToken stop;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    stop.RequestStop();
+  });
+  const absl::StatusOr<MhpSolution> s = SolveMhpSweep(in, stop);
+  canceller.join();
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kCancelled);
 }
 
 }  // namespace
