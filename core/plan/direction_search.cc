@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numeric>
 #include <tuple>
 
@@ -10,6 +9,7 @@
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/plan/plan_options.h"
+#include "tbb/parallel_sort.h"
 
 namespace sp::plan_internal {
 namespace {
@@ -28,6 +28,18 @@ int FrameCount(const CandidateDirections& cands, const std::vector<int>& picks) 
 
 double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
 
+// Set bits of a & b over `words` words. Built twice, with the POPCNT instruction and without,
+// the loader picking one for the CPU: a baseline x86-64 build otherwise calls libgcc's popcount.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("popcnt", "default")))
+#endif
+int64_t
+AndPopcount(const uint64_t* a, const uint64_t* b, size_t words) {
+  int64_t count = 0;
+  for (size_t k = 0; k < words; ++k) count += __builtin_popcountll(a[k] & b[k]);
+  return count;
+}
+
 // G[a * C + b] for a < b: weight of the samples both a and b serve.
 std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
                                  absl::Status* status) {
@@ -45,9 +57,7 @@ std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirectio
         const uint64_t* ra = &cands.served[a * words];
         for (size_t b = a + 1; b < c_count; ++b) {
           const uint64_t* rb = &cands.served[b * words];
-          int64_t count = 0;
-          for (size_t k = 0; k < words; ++k) count += __builtin_popcountll(ra[k] & rb[k]);
-          gram[a * c_count + b] = weight * static_cast<double>(count);
+          gram[a * c_count + b] = weight * static_cast<double>(AndPopcount(ra, rb, words));
         }
       }
     });
@@ -58,11 +68,14 @@ std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirectio
   // its set bits.
   const size_t cw = (c_count + 63) / 64;
   std::vector<uint64_t> columns(w * cw, 0);
-  for (size_t c = 0; c < c_count; ++c) {
-    for (size_t i = 0; i < w; ++i) {
-      if (cands.Served(c, i)) columns[i * cw + (c >> 6)] |= uint64_t{1} << (c & 63);
+  *status = ParallelForChunks(w, 1024, stop, [&](size_t begin, size_t end) {
+    for (size_t c = 0; c < c_count; ++c) {
+      for (size_t i = begin; i < end; ++i) {
+        if (cands.Served(c, i)) columns[i * cw + (c >> 6)] |= uint64_t{1} << (c & 63);
+      }
     }
-  }
+  });
+  if (!status->ok()) return gram;
   std::vector<size_t> order(w);
   std::iota(order.begin(), order.end(), size_t{0});
   std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
@@ -111,6 +124,30 @@ std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirectio
   return gram;
 }
 
+// The planar grouping key of a unit normal: each component rounded to 1e-6, packed so that the
+// integer order is the lexicographic order of the three rounded components (each lies in
+// [-1e6, 1e6] for a unit normal; 21 bits with the offset).
+constexpr int64_t kKeyOffset = int64_t{1} << 20;
+constexpr uint64_t kNoPlanarKey = ~uint64_t{0};  // faces left out of the grouping sort last
+uint64_t PlanarKey(const Vec3& n) {
+  auto part = [](double c) {
+    return static_cast<uint64_t>(std::clamp<int64_t>(std::llround(c * 1e6), -kKeyOffset + 1, kKeyOffset - 1) +
+                                 kKeyOffset);
+  };
+  return part(n.x) << 42 | part(n.y) << 21 | part(n.z);
+}
+
+struct KeyedFace {
+  uint64_t key;
+  uint32_t face;
+  bool operator<(const KeyedFace& o) const { return key != o.key ? key < o.key : face < o.face; }
+};
+
+struct PlanarGroup {
+  Vec3 sum;
+  double area = 0.0;
+};
+
 struct ScoredPlan {
   std::vector<int> picks;
   PlanScore score;
@@ -144,30 +181,53 @@ std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces) {
   return out;
 }
 
-std::vector<Vec3> FrameDirections(const FaceFrame& faces) {
+absl::StatusOr<std::vector<Vec3>> FrameDirections(const FaceFrame& faces, const StopToken& stop) {
   std::vector<Vec3> out = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  struct Group {
-    Vec3 sum;
-    double area = 0.0;
-  };
-  std::map<std::tuple<int64_t, int64_t, int64_t>, Group> groups;
+  const size_t nf = faces.areas.size();
+  auto grouped = [&](size_t f) { return faces.valid[f] && faces.areas[f] > 0; };
+  // Faces sorted by (key, index): each group is one run, the runs in key order and the faces of
+  // a run in index order, so every sum below adds the same terms in the same order as a map
+  // from key to group filled face by face would.
+  std::vector<KeyedFace> keyed(nf);
+  SP_RETURN_IF_ERROR(ParallelForChunks(nf, 16384, stop, [&](size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) {
+      keyed[f] = {grouped(f) ? PlanarKey(faces.normals[f]) : kNoPlanarKey, static_cast<uint32_t>(f)};
+    }
+  }));
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  SP_RETURN_IF_ERROR(stop.Check());
   double total = 0.0;
-  for (size_t f = 0; f < faces.areas.size(); ++f) {
-    if (!faces.valid[f] || faces.areas[f] <= 0) continue;
-    const Vec3& n = faces.normals[f];
-    const auto key = std::make_tuple(std::llround(n.x * 1e6), std::llround(n.y * 1e6), std::llround(n.z * 1e6));
-    Group& g = groups[key];
-    g.sum += faces.areas[f] * n;
-    g.area += faces.areas[f];
-    total += faces.areas[f];
+  for (size_t f = 0; f < nf; ++f) {
+    if (grouped(f)) total += faces.areas[f];
   }
-  std::vector<Group> large;
-  for (const auto& [key, g] : groups) {
-    if (g.area >= 0.01 * total && Norm(g.sum) > 0) large.push_back(g);
-  }
-  std::stable_sort(large.begin(), large.end(), [](const Group& a, const Group& b) { return a.area > b.area; });
+  size_t grouped_count = 0;
+  while (grouped_count < nf && keyed[grouped_count].key != kNoPlanarKey) ++grouped_count;
+  // Each chunk sums the runs that start in it (to their end, past the chunk if need be).
+  constexpr size_t kChunks = 64;
+  std::vector<std::vector<PlanarGroup>> large_of(kChunks);
+  SP_RETURN_IF_ERROR(ParallelForChunks(kChunks, 1, stop, [&](size_t begin, size_t end) {
+    for (size_t chunk = begin; chunk < end; ++chunk) {
+      size_t k = grouped_count * chunk / kChunks;
+      const size_t stop_at = grouped_count * (chunk + 1) / kChunks;
+      while (k > 0 && k < stop_at && keyed[k].key == keyed[k - 1].key) ++k;  // a run begun before
+      while (k < stop_at) {
+        PlanarGroup g;
+        const uint64_t key = keyed[k].key;
+        for (; k < grouped_count && keyed[k].key == key; ++k) {
+          const uint32_t f = keyed[k].face;
+          g.sum += faces.areas[f] * faces.normals[f];
+          g.area += faces.areas[f];
+        }
+        if (g.area >= 0.01 * total && Norm(g.sum) > 0) large_of[chunk].push_back(g);
+      }
+    }
+  }));
+  std::vector<PlanarGroup> large;
+  for (const auto& part : large_of) large.insert(large.end(), part.begin(), part.end());
+  std::stable_sort(large.begin(), large.end(),
+                   [](const PlanarGroup& a, const PlanarGroup& b) { return a.area > b.area; });
   if (large.size() > 12) large.resize(12);
-  for (const Group& g : large) {
+  for (const PlanarGroup& g : large) {
     const Vec3 n = Normalized(g.sum);
     bool repeated = false;
     // Within 1e-6 rad of an axis or an earlier normal: the same fixture direction.
@@ -203,36 +263,46 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
   for (const Vec3& d : AxisCircleDirections(ctx.faces)) add(d, 0);
   const size_t d_count = ctx.directions.size();
   out.served.assign(out.directions.size() * out.words, 0);
-  for (size_t i = 0; i < w; ++i) {
-    const int32_t s = ctx.reachable[i];
-    const VisibilityMap& map = ctx.maps[s];
-    for (size_t j = 0; j < d_count; ++j) {
-      if (map.Accessible(static_cast<int>(j)) && Dot(ctx.directions[j], ctx.samples.normals[s]) >= 0.0) {
-        out.served[j * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
-      }
-    }
-  }
-  if (!extra.empty()) {
-    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, extra, stop));
-    for (size_t k = 0; k < extra.size(); ++k) {
-      const size_t c = d_count + k;
-      for (size_t i = 0; i < w; ++i) {
-        if (rows[k][i] && Dot(extra[k], ctx.samples.normals[ctx.reachable[i]]) >= 0.0) {
-          out.served[c * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
+  // Parallel over words of 64 samples: each word is written by one chunk.
+  SP_RETURN_IF_ERROR(ParallelForChunks(out.words, 4, stop, [&](size_t begin, size_t end) {
+    for (size_t i = begin * 64; i < std::min(w, end * 64); ++i) {
+      const int32_t s = ctx.reachable[i];
+      const VisibilityMap& map = ctx.maps[s];
+      for (size_t j = 0; j < d_count; ++j) {
+        if (map.Accessible(static_cast<int>(j)) && Dot(ctx.directions[j], ctx.samples.normals[s]) >= 0.0) {
+          out.served[j * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
         }
       }
     }
+  }));
+  if (!extra.empty()) {
+    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, extra, stop));
+    SP_RETURN_IF_ERROR(ParallelForChunks(extra.size(), 1, stop, [&](size_t begin, size_t end) {
+      for (size_t k = begin; k < end; ++k) {
+        const size_t c = d_count + k;
+        for (size_t i = 0; i < w; ++i) {
+          if (rows[k][i] && Dot(extra[k], ctx.samples.normals[ctx.reachable[i]]) >= 0.0) {
+            out.served[c * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
+          }
+        }
+      }
+    }));
   }
   out.covered.assign(out.directions.size(), 0.0);
   out.quality.assign(out.directions.size(), 0.0);
-  for (size_t c = 0; c < out.directions.size(); ++c) {
-    for (size_t i = 0; i < w; ++i) {
-      if (!out.Served(c, i)) continue;
-      const int32_t s = ctx.reachable[i];
-      out.covered[c] += ctx.samples.weights[s];
-      out.quality[c] += ctx.samples.weights[s] * Dot(out.directions[c], ctx.samples.normals[s]);
+  // Each candidate's sums run over its served samples in index order (set bits low to high).
+  SP_RETURN_IF_ERROR(ParallelForChunks(out.directions.size(), 1, stop, [&](size_t begin, size_t end) {
+    for (size_t c = begin; c < end; ++c) {
+      const uint64_t* row = &out.served[c * out.words];
+      for (size_t word = 0; word < out.words; ++word) {
+        for (uint64_t m = row[word]; m != 0; m &= m - 1) {
+          const int32_t s = ctx.reachable[word * 64 + __builtin_ctzll(m)];
+          out.covered[c] += ctx.samples.weights[s];
+          out.quality[c] += ctx.samples.weights[s] * Dot(out.directions[c], ctx.samples.normals[s]);
+        }
+      }
     }
-  }
+  }));
   return out;
 }
 
@@ -258,12 +328,6 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
   double total = 0.0;
   for (double w : ctx.samples.weights) total += w;
   std::vector<ScoredPlan> scored;
-  auto score_of = [&](std::vector<int> picks) {
-    ScoredPlan p;
-    p.score = ScorePicks(ctx, cands, picks);
-    p.picks = std::move(picks);
-    return p;
-  };
   if (size == 1 || c_count < 2) {
     for (size_t c = 0; c < c_count; ++c) {
       scored.push_back({{static_cast<int>(c)}, {cands.covered[c], cands.quality[c], cands.frame[c]}});
@@ -293,26 +357,68 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
     }
     auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
     std::stable_sort(eligible.begin(), eligible.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
+    // Pair scores are computed ahead in parallel batches (a pair's score does not depend on the
+    // scan) and cached; the scans below read them in the same order as if scored one by one.
+    std::vector<PlanScore> pair_score(pairs.size());
+    std::vector<uint8_t> have(pairs.size(), 0);
+    auto score_pairs = [&](const std::vector<size_t>& ps) {
+      const absl::Status status = ParallelForChunks(ps.size(), 1, stop, [&](size_t begin, size_t end) {
+        for (size_t k = begin; k < end; ++k)
+          pair_score[ps[k]] = ScorePicks(ctx, cands, {pairs[ps[k]].a, pairs[ps[k]].b});
+      });
+      if (!status.ok()) return false;
+      for (size_t p : ps) have[p] = 1;
+      return true;
+    };
+    std::vector<uint8_t> done(pairs.size(), 0);
+    // Adds the pairs of `ps` not yet listed, in order.
+    auto add_pairs = [&](const std::vector<size_t>& ps) {
+      std::vector<size_t> fresh, unscored;
+      for (size_t p : ps) {
+        if (done[p]) continue;
+        done[p] = 1;
+        fresh.push_back(p);
+        if (!have[p]) unscored.push_back(p);
+      }
+      if (!score_pairs(unscored)) return false;
+      for (size_t p : fresh) scored.push_back({{pairs[p].a, pairs[p].b}, pair_score[p]});
+      return true;
+    };
     // Branch and bound for the best Q among eligible pairs with at least `frames` frame
     // directions: Q(a, b) <= Q(a) + Q(b), so the scan stops once the bound cannot beat the best.
-    std::vector<uint8_t> done(pairs.size(), 0);
-    auto add_pair = [&](size_t p) {
-      if (done[p]) return;
-      done[p] = 1;
-      scored.push_back(score_of({pairs[p].a, pairs[p].b}));
-    };
+    constexpr size_t kMaxBatch = 512;
     for (int frames = 0; frames <= 2; ++frames) {
       double best_q = -1.0;
-      for (size_t p : eligible) {
+      bool ended = false;
+      size_t batch = 8;
+      for (size_t k = 0; k < eligible.size() && !ended;) {
         if (stop.StopRequested()) return {};
-        if (cands.frame[pairs[p].a] + cands.frame[pairs[p].b] < frames) continue;
-        if (bound(p) <= best_q) break;
-        const PlanScore s = ScorePicks(ctx, cands, {pairs[p].a, pairs[p].b});
-        if (!done[p]) {
-          done[p] = 1;
-          scored.push_back({{pairs[p].a, pairs[p].b}, s});
+        // The next `batch` pairs the scan may reach (those past the bound as it stands now are
+        // not: the best Q only grows).
+        std::vector<size_t> ahead;
+        for (size_t j = k; j < eligible.size() && ahead.size() < batch; ++j) {
+          const size_t p = eligible[j];
+          if (cands.frame[pairs[p].a] + cands.frame[pairs[p].b] < frames) continue;
+          if (bound(p) <= best_q) break;
+          if (!have[p]) ahead.push_back(p);
         }
-        best_q = std::max(best_q, s.quality);
+        if (!score_pairs(ahead)) return {};
+        batch = std::min(2 * batch, kMaxBatch);
+        for (; k < eligible.size(); ++k) {
+          const size_t p = eligible[k];
+          if (cands.frame[pairs[p].a] + cands.frame[pairs[p].b] < frames) continue;
+          if (bound(p) <= best_q) {
+            ended = true;
+            break;
+          }
+          if (!have[p]) break;  // past the batch scored ahead
+          const PlanScore& sc = pair_score[p];
+          if (!done[p]) {
+            done[p] = 1;
+            scored.push_back({{pairs[p].a, pairs[p].b}, sc});
+          }
+          best_q = std::max(best_q, sc.quality);
+        }
       }
     }
     // The pair of largest coverage, and every pair of frame directions (few: the axes and the
@@ -321,15 +427,16 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
     for (size_t p = 1; p < pairs.size(); ++p) {
       if (pairs[p].covered > pairs[widest].covered) widest = p;
     }
-    if (!pairs.empty()) add_pair(widest);
+    std::vector<size_t> listed_pairs;
+    if (!pairs.empty()) listed_pairs.push_back(widest);
     for (size_t p = 0; p < pairs.size(); ++p) {
-      if (cands.frame[pairs[p].a] && cands.frame[pairs[p].b]) add_pair(p);
+      if (cands.frame[pairs[p].a] && cands.frame[pairs[p].b]) listed_pairs.push_back(p);
     }
     if (distinct > 1) {
       size_t extra = 0;
       for (size_t p : eligible) {
         if (extra++ >= kMaxScoredPairs) break;
-        add_pair(p);
+        listed_pairs.push_back(p);
       }
       std::vector<size_t> by_coverage(pairs.size());
       std::iota(by_coverage.begin(), by_coverage.end(), size_t{0});
@@ -337,9 +444,10 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
                        [&](size_t x, size_t y) { return pairs[x].covered > pairs[y].covered; });
       for (size_t p : by_coverage) {
         if (extra++ >= 2 * kMaxScoredPairs) break;
-        add_pair(p);
+        listed_pairs.push_back(p);
       }
     }
+    if (!add_pairs(listed_pairs)) return {};
   }
   std::vector<PlanScore> scores;
   for (const ScoredPlan& p : scored) scores.push_back(p.score);

@@ -21,8 +21,8 @@ namespace sp::plan_internal {
 
 // ±X, ±Y, ±Z, then the mean normals of the largest planar regions (faces grouped by normal
 // rounded to 1e-6; groups of at least 1% of the area, at most 12, largest first), each unit,
-// none repeated.
-std::vector<Vec3> FrameDirections(const FaceFrame& faces);
+// none repeated. Errors: from `stop`.
+absl::StatusOr<std::vector<Vec3>> FrameDirections(const FaceFrame& faces, const StopToken& stop);
 
 // Directions on the great circle perpendicular to each part axis whose faces (normal +-axis to
 // 1e-6) cover at least 1 % of the area, every 360 / kAxisCircleSteps degrees (the axes left

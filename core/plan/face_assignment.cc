@@ -17,13 +17,16 @@ FaceFrame MakeFaceFrame(const TriangleMesh& mesh, const std::vector<bool>& valid
   frame.normals.resize(nf);
   frame.areas.assign(nf, 0.0);
   frame.valid = valid;
-  for (size_t f = 0; f < nf; ++f) {
-    const int32_t i = static_cast<int32_t>(f);
-    frame.centroids[f] = FaceCentroid(mesh, i);
-    if (!valid[f]) continue;
-    frame.normals[f] = FaceNormal(mesh, i);
-    frame.areas[f] = FaceArea(mesh, i);
-  }
+  // Each face is written by one chunk (the token never fires: the caller polls around it).
+  (void)ParallelForChunks(nf, 16384, StopToken(), [&](size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) {
+      const int32_t i = static_cast<int32_t>(f);
+      frame.centroids[f] = FaceCentroid(mesh, i);
+      if (!valid[f]) continue;
+      frame.normals[f] = FaceNormal(mesh, i);
+      frame.areas[f] = FaceArea(mesh, i);
+    }
+  });
   return frame;
 }
 

@@ -32,12 +32,14 @@ absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, S
     while (improved && trials < kMaxTrials) {
       improved = false;
       for (size_t k = 0; k < directions.size() && trials < kMaxTrials; ++k) {
+        SP_RETURN_IF_ERROR(stop.Check());
         std::vector<Vec3> candidates;
         for (int a = 0; a < kAzimuths; ++a) candidates.push_back(Tilt(directions[k], steps[step], a * kPi / 3));
         trials += kAzimuths;
         SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> served, ServeSamples(ctx, candidates, stop));
         int pick = -1;
         for (int a = 0; a < kAzimuths; ++a) {
+          SP_RETURN_IF_ERROR(stop.Check());
           std::vector<Vec3> trial_dirs = directions;
           trial_dirs[k] = candidates[a];
           std::swap(service.served[k], served[a]);

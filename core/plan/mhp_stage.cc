@@ -159,6 +159,7 @@ absl::StatusOr<MhpStageResult> SolveTwoSetups(PlanContext& ctx, const std::vecto
     for (int c : solution->sides[side].members) out.clusters[c].setup = side;
   }
   out.duals = instance.duals;
+  SP_RETURN_IF_ERROR(stop.Check());
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/plan/plan_options.h"
 #include "core/visibility/face_access.h"
@@ -40,22 +41,30 @@ std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& ca
   while (static_cast<int>(picks.size()) < target && !stop.StopRequested()) {
     if (until_reached && servable - covered <= kCoverageTolerance * total) break;
     std::vector<double> gain(cands.directions.size(), 0.0), gain_q(cands.directions.size(), 0.0);
-    double best_gain = 0.0;
-    for (size_t c = 0; c < cands.directions.size(); ++c) {
-      if (std::find(picks.begin(), picks.end(), static_cast<int>(c)) != picks.end()) continue;
-      for (size_t i = 0; i < w; ++i) {
-        if (!cands.Served(c, i)) continue;
-        const int32_t s = ctx.reachable[i];
-        const double a = Dot(cands.directions[c], ctx.samples.normals[s]);
-        if (align[i] < 0.0) {
-          gain[c] += ctx.samples.weights[s];
-          gain_q[c] += ctx.samples.weights[s] * a;
-        } else if (a > align[i]) {
-          gain_q[c] += ctx.samples.weights[s] * (a - align[i]);
+    // Each candidate's gains are summed over its served samples in index order (set bits low to
+    // high), one candidate per index of the parallel loop.
+    const absl::Status status = ParallelForChunks(cands.directions.size(), 1, stop, [&](size_t begin, size_t end) {
+      for (size_t c = begin; c < end; ++c) {
+        if (std::find(picks.begin(), picks.end(), static_cast<int>(c)) != picks.end()) continue;
+        const uint64_t* row = &cands.served[c * cands.words];
+        for (size_t word = 0; word < cands.words; ++word) {
+          for (uint64_t m = row[word]; m != 0; m &= m - 1) {
+            const size_t i = word * 64 + __builtin_ctzll(m);
+            const int32_t s = ctx.reachable[i];
+            const double a = Dot(cands.directions[c], ctx.samples.normals[s]);
+            if (align[i] < 0.0) {
+              gain[c] += ctx.samples.weights[s];
+              gain_q[c] += ctx.samples.weights[s] * a;
+            } else if (a > align[i]) {
+              gain_q[c] += ctx.samples.weights[s] * (a - align[i]);
+            }
+          }
         }
       }
-      best_gain = std::max(best_gain, gain[c]);
-    }
+    });
+    if (!status.ok()) break;  // the caller returns the token's status
+    double best_gain = 0.0;
+    for (size_t c = 0; c < cands.directions.size(); ++c) best_gain = std::max(best_gain, gain[c]);
     if (until_reached && best_gain <= 0.0) break;
     const double floor = best_gain - kCoverageTolerance * total / kMaxSetups;
     int pick = -1;
@@ -91,15 +100,20 @@ absl::StatusOr<std::vector<int>> CoverLeftoverFaces(PlanContext& ctx, const Cand
   }
   std::vector<int> added;
   while (left > tolerance_area && picks_count + added.size() < max_count) {
+    // Each candidate's gain is summed over the faces in order, one candidate per index.
+    std::vector<double> gains(rows.size(), 0.0);
+    SP_RETURN_IF_ERROR(ParallelForChunks(rows.size(), 1, stop, [&](size_t begin, size_t end) {
+      for (size_t c = begin; c < end; ++c) {
+        for (size_t i = 0; i < faces.size(); ++i) {
+          if (open[i] && rows[c][i]) gains[c] += ctx.faces.areas[faces[i]];
+        }
+      }
+    }));
     int pick = -1;
     double best = 0.0;
     for (size_t c = 0; c < rows.size(); ++c) {
-      double gain = 0.0;
-      for (size_t i = 0; i < faces.size(); ++i) {
-        if (open[i] && rows[c][i]) gain += ctx.faces.areas[faces[i]];
-      }
-      if (gain > best) {
-        best = gain;
+      if (gains[c] > best) {
+        best = gains[c];
         pick = static_cast<int>(c);
       }
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/status_macros.h"
 #include "core/plan/setup_geometry.h"
 
 namespace sp::plan_internal {
@@ -19,14 +20,16 @@ double NearestPartAxis(const Vec3& d, std::string* name) {
   return AngleBetween(d, unit);
 }
 
-void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
-                const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame, const FaceRowCache& rows,
-                SetupPlan& plan) {
+absl::Status FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
+                        const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
+                        const FaceRowCache& rows, const StopToken& stop, SetupPlan& plan) {
+  constexpr size_t kPollEvery = 8192;
   const size_t nf = faces.areas.size();
   plan.setups.assign(directions.size(), Setup{});
   std::vector<double> angle_sum(directions.size(), 0.0);
   if (options.stepover > 0) plan.face_scallop_height.assign(nf, 0.0);
   for (size_t f = 0; f < nf; ++f) {
+    if (f % kPollEvery == 0) SP_RETURN_IF_ERROR(stop.Check());
     const int32_t s = plan.face_setup[f];
     if (s < 0) continue;
     Setup& setup = plan.setups[s];
@@ -49,6 +52,7 @@ void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOpti
     reach.push_back(at < rows.rows.size() ? &rows.rows[at] : nullptr);
   }
   for (size_t f = 0; f < nf; ++f) {
+    if (f % kPollEvery == 0) SP_RETURN_IF_ERROR(stop.Check());
     if (!faces.valid[f]) continue;
     int only = -1, count = 0;
     for (size_t k = 0; k < directions.size(); ++k) {
@@ -63,8 +67,9 @@ void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOpti
     setup.exclusive_area += faces.areas[f];
     setup.exclusive_faces.push_back(static_cast<int32_t>(f));
   }
-  std::vector<std::vector<Patch>> patches =
-      SetupPatches(loaded.mesh, faces.areas, plan.face_setup, static_cast<int32_t>(directions.size()));
+  SP_ASSIGN_OR_RETURN(
+      std::vector<std::vector<Patch>> patches,
+      SetupPatches(loaded.mesh, faces.areas, plan.face_setup, static_cast<int32_t>(directions.size()), stop));
   for (size_t s = 0; s < directions.size(); ++s) {
     Setup& setup = plan.setups[s];
     setup.direction = directions[s];
@@ -75,6 +80,7 @@ void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOpti
     setup.axis_angle = NearestPartAxis(directions[s], &setup.nearest_axis);
     setup.frame_direction = frame[s] != 0;
   }
+  return absl::OkStatus();
 }
 
 PlanAlternative MakeAlternative(const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "core/common/stop_token.h"
 #include "core/mesh/load_mesh.h"
 #include "core/plan/face_assignment.h"
 #include "core/plan/setup_plan.h"
@@ -18,10 +20,11 @@ namespace sp::plan_internal {
 double NearestPartAxis(const Vec3& d, std::string* name);
 
 // Fills plan.setups from plan.face_setup for `directions` (frame[k]: a frame direction). `rows`
-// must hold the exact face rows of every direction (for the exclusive faces).
-void FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
-                const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame, const FaceRowCache& rows,
-                SetupPlan& plan);
+// must hold the exact face rows of every direction (for the exclusive faces). Errors: from
+// `stop` (polled every few thousand faces; plan.setups is then partial).
+absl::Status FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
+                        const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
+                        const FaceRowCache& rows, const StopToken& stop, SetupPlan& plan);
 
 PlanAlternative MakeAlternative(const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
                                 const FaceAssignment& assignment, double total_area);

@@ -124,8 +124,8 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     clock.Begin("search");
     std::vector<Vec3> engine = {mhp.directions[0], mhp.directions[1]};
     for (const Vec3& d : mhp.more_directions) engine.push_back(d);
-    SP_ASSIGN_OR_RETURN(cands,
-                        plan_internal::BuildCandidates(ctx, plan_internal::FrameDirections(ctx.faces), engine, stop));
+    SP_ASSIGN_OR_RETURN(std::vector<Vec3> frame, plan_internal::FrameDirections(ctx.faces, stop));
+    SP_ASSIGN_OR_RETURN(cands, plan_internal::BuildCandidates(ctx, frame, engine, stop));
     std::vector<std::vector<int>> picks = SamplePlans(ctx, cands, options, stop);
     SP_RETURN_IF_ERROR(stop.Check());
     clock.End();
@@ -249,10 +249,8 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     plan.unreachable_area += ctx.faces.areas[unassigned[i]];
   }
   plan.reachable_area = plan.total_area - plan.unreachable_area;
-  // FillSetups takes no token: the report stage polls before and after it.
-  SP_RETURN_IF_ERROR(stop.Check());
-  plan_internal::FillSetups(loaded, ctx.faces, options, chosen.directions, chosen.frame, face_rows, plan);
-  SP_RETURN_IF_ERROR(stop.Check());
+  SP_RETURN_IF_ERROR(
+      plan_internal::FillSetups(loaded, ctx.faces, options, chosen.directions, chosen.frame, face_rows, stop, plan));
   plan.objective = plan_internal::ClusterObjective(duals, chosen.directions, &plan.clusters);
   if (options.alternatives > 0) {
     std::vector<std::vector<Vec3>> listed;

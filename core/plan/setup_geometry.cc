@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/common/status_macros.h"
 #include "core/mesh/edge_uses.h"
 
 namespace sp {
@@ -64,20 +65,27 @@ Vec3 Rotate(const std::array<double, 9>& r, const Vec3& v) {
           r[6] * v.x + r[7] * v.y + r[8] * v.z};
 }
 
-std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
-                                             const std::vector<int32_t>& face_setup, int32_t setup_count) {
+absl::StatusOr<std::vector<std::vector<Patch>>> SetupPatches(const TriangleMesh& mesh,
+                                                             const std::vector<double>& face_area,
+                                                             const std::vector<int32_t>& face_setup,
+                                                             int32_t setup_count, const StopToken& stop) {
+  constexpr size_t kPollEvery = 8192;
   const int32_t nf = static_cast<int32_t>(mesh.faces.size());
   // Faces of the same setup on one edge are joined (non-manifold edges too).
   std::vector<bool> in_setup(nf);
   for (int32_t f = 0; f < nf; ++f) in_setup[f] = face_setup[f] >= 0 && face_setup[f] < setup_count;
-  const std::vector<EdgeUse> edges = SortedEdgeUses(mesh, in_setup);
+  SP_ASSIGN_OR_RETURN(const std::vector<EdgeUse> edges, SortedEdgeUses(mesh, in_setup, stop));
   std::vector<int32_t> parent(nf);
   for (int32_t f = 0; f < nf; ++f) parent[f] = f;
   auto find = [&](int32_t f) {
     while (parent[f] != f) f = parent[f] = parent[parent[f]];
     return f;
   };
-  for (size_t begin = 0, end = 0; begin < edges.size(); begin = end) {
+  for (size_t begin = 0, end = 0, polled = 0; begin < edges.size(); begin = end) {
+    if (begin >= polled) {
+      SP_RETURN_IF_ERROR(stop.Check());
+      polled = begin + kPollEvery;
+    }
     end = EdgeGroupEnd(edges, begin);
     for (size_t i = begin + 1; i < end; ++i) {
       for (size_t j = begin; j < i; ++j) {  // join to the first earlier face of the same setup
@@ -93,6 +101,7 @@ std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std
   std::vector<std::vector<Patch>> patches(std::max(setup_count, 0));
   std::vector<int32_t> patch_of_root(nf, -1);
   for (int32_t f = 0; f < nf; ++f) {
+    if (f % kPollEvery == 0) SP_RETURN_IF_ERROR(stop.Check());
     const int32_t s = face_setup[f];
     if (s < 0 || s >= setup_count) continue;
     const int32_t root = find(f);
@@ -109,6 +118,11 @@ std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std
     std::stable_sort(list.begin(), list.end(), [](const Patch& a, const Patch& b) { return a.area > b.area; });
   }
   return patches;
+}
+
+std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
+                                             const std::vector<int32_t>& face_setup, int32_t setup_count) {
+  return *SetupPatches(mesh, face_area, face_setup, setup_count, StopToken());
 }
 
 double ScallopHeight(double tool_radius, double stepover, double cos_theta) {

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
 #include "core/common/vec3.h"
 #include "core/mesh/triangle_mesh.h"
 #include "core/plan/setup_plan.h"
@@ -25,6 +27,12 @@ Vec3 Rotate(const std::array<double, 9>& r, const Vec3& v);
 // face_setup[f] == s, largest area first (ties: smallest first face). Faces are connected when they
 // share an undirected edge. `face_area` and `face_setup` have #F entries; faces with a setup
 // outside 0..setup_count-1 (unassigned, invalid) belong to no patch. O(#F log #F).
+// Errors: from `stop` (polled every few thousand faces and edges).
+absl::StatusOr<std::vector<std::vector<Patch>>> SetupPatches(const TriangleMesh& mesh,
+                                                             const std::vector<double>& face_area,
+                                                             const std::vector<int32_t>& face_setup,
+                                                             int32_t setup_count, const StopToken& stop);
+// The same without a stop token.
 std::vector<std::vector<Patch>> SetupPatches(const TriangleMesh& mesh, const std::vector<double>& face_area,
                                              const std::vector<int32_t>& face_setup, int32_t setup_count);
 

@@ -1,10 +1,12 @@
 #include "core/sampling/surface_samples.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <random>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 
 namespace sp {
@@ -27,19 +29,39 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
     return absl::InvalidArgumentError(absl::StrCat("SamplingOptions.samples is ", options.samples, "; expected >= 0"));
   }
   const int64_t vertex_count = static_cast<int64_t>(mesh.vertices.size());
+  auto bad_vertex = [&](int64_t f) {
+    for (int k = 0; k < 3; ++k) {
+      const int32_t v = mesh.faces[f][k];
+      if (v < 0 || v >= vertex_count) return k;
+    }
+    return -1;
+  };
+  // Face areas in parallel (0 for faces left out); the first face with a bad vertex index is the
+  // smallest any chunk found, as a scan in face order would report.
+  std::vector<double> face_area(face_count, 0.0);
+  std::atomic<int64_t> first_bad{face_count};
+  SP_RETURN_IF_ERROR(ParallelForChunks(face_count, 16384, stop, [&](size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) {
+      if (bad_vertex(static_cast<int64_t>(f)) >= 0) {
+        int64_t seen = first_bad.load();
+        while (static_cast<int64_t>(f) < seen && !first_bad.compare_exchange_weak(seen, static_cast<int64_t>(f))) {
+        }
+        return;
+      }
+      if (!valid_faces.empty() && !valid_faces[f]) continue;
+      face_area[f] = FaceArea(mesh, static_cast<int32_t>(f));
+    }
+  }));
+  if (first_bad.load() < face_count) {
+    const int64_t f = first_bad.load();
+    const int32_t v = mesh.faces[f][bad_vertex(f)];
+    return absl::InvalidArgumentError(
+        absl::StrCat("face ", f, " has vertex index ", v, " outside 0..", vertex_count - 1));
+  }
   std::vector<int32_t> usable;
   std::vector<double> areas;
   for (int64_t f = 0; f < face_count; ++f) {
-    if ((f & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
-    for (int k = 0; k < 3; ++k) {
-      const int32_t v = mesh.faces[f][k];
-      if (v < 0 || v >= vertex_count) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("face ", f, " has vertex index ", v, " outside 0..", vertex_count - 1));
-      }
-    }
-    if (!valid_faces.empty() && !valid_faces[f]) continue;
-    const double area = FaceArea(mesh, static_cast<int32_t>(f));
+    const double area = face_area[f];
     if (!(area > 0.0) || !std::isfinite(area)) continue;
     usable.push_back(static_cast<int32_t>(f));
     areas.push_back(area);

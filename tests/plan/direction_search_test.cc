@@ -1,0 +1,418 @@
+// The direction search against its serial form (the code as it was before the search was made
+// parallel, kept here as the reference): the frame directions' planar grouping (a sort instead of
+// a map) and the sample-level plans (the branch and bound scored ahead in parallel batches) must
+// be identical on random and degenerate inputs.
+#include "core/plan/direction_search.h"
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <random>
+#include <tuple>
+#include <vector>
+
+#include "core/common/angles.h"
+#include "core/plan/plan_options.h"
+#include "core/plan/plan_ranking.h"
+#include "gtest/gtest.h"
+
+namespace sp::plan_internal {
+namespace {
+
+// The serial loop the reference runs instead of ParallelForChunks.
+template <typename Chunk>
+absl::Status SerialForChunks(size_t n, size_t, const StopToken&, Chunk&& chunk) {
+  chunk(size_t{0}, n);
+  return absl::OkStatus();
+}
+
+// Pairs whose Q is computed beyond those the branch and bound needs, for the alternatives.
+constexpr size_t kMaxScoredPairs = 2000;
+// The Gram matrix is summed in this many fixed chunks of samples (deterministic at any thread
+// count: each chunk has its own matrix, added in chunk order).
+constexpr size_t kGramChunks = 4;
+
+
+double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
+
+// G[a * C + b] for a < b: weight of the samples both a and b serve.
+std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
+                                 absl::Status* status) {
+  const size_t c_count = cands.directions.size();
+  const size_t w = ctx.reachable.size();
+  const size_t words = cands.words;
+  std::vector<double> gram(c_count * c_count, 0.0);
+  bool equal_weights = w > 0;
+  for (size_t i = 1; i < w && equal_weights; ++i) equal_weights = Weight(ctx, i) == Weight(ctx, 0);
+  if (equal_weights) {
+    // Area-weighted sampling: one weight, so the Gram matrix is popcounts.
+    const double weight = Weight(ctx, 0);
+    *status = SerialForChunks(c_count, 4, stop, [&](size_t begin, size_t end) {
+      for (size_t a = begin; a < end; ++a) {
+        const uint64_t* ra = &cands.served[a * words];
+        for (size_t b = a + 1; b < c_count; ++b) {
+          const uint64_t* rb = &cands.served[b * words];
+          int64_t count = 0;
+          for (size_t k = 0; k < words; ++k) count += __builtin_popcountll(ra[k] & rb[k]);
+          gram[a * c_count + b] = weight * static_cast<double>(count);
+        }
+      }
+    });
+    return gram;
+  }
+  // Centroid samples (one per face, its area): samples served by exactly the same candidates are
+  // merged first (weights summed), then each distinct column adds its weight to every pair of
+  // its set bits.
+  const size_t cw = (c_count + 63) / 64;
+  std::vector<uint64_t> columns(w * cw, 0);
+  for (size_t c = 0; c < c_count; ++c) {
+    for (size_t i = 0; i < w; ++i) {
+      if (cands.Served(c, i)) columns[i * cw + (c >> 6)] |= uint64_t{1} << (c & 63);
+    }
+  }
+  std::vector<size_t> order(w);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    for (size_t k = 0; k < cw; ++k) {
+      if (columns[x * cw + k] != columns[y * cw + k]) return columns[x * cw + k] < columns[y * cw + k];
+    }
+    return x < y;
+  });
+  std::vector<size_t> unique;
+  std::vector<double> unique_weight;
+  for (size_t k = 0; k < w; ++k) {
+    const size_t i = order[k];
+    if (k > 0 && std::equal(&columns[i * cw], &columns[i * cw] + cw, &columns[order[k - 1] * cw])) {
+      unique_weight.back() += Weight(ctx, i);
+      continue;
+    }
+    unique.push_back(i);
+    unique_weight.push_back(Weight(ctx, i));
+  }
+  std::vector<std::vector<double>> partial(kGramChunks);
+  const size_t u = unique.size();
+  *status = SerialForChunks(kGramChunks, 1, stop, [&](size_t begin, size_t end) {
+    std::vector<int> bits;
+    for (size_t chunk = begin; chunk < end; ++chunk) {
+      std::vector<double>& g = partial[chunk];
+      g.assign(c_count * c_count, 0.0);
+      for (size_t k = u * chunk / kGramChunks; k < u * (chunk + 1) / kGramChunks; ++k) {
+        bits.clear();
+        const uint64_t* col = &columns[unique[k] * cw];
+        for (size_t word = 0; word < cw; ++word) {
+          for (uint64_t m = col[word]; m != 0; m &= m - 1)
+            bits.push_back(static_cast<int>(word * 64 + __builtin_ctzll(m)));
+        }
+        const double weight = unique_weight[k];
+        for (size_t x = 0; x < bits.size(); ++x) {
+          double* row = &g[static_cast<size_t>(bits[x]) * c_count];
+          for (size_t y = x + 1; y < bits.size(); ++y) row[bits[y]] += weight;
+        }
+      }
+    }
+  });
+  if (!status->ok()) return gram;
+  for (size_t chunk = 0; chunk < kGramChunks; ++chunk) {
+    for (size_t k = 0; k < gram.size(); ++k) gram[k] += partial[chunk][k];
+  }
+  return gram;
+}
+
+struct ScoredPlan {
+  std::vector<int> picks;
+  PlanScore score;
+};
+
+std::vector<Vec3> SerialFrameDirections(const FaceFrame& faces) {
+  std::vector<Vec3> out = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  struct Group {
+    Vec3 sum;
+    double area = 0.0;
+  };
+  std::map<std::tuple<int64_t, int64_t, int64_t>, Group> groups;
+  double total = 0.0;
+  for (size_t f = 0; f < faces.areas.size(); ++f) {
+    if (!faces.valid[f] || faces.areas[f] <= 0) continue;
+    const Vec3& n = faces.normals[f];
+    const auto key = std::make_tuple(std::llround(n.x * 1e6), std::llround(n.y * 1e6), std::llround(n.z * 1e6));
+    Group& g = groups[key];
+    g.sum += faces.areas[f] * n;
+    g.area += faces.areas[f];
+    total += faces.areas[f];
+  }
+  std::vector<Group> large;
+  for (const auto& [key, g] : groups) {
+    if (g.area >= 0.01 * total && Norm(g.sum) > 0) large.push_back(g);
+  }
+  std::stable_sort(large.begin(), large.end(), [](const Group& a, const Group& b) { return a.area > b.area; });
+  if (large.size() > 12) large.resize(12);
+  for (const Group& g : large) {
+    const Vec3 n = Normalized(g.sum);
+    bool repeated = false;
+    // Within 1e-6 rad of an axis or an earlier normal: the same fixture direction.
+    for (const Vec3& d : out) repeated = repeated || Dot(d, n) >= 1.0 - 5e-13;
+    if (!repeated) out.push_back(n);
+  }
+  return out;
+}
+
+std::vector<std::vector<int>> SerialSearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
+                                                int distinct, const StopToken& stop) {
+  const size_t c_count = cands.directions.size();
+  double total = 0.0;
+  for (double w : ctx.samples.weights) total += w;
+  std::vector<ScoredPlan> scored;
+  auto score_of = [&](std::vector<int> picks) {
+    ScoredPlan p;
+    p.score = plan_internal::ScorePicks(ctx, cands, picks);
+    p.picks = std::move(picks);
+    return p;
+  };
+  if (size == 1 || c_count < 2) {
+    for (size_t c = 0; c < c_count; ++c) {
+      scored.push_back({{static_cast<int>(c)}, {cands.covered[c], cands.quality[c], cands.frame[c]}});
+    }
+  } else {
+    absl::Status status;
+    const std::vector<double> gram = WeightedGram(ctx, cands, stop, &status);
+    if (!status.ok()) return {};
+    struct Pair {
+      int a, b;
+      double covered;
+    };
+    std::vector<Pair> pairs;
+    pairs.reserve(c_count * (c_count - 1) / 2);
+    double best_covered = 0.0;
+    for (size_t a = 0; a < c_count; ++a) {
+      for (size_t b = a + 1; b < c_count; ++b) {
+        const double covered = cands.covered[a] + cands.covered[b] - gram[a * c_count + b];
+        pairs.push_back({static_cast<int>(a), static_cast<int>(b), covered});
+        best_covered = std::max(best_covered, covered);
+      }
+    }
+    const double floor = best_covered - kCoverageTolerance * total;
+    std::vector<size_t> eligible;
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      if (pairs[p].covered >= floor) eligible.push_back(p);
+    }
+    auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
+    std::stable_sort(eligible.begin(), eligible.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
+    // Branch and bound for the best Q among eligible pairs with at least `frames` frame
+    // directions: Q(a, b) <= Q(a) + Q(b), so the scan stops once the bound cannot beat the best.
+    std::vector<uint8_t> done(pairs.size(), 0);
+    auto add_pair = [&](size_t p) {
+      if (done[p]) return;
+      done[p] = 1;
+      scored.push_back(score_of({pairs[p].a, pairs[p].b}));
+    };
+    for (int frames = 0; frames <= 2; ++frames) {
+      double best_q = -1.0;
+      for (size_t p : eligible) {
+        if (stop.StopRequested()) return {};
+        if (cands.frame[pairs[p].a] + cands.frame[pairs[p].b] < frames) continue;
+        if (bound(p) <= best_q) break;
+        const PlanScore s = plan_internal::ScorePicks(ctx, cands, {pairs[p].a, pairs[p].b});
+        if (!done[p]) {
+          done[p] = 1;
+          scored.push_back({{pairs[p].a, pairs[p].b}, s});
+        }
+        best_q = std::max(best_q, s.quality);
+      }
+    }
+    // The pair of largest coverage, and every pair of frame directions (few: the axes and the
+    // large planar normals), so the best frame-only plan is known exactly.
+    size_t widest = 0;
+    for (size_t p = 1; p < pairs.size(); ++p) {
+      if (pairs[p].covered > pairs[widest].covered) widest = p;
+    }
+    if (!pairs.empty()) add_pair(widest);
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      if (cands.frame[pairs[p].a] && cands.frame[pairs[p].b]) add_pair(p);
+    }
+    if (distinct > 1) {
+      size_t extra = 0;
+      for (size_t p : eligible) {
+        if (extra++ >= kMaxScoredPairs) break;
+        add_pair(p);
+      }
+      std::vector<size_t> by_coverage(pairs.size());
+      std::iota(by_coverage.begin(), by_coverage.end(), size_t{0});
+      std::stable_sort(by_coverage.begin(), by_coverage.end(),
+                       [&](size_t x, size_t y) { return pairs[x].covered > pairs[y].covered; });
+      for (size_t p : by_coverage) {
+        if (extra++ >= 2 * kMaxScoredPairs) break;
+        add_pair(p);
+      }
+    }
+  }
+  std::vector<PlanScore> scores;
+  for (const ScoredPlan& p : scored) scores.push_back(p.score);
+  const std::vector<size_t> order = RankPlans(scores, total);
+  std::vector<std::vector<int>> out;
+  std::vector<std::vector<Vec3>> chosen_dirs;
+  auto directions_of = [&](const std::vector<int>& picks) {
+    std::vector<Vec3> d;
+    for (int c : picks) d.push_back(cands.directions[c]);
+    return d;
+  };
+  for (size_t k : order) {
+    if (static_cast<int>(out.size()) >= std::max(1, distinct)) break;
+    const std::vector<Vec3> d = directions_of(scored[k].picks);
+    bool is_distinct = true;
+    for (const auto& other : chosen_dirs) is_distinct = is_distinct && DistinctPlans(d, other);
+    if (!is_distinct) continue;
+    out.push_back(scored[k].picks);
+    chosen_dirs.push_back(d);
+  }
+  // The widest plan and the best frame-only plan, for the exact face-level check.
+  size_t widest = 0;
+  for (size_t k = 1; k < scored.size(); ++k) {
+    if (scored[k].score.covered > scored[widest].score.covered) widest = k;
+  }
+  auto listed = [&](const std::vector<int>& picks) { return std::find(out.begin(), out.end(), picks) != out.end(); };
+  if (!scored.empty() && !listed(scored[widest].picks)) out.push_back(scored[widest].picks);
+  for (size_t k : order) {
+    if (scored[k].score.frame_directions == static_cast<int>(scored[k].picks.size())) {
+      if (!listed(scored[k].picks)) out.push_back(scored[k].picks);
+      break;
+    }
+  }
+  return out;
+}
+
+// Faces with `normals` (made unit) and random areas; every `invalid_every`-th face invalid and
+// every `zero_every`-th of zero area (0: none).
+FaceFrame Faces(const std::vector<Vec3>& normals, std::mt19937_64& rng, int invalid_every = 0, int zero_every = 0) {
+  FaceFrame faces;
+  std::uniform_real_distribution<double> area(0.01, 1.0);
+  for (size_t f = 0; f < normals.size(); ++f) {
+    const bool valid = invalid_every == 0 || f % invalid_every != 1;
+    faces.valid.push_back(valid);
+    faces.normals.push_back(valid ? Normalized(normals[f]) : Vec3{});
+    faces.areas.push_back(!valid || (zero_every > 0 && f % zero_every == 2) ? 0.0 : area(rng));
+    faces.centroids.push_back({});
+  }
+  return faces;
+}
+
+Vec3 RandomUnit(std::mt19937_64& rng) {
+  std::normal_distribution<double> g;
+  return Normalized(Vec3{g(rng), g(rng), g(rng)});
+}
+
+void ExpectSameFrame(const FaceFrame& faces, const char* what) {
+  auto got = FrameDirections(faces, StopToken());
+  ASSERT_TRUE(got.ok()) << got.status();
+  EXPECT_EQ(*got, SerialFrameDirections(faces)) << what;
+}
+
+TEST(FrameDirections, MatchTheMapGroupingOnRandomAndDegenerateFaces) {
+  std::mt19937_64 rng(15);
+  ExpectSameFrame(FaceFrame{}, "no faces");
+  // A few normals shared by many faces (several planar groups above 1 %), plus noise: more faces
+  // than one chunk of the parallel loops.
+  for (int round = 0; round < 4; ++round) {
+    std::vector<Vec3> planes;
+    for (int k = 0; k < 5 + 6 * round; ++k) planes.push_back(RandomUnit(rng));
+    std::vector<Vec3> normals;
+    for (int f = 0; f < 60000; ++f) {
+      normals.push_back(rng() % 4 == 0 ? RandomUnit(rng) : planes[rng() % planes.size()]);
+    }
+    ExpectSameFrame(Faces(normals, rng, round % 2 ? 7 : 0, round % 2 ? 0 : 5), "planes and noise");
+  }
+  // Every normal distinct (a height field): no group is large.
+  std::vector<Vec3> distinct;
+  for (int f = 0; f < 40000; ++f) distinct.push_back(RandomUnit(rng));
+  ExpectSameFrame(Faces(distinct, rng), "all distinct");
+  // Normals that differ by less than the 1e-6 rounding, or straddle a rounding boundary; the
+  // axes and their negatives (one group each, all repeated by the six axis directions).
+  std::vector<Vec3> near;
+  for (int f = 0; f < 30000; ++f) {
+    const double t = 0.3 + (f % 7) * 0.5e-6 + (f % 3) * 1e-9;
+    near.push_back(f % 5 == 0 ? Vec3{0, 0, f % 2 ? 1.0 : -1.0} : Vec3{std::cos(t), std::sin(t), 0.25});
+  }
+  ExpectSameFrame(Faces(near, rng, 11, 13), "rounding boundaries and axes");
+  // More than twelve large groups: the cut to twelve keeps the same ones.
+  std::vector<Vec3> many;
+  std::vector<Vec3> planes;
+  for (int k = 0; k < 30; ++k) planes.push_back(RandomUnit(rng));
+  for (int f = 0; f < 30000; ++f) many.push_back(planes[f % planes.size()]);
+  ExpectSameFrame(Faces(many, rng), "thirty equal groups");
+  // Every face invalid or of zero area.
+  ExpectSameFrame(Faces(many, rng, 1, 0), "all invalid");
+}
+
+// A search input: `samples` reachable samples with random normals (weights equal or not),
+// `c_count` candidates each serving a random subset (dense or sparse), some of them frame
+// directions; covered and quality as BuildCandidates sums them.
+struct SearchInput {
+  PlanContext ctx;
+  CandidateDirections cands;
+};
+
+SearchInput RandomSearch(std::mt19937_64& rng, size_t samples, size_t c_count, bool equal_weights, double density,
+                         bool duplicate_rows) {
+  SearchInput in;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (size_t i = 0; i < samples; ++i) {
+    in.ctx.samples.normals.push_back(RandomUnit(rng));
+    in.ctx.samples.points.push_back({});
+    in.ctx.samples.faces.push_back(static_cast<int32_t>(i));
+    in.ctx.samples.weights.push_back(equal_weights ? 0.5 : 0.1 + u(rng));
+    in.ctx.reachable.push_back(static_cast<int32_t>(i));
+  }
+  CandidateDirections& c = in.cands;
+  c.words = (samples + 63) / 64;
+  c.served.assign(c_count * c.words, 0);
+  for (size_t k = 0; k < c_count; ++k) {
+    c.directions.push_back(RandomUnit(rng));
+    c.frame.push_back(u(rng) < 0.2);
+    for (size_t i = 0; i < samples; ++i) {
+      const bool serve = duplicate_rows && k % 3 == 1
+                             ? c.Served(k - 1, i)
+                             : u(rng) < density && Dot(c.directions[k], in.ctx.samples.normals[i]) >= -0.2;
+      if (serve) c.served[k * c.words + (i >> 6)] |= uint64_t{1} << (i & 63);
+    }
+  }
+  c.covered.assign(c_count, 0.0);
+  c.quality.assign(c_count, 0.0);
+  for (size_t k = 0; k < c_count; ++k) {
+    for (size_t i = 0; i < samples; ++i) {
+      if (!c.Served(k, i)) continue;
+      c.covered[k] += in.ctx.samples.weights[i];
+      c.quality[k] += in.ctx.samples.weights[i] * Dot(c.directions[k], in.ctx.samples.normals[i]);
+    }
+  }
+  return in;
+}
+
+TEST(SearchPlans, MatchTheSerialBranchAndBoundOnRandomAndDegenerateCandidates) {
+  std::mt19937_64 rng(1515);
+  struct Shape {
+    size_t samples, candidates;
+    bool equal_weights;
+    double density;
+    bool duplicate_rows;
+  };
+  const Shape shapes[] = {{700, 60, true, 0.9, false}, {700, 60, false, 0.9, false}, {300, 90, true, 0.3, false},
+                          {300, 40, false, 0.5, true}, {130, 2, true, 1.0, false},   {64, 30, true, 0.0, false},
+                          {200, 25, true, 1.0, true}};
+  for (const Shape& shape : shapes) {
+    for (int round = 0; round < 3; ++round) {
+      const SearchInput in =
+          RandomSearch(rng, shape.samples, shape.candidates, shape.equal_weights, shape.density, shape.duplicate_rows);
+      for (int size : {1, 2}) {
+        for (int distinct : {1, 3}) {
+          EXPECT_EQ(SearchPlans(in.ctx, in.cands, size, distinct, StopToken()),
+                    SerialSearchPlans(in.ctx, in.cands, size, distinct, StopToken()))
+              << shape.samples << " samples, " << shape.candidates << " candidates, size " << size << ", distinct "
+              << distinct;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sp::plan_internal
