@@ -2,7 +2,8 @@
 // part once to learn its stages and their durations, then for each stage plans again and cancels
 // halfway through it, and prints the time from the cancel to PlanSetups() returning, the
 // worker-free latency of the server (whose worker returns as soon as PlanSetups does).
-//   plan_cancel_bench PART [--tool-radius R] [--weld-tolerance T] [--repeat N]
+//   plan_cancel_bench PART [--tool-radius R] [--weld-tolerance T] [--repeat N] [--setups K|auto]
+// (--setups 3 adds the more_setups stage, auto also cover_leftover when faces are left over).
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
@@ -57,7 +58,8 @@ double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s PART [--tool-radius R] [--weld-tolerance T] [--repeat N]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s PART [--tool-radius R] [--weld-tolerance T] [--repeat N] [--setups K|auto]\n",
+                 argv[0]);
     return 2;
   }
   sp::PlanOptions options;
@@ -69,6 +71,10 @@ int main(int argc, char** argv) {
     if (flag == "--tool-radius") options.tool.radius = std::atof(argv[i + 1]);
     if (flag == "--weld-tolerance") load.weld.relative_tolerance = std::atof(argv[i + 1]);
     if (flag == "--repeat") repeat = std::atoi(argv[i + 1]);
+    if (flag == "--setups") {
+      options.auto_setups = std::string(argv[i + 1]) == "auto";
+      if (!options.auto_setups) options.setups = std::atoi(argv[i + 1]);
+    }
   }
   auto mesh = sp::LoadMeshFile(argv[1], load);
   if (!mesh.ok()) {

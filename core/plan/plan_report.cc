@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/plan/setup_geometry.h"
 
@@ -23,49 +24,63 @@ double NearestPartAxis(const Vec3& d, std::string* name) {
 absl::Status FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
                         const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
                         const FaceRowCache& rows, const StopToken& stop, SetupPlan& plan) {
-  constexpr size_t kPollEvery = 8192;
   const size_t nf = faces.areas.size();
   plan.setups.assign(directions.size(), Setup{});
   std::vector<double> angle_sum(directions.size(), 0.0);
   if (options.stepover > 0) plan.face_scallop_height.assign(nf, 0.0);
-  for (size_t f = 0; f < nf; ++f) {
-    if (f % kPollEvery == 0) SP_RETURN_IF_ERROR(stop.Check());
-    const int32_t s = plan.face_setup[f];
-    if (s < 0) continue;
-    Setup& setup = plan.setups[s];
-    const double cos_theta = std::clamp(Dot(directions[s], faces.normals[f]), -1.0, 1.0);
-    const double angle = std::acos(cos_theta);
-    ++setup.face_count;
-    setup.area += faces.areas[f];
-    angle_sum[s] += faces.areas[f] * angle;
-    setup.max_angle = std::max(setup.max_angle, angle);
-    if (options.stepover > 0) {
-      const double h = ScallopHeight(options.tool.radius, options.stepover, cos_theta);
-      plan.face_scallop_height[f] = h;
-      setup.max_scallop_height = std::max(setup.max_scallop_height, h);
-    }
-  }
   // Faces exactly one setup reaches (its row, and no other direction's).
   std::vector<const std::vector<uint8_t>*> reach;
   for (const Vec3& d : directions) {
     const size_t at = std::find(rows.directions.begin(), rows.directions.end(), d) - rows.directions.begin();
     reach.push_back(at < rows.rows.size() ? &rows.rows[at] : nullptr);
   }
-  for (size_t f = 0; f < nf; ++f) {
-    if (f % kPollEvery == 0) SP_RETURN_IF_ERROR(stop.Check());
-    if (!faces.valid[f]) continue;
-    int only = -1, count = 0;
-    for (size_t k = 0; k < directions.size(); ++k) {
-      if (reach[k] != nullptr && (*reach[k])[f]) {
-        only = static_cast<int>(k);
-        ++count;
+  // Blocks of faces: the per-face angles and the only setup reaching each face are found in
+  // parallel, then added up in face order (the sums are those of one loop over the faces).
+  constexpr size_t kBlock = size_t{1} << 16;
+  std::vector<double> angle(std::min(nf, kBlock));
+  std::vector<int32_t> only(std::min(nf, kBlock));
+  for (size_t block = 0; block < nf; block += kBlock) {
+    const size_t end = std::min(nf, block + kBlock);
+    SP_RETURN_IF_ERROR(ParallelForChunks(end - block, 4096, stop, [&](size_t begin, size_t stop_at) {
+      for (size_t f = block + begin; f < block + stop_at; ++f) {
+        const int32_t s = plan.face_setup[f];
+        if (s >= 0) {
+          const double cos_theta = std::clamp(Dot(directions[s], faces.normals[f]), -1.0, 1.0);
+          angle[f - block] = std::acos(cos_theta);
+          if (options.stepover > 0) {
+            plan.face_scallop_height[f] = ScallopHeight(options.tool.radius, options.stepover, cos_theta);
+          }
+        }
+        int32_t one = -1, count = 0;
+        if (faces.valid[f]) {
+          for (size_t k = 0; k < directions.size(); ++k) {
+            if (reach[k] != nullptr && (*reach[k])[f]) {
+              one = static_cast<int32_t>(k);
+              ++count;
+            }
+          }
+        }
+        only[f - block] = count == 1 ? one : -1;
       }
+    }));
+    for (size_t f = block; f < end; ++f) {
+      const int32_t s = plan.face_setup[f];
+      if (s < 0) continue;
+      Setup& setup = plan.setups[s];
+      ++setup.face_count;
+      setup.area += faces.areas[f];
+      angle_sum[s] += faces.areas[f] * angle[f - block];
+      setup.max_angle = std::max(setup.max_angle, angle[f - block]);
+      if (options.stepover > 0)
+        setup.max_scallop_height = std::max(setup.max_scallop_height, plan.face_scallop_height[f]);
     }
-    if (count != 1) continue;
-    Setup& setup = plan.setups[only];
-    ++setup.exclusive_face_count;
-    setup.exclusive_area += faces.areas[f];
-    setup.exclusive_faces.push_back(static_cast<int32_t>(f));
+    for (size_t f = block; f < end; ++f) {
+      if (only[f - block] < 0) continue;
+      Setup& setup = plan.setups[only[f - block]];
+      ++setup.exclusive_face_count;
+      setup.exclusive_area += faces.areas[f];
+      setup.exclusive_faces.push_back(static_cast<int32_t>(f));
+    }
   }
   SP_ASSIGN_OR_RETURN(
       std::vector<std::vector<Patch>> patches,

@@ -107,12 +107,25 @@ PlanOptions OptionsFor(const Case& c) {
   PlanOptions options;
   options.tool.radius = c.radius;
   options.setups = c.setups;
+  options.auto_setups = c.setups == 0;
   return options;
 }
 
-// Two setups (sample, scene, visibility, mhp, refine, assign, report) and three (also
-// more_setups) on a small torus, whose every stage does real work.
-const Case kCases[] = {{"torus", 2, 1.0, 2}, {"torus", 2, 1.0, 3}};
+// Two setups (sample, scene, visibility, mhp, search, refine, assign, report) and three (also
+// more_setups) on a small torus, whose every stage does real work; `--setups auto` on a pocket
+// box whose pockets the ball cannot finish from the first setups (also cover_leftover).
+const Case kCases[] = {{"torus", 2, 1.0, 2}, {"torus", 2, 1.0, 3}, {"pocket_box", 2, 2.0, 0}};
+
+TEST(PlanCancel, TheCasesReachEveryStageOfThePlan) {
+  std::vector<std::string> seen;
+  for (const Case& c : kCases) {
+    for (const auto& [stage, seconds] : StagesOf(PartMesh(c.part, c.resolution), OptionsFor(c))) seen.push_back(stage);
+  }
+  for (const char* stage : {"sample", "scene", "visibility", "mhp", "search", "more_setups", "refine", "assign",
+                            "cover_leftover", "report"}) {
+    EXPECT_NE(std::find(seen.begin(), seen.end(), stage), seen.end()) << stage << " is never cancelled";
+  }
+}
 
 TEST(PlanCancel, ACancelAtAStageStartEndsThePlanInThatStage) {
   for (const Case& c : kCases) {
@@ -129,14 +142,14 @@ TEST(PlanCancel, ACancelAtAStageStartEndsThePlanInThatStage) {
       EXPECT_EQ(plan.status().code(), absl::StatusCode::kCancelled) << stage << ": " << plan.status();
       // No later stage began: the stage itself saw the cancel.
       EXPECT_EQ(probe.stages().back(), stage) << "the plan went on past " << stage;
-      std::printf("setups %d, cancel at the start of %-12s (runs %7.1f ms): returned after %6.2f ms\n", c.setups,
-                  stage.c_str(), 1e3 * seconds, latency_ms);
+      std::printf("%s, setups %d (0: auto), cancel at the start of %-14s (runs %7.1f ms): returned after %6.2f ms\n",
+                  c.part, c.setups, stage.c_str(), 1e3 * seconds, latency_ms);
     }
   }
 }
 
 TEST(PlanCancel, ACancelHalfwayThroughAStageReturnsCancelled) {
-  for (const Case& c : {kCases[1]}) {
+  for (const Case& c : {kCases[1], kCases[2]}) {
     const LoadedMesh mesh = PartMesh(c.part, c.resolution);
     const PlanOptions options = OptionsFor(c);
     for (const auto& [stage, seconds] : StagesOf(mesh, options)) {
@@ -166,10 +179,10 @@ TEST(PlanCancel, ACancelHalfwayThroughAStageReturnsCancelled) {
       }
       EXPECT_EQ(plan.status().code(), absl::StatusCode::kCancelled) << stage << ": " << plan.status();
       ASSERT_FALSE(cancelled_in.empty());
-      std::printf("setups %d, cancel halfway through %-12s (runs %7.1f ms): returned after %6.2f ms, in %s\n", c.setups,
-                  cancelled_in.c_str(), 1e3 * seconds,
-                  std::chrono::duration<double, std::milli>(end - probe.cancel_time()).count(),
-                  probe.stages().back().c_str());
+      std::printf(
+          "%s, setups %d (0: auto), cancel halfway through %-14s (runs %7.1f ms): returned after %6.2f ms, in %s\n",
+          c.part, c.setups, cancelled_in.c_str(), 1e3 * seconds,
+          std::chrono::duration<double, std::milli>(end - probe.cancel_time()).count(), probe.stages().back().c_str());
     }
   }
 }
