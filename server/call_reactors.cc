@@ -6,6 +6,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -24,12 +25,46 @@ using SteadyClock = std::chrono::steady_clock;
 // gRPC reports the call's deadline on the system clock (max() = none); the stop token runs on the
 // steady clock, so carry over the remaining time. Deadlines beyond a year are treated as none to
 // keep the addition far from overflow.
-void ApplyDeadline(const grpc::CallbackServerContext& context, const StopToken& stop) {
+//
+// StopMoment keeps when a call began to be stopped: its deadline, or the first cancel (the client's,
+// or a stream whose client is gone), whichever came first. The log line reports how long the worker
+// went on after it: the worker-free latency of issue 15's target (docs/PERFORMANCE.md, "Cancellation").
+class StopMoment {
+ public:
+  void SetDeadline(SteadyClock::time_point deadline) {
+    deadline_.store(deadline.time_since_epoch().count(), std::memory_order_relaxed);
+  }
+  void Cancelled() {
+    SteadyClock::rep none = kNone;
+    cancelled_.compare_exchange_strong(none, SteadyClock::now().time_since_epoch().count());
+  }
+  // Milliseconds from the stop, or from `worker_began` if the stop came while the call waited for a
+  // worker, to now; -1 when the call has not been stopped.
+  double MsSinceStop(SteadyClock::time_point worker_began) const {
+    const SteadyClock::rep now = SteadyClock::now().time_since_epoch().count();
+    SteadyClock::rep since = cancelled_.load(std::memory_order_relaxed);
+    const SteadyClock::rep deadline = deadline_.load(std::memory_order_relaxed);
+    if (deadline != kNone && deadline <= now && (since == kNone || deadline < since)) since = deadline;
+    if (since == kNone) return -1.0;
+    since = std::max(since, worker_began.time_since_epoch().count());
+    return std::chrono::duration<double, std::milli>(SteadyClock::duration(now - since)).count();
+  }
+
+ private:
+  static constexpr SteadyClock::rep kNone = -1;
+  std::atomic<SteadyClock::rep> deadline_{kNone};
+  std::atomic<SteadyClock::rep> cancelled_{kNone};
+};
+
+void ApplyDeadline(const grpc::CallbackServerContext& context, const StopToken& stop, StopMoment* moment) {
   const auto deadline = context.deadline();
   if (deadline == std::chrono::system_clock::time_point::max()) return;
   const auto remaining = deadline - std::chrono::system_clock::now();
   if (remaining > std::chrono::hours(24 * 365)) return;
-  stop.SetDeadline(SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(remaining));
+  const SteadyClock::time_point steady =
+      SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(remaining);
+  stop.SetDeadline(steady);
+  moment->SetDeadline(steady);
 }
 
 // Runs `body`, turning any exception into INTERNAL so a bug in one request cannot take the
@@ -63,17 +98,22 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
       FinishAndLog(OverLimit());
       return;
     }
-    ApplyDeadline(*context, stop_);
+    ApplyDeadline(*context, stop_, &stop_moment_);
     shared_->Submit([this] { Run(); });
   }
 
-  void OnCancel() override { stop_.RequestStop(); }
+  void OnCancel() override {
+    stop_moment_.Cancelled();
+    stop_.RequestStop();
+  }
   void OnDone() override { delete this; }
 
  private:
   void Run() {
+    const SteadyClock::time_point began = SteadyClock::now();
     absl::Status status = stop_.Check();
     if (status.ok()) status = Guarded(record_.method, [&] { return work_(stop_, &record_); });
+    record_.stop_to_free_ms = stop_moment_.MsSinceStop(began);
     shared_->Release();
     FinishAndLog(status);  // last use of `this`: OnDone may delete it at once
   }
@@ -86,6 +126,7 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
   CallShared* shared_;
   UnaryWork work_;
   StopToken stop_;
+  StopMoment stop_moment_;
   RequestRecord record_;
 };
 
@@ -129,6 +170,7 @@ class PlanEventWriter : public Base, public Progress {
         // The client is gone: stop the work; Finish still follows once the work is complete.
         broken_ = true;
         pending_.clear();
+        stop_moment_.Cancelled();
         stop_.RequestStop();
       }
       action = NextAction();
@@ -136,7 +178,10 @@ class PlanEventWriter : public Base, public Progress {
     Act(action);
   }
 
-  void OnCancel() override { stop_.RequestStop(); }
+  void OnCancel() override {
+    stop_moment_.Cancelled();
+    stop_.RequestStop();
+  }
   void OnDone() override { delete this; }
 
  protected:
@@ -153,12 +198,13 @@ class PlanEventWriter : public Base, public Progress {
       return false;
     }
     admitted_ = true;
-    ApplyDeadline(context, stop_);
+    ApplyDeadline(context, stop_, &stop_moment_);
     return true;
   }
 
   // Plans `request` on the calling worker, then completes the call with the result.
   void PlanAndComplete(const v1::PlanRequest& request) {
+    WorkerBegins();
     v1::PlanResponse response;
     absl::Status status = stop_.Check();
     if (status.ok()) {
@@ -175,6 +221,7 @@ class PlanEventWriter : public Base, public Progress {
   void Complete(const absl::Status& status, v1::PlanResponse* response) {
     if (admitted_) {
       admitted_ = false;
+      if (worker_began_) record_.stop_to_free_ms = stop_moment_.MsSinceStop(*worker_began_);
       shared_->Release();
     }
     Action action;
@@ -192,8 +239,15 @@ class PlanEventWriter : public Base, public Progress {
     Act(action);
   }
 
+  // Called first on the worker that runs the call (once is enough; later calls keep the first).
+  void WorkerBegins() {
+    if (!worker_began_) worker_began_ = SteadyClock::now();
+  }
+
   CallShared* shared_;
   StopToken stop_;
+  StopMoment stop_moment_;
+  std::optional<SteadyClock::time_point> worker_began_;
   RequestRecord record_;
   absl::StatusCode over_face_limit_ = absl::StatusCode::kInvalidArgument;
 
@@ -284,6 +338,7 @@ class UploadPlanReactor final : public PlanEventWriter<grpc::ServerBidiReactor<v
 
  private:
   void Run() {
+    WorkerBegins();
     absl::Status status = stop_.Check();
     absl::StatusOr<v1::PlanRequest> request = absl::UnknownError("unset");
     if (status.ok()) {
@@ -327,6 +382,8 @@ void CallShared::Log(const RequestRecord& r, const absl::Status& status) const {
   const double ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - r.start).count();
   std::string line = absl::StrFormat("%s peer=%s bytes=%d faces=%d status=%s ms=%.1f", r.method, r.peer,
                                      r.request_bytes, r.faces, absl::StatusCodeToString(status.code()), ms);
+  if (!status.ok() && r.stop_to_free_ms >= 0)
+    absl::StrAppend(&line, absl::StrFormat(" stop_to_free_ms=%.1f", r.stop_to_free_ms));
   if (!status.ok()) absl::StrAppend(&line, " message=\"", status.message(), "\"");
   if (options_.log) {
     options_.log(line);

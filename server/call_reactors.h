@@ -28,6 +28,9 @@ struct RequestRecord {
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   int64_t request_bytes = -1;
   int64_t faces = -1;
+  // For a stopped call (deadline or cancel): how long its worker went on after the stop, in ms;
+  // -1 when the call was not stopped while it held a worker.
+  double stop_to_free_ms = -1.0;
 };
 
 class CallShared {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -27,6 +28,26 @@ namespace {
 
 using ::testing::HasSubstr;
 using Clock = std::chrono::steady_clock;
+
+// The stop_to_free_ms of the first log line of a stopped call (a deadline shows as CANCELLED there
+// when gRPC cancelled the call at its deadline before the worker saw it expire), waiting for the
+// line: the log is written when the call finishes, just after its worker is released. -1 if the
+// field is missing.
+double StopToFreeMs(LogCapture& log) {
+  const auto give_up = Clock::now() + std::chrono::seconds(10);
+  while (Clock::now() < give_up) {
+    for (const std::string& line : log.Lines()) {
+      if (line.find("status=CANCELLED") == std::string::npos &&
+          line.find("status=DEADLINE_EXCEEDED") == std::string::npos) {
+        continue;
+      }
+      const size_t at = line.find("stop_to_free_ms=");
+      return at == std::string::npos ? -1.0 : std::atof(line.c_str() + at + 16);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return -1.0;
+}
 
 // What the scripted planner does; shared by every call of one test.
 struct Script {
@@ -267,6 +288,10 @@ TEST(ServerDeadline, ExpiredDeadlineStopsThePlanAndTheServerStaysHealthy) {
   }
   EXPECT_EQ(script.stopped_by_token.load(), 1);
   std::printf("deadline 0.3 s: call ended after %.3f s\n", seconds);
+  // The log line says how long the worker ran on after the deadline (printed, not asserted on).
+  const double after_stop = StopToFreeMs(server.log());
+  EXPECT_GE(after_stop, 0.0);
+  std::printf("worker free %.1f ms after the deadline\n", after_stop);
   script.mode = Script::Mode::kAnswer;
   EXPECT_TRUE(CallPlan(server, BoxRequest(), &response).ok());
   EXPECT_EQ(*cli::QueryHealth(server.address(), "", 10), "SERVING");
@@ -289,6 +314,7 @@ TEST(ServerCancel, CancelledCallStopsThePlanAndTheServerStaysHealthy) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   EXPECT_EQ(script.stopped_by_token.load(), 1);
+  EXPECT_GE(StopToFreeMs(server.log()), 0.0);
   script.mode = Script::Mode::kAnswer;
   EXPECT_TRUE(CallPlan(server, BoxRequest(), &response).ok());
   EXPECT_EQ(*cli::QueryHealth(server.address(), "", 10), "SERVING");

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The issue 15 scenario: a server with one worker, a big plan through `plan --server --timeout T`,
+# then at once a small plan. Prints, per T: the big call's wall time at the client, how long the
+# server's worker ran on after the deadline (its log's stop_to_free_ms; target <= 200 ms) and the
+# small plan's wall time against the same plan alone (the time it waited behind the big one).
+#   bench/plan/server_cancel.sh [BUILD_DIR] [BIG_PART] [TIMEOUTS...]
+# Defaults: build/, a generated 1,004,000-face height-field block (heightfield.py 500), timeouts
+# 0.5 1 2 3 6 (tool radius 1). The small plan is a generated pocket box (576 faces, tool radius 2).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${1:-build}
+big=${2:-}
+shift $(($# > 2 ? 2 : $#))
+timeouts=("$@")
+[[ ${#timeouts[@]} -gt 0 ]] || timeouts=(0.5 1 2 3 6)
+cli="$build"/client/setup-planner
+work=$(mktemp -d)
+server_pid=
+cleanup() {
+  if [[ -n "$server_pid" ]]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
+  rm -rf "$work"
+}
+trap cleanup EXIT
+if [[ -z "$big" ]]; then
+  big="$work/heightfield500.ply"
+  /usr/bin/python3 bench/plan/heightfield.py "$big" 500 >/dev/null
+fi
+"$cli" generate pocket_box "$work/small.stl" --resolution 3 >/dev/null
+port=$((50000 + RANDOM % 10000))
+"$build"/server/setup-planner-server --listen 127.0.0.1:$port --workers 1 --max-faces 4000000 2>"$work/server.log" &
+server_pid=$!
+for _ in $(seq 100); do
+  "$cli" health --server 127.0.0.1:$port >/dev/null 2>&1 && break
+  sleep 0.1
+done
+now_ms() { echo $(($(date +%s%N) / 1000000)); }
+seconds() { printf '%d.%03d' $(($1 / 1000)) $(($1 % 1000)); }
+small() {
+  local t0
+  t0=$(now_ms)
+  "$cli" plan "$work/small.stl" --tool-radius 2 --server 127.0.0.1:$port --json "$work/small.json" >/dev/null
+  seconds $(($(now_ms) - t0))
+}
+alone=$(small)
+alone=$(small)
+echo "$big through a one-worker server; small plan alone ${alone} s; $(uptime)"
+printf '%-9s %12s %18s %14s\n' timeout big_wall_s stop_to_free_ms small_wall_s
+for t in "${timeouts[@]}"; do
+  t0=$(now_ms)
+  "$cli" plan "$big" --tool-radius 1 --server 127.0.0.1:$port --timeout "$t" --json "$work/big.json" \
+    >/dev/null 2>&1 || true
+  wall=$(seconds $(($(now_ms) - t0)))
+  s=$(small)
+  # The big call's line is the last one with a stop before the small plan's OK line.
+  free=$(grep -E 'faces=[0-9]{6,}' "$work/server.log" | tail -1 | sed -n 's/.*stop_to_free_ms=\([0-9.]*\).*/\1/p')
+  printf '%-9s %12s %18s %14s\n' "$t" "$wall" "${free:-(finished)}" "$s"
+done
