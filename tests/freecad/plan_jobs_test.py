@@ -9,8 +9,6 @@ FreeCAD's interpreter takes no script arguments, hence the environment variables
 
 import os
 import random
-import re
-import signal
 import socket
 import subprocess
 import sys
@@ -20,8 +18,10 @@ import unittest
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(ROOT, "client", "freecad", "SetupPlanner"))
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
 
 import FreeCAD  # noqa: E402
+from loopback_server import LoopbackServer  # noqa: E402
 import Part  # noqa: E402
 
 import setup_planner_freecad as spf  # noqa: E402
@@ -30,18 +30,6 @@ from setup_planner_freecad import face_results, jobs as jobs_mod, placement, tes
 STEP_PART = os.path.join(HERE, "data", "pocket_block.step")
 TOOL_RADIUS = 3.0
 SERVER = None
-
-
-def start_server():
-    proc = subprocess.Popen(
-        [os.environ["SP_SERVER"], "--listen", "127.0.0.1:0", "--workers", "2"], stderr=subprocess.PIPE, text=True
-    )
-    for line in proc.stderr:
-        m = re.search(r"listening on port (\d+)", line)
-        if m:
-            return proc, f"127.0.0.1:{m.group(1)}"
-    proc.kill()
-    raise RuntimeError("setup-planner-server did not start")
 
 
 def free_port():
@@ -508,7 +496,8 @@ class FailureTest(unittest.TestCase):
 
 def main():
     global SERVER
-    proc, SERVER = start_server()
+    server = LoopbackServer(os.environ["SP_SERVER"], "--workers", "2")
+    SERVER = server.address
     try:
         suite = unittest.defaultTestLoader.loadTestsFromModule(sys.modules[__name__])
         result = unittest.TextTestRunner(stream=sys.stdout, verbosity=2).run(suite)
@@ -517,9 +506,7 @@ def main():
         traceback.print_exc()
         ok = False
     finally:
-        proc.send_signal(signal.SIGTERM)
-        proc.stderr.read()
-        proc.wait(timeout=60)
+        server.stop()
     sys.stdout.flush()
     sys.stderr.flush()
     # FreeCAD's interpreter ignores sys.exit's code: leave with the verdict directly.

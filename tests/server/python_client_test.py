@@ -9,13 +9,14 @@ face, unit setup directions and consistent areas; bad input is INVALID_ARGUMENT 
 import argparse
 import importlib.util
 import os
-import re
-import signal
 import subprocess
 import sys
 import unittest
 
 import grpc
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from loopback_server import LoopbackServer  # noqa: E402
 
 ARGS = None
 
@@ -56,26 +57,14 @@ class PythonClientTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.pb2, cls.pb2_grpc, cls.health_pb2 = load_stubs(ARGS.stubs)
-        cls.proc = subprocess.Popen([ARGS.server, "--listen", "127.0.0.1:0"],
-                                    stderr=subprocess.PIPE, text=True)
-        port = None
-        for line in cls.proc.stderr:
-            m = re.search(r"listening on port (\d+)", line)
-            if m:
-                port = int(m.group(1))
-                break
-        if port is None:
-            cls.proc.kill()
-            raise RuntimeError("setup-planner-server did not start")
-        cls.channel = grpc.insecure_channel(f"127.0.0.1:{port}")
+        cls.server = LoopbackServer(ARGS.server)
+        cls.channel = grpc.insecure_channel(cls.server.address)
         cls.stub = cls.pb2_grpc.SetupPlannerStub(cls.channel)
 
     @classmethod
     def tearDownClass(cls):
         cls.channel.close()
-        cls.proc.send_signal(signal.SIGTERM)
-        cls.proc.stderr.read()  # drain the request log so the server never blocks on it
-        cls.assert_exit = cls.proc.wait(timeout=60)
+        cls.assert_exit, _ = cls.server.stop()
 
     def health(self, service):
         check = self.channel.unary_unary(

@@ -9,11 +9,12 @@ must name each setup, and a bad option must end with INVALID_ARGUMENT naming the
 import argparse
 import json
 import os
-import re
-import signal
 import subprocess
 import sys
 import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from loopback_server import LoopbackServer  # noqa: E402
 
 ARGS = None
 PART = "block_featuretype.stl"
@@ -22,25 +23,13 @@ PART = "block_featuretype.stl"
 class PythonExampleTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.proc = subprocess.Popen([ARGS.server, "--listen", "127.0.0.1:0"], stderr=subprocess.PIPE, text=True)
-        port = None
-        for line in cls.proc.stderr:
-            m = re.search(r"listening on port (\d+)", line)
-            if m:
-                port = int(m.group(1))
-                break
-        if port is None:
-            cls.proc.kill()
-            raise RuntimeError("setup-planner-server did not start")
-        cls.address = f"127.0.0.1:{port}"
+        cls.server = LoopbackServer(ARGS.server)
+        cls.address = cls.server.address
         cls.part = os.path.join(ARGS.source, "examples", PART)
 
     @classmethod
     def tearDownClass(cls):
-        cls.proc.send_signal(signal.SIGTERM)
-        cls.proc.stderr.read()
-        cls.proc.stderr.close()
-        cls.proc.wait(timeout=60)
+        cls.server.stop()
 
     def example(self, *extra):
         return subprocess.run(

@@ -8,13 +8,14 @@ import argparse
 import json
 import math
 import os
-import re
-import signal
 import struct
 import subprocess
 import sys
 import tempfile
 import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from loopback_server import LoopbackServer  # noqa: E402
 
 ARGS = None
 
@@ -56,25 +57,14 @@ class UploadLargeTest(unittest.TestCase):
             part = os.path.join(tmp, "torus_1m.stl")
             write_torus_stl(part)
             self.assertEqual(os.path.getsize(part), 84 + 50 * 1_000_000)
-            proc = subprocess.Popen([ARGS.server, "--listen", "127.0.0.1:0", "--max-message-mb", "4"],
-                                    stderr=subprocess.PIPE, text=True)
+            server = LoopbackServer(ARGS.server, "--max-message-mb", "4")
             try:
-                port = None
-                for line in proc.stderr:
-                    m = re.search(r"listening on port (\d+)", line)
-                    if m:
-                        port = int(m.group(1))
-                        break
-                self.assertIsNotNone(port, "the server did not start")
                 plan = [ARGS.client, "plan", part, "--tool-radius", "1", "--json", "-"]
-                remote = subprocess.run(plan + ["--server", f"127.0.0.1:{port}", "--timeout", "1200"],
+                remote = subprocess.run(plan + ["--server", server.address, "--timeout", "1200"],
                                         capture_output=True, text=True, timeout=1300)
                 self.assertEqual(remote.returncode, 0, remote.stderr)
             finally:
-                proc.send_signal(signal.SIGTERM)
-                log = proc.stderr.read()
-                proc.stderr.close()
-                proc.wait(timeout=120)
+                _, log = server.stop(timeout=120)
             self.assertRegex(log, r"UploadPlan peer=\S+ bytes=50000084 faces=1000000 status=OK")
             local = subprocess.run(plan, capture_output=True, text=True, timeout=1300)
             self.assertEqual(local.returncode, 0, local.stderr)
