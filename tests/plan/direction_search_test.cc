@@ -33,7 +33,6 @@ constexpr size_t kMaxScoredPairs = 2000;
 // count: each chunk has its own matrix, added in chunk order).
 constexpr size_t kGramChunks = 4;
 
-
 double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
 
 // G[a * C + b] for a < b: weight of the samples both a and b serve.
