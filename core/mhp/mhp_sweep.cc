@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -56,15 +57,16 @@ double PseudoAngle(double x, double y) {
   return x < 0 ? 2.0 - y / s : 3.0 + x / s;
 }
 
-struct KeyedNormal {
-  int cls;
-  double key;
-  int index;
-  bool operator<(const KeyedNormal& o) const {
-    if (cls != o.cls) return cls < o.cls;
-    return key != o.key ? key < o.key : index < o.index;
-  }
-};
+// The pre-sort key of normal `index` in half-plane class `cls` (0..3) at pseudo-angle `angle`
+// (in [0, 4)), as one integer: the class, then the angle rounded to a float (the bits of a
+// non-negative float order like its value), then the index. Rounding only costs the exact pass
+// a few more comparisons.
+uint64_t PreSortKey(int cls, double angle, int index) {
+  const float rounded = static_cast<float>(angle);
+  uint32_t bits;
+  std::memcpy(&bits, &rounded, sizeof bits);
+  return (static_cast<uint64_t>(cls) << 62) | (static_cast<uint64_t>(bits) << 31) | static_cast<uint32_t>(index);
+}
 
 // A circle whose general-dual units need the on-circle search. The pivots' sweep (which may run in
 // parallel) keeps it, and the searches then run after it in the serial order, so the node budget
@@ -117,13 +119,14 @@ class PivotSweep {
                 WindowAggregate* up, WindowAggregate* down);
   void SortAbout(int a);
   int Orient(int x, int y) const;
-  bool QuickPrune(int a, int s, int opposite, bool has_opposite, const Vec3& up_sum, const Vec3& down_sum);
+  // `opposite`: the index of the opposite ray, or -1.
+  bool QuickPrune(int a, int s, int opposite, const Vec3& up_sum, const Vec3& down_sum);
 
   const MergedInstance& merged_;
   PivotResults* out_;
   std::vector<int> order_;
   std::vector<int> cls_;
-  std::vector<KeyedNormal> keyed_;
+  std::vector<uint64_t> keyed_;
   // About the current pivot a with reference r = dirs[order_[0]]: v = a x r and w = v x a in
   // doubles, px_[j] = dirs[j] . w and py_[j] = dirs[j] . v (the pseudo-angle's coordinates and
   // the filters of Orient).
@@ -225,9 +228,9 @@ void PivotSweep::SortAbout(int a) {
     return o != 0 ? o > 0 : x < y;
   };
   keyed_.clear();
-  for (int j : order_) keyed_.push_back({cls_[j], PseudoAngle(px_[j], py_[j]), j});
+  for (int j : order_) keyed_.push_back(PreSortKey(cls_[j], PseudoAngle(px_[j], py_[j]), j));
   std::sort(keyed_.begin(), keyed_.end());
-  for (size_t i = 0; i < keyed_.size(); ++i) order_[i] = keyed_[i].index;
+  for (size_t i = 0; i < keyed_.size(); ++i) order_[i] = static_cast<int>(keyed_[i] & 0x7fffffffu);
   for (size_t i = 1; i < order_.size(); ++i) {
     const int x = order_[i];
     size_t k = i;
@@ -240,11 +243,11 @@ void PivotSweep::SortAbout(int a) {
 // assignment is a candidate then), |t1| + |t2| + their total weight bounds every assignment's
 // |t1 + s| + |t2 + total - s| >= E, so the circle is skipped before its units are even listed.
 // Counts the circle as Evaluate would have (all its 2^k assignments pruned).
-bool PivotSweep::QuickPrune(int a, int s, int opposite, bool has_opposite, const Vec3& up_sum, const Vec3& down_sum) {
+bool PivotSweep::QuickPrune(int a, int s, int opposite, const Vec3& up_sum, const Vec3& down_sum) {
   const int ap = merged_.antipode[a];
   size_t k = 1 + (ap >= 0 ? 1 : 0) + rays_[s].members.size();
   double weight = merged_.weight[a] + (ap >= 0 ? merged_.weight[ap] : 0.0) + rays_[s].weight;
-  if (has_opposite) {
+  if (opposite >= 0) {
     k += rays_[opposite].members.size();
     weight += rays_[opposite].weight;
   }
@@ -303,7 +306,9 @@ void PivotSweep::Run(int a) {
   }
   rays_.resize(g);
   const int gi = static_cast<int>(g);
-  auto rep = [&](int index) { return rays_[index % gi].members[0]; };
+  // Ray indices run over the doubled sequence [0, 2 g).
+  auto wrap = [gi](int index) { return index < gi ? index : index - gi; };
+  auto rep = [&](int index) { return rays_[wrap(index)].members[0]; };
   up_.Reset();
   down_.Reset();
   int up_end = 1;    // up window = [s + 1, up_end)
@@ -320,17 +325,17 @@ void PivotSweep::Run(int a) {
     down_end = std::max(down_end, down_begin);
     while (down_end < s + gi) down_.Push(down_end++);
     // Each circle once: from its smallest normal, at the first of its two rays.
-    if (opposite >= 0 && opposite % gi < s) continue;
+    if (opposite >= 0 && wrap(opposite) < s) continue;
     int circle_min = std::min(pivot_min, rays_[s].min_index);
-    if (opposite >= 0) circle_min = std::min(circle_min, rays_[opposite % gi].min_index);
+    if (opposite >= 0) circle_min = std::min(circle_min, rays_[wrap(opposite)].min_index);
     if (circle_min < a) continue;
     const Vec3 up_sum = up_.Sum(), down_sum = down_.Sum();
-    if (QuickPrune(a, s, opposite % gi, opposite >= 0, up_sum, down_sum)) continue;
+    if (QuickPrune(a, s, opposite >= 0 ? wrap(opposite) : -1, up_sum, down_sum)) continue;
     on_circle_.assign(1, a);
     if (ap >= 0) on_circle_.push_back(ap);
     on_circle_.insert(on_circle_.end(), rays_[s].members.begin(), rays_[s].members.end());
     if (opposite >= 0) {
-      const std::vector<int>& o = rays_[opposite % gi].members;
+      const std::vector<int>& o = rays_[wrap(opposite)].members;
       on_circle_.insert(on_circle_.end(), o.begin(), o.end());
     }
     Evaluate(a, s, a, rays_[s].members[0], up_sum, down_sum, &up_, &down_);

@@ -28,7 +28,7 @@ struct Ray {
 // eagerly (one vector add). Dual intersections are extended lazily, only when a circle needs
 // them (most circles are pruned by the bound and never do): each element still enters each
 // aggregate at most once per stack lifetime, so the amortised bound is unchanged. Indices are
-// pushed in increasing order and popped from the front.
+// pushed in increasing order (below twice the number of rays) and popped from the front.
 class WindowAggregate {
  public:
   // `rays` must outlive the window (may be null for a window that stays empty).
@@ -45,20 +45,24 @@ class WindowAggregate {
   void Pop();
   // Sum of the window's rays' sums, and the intersection of their duals (the whole sphere for an
   // empty window). The sum is added in stack order, not in index order.
-  Vec3 Sum() const { return (front_.empty() ? Vec3{} : front_.back().sum) + back_sum_; }
+  Vec3 Sum() const { return (front_.empty() ? Vec3{} : front_sum_.back()) + back_sum_; }
   SphericalPolygon Dual();
 
  private:
-  struct Entry {
-    int index;
-    Vec3 sum;               // of this element and every element below it in the front stack
-    SphericalPolygon dual;  // likewise, valid for the lowest front_ready_ entries
-  };
-  const Ray& ray(int index) const { return (*rays_)[index % rays_->size()]; }
+  // Indices are below 2 * rays_->size() (the doubled sequence): no division needed.
+  const Ray& ray(int index) const {
+    const int n = static_cast<int>(rays_->size());
+    return (*rays_)[index < n ? index : index - n];
+  }
   void Transfer();
 
   const std::vector<Ray>* rays_;
-  std::vector<Entry> front_;
+  // The front stack, bottom first: its indices, the sums of each entry and every entry below it,
+  // and likewise the duals, valid for the lowest front_ready_ entries (kept apart from the sums so
+  // that a transfer touches no polygon; the polygons' buffers are reused).
+  std::vector<int> front_;
+  std::vector<Vec3> front_sum_;
+  std::vector<SphericalPolygon> front_dual_;
   size_t front_ready_ = 0;
   std::vector<int> back_;
   size_t back_ready_ = 0;
