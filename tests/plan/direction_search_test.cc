@@ -351,11 +351,22 @@ struct SearchInput {
 };
 
 SearchInput RandomSearch(std::mt19937_64& rng, size_t samples, size_t c_count, bool equal_weights, double density,
-                         bool duplicate_rows) {
+                         bool duplicate_rows, bool two_walls) {
+  // two_walls: sample normals on two walls 30 degrees either side of +Z, candidates near +Z or near either
+  // wall, every candidate serving nearly every sample. All pairs are eligible, the best pair (one
+  // per wall) has a smaller bound Q(a) + Q(b) than the pairs with a +Z candidate, and those bounds
+  // are far above any pair's Q: the branch and bound scans hundreds of pairs (many batches).
+  std::normal_distribution<double> jitter(0.0, 0.03);
+  auto wall = [&](int side) {
+    const Vec3 base = side == 0 ? Vec3{0, 0, 1} : Vec3{side * 0.5, 0, 0.866};
+    return Normalized(base + Vec3{jitter(rng), jitter(rng), jitter(rng)});
+  };
+  size_t drawn = 0;
+  auto unit = [&] { return two_walls ? wall(static_cast<int>(drawn++ % 3) - 1) : RandomUnit(rng); };
   SearchInput in;
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (size_t i = 0; i < samples; ++i) {
-    in.ctx.samples.normals.push_back(RandomUnit(rng));
+    in.ctx.samples.normals.push_back(two_walls ? wall(i % 2 ? 1 : -1) : RandomUnit(rng));
     in.ctx.samples.points.push_back({});
     in.ctx.samples.faces.push_back(static_cast<int32_t>(i));
     in.ctx.samples.weights.push_back(equal_weights ? 0.5 : 0.1 + u(rng));
@@ -365,12 +376,12 @@ SearchInput RandomSearch(std::mt19937_64& rng, size_t samples, size_t c_count, b
   c.words = (samples + 63) / 64;
   c.served.assign(c_count * c.words, 0);
   for (size_t k = 0; k < c_count; ++k) {
-    c.directions.push_back(RandomUnit(rng));
+    c.directions.push_back(unit());
     c.frame.push_back(u(rng) < 0.2);
     for (size_t i = 0; i < samples; ++i) {
       const bool serve = duplicate_rows && k % 3 == 1
                              ? c.Served(k - 1, i)
-                             : u(rng) < density && Dot(c.directions[k], in.ctx.samples.normals[i]) >= -0.2;
+                             : u(rng) < density && Dot(c.directions[k], in.ctx.samples.normals[i]) >= 0.0;
       if (serve) c.served[k * c.words + (i >> 6)] |= uint64_t{1} << (i & 63);
     }
   }
@@ -393,14 +404,16 @@ TEST(SearchPlans, MatchTheSerialBranchAndBoundOnRandomAndDegenerateCandidates) {
     bool equal_weights;
     double density;
     bool duplicate_rows;
+    bool two_walls = false;
   };
-  const Shape shapes[] = {{700, 60, true, 0.9, false}, {700, 60, false, 0.9, false}, {300, 90, true, 0.3, false},
-                          {300, 40, false, 0.5, true}, {130, 2, true, 1.0, false},   {64, 30, true, 0.0, false},
-                          {200, 25, true, 1.0, true}};
+  const Shape shapes[] = {
+      {700, 60, true, 0.9, false}, {700, 60, false, 0.9, false},      {300, 90, true, 0.3, false},
+      {300, 40, false, 0.5, true}, {130, 2, true, 1.0, false},        {64, 30, true, 0.0, false},
+      {200, 25, true, 1.0, true},  {400, 70, true, 1.0, false, true}, {300, 50, false, 0.97, false, true}};
   for (const Shape& shape : shapes) {
     for (int round = 0; round < 3; ++round) {
-      const SearchInput in =
-          RandomSearch(rng, shape.samples, shape.candidates, shape.equal_weights, shape.density, shape.duplicate_rows);
+      const SearchInput in = RandomSearch(rng, shape.samples, shape.candidates, shape.equal_weights, shape.density,
+                                          shape.duplicate_rows, shape.two_walls);
       for (int size : {1, 2}) {
         for (int distinct : {1, 3}) {
           EXPECT_EQ(SearchPlans(in.ctx, in.cands, size, distinct, StopToken()),
