@@ -148,7 +148,7 @@ absl::StatusOr<LoadedPart> LoadRequestPart(const v1::Mesh& mesh, const PartLoadO
       LoadedPart part;
       SP_ASSIGN_OR_RETURN(part.loaded,
                           LoadMeshArrays(ToVector<double>(arrays.coordinates()), ToVector<int64_t>(arrays.indices()),
-                                         "mesh.arrays", options.mesh));
+                                         "mesh.arrays", options.mesh, stop));
       part.source.format = "arrays";
       return part;
     }

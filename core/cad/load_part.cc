@@ -9,7 +9,7 @@
 namespace sp {
 
 absl::StatusOr<LoadedPart> FinishPart(CadTessellation tessellation, const std::string& source_name,
-                                      const LoadOptions& options) {
+                                      const LoadOptions& options, const StopToken& stop) {
   const PartSource& source = tessellation.source;
   if (!source.triangle_face.empty()) {
     if (static_cast<int64_t>(source.triangle_face.size()) != tessellation.soup.polygon_count()) {
@@ -30,7 +30,7 @@ absl::StatusOr<LoadedPart> FinishPart(CadTessellation tessellation, const std::s
           absl::StrCat(source_name, ": polygon ", k, " of the tessellation is not a triangle"));
     }
   }
-  SP_ASSIGN_OR_RETURN(LoadedMesh loaded, LoadMeshSoup(tessellation.soup, source_name, options));
+  SP_ASSIGN_OR_RETURN(LoadedMesh loaded, LoadMeshSoup(tessellation.soup, source_name, options, stop));
   LoadedPart out;
   out.loaded = std::move(loaded);
   out.source = std::move(tessellation.source);
@@ -48,13 +48,14 @@ absl::StatusOr<LoadedPart> LoadPartBytes(absl::string_view bytes, MeshFormat for
                                                      " triangles, more than the limit of ",
                                                      options.mesh.limits.max_elements, " (raise --deflection)"));
     }
-    return FinishPart(std::move(t), source_name, options.mesh);
+    return FinishPart(std::move(t), source_name, options.mesh, stop);
   }
   if (format == MeshFormat::k3mf) {
     SP_ASSIGN_OR_RETURN(CadTessellation t, Read3mf(bytes, source_name, options.mesh.limits));
-    return FinishPart(std::move(t), source_name, options.mesh);
+    SP_RETURN_IF_ERROR(stop.Check());
+    return FinishPart(std::move(t), source_name, options.mesh, stop);
   }
-  SP_ASSIGN_OR_RETURN(LoadedMesh loaded, LoadMeshBytes(bytes, format, source_name, options.mesh));
+  SP_ASSIGN_OR_RETURN(LoadedMesh loaded, LoadMeshBytes(bytes, format, source_name, options.mesh, stop));
   LoadedPart out;
   out.loaded = std::move(loaded);
   out.source.format = MeshFormatName(format);

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
 
 namespace sp {
 namespace {
@@ -123,7 +124,7 @@ std::vector<int32_t> WeldWithin(const std::vector<Vec3>& points, const Vec3& ori
 }  // namespace
 
 absl::StatusOr<BuiltMesh> BuildTriangleMesh(const PolygonSoup& soup, const WeldOptions& options,
-                                            const std::string& source_name) {
+                                            const std::string& source_name, const StopToken& stop) {
   if (soup.polygon_count() == 0) {
     return absl::InvalidArgumentError(absl::StrCat(source_name, ": the mesh contains no faces"));
   }
@@ -141,6 +142,7 @@ absl::StatusOr<BuiltMesh> BuildTriangleMesh(const PolygonSoup& soup, const WeldO
   }
   const double tol = options.relative_tolerance * Norm(hi - lo);
   const std::vector<int32_t> rep = tol > 0.0 ? WeldWithin(soup.points, lo, tol) : WeldExact(soup.points);
+  SP_RETURN_IF_ERROR(stop.Check());
 
   BuiltMesh out;
   out.input_points = static_cast<int64_t>(soup.points.size());
@@ -170,6 +172,7 @@ absl::StatusOr<BuiltMesh> BuildTriangleMesh(const PolygonSoup& soup, const WeldO
     return new_index[r];
   };
   for (int64_t k = 0; k < soup.polygon_count(); ++k) {
+    if ((k & 0xFFFF) == 0xFFFF) SP_RETURN_IF_ERROR(stop.Check());
     const int64_t begin = soup.polygon_offsets[k];
     const int64_t end = soup.polygon_offsets[k + 1];
     const int32_t v0 = vertex_of(soup.polygon_indices[begin]);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
 #include "core/mesh/polygon_soup.h"
 #include "core/mesh/triangle_mesh.h"
 
@@ -27,9 +28,10 @@ struct BuiltMesh {
 
 // Welds the points and fan-triangulates each polygon (v0, vk, vk+1) in order, so triangle i is the
 // i-th triangle of the input. Vertices keep the order of their first use. InvalidArgument (naming
-// `source_name`) when the soup holds no polygon or the tolerance is negative or not finite.
+// `source_name`) when the soup holds no polygon or the tolerance is negative or not finite. Polls
+// `stop` after welding and every 65,536 polygons (its Cancelled / DeadlineExceeded status).
 absl::StatusOr<BuiltMesh> BuildTriangleMesh(const PolygonSoup& soup, const WeldOptions& options,
-                                            const std::string& source_name);
+                                            const std::string& source_name, const StopToken& stop = StopToken());
 
 }  // namespace sp
 

@@ -9,37 +9,38 @@ namespace sp {
 namespace {
 
 absl::StatusOr<LoadedMesh> FinishLoad(const PolygonSoup& soup, const std::string& source_name,
-                                      const LoadOptions& options) {
-  SP_ASSIGN_OR_RETURN(BuiltMesh built, BuildTriangleMesh(soup, options.weld, source_name));
+                                      const LoadOptions& options, const StopToken& stop) {
+  SP_ASSIGN_OR_RETURN(BuiltMesh built, BuildTriangleMesh(soup, options.weld, source_name, stop));
   LoadedMesh out;
   out.mesh = std::move(built.mesh);
   out.input_points = built.input_points;
   out.polygons = built.polygons;
-  out.report = AnalyzeAndOrient(out.mesh, options.orient);
+  SP_ASSIGN_OR_RETURN(out.report, AnalyzeAndOrient(out.mesh, options.orient, stop));
   return out;
 }
 
 }  // namespace
 
 absl::StatusOr<LoadedMesh> LoadMeshSoup(const PolygonSoup& soup, const std::string& source_name,
-                                        const LoadOptions& options) {
-  return FinishLoad(soup, source_name, options);
+                                        const LoadOptions& options, const StopToken& stop) {
+  return FinishLoad(soup, source_name, options, stop);
 }
 
 absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
-                                         const LoadOptions& options) {
-  SP_ASSIGN_OR_RETURN(PolygonSoup soup, ParsePolygonSoup(bytes, format, source_name, options.limits));
-  return FinishLoad(soup, source_name, options);
+                                         const LoadOptions& options, const StopToken& stop) {
+  SP_ASSIGN_OR_RETURN(PolygonSoup soup, ParsePolygonSoup(bytes, format, source_name, options.limits, stop));
+  return FinishLoad(soup, source_name, options, stop);
 }
 
-absl::StatusOr<LoadedMesh> LoadMeshFile(const std::string& path, const LoadOptions& options) {
+absl::StatusOr<LoadedMesh> LoadMeshFile(const std::string& path, const LoadOptions& options, const StopToken& stop) {
   SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(path));
   SP_ASSIGN_OR_RETURN(std::string bytes, ReadFileBytes(path));
-  return LoadMeshBytes(bytes, format, path, options);
+  return LoadMeshBytes(bytes, format, path, options, stop);
 }
 
 absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates, const std::vector<int64_t>& indices,
-                                          const std::string& source_name, const LoadOptions& options) {
+                                          const std::string& source_name, const LoadOptions& options,
+                                          const StopToken& stop) {
   if (coordinates.size() % 3 != 0) {
     return absl::InvalidArgumentError(
         absl::StrCat(source_name, ": vertex coordinate count ", coordinates.size(), " is not a multiple of 3"));
@@ -79,7 +80,8 @@ absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates
     }
     soup.AddPolygon(tri, tri + 3);
   }
-  return FinishLoad(soup, source_name, options);
+  SP_RETURN_IF_ERROR(stop.Check());
+  return FinishLoad(soup, source_name, options, stop);
 }
 
 }  // namespace sp

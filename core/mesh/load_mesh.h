@@ -27,16 +27,19 @@ struct LoadedMesh {
 };
 
 // Reads, welds, triangulates and analyses. Errors: NotFound (missing file) or InvalidArgument
-// with a message that starts with the file name.
-absl::StatusOr<LoadedMesh> LoadMeshFile(const std::string& path, const LoadOptions& options = {});
+// with a message that starts with the file name. Every step polls `stop` (a server's deadline or
+// cancel) and returns its Cancelled / DeadlineExceeded status once it fires.
+absl::StatusOr<LoadedMesh> LoadMeshFile(const std::string& path, const LoadOptions& options = {},
+                                        const StopToken& stop = StopToken());
 absl::StatusOr<LoadedMesh> LoadMeshBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
-                                         const LoadOptions& options = {});
+                                         const LoadOptions& options = {}, const StopToken& stop = StopToken());
 // From a reader's soup (e.g. a tessellated CAD file, core/cad): welds, triangulates, analyses.
 absl::StatusOr<LoadedMesh> LoadMeshSoup(const PolygonSoup& soup, const std::string& source_name,
-                                        const LoadOptions& options = {});
+                                        const LoadOptions& options = {}, const StopToken& stop = StopToken());
 // From packed arrays (#V*3 coordinates, #F*3 indices), e.g. from a gRPC request.
 absl::StatusOr<LoadedMesh> LoadMeshArrays(const std::vector<double>& coordinates, const std::vector<int64_t>& indices,
-                                          const std::string& source_name, const LoadOptions& options = {});
+                                          const std::string& source_name, const LoadOptions& options = {},
+                                          const StopToken& stop = StopToken());
 
 }  // namespace sp
 

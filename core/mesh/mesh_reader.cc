@@ -23,6 +23,18 @@ absl::Status Error(const std::string& source, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat(source, ": ", what));
 }
 
+// Checks the StopToken once every 65,536 calls, so a cancelled or expired request stops a large
+// parse within a few milliseconds at a negligible cost per line.
+class StopPoll {
+ public:
+  explicit StopPoll(const StopToken& stop) : stop_(stop) {}
+  absl::Status Tick() { return (++count_ & 0xFFFF) == 0 ? stop_.Check() : absl::OkStatus(); }
+
+ private:
+  const StopToken& stop_;
+  uint32_t count_ = 0;
+};
+
 // Splits text into lines with 1-based numbers; tolerates \r\n.
 class LineReader {
  public:
@@ -73,13 +85,16 @@ absl::Status CheckCount(int64_t count, const ReadLimits& limits, const std::stri
 
 // ---------------------------------------------------------------- STL
 
-absl::StatusOr<PolygonSoup> ParseBinaryStl(absl::string_view bytes, uint32_t count, const std::string& source) {
+absl::StatusOr<PolygonSoup> ParseBinaryStl(absl::string_view bytes, uint32_t count, const std::string& source,
+                                           const StopToken& stop) {
+  StopPoll poll(stop);
   PolygonSoup soup;
   soup.points.reserve(static_cast<size_t>(count) * 3);
   soup.polygon_indices.reserve(static_cast<size_t>(count) * 3);
   soup.polygon_offsets.reserve(static_cast<size_t>(count) + 1);
   const char* p = bytes.data() + 84;
   for (uint32_t t = 0; t < count; ++t, p += 50) {
+    SP_RETURN_IF_ERROR(poll.Tick());
     int32_t ids[3];
     for (int k = 0; k < 3; ++k) {
       float xyz[3];
@@ -99,8 +114,9 @@ absl::StatusOr<PolygonSoup> ParseBinaryStl(absl::string_view bytes, uint32_t cou
   return soup;
 }
 
-absl::StatusOr<PolygonSoup> ParseAsciiStl(absl::string_view bytes, const std::string& source,
-                                          const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParseAsciiStl(absl::string_view bytes, const std::string& source, const ReadLimits& limits,
+                                          const StopToken& stop) {
+  StopPoll poll(stop);
   PolygonSoup soup;
   LineReader lines(bytes);
   absl::string_view line;
@@ -108,6 +124,7 @@ absl::StatusOr<PolygonSoup> ParseAsciiStl(absl::string_view bytes, const std::st
   std::vector<int32_t> loop;
   int64_t facet_line = 0;
   while (lines.Next(&line)) {
+    SP_RETURN_IF_ERROR(poll.Tick());
     const auto tok = Tokens(line);
     if (tok.empty()) continue;
     auto where = [&] { return absl::StrCat(source, ": line ", lines.line_number()); };
@@ -148,7 +165,8 @@ absl::StatusOr<PolygonSoup> ParseAsciiStl(absl::string_view bytes, const std::st
   return soup;
 }
 
-absl::StatusOr<PolygonSoup> ParseStl(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParseStl(absl::string_view bytes, const std::string& source, const ReadLimits& limits,
+                                     const StopToken& stop) {
   // A binary STL is recognised by its size (84 + 50 n), never by its first word: exporters
   // often start binary headers with "solid".
   if (bytes.size() >= 84) {
@@ -156,14 +174,14 @@ absl::StatusOr<PolygonSoup> ParseStl(absl::string_view bytes, const std::string&
     std::memcpy(&count, bytes.data() + 80, 4);
     if (static_cast<uint64_t>(bytes.size()) == 84 + 50 * static_cast<uint64_t>(count)) {
       SP_RETURN_IF_ERROR(CheckCount(count, limits, source, "triangle"));
-      return ParseBinaryStl(bytes, count, source);
+      return ParseBinaryStl(bytes, count, source, stop);
     }
   }
   const absl::string_view head = absl::StripLeadingAsciiWhitespace(bytes.substr(0, 512));
   const bool looks_ascii = absl::StartsWithIgnoreCase(head, "solid") &&
                            std::none_of(bytes.begin(), bytes.begin() + std::min<size_t>(bytes.size(), 4096),
                                         [](char c) { return c == '\0'; });
-  if (looks_ascii) return ParseAsciiStl(bytes, source, limits);
+  if (looks_ascii) return ParseAsciiStl(bytes, source, limits, stop);
   if (bytes.size() < 84) {
     return Error(source, absl::StrCat("only ", bytes.size(),
                                       " bytes: too short for a binary STL (84-byte header) and "
@@ -178,12 +196,15 @@ absl::StatusOr<PolygonSoup> ParseStl(absl::string_view bytes, const std::string&
 
 // ---------------------------------------------------------------- OBJ
 
-absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string& source, const ReadLimits& limits,
+                                     const StopToken& stop) {
+  StopPoll poll(stop);
   PolygonSoup soup;
   LineReader lines(bytes);
   absl::string_view line;
   std::vector<int32_t> poly;
   while (lines.Next(&line)) {
+    SP_RETURN_IF_ERROR(poll.Tick());
     const size_t hash = line.find('#');
     if (hash != absl::string_view::npos) line = line.substr(0, hash);
     const auto tok = Tokens(line);
@@ -230,7 +251,9 @@ absl::StatusOr<PolygonSoup> ParseObj(absl::string_view bytes, const std::string&
 
 // ---------------------------------------------------------------- OFF
 
-absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string& source, const ReadLimits& limits,
+                                     const StopToken& stop) {
+  StopPoll poll(stop);
   LineReader lines(bytes);
   absl::string_view line;
   // Data lines with comments removed and blank lines skipped.
@@ -261,6 +284,7 @@ absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string&
   PolygonSoup soup;
   soup.points.reserve(static_cast<size_t>(std::min<int64_t>(nv, 1 << 20)));
   for (int64_t i = 0; i < nv; ++i) {
+    SP_RETURN_IF_ERROR(poll.Tick());
     if (!next_tokens(&tok)) {
       return Error(source, absl::StrCat("file ends after ", i, " of ", nv, " vertices (truncated?)"));
     }
@@ -272,6 +296,7 @@ absl::StatusOr<PolygonSoup> ParseOff(absl::string_view bytes, const std::string&
   }
   std::vector<int32_t> poly;
   for (int64_t f = 0; f < nf; ++f) {
+    SP_RETURN_IF_ERROR(poll.Tick());
     if (!next_tokens(&tok)) {
       return Error(source, absl::StrCat("file ends after ", f, " of ", nf, " faces (truncated?)"));
     }
@@ -442,7 +467,9 @@ class PlyValueSource {
   size_t pos_ = 0;
 };
 
-absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string& source, const ReadLimits& limits) {
+absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string& source, const ReadLimits& limits,
+                                     const StopToken& stop) {
+  StopPoll poll(stop);
   LineReader lines(bytes);
   absl::string_view line;
   if (!lines.Next(&line) || absl::StripAsciiWhitespace(line) != "ply") {
@@ -533,6 +560,7 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
       vertex_base_count = e.count;
     }
     for (int64_t i = 0; i < e.count; ++i) {
+      SP_RETURN_IF_ERROR(poll.Tick());
       Vec3 v;
       poly.clear();
       for (size_t k = 0; k < e.properties.size(); ++k) {
@@ -636,17 +664,17 @@ absl::StatusOr<MeshFormat> MeshFormatFromPath(const std::string& path) {
 }
 
 absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat format, const std::string& source_name,
-                                             const ReadLimits& limits) {
+                                             const ReadLimits& limits, const StopToken& stop) {
   if (bytes.empty()) return Error(source_name, "the file is empty");
   switch (format) {
     case MeshFormat::kStl:
-      return ParseStl(bytes, source_name, limits);
+      return ParseStl(bytes, source_name, limits, stop);
     case MeshFormat::kObj:
-      return ParseObj(bytes, source_name, limits);
+      return ParseObj(bytes, source_name, limits, stop);
     case MeshFormat::kPly:
-      return ParsePly(bytes, source_name, limits);
+      return ParsePly(bytes, source_name, limits, stop);
     case MeshFormat::kOff:
-      return ParseOff(bytes, source_name, limits);
+      return ParseOff(bytes, source_name, limits, stop);
     case MeshFormat::kStep:
     case MeshFormat::k3mf:
       return Error(source_name, absl::StrCat(MeshFormatName(format), " is a CAD format, read by core/cad (LoadPart)"));

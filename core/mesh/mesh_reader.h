@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "core/common/stop_token.h"
 #include "core/mesh/polygon_soup.h"
 
 namespace sp {
@@ -35,9 +36,10 @@ struct ReadLimits {
 bool IsCadFormat(MeshFormat format);
 
 // Parses `bytes` in a mesh format (not STEP or 3MF: InvalidArgument). `source_name` (a path, or e.g.
-// "request.mesh_file") prefixes every error message.
+// "request.mesh_file") prefixes every error message. Polls `stop` every 65,536 lines or elements and
+// returns its Cancelled / DeadlineExceeded status once it fires.
 absl::StatusOr<PolygonSoup> ParsePolygonSoup(absl::string_view bytes, MeshFormat format, const std::string& source_name,
-                                             const ReadLimits& limits = {});
+                                             const ReadLimits& limits = {}, const StopToken& stop = StopToken());
 
 // Reads a whole file. NotFound when it does not exist, InvalidArgument when unreadable.
 absl::StatusOr<std::string> ReadFileBytes(const std::string& path);

@@ -70,6 +70,10 @@ std::vector<bool> ValidFaceMask(const MeshReport& report) {
 }
 
 MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
+  return *AnalyzeAndOrient(mesh, options, StopToken());  // a token nobody stops
+}
+
+absl::StatusOr<MeshReport> AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options, const StopToken& stop) {
   MeshReport r;
   r.vertex_count = static_cast<int64_t>(mesh.vertices.size());
   r.face_count = static_cast<int64_t>(mesh.faces.size());
@@ -89,6 +93,7 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
   std::vector<std::pair<Face, int32_t>> sorted_faces;
   sorted_faces.reserve(mesh.faces.size());
   for (int32_t f = 0; f < r.face_count; ++f) {
+    if ((f & 0xFFFF) == 0xFFFF) SP_RETURN_IF_ERROR(stop.Check());
     const Face& t = mesh.faces[f];
     const double area = FaceArea(mesh, f);
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || !(area > min_area)) {
@@ -102,6 +107,7 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
   }
   // (vertex set, face) pairs are distinct, so any sort gives this one order.
   tbb::parallel_sort(sorted_faces.begin(), sorted_faces.end());
+  SP_RETURN_IF_ERROR(stop.Check());
   for (size_t i = 1; i < sorted_faces.size(); ++i) {
     if (sorted_faces[i].first != sorted_faces[i - 1].first) continue;
     const int32_t f = sorted_faces[i].second;
@@ -112,6 +118,7 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
   const std::vector<bool> valid = ValidFaceMask(r);
 
   const EdgeTable edges = BuildEdgeTable(mesh, valid);
+  SP_RETURN_IF_ERROR(stop.Check());
   for (size_t begin = 0, end = 0; begin < edges.uses.size(); begin = end) {
     end = EdgeGroupEnd(edges.uses, begin);
     const size_t count = end - begin;
@@ -124,6 +131,7 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
 
   // Components (over every edge) and, with repair, consistent winding (over manifold edges).
   std::vector<int32_t> component(mesh.faces.size(), -1);
+  uint32_t visited = 0;
   for (int32_t seed = 0; seed < r.face_count; ++seed) {
     if (!valid[seed] || component[seed] >= 0) continue;
     const int32_t id = static_cast<int32_t>(r.connected_components++);
@@ -132,6 +140,7 @@ MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options) {
     while (!queue.empty()) {
       const int32_t f = queue.front();
       queue.pop_front();
+      if ((++visited & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
       const Face t = mesh.faces[f];
       for (int k = 0; k < 3; ++k) {
         const int32_t a = t[k], b = t[(k + 1) % 3];

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "absl/status/statusor.h"
+#include "core/common/stop_token.h"
 #include "core/common/vec3.h"
 #include "core/mesh/triangle_mesh.h"
 
@@ -42,6 +44,9 @@ struct OrientOptions {
 // Analyses `mesh`, repairing its orientation in place when options.repair is set.
 // #F of the report's face lists are indices into mesh.faces.
 MeshReport AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options = {});
+// The same, polling `stop` every 65,536 faces: its Cancelled / DeadlineExceeded status once it
+// fires (`mesh` may then be partly reoriented).
+absl::StatusOr<MeshReport> AnalyzeAndOrient(TriangleMesh& mesh, const OrientOptions& options, const StopToken& stop);
 
 // True for faces that later stages can use (not degenerate, not a duplicate); #F entries.
 std::vector<bool> ValidFaceMask(const MeshReport& report);

@@ -1,5 +1,5 @@
 sp_test(mesh_test
-  SOURCES mesh_reader_test.cc mesh_report_test.cc part_generators_test.cc adjacency_test.cc load_parallel_test.cc
+  SOURCES mesh_reader_test.cc mesh_report_test.cc part_generators_test.cc adjacency_test.cc load_parallel_test.cc load_cancel_test.cc
   DEPS core_mesh TBB::tbb)
 sp_test(mesh_cli_test
   SOURCES mesh_cli_test.cc
