@@ -215,7 +215,10 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
 
     RTCDevice device = impl->device.get();
     impl->plain = std::make_unique<EmbreeScene>(device);
-    if (!visibility_internal::AttachPlainTriangles(device, impl->plain->get(), mesh)) {
+    // Indices shared with the oracle's own copy of the faces.
+    visibility_internal::PlainTriangleOptions plain_options;
+    plain_options.share_indices = true;
+    if (!visibility_internal::AttachPlainTriangles(device, impl->plain->get(), impl->mesh, plain_options)) {
       SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: triangles"));
       return absl::ResourceExhaustedError("AccessibilityOracle: could not allocate triangles");
     }

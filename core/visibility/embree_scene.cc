@@ -63,23 +63,33 @@ absl::Status ValidateMesh(const TriangleMesh& mesh) {
   return absl::OkStatus();
 }
 
-bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh) {
+bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh,
+                          const PlainTriangleOptions& options) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (geom == nullptr) return false;
   auto* vertices =
       static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                   std::max<size_t>(mesh.vertices.size(), 1)));
-  auto* indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                 3 * sizeof(uint32_t), mesh.faces.size()));
-  if (vertices == nullptr || indices == nullptr) {
+  uint32_t* indices = nullptr;
+  if (options.share_indices) {
+    static_assert(sizeof(Face) == 3 * sizeof(uint32_t), "faces are packed int32 triples");
+    rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.faces.data(), 0, sizeof(Face),
+                               mesh.faces.size());
+  } else {
+    indices = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                             3 * sizeof(uint32_t), mesh.faces.size()));
+  }
+  if (vertices == nullptr || (indices == nullptr && !options.share_indices)) {
     rtcReleaseGeometry(geom);
     return false;
   }
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(mesh.vertices[v][k]);
   }
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    for (int k = 0; k < 3; ++k) indices[3 * f + k] = static_cast<uint32_t>(mesh.faces[f][k]);
+  if (indices != nullptr) {
+    for (size_t f = 0; f < mesh.faces.size(); ++f) {
+      for (int k = 0; k < 3; ++k) indices[3 * f + k] = static_cast<uint32_t>(mesh.faces[f][k]);
+    }
   }
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene, geom);
@@ -97,46 +107,17 @@ void PutFloat4(float* out, const Vec3& p, double radius) {
 }
 
 // User-geometry callbacks (rtcore_geometry.h: RTCBoundsFunction, RTCIntersectFunctionN,
-// RTCOccludedFunctionN) for strips and patches; `Kind` selects the piece type.
-struct StripKind {
-  static const std::vector<Strip>& Items(const InflatedPieces& p) { return p.strips; }
-  static bool Hit(const InflatedPieces& p, const Strip& s, const Vec3& o, const Vec3& d, double t0, double t1,
-                  double* t, Vec3* n) {
-    return IntersectStrip(p, s, o, d, t0, t1, t, n);
-  }
-  static void Bounds(const InflatedPieces& p, const Strip& s, Vec3* lo, Vec3* hi) { StripBounds(p, s, lo, hi); }
-};
-struct PatchKind {
-  static const std::vector<Patch>& Items(const InflatedPieces& p) { return p.patches; }
-  static bool Hit(const InflatedPieces& p, const Patch& s, const Vec3& o, const Vec3& d, double t0, double t1,
-                  double* t, Vec3* n) {
-    return IntersectPatch(p, s, o, d, t0, t1, t, n);
-  }
-  static void Bounds(const InflatedPieces& p, const Patch& s, Vec3* lo, Vec3* hi) { PatchBounds(p, s, lo, hi); }
-};
-
-template <typename Kind>
-void BoundsCallback(const RTCBoundsFunctionArguments* args) {
+// RTCOccludedFunctionN) for the groups of strips and patches (inflated_pieces.h: PieceGroup).
+void GroupBoundsCallback(const RTCBoundsFunctionArguments* args) {
   const auto* pieces = static_cast<const InflatedPieces*>(args->geometryUserPtr);
-  Vec3 lo, hi;
-  Kind::Bounds(*pieces, Kind::Items(*pieces)[args->primID], &lo, &hi);
-  // Outward rounding to float plus a relative pad: Embree must never cull a primitive whose
-  // double-precision test would hit.
-  auto down = [&](double x) {
-    const double pad = 1e-7 * (std::fabs(x) + pieces->radius);
-    return std::nextafter(static_cast<float>(x - pad), -std::numeric_limits<float>::infinity());
-  };
-  auto up = [&](double x) {
-    const double pad = 1e-7 * (std::fabs(x) + pieces->radius);
-    return std::nextafter(static_cast<float>(x + pad), std::numeric_limits<float>::infinity());
-  };
+  const PieceGroup& group = pieces->groups[args->primID];
   RTCBounds* b = args->bounds_o;
-  b->lower_x = down(lo.x);
-  b->lower_y = down(lo.y);
-  b->lower_z = down(lo.z);
-  b->upper_x = up(hi.x);
-  b->upper_y = up(hi.y);
-  b->upper_z = up(hi.z);
+  b->lower_x = group.lo[0];
+  b->lower_y = group.lo[1];
+  b->lower_z = group.lo[2];
+  b->upper_x = group.hi[0];
+  b->upper_y = group.hi[1];
+  b->upper_z = group.hi[2];
 }
 
 // The float ray as Embree holds it, widened to double: the roots are computed in double.
@@ -145,10 +126,37 @@ inline void ReadRay(RTCRayN* ray, unsigned int n, unsigned int i, Vec3* o, Vec3*
   *d = {RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i), RTCRayN_dir_z(ray, n, i)};
 }
 
-template <typename Kind>
-void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
+// The nearest hit of the group's pieces in [t_near, t_far] (any hit when `normal` is null).
+// `kind` is 0 for a strip, 1 for a patch.
+bool HitGroup(const InflatedPieces& pieces, const PieceGroup& group, const Vec3& o, const Vec3& d, double t_near,
+              double t_far, double* t_hit, Vec3* normal, int* kind) {
+  bool found = false;
+  for (int32_t i = group.strip_begin; i < group.strip_end; ++i) {
+    double t = 0.0;
+    if (IntersectStrip(pieces, pieces.strips[i], o, d, t_near, t_far, &t, normal)) {
+      if (normal == nullptr) return true;
+      found = true;
+      t_far = *t_hit = t;
+      *kind = 0;
+    }
+  }
+  Vec3 patch_normal;
+  for (int32_t i = group.patch_begin; i < group.patch_end; ++i) {
+    double t = 0.0;
+    if (IntersectPatch(pieces, pieces.patches[i], o, d, t_near, t_far, &t, normal ? &patch_normal : nullptr)) {
+      if (normal == nullptr) return true;
+      found = true;
+      t_far = *t_hit = t;
+      *normal = patch_normal;
+      *kind = 1;
+    }
+  }
+  return found;
+}
+
+void GroupIntersectCallback(const RTCIntersectFunctionNArguments* args) {
   const auto* pieces = static_cast<const InflatedPieces*>(args->geometryUserPtr);
-  const auto& piece = Kind::Items(*pieces)[args->primID];
+  const PieceGroup& group = pieces->groups[args->primID];
   const unsigned int n = args->N;
   RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
   RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
@@ -157,14 +165,15 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
     Vec3 o, d, normal;
     ReadRay(ray, n, i, &o, &d);
     double t = 0.0;
-    if (!Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), &t, &normal)) {
+    int kind = 0;
+    if (!HitGroup(*pieces, group, o, d, RTCRayN_tnear(ray, n, i), RTCRayN_tfar(ray, n, i), &t, &normal, &kind)) {
       continue;
     }
     RTCRayN_tfar(ray, n, i) = static_cast<float>(t);
     RTCHitN_Ng_x(hit, n, i) = static_cast<float>(normal.x);
     RTCHitN_Ng_y(hit, n, i) = static_cast<float>(normal.y);
     RTCHitN_Ng_z(hit, n, i) = static_cast<float>(normal.z);
-    RTCHitN_u(hit, n, i) = 0.0f;
+    RTCHitN_u(hit, n, i) = static_cast<float>(kind);  // 0 strip, 1 patch (tests count both)
     RTCHitN_v(hit, n, i) = 0.0f;
     RTCHitN_primID(hit, n, i) = args->primID;
     RTCHitN_geomID(hit, n, i) = args->geomID;
@@ -172,34 +181,33 @@ void IntersectCallback(const RTCIntersectFunctionNArguments* args) {
   }
 }
 
-template <typename Kind>
-void OccludedCallback(const RTCOccludedFunctionNArguments* args) {
+void GroupOccludedCallback(const RTCOccludedFunctionNArguments* args) {
   const auto* pieces = static_cast<const InflatedPieces*>(args->geometryUserPtr);
-  const auto& piece = Kind::Items(*pieces)[args->primID];
+  const PieceGroup& group = pieces->groups[args->primID];
   const unsigned int n = args->N;
   for (unsigned int i = 0; i < n; ++i) {
     if (args->valid[i] != -1) continue;
     Vec3 o, d;
     ReadRay(args->ray, n, i, &o, &d);
     double t = 0.0;
-    if (Kind::Hit(*pieces, piece, o, d, RTCRayN_tnear(args->ray, n, i), RTCRayN_tfar(args->ray, n, i), &t, nullptr)) {
+    if (HitGroup(*pieces, group, o, d, RTCRayN_tnear(args->ray, n, i), RTCRayN_tfar(args->ray, n, i), &t, nullptr,
+                 nullptr)) {
       RTCRayN_tfar(args->ray, n, i) = -std::numeric_limits<float>::infinity();
     }
   }
 }
 
-template <typename Kind>
-bool AttachUser(RTCDevice device, RTCScene scene, const InflatedPieces* pieces) {
-  const size_t count = Kind::Items(*pieces).size();
+bool AttachGroups(RTCDevice device, RTCScene scene, const InflatedPieces* pieces) {
+  const size_t count = pieces->groups.size();
   if (count == 0) return true;
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
   if (geom == nullptr) return false;
   void* data = const_cast<InflatedPieces*>(pieces);  // Embree's API takes void*; read only
   rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned int>(count));
   rtcSetGeometryUserData(geom, data);
-  rtcSetGeometryBoundsFunction(geom, &BoundsCallback<Kind>, data);
-  rtcSetGeometryIntersectFunction(geom, &IntersectCallback<Kind>);
-  rtcSetGeometryOccludedFunction(geom, &OccludedCallback<Kind>);
+  rtcSetGeometryBoundsFunction(geom, &GroupBoundsCallback, data);
+  rtcSetGeometryIntersectFunction(geom, &GroupIntersectCallback);
+  rtcSetGeometryOccludedFunction(geom, &GroupOccludedCallback);
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene, geom);
   rtcReleaseGeometry(geom);
@@ -375,7 +383,7 @@ absl::Status AttachInflated(EmbreeDevice& device_owner, EmbreeScene* scene_owner
     rtcReleaseGeometry(geom);
     counts->spheres = static_cast<int64_t>(spheres.size());
   }
-  if (!AttachUser<StripKind>(device, scene, pieces) || !AttachUser<PatchKind>(device, scene, pieces)) {
+  if (!AttachGroups(device, scene, pieces)) {
     return AllocationFailure(device_owner, nullptr, what);
   }
   counts->strips = static_cast<int64_t>(pieces->strips.size());

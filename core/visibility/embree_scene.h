@@ -57,6 +57,7 @@ class EmbreeScene {
     pieces_ = std::make_unique<InflatedPieces>(std::move(pieces));
     return pieces_.get();
   }
+  const InflatedPieces* pieces() const { return pieces_.get(); }
 
  private:
   RTCScene scene_;
@@ -66,9 +67,16 @@ class EmbreeScene {
 // Checks indices and coordinates: InvalidArgument naming the face or vertex.
 absl::Status ValidateMesh(const TriangleMesh& mesh);
 
+// How the plain triangles are built. `share_indices`: Embree reads the index buffer from
+// mesh.faces (#F x 3 int32, validated) instead of a copy; the mesh must then outlive the scene.
+struct PlainTriangleOptions {
+  bool share_indices = false;
+};
+
 // Attaches the mesh's triangles (primID == face index; degenerate faces are kept, Embree skips
 // them) to `scene`. Returns false if Embree could not allocate the buffers.
-bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh);
+bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh,
+                          const PlainTriangleOptions& options = {});
 
 struct InflatedCounts {
   int64_t triangles = 0;
@@ -89,8 +97,9 @@ absl::Status CommitScene(EmbreeDevice& device, RTCScene scene, const StopToken& 
 // Attaches the boundary pieces of the Minkowski sum of the surface with a ball of `radius` > 0
 // (inflated_pieces.h): the faces offset by +radius * n (and by -radius * n when `two_sided`),
 // native capsules (round linear curve segments, flags 0 so each is an independent capsule whose
-// spherical ends are the vertex balls), native sphere points, and the strips and patches as user
-// geometries whose data `scene` keeps. With `full_capsules`, one capsule per unique edge instead
+// spherical ends are the vertex balls), native sphere points, and the strips and patches as one
+// user geometry of piece groups (a primitive per PieceGroup; a closest hit's u is 0 for a strip,
+// 1 for a patch) whose data `scene` keeps. With `full_capsules`, one capsule per unique edge instead
 // of strips and patches (the earlier construction). `extent` is the oracle's E; `uses` is
 // SortedEdgeUses(mesh). Does not commit. ResourceExhausted if Embree could not allocate a buffer
 // (Internal with Embree's message if it reported one); Cancelled / DeadlineExceeded from `stop`.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <limits>
 
 #include "core/common/angles.h"
 #include "core/common/parallel_for.h"
@@ -223,6 +224,88 @@ void AddVertexPieces(int32_t v, const Vec3& centre, const std::vector<Vec3>& edg
   out->spheres.push_back(v);
 }
 
+// Float bounds that hold [lo, hi] (rounded outwards, plus a relative pad): Embree must never cull
+// a piece whose double-precision test would hit. Monotone in each coordinate, so the padded union
+// of boxes holds every padded box.
+void PadToFloat(const Vec3& lo, const Vec3& hi, double radius, float* lo_out, float* hi_out) {
+  for (int i = 0; i < 3; ++i) {
+    lo_out[i] = std::nextafter(static_cast<float>(lo[i] - 1e-7 * (std::fabs(lo[i]) + radius)),
+                               -std::numeric_limits<float>::infinity());
+    hi_out[i] = std::nextafter(static_cast<float>(hi[i] + 1e-7 * (std::fabs(hi[i]) + radius)),
+                               std::numeric_limits<float>::infinity());
+  }
+}
+
+// Fills pieces->groups: per vertex v, in vertex order, its patches and the strips whose edge
+// starts at v (strips are sorted by their lower vertex, patches by their vertex), chunked into
+// groups of at most kMaxGroupPieces. Ranges of vertices run in parallel and are concatenated in
+// order, so the groups do not depend on scheduling.
+absl::Status GroupPieces(size_t vertex_count, const StopToken& stop, InflatedPieces* pieces) {
+  const std::vector<Strip>& strips = pieces->strips;
+  const std::vector<Patch>& patches = pieces->patches;
+  const size_t ranges = std::max<size_t>(1, (vertex_count + kVerticesPerRange - 1) / kVerticesPerRange);
+  std::vector<std::vector<PieceGroup>> range_groups(ranges);
+  SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t first_range, size_t last_range) {
+    for (size_t r = first_range; r < last_range; ++r) {
+      const int32_t v_begin = static_cast<int32_t>(r * kVerticesPerRange);
+      const int32_t v_end = static_cast<int32_t>(std::min(vertex_count, (r + 1) * kVerticesPerRange));
+      size_t s =
+          std::lower_bound(strips.begin(), strips.end(), v_begin, [](const Strip& x, int32_t v) { return x.a < v; }) -
+          strips.begin();
+      size_t p =
+          std::lower_bound(patches.begin(), patches.end(), v_begin, [](const Patch& x, int32_t v) { return x.v < v; }) -
+          patches.begin();
+      std::vector<PieceGroup>& out = range_groups[r];
+      while (true) {
+        // The next vertex with a piece, and its pieces.
+        const int32_t sv = s < strips.size() ? strips[s].a : v_end;
+        const int32_t pv = p < patches.size() ? patches[p].v : v_end;
+        const int32_t v = std::min(sv, pv);
+        if (v >= v_end) break;
+        size_t s_end = s, p_end = p;
+        while (s_end < strips.size() && strips[s_end].a == v) ++s_end;
+        while (p_end < patches.size() && patches[p_end].v == v) ++p_end;
+        while (s < s_end || p < p_end) {
+          PieceGroup group;
+          group.patch_begin = static_cast<int32_t>(p);
+          p = std::min(p_end, p + kMaxGroupPieces);
+          group.patch_end = static_cast<int32_t>(p);
+          group.strip_begin = static_cast<int32_t>(s);
+          s = std::min(s_end, s + (kMaxGroupPieces - (group.patch_end - group.patch_begin)));
+          group.strip_end = static_cast<int32_t>(s);
+          Vec3 lo, hi, piece_lo, piece_hi;
+          bool first = true;
+          auto add = [&] {
+            for (int i = 0; i < 3; ++i) {
+              lo[i] = first ? piece_lo[i] : std::min(lo[i], piece_lo[i]);
+              hi[i] = first ? piece_hi[i] : std::max(hi[i], piece_hi[i]);
+            }
+            first = false;
+          };
+          for (int32_t i = group.patch_begin; i < group.patch_end; ++i) {
+            PatchBounds(*pieces, patches[i], &piece_lo, &piece_hi);
+            add();
+          }
+          for (int32_t i = group.strip_begin; i < group.strip_end; ++i) {
+            StripBounds(*pieces, strips[i], &piece_lo, &piece_hi);
+            add();
+          }
+          PadToFloat(lo, hi, pieces->radius, group.lo, group.hi);
+          out.push_back(group);
+        }
+      }
+    }
+  }));
+  size_t total = 0;
+  for (const auto& g : range_groups) total += g.size();
+  pieces->groups.reserve(total);
+  for (auto& g : range_groups) {
+    pieces->groups.insert(pieces->groups.end(), g.begin(), g.end());
+    g = {};
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses,
@@ -231,7 +314,6 @@ absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, con
   SP_CHECK(radius > 0.0);
   InflatedPieces out;
   out.radius = radius;
-  out.vertices = mesh.vertices;
   // Float round-off of the offset faces' vertices is about FLT_EPSILON * E; the margin makes
   // neighbouring pieces overlap by radius * margin, 16 times that (and at least 1e-3 rad).
   // With no margin the seam test (culled_scene_test.cc) finds leaking rays.
@@ -328,6 +410,8 @@ absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, con
     out.culled_vertices += piece.culled;
     piece = VertexPieces{};
   }
+  vertex_pieces = {};
+  SP_RETURN_IF_ERROR(GroupPieces(vertex_count, stop, &out));
   return out;
 }
 
@@ -386,8 +470,9 @@ bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3
 }
 
 void StripBounds(const InflatedPieces& pieces, const Strip& strip, Vec3* lo, Vec3* hi) {
-  const Vec3 &a = pieces.vertices[strip.a], &b = pieces.vertices[strip.b];
-  const Vec3 k = Normalized(b - a);
+  const Vec3& a = strip.origin;
+  const Vec3 b = strip.origin + strip.edge;
+  const Vec3 k = Normalized(strip.edge);
   const Vec3 w = Cross(k, strip.axis);
   const double alpha = std::acos(std::clamp(strip.cos_limit, -1.0, 1.0));
   Vec3 arc_lo, arc_hi;
@@ -399,7 +484,7 @@ void StripBounds(const InflatedPieces& pieces, const Strip& strip, Vec3* lo, Vec
 }
 
 void PatchBounds(const InflatedPieces& pieces, const Patch& patch, Vec3* lo, Vec3* hi) {
-  const Vec3& v = pieces.vertices[patch.v];
+  const Vec3& v = patch.centre;
   const double beta = std::acos(std::clamp(patch.cos_limit, -1.0, 1.0));
   for (int i = 0; i < 3; ++i) {
     // Angle between the axis and +e_i (resp. -e_i): within beta the cap reaches +-1 on axis i,

@@ -56,16 +56,31 @@ struct Patch {
   Vec3 centre;  // copy of vertices[v]
 };
 
+// Strips and patches as Embree sees them: one user primitive per group instead of one per piece,
+// so the BVH over the pieces has about a third as many primitives (its build was most of the
+// inflated scene's commit). A group is the strips whose edge has its lower index at one vertex
+// and that vertex's patches, at most kMaxGroupPieces of them; where the radius exceeds the edge
+// lengths the group's box is barely larger than one piece's. [lo, hi] is the union of the pieces'
+// boxes, padded and rounded outwards to float (a ray that hits a piece in double precision always
+// enters the box), so the grouping changes no answer.
+inline constexpr int kMaxGroupPieces = 8;
+struct PieceGroup {
+  float lo[3];
+  float hi[3];
+  int32_t strip_begin = 0, strip_end = 0;  // strips[strip_begin, strip_end)
+  int32_t patch_begin = 0, patch_end = 0;  // patches[patch_begin, patch_end)
+};
+
 struct InflatedPieces {
   double radius = 0.0;                                // rho
   double margin_rad = 0.0;                            // angular margin added to every wedge and cone
-  std::vector<Vec3> vertices;                         // the mesh's vertices (double), indexed by Strip/Patch
   std::vector<std::pair<int32_t, int32_t>> capsules;  // edges (vertex pairs) kept as capsules
   std::vector<int32_t> spheres;                       // vertices that get a full native sphere
   std::vector<Strip> strips;
   std::vector<Patch> patches;
-  int64_t culled_edges = 0;     // concave edges of one-sided scenes: no piece at all
-  int64_t culled_vertices = 0;  // vertices with an empty normal cone: no piece at all
+  std::vector<PieceGroup> groups;  // every strip and patch in exactly one group, in order
+  int64_t culled_edges = 0;        // concave edges of one-sided scenes: no piece at all
+  int64_t culled_vertices = 0;     // vertices with an empty normal cone: no piece at all
 };
 
 // The pieces (except the offset faces) for `mesh` inflated by `radius` > 0. `uses` is
@@ -91,7 +106,8 @@ bool IntersectStrip(const InflatedPieces& pieces, const Strip& strip, const Vec3
 bool IntersectPatch(const InflatedPieces& pieces, const Patch& patch, const Vec3& o, const Vec3& d, double t_near,
                     double t_far, double* t_hit, Vec3* normal);
 
-// Axis-aligned bounds (double, not yet padded) of a piece.
+// Axis-aligned bounds (double, not yet padded) of a piece. Computed from the piece's own copies
+// of its vertices (Strip::origin and edge, Patch::centre), which its intersection test uses.
 void StripBounds(const InflatedPieces& pieces, const Strip& strip, Vec3* lo, Vec3* hi);
 void PatchBounds(const InflatedPieces& pieces, const Patch& patch, Vec3* lo, Vec3* hi);
 

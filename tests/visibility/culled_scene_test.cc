@@ -482,12 +482,74 @@ TEST(InflatedPieces, SampledPointsAreInBoundsAndFoundByTheirRays) {
   }
 }
 
+// The groups Embree sees: every strip and patch in exactly one group, in order, at most
+// kMaxGroupPieces per group, all of one vertex (a strip's lower vertex, a patch's vertex), and the
+// group's float box holds every piece's double box. A shallow fan with 40 spokes gives its apex
+// more strips than one group holds.
+TEST(InflatedPieces, GroupsHoldEveryPieceOnceWithTheirBoxes) {
+  TriangleMesh fan;
+  fan.vertices.push_back({0, 0, 1});
+  constexpr int kSpokes = 40;
+  for (int i = 0; i < kSpokes; ++i) {
+    const double phi = 2.0 * kPi * i / kSpokes;
+    fan.vertices.push_back({10 * std::cos(phi), 10 * std::sin(phi), 0});
+  }
+  for (int i = 0; i < kSpokes; ++i) fan.faces.push_back({0, 1 + i, 1 + (i + 1) % kSpokes});
+  struct Case {
+    TriangleMesh mesh;
+    double rho;
+    bool two_sided;
+  };
+  const Case cases[] = {{Torus(20, 8, 48, 16), 3.0, false}, {Icosphere(10, 3), 0.2, false}, {fan, 0.5, true}};
+  int64_t split_vertices = 0;
+  for (const Case& c : cases) {
+    const InflatedPieces pieces = BuildInflatedPieces(c.mesh, c.rho, 60.0, c.two_sided, false);
+    ASSERT_GT(pieces.groups.size(), 0u);
+    int32_t next_strip = 0, next_patch = 0, last_vertex = -1;
+    for (const visibility_internal::PieceGroup& g : pieces.groups) {
+      ASSERT_EQ(g.strip_begin, next_strip);
+      ASSERT_EQ(g.patch_begin, next_patch);
+      ASSERT_LE(g.strip_begin, g.strip_end);
+      ASSERT_LE(g.patch_begin, g.patch_end);
+      const int32_t size = g.strip_end - g.strip_begin + g.patch_end - g.patch_begin;
+      ASSERT_GT(size, 0);
+      ASSERT_LE(size, visibility_internal::kMaxGroupPieces);
+      next_strip = g.strip_end;
+      next_patch = g.patch_end;
+      const int32_t v = g.patch_end > g.patch_begin ? pieces.patches[g.patch_begin].v : pieces.strips[g.strip_begin].a;
+      EXPECT_GE(v, last_vertex);
+      split_vertices += v == last_vertex;
+      last_vertex = v;
+      auto holds = [&](const Vec3& lo, const Vec3& hi) {
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_LE(static_cast<double>(g.lo[i]), lo[i]);
+          EXPECT_GE(static_cast<double>(g.hi[i]), hi[i]);
+        }
+      };
+      for (int32_t i = g.patch_begin; i < g.patch_end; ++i) {
+        EXPECT_EQ(pieces.patches[i].v, v);
+        Vec3 lo, hi;
+        visibility_internal::PatchBounds(pieces, pieces.patches[i], &lo, &hi);
+        holds(lo, hi);
+      }
+      for (int32_t i = g.strip_begin; i < g.strip_end; ++i) {
+        EXPECT_EQ(pieces.strips[i].a, v);
+        Vec3 lo, hi;
+        visibility_internal::StripBounds(pieces, pieces.strips[i], &lo, &hi);
+        holds(lo, hi);
+      }
+    }
+    EXPECT_EQ(next_strip, static_cast<int32_t>(pieces.strips.size()));
+    EXPECT_EQ(next_patch, static_cast<int32_t>(pieces.patches.size()));
+  }
+  EXPECT_GT(split_vertices, 0);  // the fan's apex
+}
+
 // The far root: a ray that enters the full cylinder outside the strip and leaves it through the
 // strip must hit; one that crosses the cylinder outside the strip both times must not.
 TEST(InflatedPieces, StripIsHitAtTheFarRootAndMissedOutsideItsWedge) {
   InflatedPieces pieces;
   pieces.radius = 1.0;
-  pieces.vertices = {{0, 0, 0}, {10, 0, 0}};
   const visibility_internal::Strip strip{0, 1, {0, 0, 1}, std::cos(0.3), {0, 0, 0}, {10, 0, 0}};
   double t = 0;
   // Upwards from below the axis: enters at z = -1 (outside the wedge), leaves at z = +1 (inside).

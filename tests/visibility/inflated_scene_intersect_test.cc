@@ -70,8 +70,8 @@ void CheckClosestHits(const TriangleMesh& mesh, double rho, int rays, Counts* ou
                   .ok());
   rtcCommitScene(scene.get());
   ASSERT_TRUE(device.TakeError("test").ok());
-  // Attached in this order: offset triangles (0), strips (1), patches (2); no capsules or
-  // spheres on these smooth closed parts.
+  // Attached in this order: offset triangles (0), the groups of strips and patches (1); no
+  // capsules or spheres on these smooth closed parts.
   ASSERT_EQ(counts.capsules, 0);
   ASSERT_EQ(counts.spheres, 0);
   ASSERT_GT(counts.strips, 0);
@@ -127,8 +127,10 @@ void CheckClosestHits(const TriangleMesh& mesh, double rho, int rays, Counts* ou
       // The callbacks' hit record: the outward normal faces the ray, ids are the piece's.
       const Vec3 ng{rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z};
       EXPECT_LT(Dot(ng, d), 0.0) << "ray " << i;
-      EXPECT_LT(rayhit.hit.primID, static_cast<unsigned>(rayhit.hit.geomID == 1 ? counts.strips : counts.patches));
-      (rayhit.hit.geomID == 1 ? out->strips : out->patches) += 1;
+      // ids are the group's, u tells a strip (0) from a patch (1).
+      EXPECT_EQ(rayhit.hit.geomID, 1u) << "ray " << i;
+      EXPECT_LT(rayhit.hit.primID, static_cast<unsigned>(scene.pieces()->groups.size())) << "ray " << i;
+      (rayhit.hit.u == 0.0f ? out->strips : out->patches) += 1;
     }
   }
 }
