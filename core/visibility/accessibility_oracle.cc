@@ -95,6 +95,21 @@ struct AccessibilityOracle::Impl {
 
   // True if some triangle is closer than `radius` to q (exact in double).
   bool Overlaps(const Vec3& q, double radius) const;
+  // The two halves of AccessibleDirections() for a unit n and centre = point + offset n. First:
+  // for calls with enough directions, the tangent-plane test; when it succeeds `out` is filled
+  // (every facing direction, the holder still checked) and the answer is true. Second, for a start
+  // known to be clear: the rays.
+  bool SettledByPlane(const Vec3& point, const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count,
+                      uint8_t* out) const;
+  void TraceFromClearStart(const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count,
+                           uint8_t* out) const;
+  // Directions the definition considers at all: non-zero, finite and d . n >= 0 (unit d out).
+  static bool Facing(const Vec3& direction, const Vec3& n, Vec3* d) {
+    *d = Normalized(direction);
+    return SquaredNorm(*d) != 0.0 && IsFinite(*d) && Dot(*d, n) >= 0.0;
+  }
+  // The tool is clear along d; a holder, if any, decides.
+  uint8_t Accept(const Vec3& centre, const Vec3& d) const { return !HasHolder() || HolderClear(centre, d) ? 1 : 0; }
   bool HolderClear(const Vec3& centre, const Vec3& d) const;
 };
 
@@ -282,28 +297,44 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   const Vec3 n = Normalized(normal);
   if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return;
   const Vec3 centre = point + n * impl_->offset;
-  // Directions the definition considers at all: non-zero, finite and d . n >= 0 (unit d out).
-  auto facing = [&](int64_t i, Vec3* d) {
-    *d = Normalized(directions[i]);
-    return SquaredNorm(*d) != 0.0 && IsFinite(*d) && Dot(*d, n) >= 0.0;
-  };
-  // The tool is clear along d; a holder, if any, decides.
-  auto accept = [&](int64_t i, const Vec3& d) {
-    out[i] = !impl_->HasHolder() || impl_->HolderClear(centre, d) ? 1 : 0;
-  };
+  if (impl_->SettledByPlane(point, n, centre, directions, count, out)) return;
+  if (impl_->Overlaps(centre, impl_->clearance)) return;  // accessible from nowhere
+  impl_->TraceFromClearStart(n, centre, directions, count, out);
+}
+
+bool AccessibilityOracle::StartClearAndAccessibleDirections(const Vec3& point, const Vec3& normal,
+                                                            const Vec3* directions, int64_t count, uint8_t* out) const {
+  std::fill(out, out + count, uint8_t{0});
+  // StartClear(point, normal) ...
+  if (!IsFinite(point) || !IsFinite(normal)) return false;
+  const Vec3 n = Normalized(normal);
+  const Vec3 centre = point + n * impl_->offset;
+  if (impl_->Overlaps(centre, impl_->clearance)) return false;
+  // ... then AccessibleDirections(point, normal, ...) without its start check, which asks the
+  // same question about the same centre.
+  if (SquaredNorm(n) == 0.0 || !IsFinite(n)) return true;
+  if (impl_->SettledByPlane(point, n, centre, directions, count, out)) return true;
+  impl_->TraceFromClearStart(n, centre, directions, count, out);
+  return true;
+}
+
+bool AccessibilityOracle::Impl::SettledByPlane(const Vec3& point, const Vec3& n, const Vec3& centre,
+                                               const Vec3* directions, int64_t count, uint8_t* out) const {
   // The test costs about as much as a few rays when it succeeds (BM_TangentPlaneTest), so it
   // runs only for calls with enough directions to pay for it.
   constexpr int64_t kMinDirectionsForPlaneTest = 4;
-  if (count >= kMinDirectionsForPlaneTest && impl_->BelowPlane(point, n)) {
-    // The ball centre moves at height >= offset over a part that stays below offset - r_s.
-    Vec3 d;
-    for (int64_t i = 0; i < count; ++i) {
-      if (facing(i, &d)) accept(i, d);
-    }
-    return;
+  if (count < kMinDirectionsForPlaneTest || !BelowPlane(point, n)) return false;
+  // The ball centre moves at height >= offset over a part that stays below offset - r_s.
+  Vec3 d;
+  for (int64_t i = 0; i < count; ++i) {
+    if (Facing(directions[i], n, &d)) out[i] = Accept(centre, d);
   }
-  if (impl_->Overlaps(centre, impl_->clearance)) return;  // accessible from nowhere
-  const float t_far = impl_->tool.length > 0.0 ? static_cast<float>(impl_->tool.length) : kInfinity;
+  return true;
+}
+
+void AccessibilityOracle::Impl::TraceFromClearStart(const Vec3& n, const Vec3& centre, const Vec3* directions,
+                                                    int64_t count, uint8_t* out) const {
+  const float t_far = tool.length > 0.0 ? static_cast<float>(tool.length) : kInfinity;
 
   // Streams of up to kChunk rays: rtcOccluded1M measured ~15% faster than single rays.
   constexpr int kChunk = 64;
@@ -317,7 +348,7 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
     int m = 0;
     Vec3 d;
     for (; i < count && m < kChunk; ++i) {
-      if (!facing(i, &d)) continue;
+      if (!Facing(directions[i], n, &d)) continue;
       rays[m] = MakeRay(centre, d, 0.0f, t_far);
       slots[m] = i;
       units[m] = d;
@@ -325,12 +356,12 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
     }
     if (m == 0) continue;
     if (m == 1) {
-      rtcOccluded1(impl_->ToolScene(), &context, &rays[0]);
+      rtcOccluded1(ToolScene(), &context, &rays[0]);
     } else {
-      rtcOccluded1M(impl_->ToolScene(), &context, rays, m, sizeof(RTCRay));
+      rtcOccluded1M(ToolScene(), &context, rays, m, sizeof(RTCRay));
     }
     for (int k = 0; k < m; ++k) {
-      if (rays[k].tfar != -kInfinity) accept(slots[k], units[k]);  // -inf: blocked
+      if (rays[k].tfar != -kInfinity) out[slots[k]] = Accept(centre, units[k]);  // -inf: blocked
     }
   }
 }

@@ -127,6 +127,12 @@ class AccessibilityOracle {
   void AccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions, int64_t count,
                             uint8_t* out) const;
 
+  // StartClear(point, normal), and when it is true also AccessibleDirections(point, normal,
+  // directions, count, out) (else `out` is all 0), with the start ball's point query made once
+  // instead of twice: the answers are those of the two calls. Thread-safe.
+  bool StartClearAndAccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions, int64_t count,
+                                         uint8_t* out) const;
+
   // out[i] = Accessible(queries[i]...) computed in parallel with oneTBB; the result does not
   // depend on scheduling. Errors: Cancelled/DeadlineExceeded from `stop` (out is then partial).
   absl::Status AccessibleBatch(const std::vector<AccessQuery>& queries, std::vector<uint8_t>* out,

@@ -80,6 +80,30 @@ std::vector<Vec3> GreedyCuts(const Vec3& axis, const Vec3& n, const std::vector<
 
 }  // namespace
 
+namespace visibility_internal {
+
+Vec3 ClearestAccessibleDirection(const std::vector<Vec3>& accessible, const std::vector<Vec3>& blocked, const Vec3& n) {
+  double best = -1.0;
+  Vec3 axis = accessible.front();
+  for (const Vec3& d : accessible) {
+    // The clearance min(angle to the nearest blocked direction, elevation) cannot beat `best`
+    // when the elevation does not: then neither the O(#blocked) scan nor its acos is needed.
+    // (A NaN elevation is not skipped, so the answer is that of the full computation.)
+    const double elevation = std::asin(std::clamp(Dot(d, n), -1.0, 1.0));
+    if (elevation <= best) continue;
+    double nearest_cos = -1.0;
+    for (const Vec3& b : blocked) nearest_cos = std::max(nearest_cos, Dot(d, b));
+    const double clearance = std::min(std::acos(std::clamp(nearest_cos, -1.0, 1.0)), elevation);
+    if (clearance > best) {
+      best = clearance;
+      axis = d;
+    }
+  }
+  return axis;
+}
+
+}  // namespace visibility_internal
+
 VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& directions, const Vec3& normal) {
   VisibilityCone cone;
   const Vec3 n = Normalized(normal);
@@ -118,18 +142,9 @@ VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& d
   // directions and from d . n = 0, and the accessible direction nearest the normal (first index
   // on ties). Non-convex accessible sets (a slot open at one end) have several convex parts;
   // trying both and keeping the larger cone avoids settling for a small one.
-  double best = -1.0;
-  Vec3 clear_axis = accessible.front();
+  const Vec3 clear_axis = visibility_internal::ClearestAccessibleDirection(accessible, blocked, n);
   Vec3 normal_axis = accessible.front();
   for (const Vec3& d : accessible) {
-    double nearest_cos = -1.0;
-    for (const Vec3& b : blocked) nearest_cos = std::max(nearest_cos, Dot(d, b));
-    const double clearance =
-        std::min(std::acos(std::clamp(nearest_cos, -1.0, 1.0)), std::asin(std::clamp(Dot(d, n), -1.0, 1.0)));
-    if (clearance > best) {
-      best = clearance;
-      clear_axis = d;
-    }
     if (Dot(d, n) > Dot(normal_axis, n)) normal_axis = d;
   }
   std::vector<Vec3> cuts;

@@ -49,6 +49,15 @@ absl::StatusOr<std::vector<VisibilityCone>> FitVisibilityCones(const std::vector
                                                                const DirectionSet& directions,
                                                                const StopToken& stop = {});
 
+namespace visibility_internal {
+
+// The first axis FitVisibilityCone tries (exposed for its test): of the accessible directions
+// (non-empty), the one with the largest clearance min(angle to the nearest of `blocked`, angle
+// above the plane d . n = 0), the first on ties. With no blocked direction the angle to the
+// nearest is taken as pi.
+Vec3 ClearestAccessibleDirection(const std::vector<Vec3>& accessible, const std::vector<Vec3>& blocked, const Vec3& n);
+
+}  // namespace visibility_internal
 }  // namespace sp
 
 #endif  // SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_CONE_H_

@@ -44,10 +44,10 @@ VisibilityMap ComputeVisibilityMap(const AccessibilityOracle& oracle, const Vec3
   const Vec3 n = Normalized(normal);
   VisibilityMap map;
   map.bits.assign((count + 63) / 64, 0);
-  map.start_clear = oracle.StartClear(point, n);
-  if (!map.start_clear) return map;
   std::vector<uint8_t> accessible(count, 0);
-  oracle.AccessibleDirections(point, n, directions.directions().data(), count, accessible.data());
+  map.start_clear =
+      oracle.StartClearAndAccessibleDirections(point, n, directions.directions().data(), count, accessible.data());
+  if (!map.start_clear) return map;
   for (int i = 0; i < count; ++i) {
     if (accessible[i]) map.bits[i >> 6] |= uint64_t{1} << (i & 63);
   }

@@ -2,8 +2,12 @@
 // directions it has not seen.
 #include "core/plan/face_assignment.h"
 
+#include <algorithm>
+
 #include "core/mesh/mesh_report.h"
 #include "core/mesh/part_generators.h"
+#include "core/plan/setup_plan.h"
+#include "core/visibility/face_access.h"
 #include "gtest/gtest.h"
 
 namespace sp {
@@ -43,6 +47,58 @@ TEST(AssignFaces, RowCacheReusesUnchangedDirectionsAndChangesNothing) {
       EXPECT_EQ(again->face_setup[f], want) << f;
     }
   }
+}
+
+}  // namespace
+}  // namespace sp
+
+namespace sp {
+namespace {
+
+// The parallel assignment against its definition computed face by face from the exact rows:
+// the best-aligned reaching direction (ties to the lower index), and the sums in face order.
+TEST(AssignFaces, IsTheSerialDefinitionOverTheExactRows) {
+  auto part = MakePart("pocket_box", {.resolution = 3});
+  ASSERT_TRUE(part.ok());
+  ToolSpec tool;
+  tool.radius = 1.0;
+  auto oracle = AccessibilityOracle::Build(*part, tool);
+  ASSERT_TRUE(oracle.ok()) << oracle.status();
+  std::vector<bool> valid(part->faces.size(), true);
+  for (size_t f = 0; f < valid.size(); f += 7) valid[f] = false;  // some invalid faces
+  const FaceFrame faces = MakeFaceFrame(*part, valid);
+  // +z twice (an exact tie), a tilted direction and -x.
+  const std::vector<Vec3> dirs = {{0, 0, 1}, Normalized(Vec3{0.3, -0.2, 1}), {0, 0, 1}, {-1, 0, 0}};
+  auto got = AssignFaces(faces, **oracle, dirs, {});
+  ASSERT_TRUE(got.ok());
+  auto rows = PointAccessibility(**oracle, faces.centroids, faces.normals, dirs);
+  ASSERT_TRUE(rows.ok());
+  std::vector<int32_t> want(valid.size(), kUnassignedFace);
+  double area = 0.0, quality = 0.0;
+  int64_t assigned = 0;
+  for (size_t f = 0; f < valid.size(); ++f) {
+    if (!valid[f]) {
+      want[f] = kInvalidFace;
+      continue;
+    }
+    double best = -1.0;
+    for (size_t k = 0; k < dirs.size(); ++k) {
+      const double a = Dot(dirs[k], faces.normals[f]);
+      if ((*rows)[k][f] && a > best) {
+        best = a;
+        want[f] = static_cast<int32_t>(k);
+      }
+    }
+    if (want[f] < 0) continue;
+    ++assigned;
+    area += faces.areas[f];
+    quality += faces.areas[f] * best;
+  }
+  EXPECT_EQ(got->face_setup, want);
+  EXPECT_EQ(got->assigned_area, area);  // bitwise: the same sums in the same order
+  EXPECT_EQ(got->served_quality, quality);
+  EXPECT_GT(assigned, static_cast<int64_t>(valid.size() / 3));
+  EXPECT_EQ(std::count(want.begin(), want.end(), 2), 0);  // the tie went to setup 0
 }
 
 }  // namespace

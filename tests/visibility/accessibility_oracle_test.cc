@@ -1,5 +1,6 @@
 #include "core/visibility/accessibility_oracle.h"
 
+#include <limits>
 #include <random>
 #include <string>
 
@@ -386,6 +387,87 @@ TEST(AccessibilityOracle, BatchIsCancelledByTheStopToken) {
   stop.RequestStop();
   std::vector<uint8_t> out;
   EXPECT_EQ(oracle->AccessibleBatch(queries, &out, stop).code(), absl::StatusCode::kCancelled);
+}
+
+}  // namespace
+}  // namespace sp
+
+namespace sp {
+namespace {
+
+// The visibility map's combined call (one point query for the start) against the two calls it
+// replaces, StartClear then AccessibleDirections, on random open soups, the pocket box (faces on
+// the support plane, concave floors) and a sheet: tangent-plane samples, grazing directions
+// (d . n = 0 exactly), starts inside the part, a zero normal and a non-finite point.
+TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAccessibleDirections) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> coord(0.0, 10.0), unit(-1.0, 1.0), bary(0.0, 1.0);
+  std::vector<TriangleMesh> meshes;
+  for (int trial = 0; trial < 3; ++trial) {
+    TriangleMesh soup;
+    for (int t = 0; t < 40; ++t) {
+      const Vec3 a{coord(rng), coord(rng), coord(rng)};
+      const int32_t base = static_cast<int32_t>(soup.vertices.size());
+      soup.vertices.insert(soup.vertices.end(), {a, a + Vec3{unit(rng), unit(rng), unit(rng)} * 3.0,
+                                                 a + Vec3{unit(rng), unit(rng), unit(rng)} * 3.0});
+      soup.faces.push_back({base, base + 1, base + 2});
+    }
+    soup.faces.push_back({soup.faces[2][0], soup.faces[2][0], soup.faces[2][1]});  // zero area
+    meshes.push_back(soup);
+  }
+  meshes.push_back(Part("pocket_box"));
+  TriangleMesh sheet;  // open 4 x 4 grid in z = 0
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 4; ++j) sheet.vertices.push_back({double(i), double(j), 0.0});
+  }
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      const int32_t a = i * 5 + j;
+      sheet.faces.push_back({a, a + 5, a + 6});
+      sheet.faces.push_back({a, a + 6, a + 1});
+    }
+  }
+  meshes.push_back(sheet);
+  const std::vector<Vec3> base = SphereDirections(64);
+  int64_t compared = 0, clear = 0, blocked_start = 0, plane = 0;
+  for (const TriangleMesh& mesh : meshes) {
+    for (const ToolSpec& tool : {Tool(0), Tool(0.4), Tool(1.5), Tool(0.4, 2.0, 1.2)}) {
+      const double r = tool.radius;
+      auto oracle = MustBuild(mesh, tool);
+      ASSERT_NE(oracle, nullptr);
+      for (int q = 0; q < 80; ++q) {
+        const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
+        const Face& t = mesh.faces[f];
+        double u = bary(rng), v = bary(rng);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f);
+        if (q == 0) n = {0, 0, 0};
+        if (q == 1) p.x = std::numeric_limits<double>::quiet_NaN();
+        std::vector<Vec3> dirs = base;
+        if (SquaredNorm(n) > 0) {  // grazing: exactly perpendicular to n, both ways
+          const Vec3 g = Cross(n, Normalized(Vec3{unit(rng), unit(rng), unit(rng)}));
+          dirs.push_back(g);
+          dirs.push_back(g * -1.0);
+        }
+        const int count = q % 3 == 0 ? 3 : static_cast<int>(dirs.size());  // below and above the plane-test size
+        std::vector<uint8_t> got(count, 7), want(count, 0);
+        const bool start = oracle->StartClearAndAccessibleDirections(p, n, dirs.data(), count, got.data());
+        const bool want_start = oracle->StartClear(p, n);
+        if (want_start) oracle->AccessibleDirections(p, n, dirs.data(), count, want.data());
+        ASSERT_EQ(start, want_start) << "r " << r << " face " << f << " query " << q;
+        ASSERT_EQ(got, want) << "r " << r << " face " << f << " query " << q;
+        ++compared;
+        clear += start;
+        blocked_start += !start;
+        plane += start && oracle->BelowTangentPlane(p, n);
+      }
+    }
+  }
+  // Every branch was exercised.
+  EXPECT_GT(clear, compared / 10);
+  EXPECT_GT(blocked_start, compared / 20);
+  EXPECT_GT(plane, 10);
 }
 
 }  // namespace

@@ -2,10 +2,14 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
 #include <string>
 
 #include "core/common/angles.h"
 #include "core/mesh/part_generators.h"
+#include "core/sampling/sphere_directions.h"
 #include "core/sampling/surface_samples.h"
 #include "core/visibility/cluster_dual.h"
 #include "core/visibility/visibility_map.h"
@@ -241,6 +245,60 @@ TEST(ClusterDual, PocketFloorClusterSeesUpAndAnOppositeFaceConflicts) {
   auto bad = ComputeClusterDuals(s.cones, {{0, 1}, {2, 99999}});
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(std::string(bad.status().message()).find("cluster 1 member 1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sp
+
+namespace sp {
+namespace {
+
+// The clearance of every accessible direction computed in full (both angles, every blocked
+// direction): the definition ClearestAccessibleDirection skips work against.
+Vec3 ClearestByFullScan(const std::vector<Vec3>& accessible, const std::vector<Vec3>& blocked, const Vec3& n) {
+  double best = -1.0;
+  Vec3 axis = accessible.front();
+  for (const Vec3& d : accessible) {
+    double nearest_cos = -1.0;
+    for (const Vec3& b : blocked) nearest_cos = std::max(nearest_cos, Dot(d, b));
+    const double clearance =
+        std::min(std::acos(std::clamp(nearest_cos, -1.0, 1.0)), std::asin(std::clamp(Dot(d, n), -1.0, 1.0)));
+    if (clearance > best) {
+      best = clearance;
+      axis = d;
+    }
+  }
+  return axis;
+}
+
+// Random hemispheres split into accessible and blocked sets, with degenerate members: grazing
+// directions (d . n = 0), duplicates (exact ties, first wins), a blocked direction equal to an
+// accessible one, the normal itself, and directions below the hemisphere.
+TEST(ClearestAccessibleDirection, IsTheFullScanOnRandomAndDegenerateSets) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int64_t not_first = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Vec3 n = trial % 5 == 0 ? Vec3{0, 0, 1} : Normalized(Vec3{unit(rng), unit(rng), unit(rng)});
+    const std::vector<Vec3> dirs = SphereDirections(16 + static_cast<int>(rng() % 200));
+    std::vector<Vec3> accessible, blocked;
+    for (const Vec3& d : dirs) {
+      if (Dot(d, n) < 0.0 && rng() % 4 != 0) continue;
+      (rng() % 3 == 0 ? blocked : accessible).push_back(d);
+    }
+    const Vec3 grazing = Normalized(Cross(n, Vec3{unit(rng), unit(rng), unit(rng)}));
+    accessible.push_back(grazing);
+    if (trial % 2 == 0) accessible.push_back(n);
+    if (!accessible.empty() && trial % 3 == 0) accessible.push_back(accessible.front());  // exact tie
+    if (trial % 4 == 0) blocked.push_back(accessible.back());
+    if (trial % 7 == 0) blocked.clear();
+    std::shuffle(accessible.begin(), accessible.end(), rng);
+    const Vec3 got = visibility_internal::ClearestAccessibleDirection(accessible, blocked, n);
+    const Vec3 want = ClearestByFullScan(accessible, blocked, n);
+    ASSERT_EQ(got, want) << "trial " << trial;
+    not_first += !(got == accessible.front());
+  }
+  EXPECT_GT(not_first, 200);  // the answer is usually not the first candidate
 }
 
 }  // namespace
