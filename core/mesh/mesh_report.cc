@@ -28,14 +28,17 @@ EdgeTable BuildEdgeTable(const TriangleMesh& mesh, const std::vector<bool>& vali
   EdgeTable table;
   table.uses = SortedEdgeUses(mesh, valid);
   table.group_of.assign(mesh.faces.size() * 3, -1);
-  // Each use finds its group's first use by walking back over the (few) uses of its edge. Faces
-  // with a repeated vertex are degenerate and not in the table, so every slot has one writer.
+  // A chunk finds the first use of its first use's edge by walking back, then follows the groups
+  // forward (linear however many faces share an edge). Faces with a repeated vertex are
+  // degenerate and not in the table, so every slot has one writer.
   const std::vector<EdgeUse>& uses = table.uses;
+  auto same_edge = [&](size_t i, size_t j) { return uses[i].lo == uses[j].lo && uses[i].hi == uses[j].hi; };
   const absl::Status done =
       ParallelForChunks(uses.size(), kUseGrain, StopToken{}, [&](size_t chunk_begin, size_t chunk_end) {
+        size_t begin = chunk_begin;
+        while (begin > 0 && same_edge(begin - 1, chunk_begin)) --begin;
         for (size_t i = chunk_begin; i < chunk_end; ++i) {
-          size_t begin = i;
-          while (begin > 0 && uses[begin - 1].lo == uses[i].lo && uses[begin - 1].hi == uses[i].hi) --begin;
+          if (i > chunk_begin && !same_edge(i - 1, i)) begin = i;
           const Face& t = mesh.faces[uses[i].face];
           for (int k = 0; k < 3; ++k) {
             if (SameEdge(uses[i], t[k], t[(k + 1) % 3])) {
