@@ -6,7 +6,9 @@
 // exact on-circle branch and bound). Run:
 //   build/bench/mhp/mhp_bench --benchmark_min_time=0.01
 // Complexity fits (BigO) are printed per family; see docs/PERFORMANCE.md, "MHP sweep". The brute
-// force at m = 500 and 1000 runs once (about a minute at m = 1000).
+// force at m = 500 and 1000 runs once (about a minute at m = 1000). Every sweep row runs the
+// default, parallel sweep (SerialSweep/*: MhpOptions::parallel = false) and reports wall time
+// ("Time") and the CPU time of all the process's threads ("CPU").
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -102,11 +104,17 @@ void BM_Planner(benchmark::State& state, const char* name, bool hemisphere) {
   state.counters["m"] = static_cast<double>(in.normals.size());
 }
 BENCHMARK_CAPTURE(BM_Planner, block_visibility_duals, "block_featuretype_visibility_duals.json", false)
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(BM_Planner, block_mixed_duals, "block_featuretype_mixed_duals.json", false)
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 BENCHMARK_CAPTURE(BM_Planner, block_hemisphere_duals, "block_featuretype_mixed_duals.json", true)
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 enum class Solver { kSweep, kSerialSweep, kBrute };
 
@@ -243,10 +251,30 @@ void BM_Circle(benchmark::State& state, CircleKind kind) {
   state.counters["nodes"] = static_cast<double>(last.stats.branch_nodes);
   state.counters["proven"] = last.proven_optimal ? 1.0 : 0.0;
 }
-BENCHMARK_CAPTURE(BM_Circle, lunes, CircleKind::kLunes)->Arg(30)->Arg(60)->Arg(100)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Circle, wide, CircleKind::kWide)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Circle, labelled, CircleKind::kLabelled)->Arg(60)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Circle, prism, CircleKind::kPrism)->Arg(40)->Arg(60)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Circle, lunes, CircleKind::kLunes)
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(100)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_Circle, wide, CircleKind::kWide)
+    ->Arg(30)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_Circle, labelled, CircleKind::kLabelled)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_Circle, prism, CircleKind::kPrism)
+    ->Arg(40)
+    ->Arg(60)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace sp

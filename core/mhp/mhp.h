@@ -87,8 +87,8 @@ struct MhpOptions {
   int64_t max_branch_nodes = 200'000;
   // Sweeps the pivots in parallel (oneTBB, core/common/parallel_for.h). The answer is the same
   // either way, bit for bit (E, directions, split, proven_optimal: docs/MHP.md, "The parallel
-  // sweep"); only the pruning counters of MhpStats (evaluated, pruned, branch_nodes, forced) may
-  // differ, and they may differ between parallel runs.
+  // sweep"); only MhpStats::evaluated and MhpStats::pruned may differ, and they may differ
+  // between parallel runs.
   bool parallel = true;
 };
 
@@ -101,7 +101,8 @@ absl::Status ValidateMhpInstance(const MhpInstance& instance);
 // intersections are kept in two-stack aggregates, so each circle costs O(1) aggregate updates
 // (O(e) polygon work for duals with e edges). O(m^2 log m) for hemisphere duals.
 // On-circle assignments: separable ones first, then (for general duals) the exact branch and
-// bound of docs/MHP.md, exponential in the general-dual normals of one circle at worst.
+// bound of docs/MHP.md, exponential in the general-dual normals of one circle at worst. Runs of
+// pivots go in parallel (MhpOptions::parallel) with the same answer as the serial order.
 // Errors: ValidateMhpInstance's, InvalidArgument for a negative options.max_branch_nodes,
 // Cancelled / DeadlineExceeded from `stop`.
 absl::StatusOr<MhpSolution> SolveMhpSweep(const MhpInstance& instance, const StopToken& stop = {},
