@@ -4,3 +4,7 @@ add_executable(visibility_bench visibility_bench.cc)
 target_link_libraries(visibility_bench PRIVATE core_visibility core_sampling core_mesh
   benchmark::benchmark CGAL::CGAL TBB::tbb sp_options sp_sanitizers)
 target_compile_definitions(visibility_bench PRIVATE SP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# CPU time of the visibility stage's maps and cones and of the per-face start checks and rows.
+add_executable(stage_cpu stage_cpu.cc)
+target_link_libraries(stage_cpu PRIVATE core_visibility core_sampling core_mesh sp_options sp_sanitizers)

@@ -64,29 +64,22 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
     reached.push_back(&cache->rows[at]);
   }
   out.face_setup.assign(nf, kUnassignedFace);
-  SP_RETURN_IF_ERROR(ParallelForChunks(nf, 4096, stop, [&](size_t begin, size_t end) {
-    for (size_t f = begin; f != end; ++f) {
-      if (!faces.valid[f]) {
-        out.face_setup[f] = kInvalidFace;
-        continue;
-      }
-      double best = -1.0;
-      for (size_t k = 0; k < directions.size(); ++k) {
-        const double alignment = Dot(directions[k], faces.normals[f]);
-        if ((*reached[k])[f] && alignment > best) {  // ties keep the lower setup index
-          best = alignment;
-          out.face_setup[f] = static_cast<int32_t>(k);
-        }
+  for (size_t f = 0; f < nf; ++f) {
+    if (!faces.valid[f]) {
+      out.face_setup[f] = kInvalidFace;
+      continue;
+    }
+    double best = -1.0;
+    for (size_t k = 0; k < directions.size(); ++k) {
+      const double alignment = Dot(directions[k], faces.normals[f]);
+      if ((*reached[k])[f] && alignment > best) {  // ties keep the lower setup index
+        best = alignment;
+        out.face_setup[f] = static_cast<int32_t>(k);
       }
     }
-  }));
-  // The sums in face order, so that they do not depend on scheduling; N . n is the same product
-  // the choice above compared.
-  for (size_t f = 0; f < nf; ++f) {
-    const int32_t k = out.face_setup[f];
-    if (k < 0) continue;
+    if (out.face_setup[f] < 0) continue;
     out.assigned_area += faces.areas[f];
-    out.served_quality += faces.areas[f] * Dot(directions[k], faces.normals[f]);
+    out.served_quality += faces.areas[f] * best;
   }
   return out;
 }

@@ -55,7 +55,7 @@ TEST(AssignFaces, RowCacheReusesUnchangedDirectionsAndChangesNothing) {
 namespace sp {
 namespace {
 
-// The parallel assignment against its definition computed face by face from the exact rows:
+// The assignment against its definition computed face by face from the exact rows:
 // the best-aligned reaching direction (ties to the lower index), and the sums in face order.
 TEST(AssignFaces, IsTheSerialDefinitionOverTheExactRows) {
   auto part = MakePart("pocket_box", {.resolution = 3});

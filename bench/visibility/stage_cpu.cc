@@ -1,0 +1,96 @@
+// CPU time of the visibility stage's pieces on one thread (docs/PERFORMANCE.md, "Visibility and
+// assignment stages"): the maps and cones of `samples` area-weighted samples over 256
+// directions (the plan's defaults), then the assign stage's per-face work, the start check and
+// the exact rows of two directions at every face centroid. Thread CPU time, so that runs on a
+// loaded machine stay comparable; side by side with another build, compile the same file there.
+//   stage_cpu PART [--tool-radius R] [--samples S] [--repeat N]
+#include <time.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/mesh/load_mesh.h"
+#include "core/sampling/surface_samples.h"
+#include "core/visibility/accessibility_oracle.h"
+#include "core/visibility/visibility_cone.h"
+#include "core/visibility/visibility_map.h"
+
+namespace {
+
+double ThreadCpuSeconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sp;
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s PART [--tool-radius R] [--samples S] [--repeat N]\n", argv[0]);
+    return 2;
+  }
+  double radius = 1.0;
+  int samples_wanted = 20000, repeat = 2;
+  for (int i = 2; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--tool-radius")) radius = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--samples")) samples_wanted = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
+  }
+  auto loaded = LoadMeshFile(argv[1]);
+  if (!loaded.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(loaded.status().message()).c_str());
+    return 1;
+  }
+  const TriangleMesh& mesh = loaded->mesh;
+  auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{radius, 0, 0});
+  if (!oracle.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(oracle.status().message()).c_str());
+    return 1;
+  }
+  const std::vector<bool> valid(mesh.faces.size(), true);
+  SamplingOptions sampling;
+  sampling.seed = 1;
+  sampling.samples = samples_wanted;
+  const SurfaceSamples samples = *SampleSurface(mesh, valid, sampling, {});
+  const DirectionSet directions(256, 6);
+  VisibilityMapOptions map_options;
+  map_options.directions = 256;
+  // Two setup directions of the 1M block's plan.
+  const Vec3 setups[2] = {{0.15575687826541867, 0.15458775183511944, 0.9756241191440356},
+                          {-0.1574596553455128, -0.15425404346958627, -0.9754035816069958}};
+  for (int rep = 0; rep < repeat; ++rep) {
+    const double t0 = ThreadCpuSeconds();
+    std::vector<VisibilityMap> maps(samples.points.size());
+    for (size_t s = 0; s < maps.size(); ++s) {
+      maps[s] = ComputeVisibilityMap(**oracle, samples.points[s], samples.normals[s], directions, map_options);
+    }
+    const double t1 = ThreadCpuSeconds();
+    int64_t cuts = 0;
+    for (size_t s = 0; s < maps.size(); ++s) cuts += FitVisibilityCone(maps[s], directions, samples.normals[s]).cuts;
+    const double t2 = ThreadCpuSeconds();
+    int64_t clear = 0, reached = 0;
+    for (size_t f = 0; f < mesh.faces.size(); ++f) {
+      const int32_t i = static_cast<int32_t>(f);
+      clear += (*oracle)->StartClear(FaceCentroid(mesh, i), FaceNormal(mesh, i));
+    }
+    const double t3 = ThreadCpuSeconds();
+    for (size_t f = 0; f < mesh.faces.size(); ++f) {
+      const int32_t i = static_cast<int32_t>(f);
+      uint8_t out[2];
+      (*oracle)->AccessibleDirections(FaceCentroid(mesh, i), FaceNormal(mesh, i), setups, 2, out);
+      reached += out[0] + out[1];
+    }
+    const double t4 = ThreadCpuSeconds();
+    std::printf(
+        "maps %.3f s, cones %.3f s (%lld cuts); faces: start checks %.3f s (%lld clear), rows of 2 directions %.3f s "
+        "(%lld reached)\n",
+        t1 - t0, t2 - t1, static_cast<long long>(cuts), t3 - t2, static_cast<long long>(clear), t4 - t3,
+        static_cast<long long>(reached));
+  }
+  return 0;
+}
