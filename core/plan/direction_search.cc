@@ -126,7 +126,7 @@ std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirectio
 
 // The planar grouping key of a unit normal: each component rounded to 1e-6, packed so that the
 // integer order is the lexicographic order of the three rounded components (each lies in
-// [-1e6, 1e6] for a unit normal; 21 bits with the offset).
+// [-1e6, 1e6] for a unit normal; 21 bits with the offset; the clamp only guards the packing).
 constexpr int64_t kKeyOffset = int64_t{1} << 20;
 constexpr uint64_t kNoPlanarKey = ~uint64_t{0};  // faces left out of the grouping sort last
 uint64_t PlanarKey(const Vec3& n) {
