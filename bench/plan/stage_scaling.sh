@@ -7,7 +7,9 @@
 # interleaved so that drift of a shared machine hits both alike; stage times are the plan's own
 # stats.timings_s, medians over the repeats. With t1, t2 the 1- and 2-core times, the serial
 # fraction s solves t2 = t1 (s + (1 - s) / 2), and the projection for p cores is t1 (s + (1 - s) / p)
-# (Amdahl; a projection from two points, not a measurement).
+# (Amdahl; a projection from two points, not a measurement). The "outside" row is the wall time
+# not in any stage (process start, mesh loading and validation, the JSON), fitted the same way;
+# "whole plan" adds it to the stages.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
@@ -55,6 +57,13 @@ for st in stages:
 s_all = min(1.0, max(0.0, 2.0 * tot[2] / tot[1] - 1.0))
 print(f"{'stages':<12} {tot[1]:>9.3f} {tot[2]:>9.3f} {tot[1] / tot[2]:>8.2f} {s_all:>7.2f} {tot[16]:>10.3f} {tot[64]:>10.3f}")
 w1, w2 = med(one, lambda r: r["wall"]), med(two, lambda r: r["wall"])
-print(f"{'wall':<12} {w1:>9.3f} {w2:>9.3f} {w1 / w2:>8.2f}   (load, stages, JSON; peak RSS "
-      f"{med(two, lambda r: r['rss_kb']) / 1024:.0f} MB = {med(two, lambda r: r['rss_kb']) * 1024 / one[0]['faces']:.0f} B/face)")
+# Outside the stages: process start, mesh loading and validation, writing the JSON.
+o1, o2 = max(0.0, w1 - tot[1]), max(0.0, w2 - tot[2])
+s_o = min(1.0, max(0.0, 2.0 * o2 / o1 - 1.0)) if o1 > 0 else 1.0
+p16, p64 = o1 * (s_o + (1 - s_o) / 16), o1 * (s_o + (1 - s_o) / 64)
+print(f"{'outside':<12} {o1:>9.3f} {o2:>9.3f} {o1 / o2 if o2 > 0 else 0:>8.2f} {s_o:>7.2f} {p16:>10.3f} {p64:>10.3f}"
+      "   (start, load, JSON)")
+print(f"{'whole plan':<12} {w1:>9.3f} {w2:>9.3f} {w1 / w2:>8.2f} {'':>7} {tot[16] + p16:>10.3f} {tot[64] + p64:>10.3f}"
+      f"   (wall; peak RSS {med(two, lambda r: r['rss_kb']) / 1024:.0f} MB = "
+      f"{med(two, lambda r: r['rss_kb']) * 1024 / one[0]['faces']:.0f} B/face)")
 PY
