@@ -40,7 +40,8 @@ AndPopcount(const uint64_t* a, const uint64_t* b, size_t words) {
   return count;
 }
 
-// G[a * C + b] for a < b: weight of the samples both a and b serve.
+}  // namespace
+
 std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
                                  absl::Status* status) {
   const size_t c_count = cands.directions.size();
@@ -123,6 +124,8 @@ std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirectio
   }
   return gram;
 }
+
+namespace {
 
 // The planar grouping key of a unit normal: each component rounded to 1e-6, packed so that the
 // integer order is the lexicographic order of the three rounded components (each lies in

@@ -48,6 +48,11 @@ struct CandidateDirections {
 absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std::vector<Vec3>& frame,
                                                     const std::vector<Vec3>& engine, const StopToken& stop);
 
+// G[a * C + b] for candidates a < b (0 elsewhere): the weight of the reachable samples both a and
+// b serve. Summed in fixed chunks of samples, each in sample order, so the same at any thread
+// count. On a stop, `status` is set from `stop` and the matrix is partial.
+std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
+                                 absl::Status* status);
 // Sample-level score of candidate indices `picks` (coverage, Q, frame count).
 PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, const std::vector<int>& picks);
 

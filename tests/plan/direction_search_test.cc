@@ -1,7 +1,8 @@
 // The direction search against its serial form (the code as it was before the search was made
 // parallel, kept here as the reference): the frame directions' planar grouping (a sort instead of
 // a map) and the sample-level plans (the branch and bound scored ahead in parallel batches) must
-// be identical on random and degenerate inputs.
+// be identical on random and degenerate inputs. The weighted Gram matrix both use is checked
+// against its definition, a sum over the samples for every pair.
 #include "core/plan/direction_search.h"
 
 #include <cmath>
@@ -20,103 +21,9 @@
 namespace sp::plan_internal {
 namespace {
 
-// The serial loop the reference runs instead of ParallelForChunks.
-template <typename Chunk>
-absl::Status SerialForChunks(size_t n, size_t, const StopToken&, Chunk&& chunk) {
-  chunk(size_t{0}, n);
-  return absl::OkStatus();
-}
-
 // Pairs whose Q is computed beyond those the branch and bound needs, for the alternatives.
 constexpr size_t kMaxScoredPairs = 2000;
-// The Gram matrix is summed in this many fixed chunks of samples (deterministic at any thread
-// count: each chunk has its own matrix, added in chunk order).
-constexpr size_t kGramChunks = 4;
-
 double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
-
-// G[a * C + b] for a < b: weight of the samples both a and b serve.
-std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
-                                 absl::Status* status) {
-  const size_t c_count = cands.directions.size();
-  const size_t w = ctx.reachable.size();
-  const size_t words = cands.words;
-  std::vector<double> gram(c_count * c_count, 0.0);
-  bool equal_weights = w > 0;
-  for (size_t i = 1; i < w && equal_weights; ++i) equal_weights = Weight(ctx, i) == Weight(ctx, 0);
-  if (equal_weights) {
-    // Area-weighted sampling: one weight, so the Gram matrix is popcounts.
-    const double weight = Weight(ctx, 0);
-    *status = SerialForChunks(c_count, 4, stop, [&](size_t begin, size_t end) {
-      for (size_t a = begin; a < end; ++a) {
-        const uint64_t* ra = &cands.served[a * words];
-        for (size_t b = a + 1; b < c_count; ++b) {
-          const uint64_t* rb = &cands.served[b * words];
-          int64_t count = 0;
-          for (size_t k = 0; k < words; ++k) count += __builtin_popcountll(ra[k] & rb[k]);
-          gram[a * c_count + b] = weight * static_cast<double>(count);
-        }
-      }
-    });
-    return gram;
-  }
-  // Centroid samples (one per face, its area): samples served by exactly the same candidates are
-  // merged first (weights summed), then each distinct column adds its weight to every pair of
-  // its set bits.
-  const size_t cw = (c_count + 63) / 64;
-  std::vector<uint64_t> columns(w * cw, 0);
-  for (size_t c = 0; c < c_count; ++c) {
-    for (size_t i = 0; i < w; ++i) {
-      if (cands.Served(c, i)) columns[i * cw + (c >> 6)] |= uint64_t{1} << (c & 63);
-    }
-  }
-  std::vector<size_t> order(w);
-  std::iota(order.begin(), order.end(), size_t{0});
-  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-    for (size_t k = 0; k < cw; ++k) {
-      if (columns[x * cw + k] != columns[y * cw + k]) return columns[x * cw + k] < columns[y * cw + k];
-    }
-    return x < y;
-  });
-  std::vector<size_t> unique;
-  std::vector<double> unique_weight;
-  for (size_t k = 0; k < w; ++k) {
-    const size_t i = order[k];
-    if (k > 0 && std::equal(&columns[i * cw], &columns[i * cw] + cw, &columns[order[k - 1] * cw])) {
-      unique_weight.back() += Weight(ctx, i);
-      continue;
-    }
-    unique.push_back(i);
-    unique_weight.push_back(Weight(ctx, i));
-  }
-  std::vector<std::vector<double>> partial(kGramChunks);
-  const size_t u = unique.size();
-  *status = SerialForChunks(kGramChunks, 1, stop, [&](size_t begin, size_t end) {
-    std::vector<int> bits;
-    for (size_t chunk = begin; chunk < end; ++chunk) {
-      std::vector<double>& g = partial[chunk];
-      g.assign(c_count * c_count, 0.0);
-      for (size_t k = u * chunk / kGramChunks; k < u * (chunk + 1) / kGramChunks; ++k) {
-        bits.clear();
-        const uint64_t* col = &columns[unique[k] * cw];
-        for (size_t word = 0; word < cw; ++word) {
-          for (uint64_t m = col[word]; m != 0; m &= m - 1)
-            bits.push_back(static_cast<int>(word * 64 + __builtin_ctzll(m)));
-        }
-        const double weight = unique_weight[k];
-        for (size_t x = 0; x < bits.size(); ++x) {
-          double* row = &g[static_cast<size_t>(bits[x]) * c_count];
-          for (size_t y = x + 1; y < bits.size(); ++y) row[bits[y]] += weight;
-        }
-      }
-    }
-  });
-  if (!status->ok()) return gram;
-  for (size_t chunk = 0; chunk < kGramChunks; ++chunk) {
-    for (size_t k = 0; k < gram.size(); ++k) gram[k] += partial[chunk][k];
-  }
-  return gram;
-}
 
 struct ScoredPlan {
   std::vector<int> picks;
@@ -395,6 +302,39 @@ SearchInput RandomSearch(std::mt19937_64& rng, size_t samples, size_t c_count, b
     }
   }
   return in;
+}
+
+TEST(WeightedGram, IsTheWeightOfTheSamplesBothCandidatesServe) {
+  std::mt19937_64 rng(2024);
+  // Equal weights (the popcount path) and unequal ones (merged columns), dense, sparse, empty,
+  // duplicate rows, and more than 64 samples so that rows span words.
+  const struct {
+    size_t samples, candidates;
+    bool equal_weights;
+    double density;
+    bool duplicate_rows;
+  } shapes[] = {{700, 40, true, 0.9, false}, {700, 40, false, 0.9, false}, {300, 30, false, 0.3, true},
+                {65, 12, false, 0.0, false}, {130, 2, true, 1.0, false},   {200, 25, false, 1.0, true}};
+  for (const auto& shape : shapes) {
+    const SearchInput in =
+        RandomSearch(rng, shape.samples, shape.candidates, shape.equal_weights, shape.density, shape.duplicate_rows,
+                     /*two_walls=*/false);
+    absl::Status status;
+    const std::vector<double> gram = WeightedGram(in.ctx, in.cands, StopToken(), &status);
+    ASSERT_TRUE(status.ok()) << status;
+    const size_t c = in.cands.directions.size();
+    ASSERT_EQ(gram.size(), c * c);
+    for (size_t a = 0; a < c; ++a) {
+      for (size_t b = 0; b < c; ++b) {
+        double both = 0.0;
+        for (size_t i = 0; a < b && i < shape.samples; ++i) {
+          if (in.cands.Served(a, i) && in.cands.Served(b, i)) both += Weight(in.ctx, i);
+        }
+        // Summed in another order than the definition's: equal to rounding.
+        EXPECT_NEAR(gram[a * c + b], both, 1e-12 * (1.0 + both)) << a << ", " << b << " of " << c;
+      }
+    }
+  }
 }
 
 TEST(SearchPlans, MatchTheSerialBranchAndBoundOnRandomAndDegenerateCandidates) {
