@@ -62,11 +62,26 @@ void ExpectSweepMatchesBrute(const MhpInstance& in, const std::string& label, bo
   }
 }
 
+// The largest k of the test below. Under AddressSanitizer (CI's second pass) the brute force's
+// 2^20 assignments take minutes, the longest test of that pass by far; the Release pass runs k = 20.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kLargestCircle = 17;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr int kLargestCircle = 17;
+#else
+constexpr int kLargestCircle = 20;
+#endif
+#else
+constexpr int kLargestCircle = 20;
+#endif
+
 TEST(MhpCircle, ThirteenToTwentyHemisphereDualNormalsOnOneCircleMatchBruteForce) {
-  // The brute force's 2^k assignments make this the slow test: k = 13..16, and one k = 20.
+  // The brute force's 2^k assignments make this the slow test: k = 13..16, and one k = 20 (17
+  // under AddressSanitizer).
   std::mt19937_64 rng(1313);
   for (int trial = 0; trial < 9; ++trial) {
-    const int k = trial == 8 ? 20 : 13 + trial % 4;
+    const int k = trial == 8 ? kLargestCircle : 13 + trial % 4;
     const MhpInstance in = EquatorInstance(rng, k, static_cast<int>(rng() % 4));
     ExpectSweepMatchesBrute(in, "trial " + std::to_string(trial) + " k " + std::to_string(k));
     if (HasFatalFailure()) return;
