@@ -151,11 +151,6 @@ struct PlanarGroup {
   double area = 0.0;
 };
 
-struct ScoredPlan {
-  std::vector<int> picks;
-  PlanScore score;
-};
-
 }  // namespace
 
 std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces) {
@@ -325,6 +320,43 @@ PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, c
   return score;
 }
 
+std::vector<std::vector<int>> PlansFromScored(const CandidateDirections& cands, const std::vector<ScoredPlan>& scored,
+                                              double total, int distinct) {
+  std::vector<PlanScore> scores;
+  for (const ScoredPlan& p : scored) scores.push_back(p.score);
+  const std::vector<size_t> order = RankPlans(scores, total);
+  std::vector<std::vector<int>> out;
+  std::vector<std::vector<Vec3>> chosen_dirs;
+  auto directions_of = [&](const std::vector<int>& picks) {
+    std::vector<Vec3> d;
+    for (int c : picks) d.push_back(cands.directions[c]);
+    return d;
+  };
+  for (size_t k : order) {
+    if (static_cast<int>(out.size()) >= std::max(1, distinct)) break;
+    const std::vector<Vec3> d = directions_of(scored[k].picks);
+    bool is_distinct = true;
+    for (const auto& other : chosen_dirs) is_distinct = is_distinct && DistinctPlans(d, other);
+    if (!is_distinct) continue;
+    out.push_back(scored[k].picks);
+    chosen_dirs.push_back(d);
+  }
+  // The widest plan and the best frame-only plan, for the exact face-level check.
+  size_t widest = 0;
+  for (size_t k = 1; k < scored.size(); ++k) {
+    if (scored[k].score.covered > scored[widest].score.covered) widest = k;
+  }
+  auto listed = [&](const std::vector<int>& picks) { return std::find(out.begin(), out.end(), picks) != out.end(); };
+  if (!scored.empty() && !listed(scored[widest].picks)) out.push_back(scored[widest].picks);
+  for (size_t k : order) {
+    if (scored[k].score.frame_directions == static_cast<int>(scored[k].picks.size())) {
+      if (!listed(scored[k].picks)) out.push_back(scored[k].picks);
+      break;
+    }
+  }
+  return out;
+}
+
 std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
                                           int distinct, const StopToken& stop) {
   const size_t c_count = cands.directions.size();
@@ -452,39 +484,7 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
     }
     if (!add_pairs(listed_pairs)) return {};
   }
-  std::vector<PlanScore> scores;
-  for (const ScoredPlan& p : scored) scores.push_back(p.score);
-  const std::vector<size_t> order = RankPlans(scores, total);
-  std::vector<std::vector<int>> out;
-  std::vector<std::vector<Vec3>> chosen_dirs;
-  auto directions_of = [&](const std::vector<int>& picks) {
-    std::vector<Vec3> d;
-    for (int c : picks) d.push_back(cands.directions[c]);
-    return d;
-  };
-  for (size_t k : order) {
-    if (static_cast<int>(out.size()) >= std::max(1, distinct)) break;
-    const std::vector<Vec3> d = directions_of(scored[k].picks);
-    bool is_distinct = true;
-    for (const auto& other : chosen_dirs) is_distinct = is_distinct && DistinctPlans(d, other);
-    if (!is_distinct) continue;
-    out.push_back(scored[k].picks);
-    chosen_dirs.push_back(d);
-  }
-  // The widest plan and the best frame-only plan, for the exact face-level check.
-  size_t widest = 0;
-  for (size_t k = 1; k < scored.size(); ++k) {
-    if (scored[k].score.covered > scored[widest].score.covered) widest = k;
-  }
-  auto listed = [&](const std::vector<int>& picks) { return std::find(out.begin(), out.end(), picks) != out.end(); };
-  if (!scored.empty() && !listed(scored[widest].picks)) out.push_back(scored[widest].picks);
-  for (size_t k : order) {
-    if (scored[k].score.frame_directions == static_cast<int>(scored[k].picks.size())) {
-      if (!listed(scored[k].picks)) out.push_back(scored[k].picks);
-      break;
-    }
-  }
-  return out;
+  return PlansFromScored(cands, scored, total, distinct);
 }
 
 std::vector<uint64_t> ServedMask(const CandidateDirections& cands, const std::vector<int>& picks) {

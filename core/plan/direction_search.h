@@ -56,6 +56,16 @@ std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirectio
 // Sample-level score of candidate indices `picks` (coverage, Q, frame count).
 PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, const std::vector<int>& picks);
 
+// A plan of candidate indices and its sample-level score.
+struct ScoredPlan {
+  std::vector<int> picks;
+  PlanScore score;
+};
+// What SearchPlans returns, from the plans it scored (`total`: the samples' whole weight): the
+// best in RankPlans' order, up to `distinct` - 1 further plans distinct from those before
+// (DistinctPlans), then the widest plan and the best frame-only plan when not already listed.
+std::vector<std::vector<int>> PlansFromScored(const CandidateDirections& cands, const std::vector<ScoredPlan>& scored,
+                                              double total, int distinct);
 // Plans of `size` 1 or 2 candidates in the sample-level ranking order of RankPlans: the first is
 // the best plan; then up to `distinct` - 1 further plans, each distinct from those before it
 // (DistinctPlans); then (when not already listed) the plan of largest coverage and the best plan

@@ -25,11 +25,6 @@ namespace {
 constexpr size_t kMaxScoredPairs = 2000;
 double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
 
-struct ScoredPlan {
-  std::vector<int> picks;
-  PlanScore score;
-};
-
 std::vector<Vec3> SerialFrameDirections(const FaceFrame& faces) {
   std::vector<Vec3> out = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   struct Group {
@@ -152,39 +147,7 @@ std::vector<std::vector<int>> SerialSearchPlans(const PlanContext& ctx, const Ca
       }
     }
   }
-  std::vector<PlanScore> scores;
-  for (const ScoredPlan& p : scored) scores.push_back(p.score);
-  const std::vector<size_t> order = RankPlans(scores, total);
-  std::vector<std::vector<int>> out;
-  std::vector<std::vector<Vec3>> chosen_dirs;
-  auto directions_of = [&](const std::vector<int>& picks) {
-    std::vector<Vec3> d;
-    for (int c : picks) d.push_back(cands.directions[c]);
-    return d;
-  };
-  for (size_t k : order) {
-    if (static_cast<int>(out.size()) >= std::max(1, distinct)) break;
-    const std::vector<Vec3> d = directions_of(scored[k].picks);
-    bool is_distinct = true;
-    for (const auto& other : chosen_dirs) is_distinct = is_distinct && DistinctPlans(d, other);
-    if (!is_distinct) continue;
-    out.push_back(scored[k].picks);
-    chosen_dirs.push_back(d);
-  }
-  // The widest plan and the best frame-only plan, for the exact face-level check.
-  size_t widest = 0;
-  for (size_t k = 1; k < scored.size(); ++k) {
-    if (scored[k].score.covered > scored[widest].score.covered) widest = k;
-  }
-  auto listed = [&](const std::vector<int>& picks) { return std::find(out.begin(), out.end(), picks) != out.end(); };
-  if (!scored.empty() && !listed(scored[widest].picks)) out.push_back(scored[widest].picks);
-  for (size_t k : order) {
-    if (scored[k].score.frame_directions == static_cast<int>(scored[k].picks.size())) {
-      if (!listed(scored[k].picks)) out.push_back(scored[k].picks);
-      break;
-    }
-  }
-  return out;
+  return PlansFromScored(cands, scored, total, distinct);
 }
 
 // Faces with `normals` (made unit) and random areas; every `invalid_every`-th face invalid and
