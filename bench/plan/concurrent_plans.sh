@@ -11,25 +11,12 @@ build=${1:-build}
 part=${2:-}
 n=${3:-4}
 workers=${4:-$n}
-work=$(mktemp -d)
-server_pid=
-cleanup() {
-  if [[ -n "$server_pid" ]]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
+source bench/plan/bench_server.sh
 if [[ -z "$part" ]]; then
   part="$work/heightfield158.ply"
   /usr/bin/python3 bench/plan/heightfield.py "$part" 158 >/dev/null
 fi
-port=$((50000 + RANDOM % 10000))
-"$build"/server/setup-planner-server --listen 127.0.0.1:$port --workers "$workers" --max-concurrent "$n" \
-  2>"$work/server.log" &
-server_pid=$!
-for _ in $(seq 100); do
-  "$build"/client/setup-planner health --server 127.0.0.1:$port >/dev/null 2>&1 && break
-  sleep 0.1
-done
+start_server "$build" --workers "$workers" --max-concurrent "$n"
 plan() { "$build"/client/setup-planner plan "$part" --tool-radius 1 --server 127.0.0.1:$port --json "$1" >/dev/null; }
 now() { date +%s.%N; }
 t0=$(now); plan "$work/one.json"; t1=$(now)

@@ -14,25 +14,13 @@ shift $(($# > 2 ? 2 : $#))
 timeouts=("$@")
 [[ ${#timeouts[@]} -gt 0 ]] || timeouts=(0.5 1 2 3 6)
 cli="$build"/client/setup-planner
-work=$(mktemp -d)
-server_pid=
-cleanup() {
-  if [[ -n "$server_pid" ]]; then kill "$server_pid" 2>/dev/null || true; wait "$server_pid" 2>/dev/null || true; fi
-  rm -rf "$work"
-}
-trap cleanup EXIT
+source bench/plan/bench_server.sh
 if [[ -z "$big" ]]; then
   big="$work/heightfield500.ply"
   /usr/bin/python3 bench/plan/heightfield.py "$big" 500 >/dev/null
 fi
 "$cli" generate pocket_box "$work/small.stl" --resolution 3 >/dev/null
-port=$((50000 + RANDOM % 10000))
-"$build"/server/setup-planner-server --listen 127.0.0.1:$port --workers 1 --max-faces 4000000 2>"$work/server.log" &
-server_pid=$!
-for _ in $(seq 100); do
-  "$cli" health --server 127.0.0.1:$port >/dev/null 2>&1 && break
-  sleep 0.1
-done
+start_server "$build" --workers 1 --max-faces 4000000
 now_ms() { echo $(($(date +%s%N) / 1000000)); }
 seconds() { printf '%d.%03d' $(($1 / 1000)) $(($1 % 1000)); }
 small() {
