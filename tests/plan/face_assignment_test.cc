@@ -49,12 +49,6 @@ TEST(AssignFaces, RowCacheReusesUnchangedDirectionsAndChangesNothing) {
   }
 }
 
-}  // namespace
-}  // namespace sp
-
-namespace sp {
-namespace {
-
 // The assignment against its definition computed face by face from the exact rows:
 // the best-aligned reaching direction (ties to the lower index), and the sums in face order.
 TEST(AssignFaces, IsTheSerialDefinitionOverTheExactRows) {
