@@ -3,6 +3,9 @@
 // return (the conversion is api/plan_convert.h, shared with the server), so `setup-planner
 // plan --server` prints and writes exactly what the local run does. Also the health query of
 // `setup-planner health`.
+//
+// These two open the plugin setup-planner-remote.so on the first call (remote_plugin.h), so a
+// local run never maps gRPC, protobuf and OpenSSL; the plugin's code is grpc_remote.h.
 #ifndef SETUP_PLANNER_CLIENT_REMOTE_PLAN_H_
 #define SETUP_PLANNER_CLIENT_REMOTE_PLAN_H_
 

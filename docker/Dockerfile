@@ -3,8 +3,9 @@
 # Built and checked without a Docker daemon by scripts/container-test.sh (buildah; CI runs it).
 # The build stage installs what CI installs (scripts/install-deps.sh) and builds the two binaries
 # with the same scripts/build.sh; the tests run on the host in CI (.ci/run) with the same scripts,
-# so they are not built again here. The runtime stage carries the two binaries and the shared
-# libraries of `scripts/install-deps.sh --runtime` (ldd inside the image finds every one).
+# so they are not built again here. The runtime stage carries the two binaries, their plugins
+# (lib/setup-planner beside bin/, core/plugin/plugin_loader.h) and the shared libraries of
+# `scripts/install-deps.sh --runtime` (ldd inside the image finds every one).
 
 FROM debian:bookworm AS build
 WORKDIR /src
@@ -27,6 +28,7 @@ RUN /tmp/install-deps.sh --runtime && rm -rf /var/lib/apt/lists/* /tmp/install-d
 RUN useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin planner
 COPY --from=build /src/build/server/setup-planner-server /usr/local/bin/setup-planner-server
 COPY --from=build /src/build/client/setup-planner /usr/local/bin/setup-planner
+COPY --from=build /src/build/lib/setup-planner /usr/local/lib/setup-planner
 USER 10001
 EXPOSE 50051
 HEALTHCHECK --interval=15s --timeout=5s --start-period=5s --retries=3 \

@@ -10,9 +10,9 @@
 # 2. `buildah bud` (chroot isolation, vfs storage, --pull=never, layers cached) on a clean checkout
 #    of HEAD (git archive: uncommitted changes are not in the image).
 # 3. Checks: the image runs as uid 10001 with entry point setup-planner-server; ldd inside the image
-#    finds every library of both binaries; the server started from the image (its entry point and
-#    CMD, only the port changed) answers health SERVING and lists the service by reflection, from
-#    the host; `setup-planner plan --server` on a bundled part gives the same JSON as the in-process
+#    finds every library of both binaries and their plugins; the server started from the image (its
+#    entry point and CMD, only the port changed) answers health SERVING and lists the service by
+#    reflection, from the host and to the image's own client (its HEALTHCHECK); `setup-planner plan --server` on a bundled part gives the same JSON as the in-process
 #    plan, stage timings aside; SIGTERM drains and exits 0 within the grace period.
 # Prints the image size and the build time. Host binaries come from $SP_BUILD_DIR (default build/,
 # built if missing).
@@ -106,7 +106,8 @@ config() { "${bah[@]}" inspect --type image --format "$1" "$image"; }
 ctr=$("${bah[@]}" from --pull=never "$image")
 run=("${bah[@]}" run --isolation chroot --network host "$ctr" --)
 [[ "$("${run[@]}" id -u)" == "10001" ]] || fail "a process in the image does not run as uid 10001"
-"${run[@]}" sh -c 'ldd /usr/local/bin/setup-planner-server /usr/local/bin/setup-planner' >"$work/ldd.txt" 2>&1 ||
+"${run[@]}" sh -c 'ldd /usr/local/bin/setup-planner-server /usr/local/bin/setup-planner /usr/local/lib/setup-planner/*.so' \
+  >"$work/ldd.txt" 2>&1 ||
   { cat "$work/ldd.txt" >&2; fail "ldd inside the image"; }
 if grep -q "not found" "$work/ldd.txt"; then grep "not found" "$work/ldd.txt" >&2; fail "missing libraries"; fi
 say "ldd: $(grep -c '=>' "$work/ldd.txt") library lines, none missing"
@@ -133,6 +134,9 @@ done
 grep -q "listening on port $port" "$work/server.log" || { cat "$work/server.log" >&2; fail "the server does not listen on $port"; }
 
 [[ "$("$client" health --server "127.0.0.1:$port" --timeout 10)" == "SERVING" ]] || fail "health is not SERVING"
+# The image's own HEALTHCHECK command: its client opens the gRPC plugin inside the image.
+[[ "$("${run[@]}" setup-planner health --server "127.0.0.1:$port" --timeout 10)" == "SERVING" ]] ||
+  fail "setup-planner health inside the image is not SERVING"
 [[ "$("$client" health --server "127.0.0.1:$port" --service setupplanner.v1.SetupPlanner --timeout 10)" == "SERVING" ]] ||
   fail "health of setupplanner.v1.SetupPlanner is not SERVING"
 protoc -I tests/server --python_out="$work" tests/server/reflection_wire.proto

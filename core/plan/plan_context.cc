@@ -14,7 +14,7 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx,
     points.push_back(ctx.samples.points[s]);
     normals.push_back(ctx.samples.normals[s]);
   }
-  return PointAccessibility(*ctx.oracle, points, normals, directions, stop, &ctx.rays);
+  return PointAccessibility(*ctx.oracle, points, normals, directions, stop, &ctx.rays, &ctx.reachable_starts);
 }
 
 absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction, const StopToken& stop) {

@@ -25,6 +25,9 @@ struct PlanContext {
   std::vector<Vec3> directions;       // the D sampled directions of the maps
   std::vector<int32_t> reachable;     // sample indices accessible from some sampled direction
   std::unique_ptr<AccessibilityOracle> oracle;
+  // The start tests of the reachable samples (in `reachable` order), kept across ServeSamples
+  // calls; filled by the first.
+  std::vector<AccessStart> reachable_starts;
   int64_t rays = 0;
 };
 

@@ -43,6 +43,7 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
     clock.Report(static_cast<double>(end) / static_cast<double>(n));
   }
   ctx.reachable.clear();
+  ctx.reachable_starts.clear();
   for (int64_t s = 0; s < n; ++s) {
     if (!ctx.cones[s].accessible_from_nowhere) ctx.reachable.push_back(static_cast<int32_t>(s));
   }
@@ -64,7 +65,11 @@ absl::Status RunVisibilityStage(const LoadedMesh& loaded, const PlanOptions& opt
   clock.End();
 
   clock.Begin("scene");
-  SP_ASSIGN_OR_RETURN(ctx->oracle, AccessibilityOracle::Build(loaded.mesh, options.tool, {}, stop));
+  // PlanSetups drops the oracle before it returns, so the oracle can read the loaded mesh instead
+  // of keeping its own copy (a non-owning pointer).
+  const std::shared_ptr<const TriangleMesh> mesh(std::shared_ptr<void>(), &loaded.mesh);
+  SP_ASSIGN_OR_RETURN(ctx->oracle,
+                      AccessibilityOracle::Build(mesh, options.tool, AccessTolerance{}, AccessSceneOptions{}, stop));
   clock.End();
 
   clock.Begin("visibility");

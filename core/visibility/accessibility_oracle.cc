@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <atomic>
@@ -68,6 +69,42 @@ double SquaredDistanceToTriangle(const Vec3& q, const Vec3& a, const Vec3& b, co
   return SquaredNorm(q - (a + ab * v + ac * w));
 }
 
+// E: the larger of the bounding-box diagonal and the largest absolute coordinate, over every
+// vertex. Minima and maxima are exact, so the parallel ranges give the serial answer.
+absl::StatusOr<double> Extent(const TriangleMesh& mesh, const StopToken& stop) {
+  struct Range {
+    Vec3 lo, hi;
+    double max_abs = 0.0;
+  };
+  constexpr size_t kPerRange = 65536;
+  const size_t n = mesh.vertices.size();
+  const Vec3 start = mesh.vertices[mesh.faces[0][0]];
+  std::vector<Range> ranges((n + kPerRange - 1) / kPerRange, Range{start, start, 0.0});
+  SP_RETURN_IF_ERROR(ParallelForChunks(ranges.size(), 1, stop, [&](size_t first_range, size_t last_range) {
+    for (size_t r = first_range; r < last_range; ++r) {
+      Range& out = ranges[r];
+      const size_t end = std::min(n, (r + 1) * kPerRange);
+      for (size_t i = r * kPerRange; i < end; ++i) {
+        const Vec3& v = mesh.vertices[i];
+        for (int k = 0; k < 3; ++k) {
+          out.lo[k] = std::min(out.lo[k], v[k]);
+          out.hi[k] = std::max(out.hi[k], v[k]);
+          out.max_abs = std::max(out.max_abs, std::fabs(v[k]));
+        }
+      }
+    }
+  }));
+  Range all{start, start, 0.0};
+  for (const Range& r : ranges) {
+    for (int k = 0; k < 3; ++k) {
+      all.lo[k] = std::min(all.lo[k], r.lo[k]);
+      all.hi[k] = std::max(all.hi[k], r.hi[k]);
+    }
+    all.max_abs = std::max(all.max_abs, r.max_abs);
+  }
+  return std::max(Norm(all.hi - all.lo), all.max_abs);
+}
+
 }  // namespace
 
 struct AccessibilityOracle::Impl {
@@ -77,7 +114,8 @@ struct AccessibilityOracle::Impl {
   double holder_clearance = 0.0;  // R_s
   double offset = 0.0;            // h
   AccessSceneStats stats;
-  TriangleMesh mesh;  // double-precision copy for the point-query callback
+  // The mesh in double for the point-query callback: a copy, or the caller's (Build's overloads).
+  std::shared_ptr<const TriangleMesh> mesh;
   EmbreeDevice device;
   std::unique_ptr<EmbreeScene> plain;                               // triangles: point queries, and rays when r_s = 0
   std::unique_ptr<EmbreeScene> tool_scene;                          // inflated by r_s (null when r_s = 0)
@@ -93,20 +131,36 @@ struct AccessibilityOracle::Impl {
   RTCScene HolderScene() const { return holder_scene ? holder_scene->get() : plain->get(); }
   bool HasHolder() const { return tool.length > 0.0 && tool.holder_radius > 0.0; }
 
+  // The steps of Build() after the tolerances are set. The plain triangles (for the start
+  // checks) over `mesh` (this->mesh, whose faces Embree shares), committed.
+  absl::Status BuildPlainScene(const StopToken& stop);
+  // The edge table, then the tool's (and the holder's) inflated scenes over `mesh`, committed;
+  // sets stats.
+  absl::Status BuildInflatedScenes(const TriangleMesh& mesh, double extent, const AccessSceneOptions& scene,
+                                   const StopToken& stop);
+
   // True if some triangle is closer than `radius` to q (exact in double).
   bool Overlaps(const Vec3& q, double radius) const;
   // The two halves of AccessibleDirections() for a unit n and centre = point + offset n. First:
   // for calls with enough directions, the tangent-plane test; when it succeeds `out` is filled
   // (every facing direction, the holder still checked) and the answer is true. Second, for a start
   // known to be clear: the rays.
+  // `unit`: the directions are already Normalized(direction) of the caller's directions.
+  void FillSettled(const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count, bool unit,
+                   uint8_t* out) const;
   bool SettledByPlane(const Vec3& point, const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count,
-                      uint8_t* out) const;
-  void TraceFromClearStart(const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count,
+                      bool unit, uint8_t* out) const;
+  bool StartClearAndAccessible(const Vec3& point, const Vec3& normal, const Vec3* directions, int64_t count, bool unit,
+                               uint8_t* out) const;
+  void TraceFromClearStart(const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count, bool unit,
                            uint8_t* out) const;
   // Directions the definition considers at all: non-zero, finite and d . n >= 0 (unit d out).
   static bool Facing(const Vec3& direction, const Vec3& n, Vec3* d) {
     *d = Normalized(direction);
-    return SquaredNorm(*d) != 0.0 && IsFinite(*d) && Dot(*d, n) >= 0.0;
+    return FacingUnit(*d, n);
+  }
+  static bool FacingUnit(const Vec3& d, const Vec3& n) {
+    return SquaredNorm(d) != 0.0 && IsFinite(d) && Dot(d, n) >= 0.0;
   }
   // The tool is clear along d; a holder, if any, decides.
   uint8_t Accept(const Vec3& centre, const Vec3& d) const { return !HasHolder() || HolderClear(centre, d) ? 1 : 0; }
@@ -139,7 +193,7 @@ bool PointQueryCallback(RTCPointQueryFunctionArguments* args) {
 
 bool AccessibilityOracle::Impl::Overlaps(const Vec3& q, double radius) const {
   if (!(radius > 0.0)) return false;
-  PointQueryData data{&mesh, q, radius * radius, false};
+  PointQueryData data{mesh.get(), q, radius * radius, false};
   RTCPointQuery query;
   query.x = static_cast<float>(q.x);
   query.y = static_cast<float>(q.y);
@@ -164,6 +218,64 @@ bool AccessibilityOracle::Impl::HolderClear(const Vec3& centre, const Vec3& d) c
   return ray.tfar != -kInfinity;
 }
 
+absl::Status AccessibilityOracle::Impl::BuildPlainScene(const StopToken& stop) {
+  RTCDevice rtc_device = device.get();
+  plain = std::make_unique<EmbreeScene>(rtc_device);
+  // When the tool and the holder have inflated scenes of their own, the plain triangles answer
+  // only point queries, whose callback decides in double: the compact layout (indices instead of
+  // copied vertices) changes which nodes are visited, never an answer, and holds about 11 bytes
+  // less per face. When rays use this scene (r_s = 0, or R_s = 0 with a holder) it keeps the
+  // default layout, whose float intersection they were checked with.
+  const bool rays_here = clearance == 0.0 || (HasHolder() && holder_clearance == 0.0);
+  if (!rays_here) rtcSetSceneFlags(plain->get(), RTC_SCENE_FLAG_COMPACT);
+  // Indices shared with the oracle's mesh (the oracle keeps it alive).
+  visibility_internal::PlainTriangleOptions plain_options;
+  plain_options.share_indices = true;
+  if (!visibility_internal::AttachPlainTriangles(rtc_device, plain->get(), *mesh, plain_options, stop)) {
+    SP_RETURN_IF_ERROR(device.TakeError("AccessibilityOracle: triangles"));
+    return absl::ResourceExhaustedError("AccessibilityOracle: could not allocate triangles");
+  }
+  return visibility_internal::CommitScene(device, plain->get(), stop, "AccessibilityOracle: plain scene");
+}
+
+absl::Status AccessibilityOracle::Impl::BuildInflatedScenes(const TriangleMesh& source, double extent,
+                                                            const AccessSceneOptions& scene, const StopToken& stop) {
+  SP_ASSIGN_OR_RETURN(std::vector<EdgeUse> uses, SortedEdgeUses(source, {}, stop));
+  stats.two_sided = !visibility_internal::IsClosedConsistent(source, uses, stop);
+  SP_RETURN_IF_ERROR(stop.Check());
+  auto attach = [&](double radius, std::unique_ptr<EmbreeScene>* out,
+                    visibility_internal::InflatedCounts* counts) -> absl::Status {
+    *out = std::make_unique<EmbreeScene>(device.get());
+    return visibility_internal::AttachInflated(device, out->get(), source, uses, radius, extent, stats.two_sided,
+                                               scene.full_capsules, stop, counts);
+  };
+  visibility_internal::InflatedCounts counts;
+  if (clearance > 0.0) {
+    SP_RETURN_IF_ERROR(attach(clearance, &tool_scene, &counts));
+    stats.triangles = counts.triangles;
+    stats.capsules = counts.capsules;
+    stats.spheres = counts.spheres;
+    stats.strips = counts.strips;
+    stats.patches = counts.patches;
+    stats.culled_edges = counts.culled_edges;
+    stats.culled_vertices = counts.culled_vertices;
+  } else {
+    stats.triangles = static_cast<int64_t>(source.faces.size());
+  }
+  if (holder_clearance > 0.0) {
+    visibility_internal::InflatedCounts holder_counts;
+    SP_RETURN_IF_ERROR(attach(holder_clearance, &holder_scene, &holder_counts));
+  }
+  // The edge table is not needed by the commits, whose BVH builds are the peak of memory.
+  std::vector<EdgeUse>().swap(uses);
+  for (const std::unique_ptr<EmbreeScene>* inflated : {&tool_scene, &holder_scene}) {
+    if (*inflated == nullptr) continue;
+    SP_RETURN_IF_ERROR(visibility_internal::CommitScene(device, (*inflated)->get(), stop,
+                                                        "AccessibilityOracle: inflated scene commit"));
+  }
+  return absl::OkStatus();
+}
+
 AccessibilityOracle::AccessibilityOracle(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 AccessibilityOracle::~AccessibilityOracle() = default;
 
@@ -186,6 +298,22 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
                                                                                 const AccessTolerance& tolerance,
                                                                                 const AccessSceneOptions& scene,
                                                                                 const StopToken& stop) {
+  // `mesh` is borrowed for the build only; the plain scene's task makes the oracle's copy.
+  return BuildShared(std::shared_ptr<const TriangleMesh>(std::shared_ptr<void>(), &mesh), /*copy_mesh=*/true, tool,
+                     tolerance, scene, stop);
+}
+
+absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
+    std::shared_ptr<const TriangleMesh> shared_mesh, const ToolSpec& tool, const AccessTolerance& tolerance,
+    const AccessSceneOptions& scene, const StopToken& stop) {
+  return BuildShared(std::move(shared_mesh), /*copy_mesh=*/false, tool, tolerance, scene, stop);
+}
+
+absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::BuildShared(
+    std::shared_ptr<const TriangleMesh> shared_mesh, bool copy_mesh, const ToolSpec& tool,
+    const AccessTolerance& tolerance, const AccessSceneOptions& scene, const StopToken& stop) {
+  if (shared_mesh == nullptr) return absl::InvalidArgumentError("AccessibilityOracle: no mesh");
+  const TriangleMesh& mesh = *shared_mesh;
   SP_RETURN_IF_ERROR(ValidateToolSpec(tool));
   auto finite_nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!finite_nonneg(tolerance.relative_to_radius) || !finite_nonneg(tolerance.relative_to_extent) ||
@@ -193,24 +321,14 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     return absl::InvalidArgumentError("AccessTolerance: every field must be finite and >= 0, relative_to_radius < 1");
   }
   if (mesh.faces.empty()) return absl::InvalidArgumentError("the mesh has no faces");
-  SP_RETURN_IF_ERROR(visibility_internal::ValidateMesh(mesh));
+  SP_RETURN_IF_ERROR(visibility_internal::ValidateMesh(mesh, stop));
   SP_RETURN_IF_ERROR(stop.Check());
 
   try {
     auto impl = std::make_unique<Impl>();
     SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle"));
     impl->tool = tool;
-    impl->mesh = mesh;
-    Vec3 lo = mesh.vertices[mesh.faces[0][0]], hi = lo;
-    double max_abs = 0.0;
-    for (const Vec3& v : mesh.vertices) {
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], v[k]);
-        hi[k] = std::max(hi[k], v[k]);
-        max_abs = std::max(max_abs, std::fabs(v[k]));
-      }
-    }
-    const double extent = std::max(Norm(hi - lo), max_abs);
+    SP_ASSIGN_OR_RETURN(const double extent, Extent(mesh, stop));
     impl->delta = std::max(
         {tolerance.relative_to_radius * tool.radius, tolerance.relative_to_extent * extent, tolerance.absolute});
     if (!(impl->delta > 0.0)) {
@@ -221,55 +339,29 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(
     impl->clearance = std::max(tool.radius - impl->delta, 0.0);
     impl->offset = std::max(tool.radius, impl->delta);
     impl->holder_clearance = impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
-    SP_ASSIGN_OR_RETURN(std::vector<EdgeUse> uses, SortedEdgeUses(mesh, {}, stop));
-    impl->stats.two_sided = !visibility_internal::IsClosedConsistent(mesh, uses);
-    SP_RETURN_IF_ERROR(stop.Check());
-    if (scene.support_plane_culling) {
-      SP_ASSIGN_OR_RETURN(impl->vertex_tree, visibility_internal::VertexBoxTree::Create(mesh, stop));
-    }
-
-    RTCDevice device = impl->device.get();
-    impl->plain = std::make_unique<EmbreeScene>(device);
-    // Indices shared with the oracle's own copy of the faces.
-    visibility_internal::PlainTriangleOptions plain_options;
-    plain_options.share_indices = true;
-    if (!visibility_internal::AttachPlainTriangles(device, impl->plain->get(), impl->mesh, plain_options)) {
-      SP_RETURN_IF_ERROR(impl->device.TakeError("AccessibilityOracle: triangles"));
-      return absl::ResourceExhaustedError("AccessibilityOracle: could not allocate triangles");
-    }
-    SP_RETURN_IF_ERROR(
-        visibility_internal::CommitScene(impl->device, impl->plain->get(), stop, "AccessibilityOracle: plain scene"));
-
-    auto attach = [&](double radius, std::unique_ptr<EmbreeScene>* out,
-                      visibility_internal::InflatedCounts* counts) -> absl::Status {
-      *out = std::make_unique<EmbreeScene>(device);
-      return visibility_internal::AttachInflated(impl->device, out->get(), mesh, uses, radius, extent,
-                                                 impl->stats.two_sided, scene.full_capsules, stop, counts);
-    };
-    visibility_internal::InflatedCounts counts;
-    if (impl->clearance > 0.0) {
-      SP_RETURN_IF_ERROR(attach(impl->clearance, &impl->tool_scene, &counts));
-      impl->stats.triangles = counts.triangles;
-      impl->stats.capsules = counts.capsules;
-      impl->stats.spheres = counts.spheres;
-      impl->stats.strips = counts.strips;
-      impl->stats.patches = counts.patches;
-      impl->stats.culled_edges = counts.culled_edges;
-      impl->stats.culled_vertices = counts.culled_vertices;
-    } else {
-      impl->stats.triangles = static_cast<int64_t>(mesh.faces.size());
-    }
-    if (impl->holder_clearance > 0.0) {
-      visibility_internal::InflatedCounts holder_counts;
-      SP_RETURN_IF_ERROR(attach(impl->holder_clearance, &impl->holder_scene, &holder_counts));
-    }
-    // The edge table is not needed by the commits, whose BVH builds are the peak of memory.
-    std::vector<EdgeUse>().swap(uses);
-    for (const std::unique_ptr<EmbreeScene>* inflated : {&impl->tool_scene, &impl->holder_scene}) {
-      if (*inflated == nullptr) continue;
-      SP_RETURN_IF_ERROR(visibility_internal::CommitScene(impl->device, (*inflated)->get(), stop,
-                                                          "AccessibilityOracle: inflated scene commit"));
-    }
+    // Three independent builds run concurrently (oneTBB tasks in the caller's arena), so that the
+    // serial phases of each (Embree's commits, the concatenations of the pieces) overlap with
+    // the others' parallel work. Each writes only its own members of `impl`.
+    absl::Status tree_status, plain_status, inflated_status;
+    tbb::parallel_invoke(
+        [&] {
+          if (!scene.support_plane_culling) return;
+          absl::StatusOr<std::unique_ptr<visibility_internal::VertexBoxTree>> tree =
+              visibility_internal::VertexBoxTree::Create(mesh, stop);
+          if (tree.ok()) {
+            impl->vertex_tree = *std::move(tree);
+          } else {
+            tree_status = tree.status();
+          }
+        },
+        [&] {
+          impl->mesh = copy_mesh ? std::make_shared<const TriangleMesh>(mesh) : shared_mesh;
+          plain_status = impl->BuildPlainScene(stop);
+        },
+        [&] { inflated_status = impl->BuildInflatedScenes(mesh, extent, scene, stop); });
+    SP_RETURN_IF_ERROR(inflated_status);
+    SP_RETURN_IF_ERROR(tree_status);
+    SP_RETURN_IF_ERROR(plain_status);
     return std::unique_ptr<AccessibilityOracle>(new AccessibilityOracle(std::move(impl)));
   } catch (const std::bad_alloc&) {
     return absl::ResourceExhaustedError("AccessibilityOracle: out of memory building the scenes");
@@ -300,43 +392,133 @@ void AccessibilityOracle::AccessibleDirections(const Vec3& point, const Vec3& no
   const Vec3 n = Normalized(normal);
   if (!IsFinite(point) || SquaredNorm(n) == 0.0 || !IsFinite(n)) return;
   const Vec3 centre = point + n * impl_->offset;
-  if (impl_->SettledByPlane(point, n, centre, directions, count, out)) return;
+  if (impl_->SettledByPlane(point, n, centre, directions, count, /*unit=*/false, out)) return;
   if (impl_->Overlaps(centre, impl_->clearance)) return;  // accessible from nowhere
-  impl_->TraceFromClearStart(n, centre, directions, count, out);
+  impl_->TraceFromClearStart(n, centre, directions, count, /*unit=*/false, out);
 }
 
 bool AccessibilityOracle::StartClearAndAccessibleDirections(const Vec3& point, const Vec3& normal,
                                                             const Vec3* directions, int64_t count, uint8_t* out) const {
+  return impl_->StartClearAndAccessible(point, normal, directions, count, /*unit=*/false, out);
+}
+
+bool AccessibilityOracle::StartClearAndAccessibleUnitDirections(const Vec3& point, const Vec3& normal,
+                                                                const Vec3* units, int64_t count, uint8_t* out) const {
+  return impl_->StartClearAndAccessible(point, normal, units, count, /*unit=*/true, out);
+}
+
+bool AccessibilityOracle::Impl::StartClearAndAccessible(const Vec3& point, const Vec3& normal, const Vec3* directions,
+                                                        int64_t count, bool unit, uint8_t* out) const {
   std::fill(out, out + count, uint8_t{0});
   // StartClear(point, normal) ...
   if (!IsFinite(point) || !IsFinite(normal)) return false;
   const Vec3 n = Normalized(normal);
-  const Vec3 centre = point + n * impl_->offset;
-  if (impl_->Overlaps(centre, impl_->clearance)) return false;
+  const Vec3 centre = point + n * offset;
+  if (Overlaps(centre, clearance)) return false;
   // ... then AccessibleDirections(point, normal, ...) without its start check, which asks the
   // same question about the same centre.
   if (SquaredNorm(n) == 0.0 || !IsFinite(n)) return true;
-  if (impl_->SettledByPlane(point, n, centre, directions, count, out)) return true;
-  impl_->TraceFromClearStart(n, centre, directions, count, out);
+  if (SettledByPlane(point, n, centre, directions, count, unit, out)) return true;
+  TraceFromClearStart(n, centre, directions, count, unit, out);
   return true;
 }
 
-bool AccessibilityOracle::Impl::SettledByPlane(const Vec3& point, const Vec3& n, const Vec3& centre,
-                                               const Vec3* directions, int64_t count, uint8_t* out) const {
-  // The test costs about as much as a few rays when it succeeds (BM_TangentPlaneTest), so it
-  // runs only for calls with enough directions to pay for it.
-  constexpr int64_t kMinDirectionsForPlaneTest = 4;
-  if (count < kMinDirectionsForPlaneTest || !BelowPlane(point, n)) return false;
+// The tangent-plane test costs about as much as a few rays when it succeeds
+// (BM_TangentPlaneTest), so it runs only for calls with enough directions to pay for it.
+constexpr int64_t kMinDirectionsForPlaneTest = 4;
+
+void AccessibilityOracle::Impl::FillSettled(const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count,
+                                            bool unit, uint8_t* out) const {
   // The ball centre moves at height >= offset over a part that stays below offset - r_s.
   Vec3 d;
   for (int64_t i = 0; i < count; ++i) {
-    if (Facing(directions[i], n, &d)) out[i] = Accept(centre, d);
+    const bool facing = unit ? FacingUnit(d = directions[i], n) : Facing(directions[i], n, &d);
+    if (facing) out[i] = Accept(centre, d);
   }
+}
+
+bool AccessibilityOracle::Impl::SettledByPlane(const Vec3& point, const Vec3& n, const Vec3& centre,
+                                               const Vec3* directions, int64_t count, bool unit, uint8_t* out) const {
+  if (count < kMinDirectionsForPlaneTest || !BelowPlane(point, n)) return false;
+  FillSettled(n, centre, directions, count, unit, out);
   return true;
 }
 
+AccessStart AccessibilityOracle::PrepareStart(const Vec3& point, const Vec3& normal) const {
+  AccessStart start;
+  start.point = point;
+  start.n = Normalized(normal);
+  start.centre = point + start.n * impl_->offset;
+  start.usable = IsFinite(point) && SquaredNorm(start.n) != 0.0 && IsFinite(start.n);
+  return start;
+}
+
+void AccessibilityOracle::AccessibleUnitDirections(AccessStart& start, const Vec3* units, int64_t count,
+                                                   uint8_t* out) const {
+  // AccessibleDirections step by step, each test's answer kept in `start`.
+  std::fill(out, out + count, uint8_t{0});
+  if (!start.usable) return;
+  if (count >= kMinDirectionsForPlaneTest) {
+    if (start.below_plane < 0) start.below_plane = impl_->BelowPlane(start.point, start.n) ? 1 : 0;
+    if (start.below_plane != 0) {
+      impl_->FillSettled(start.n, start.centre, units, count, /*unit=*/true, out);
+      return;
+    }
+  }
+  if (!StartClear(start)) return;  // accessible from nowhere
+  impl_->TraceFromClearStart(start.n, start.centre, units, count, /*unit=*/true, out);
+}
+
+bool AccessibilityOracle::StartClear(AccessStart& start) const {
+  if (start.start_clear < 0) start.start_clear = impl_->Overlaps(start.centre, impl_->clearance) ? 0 : 1;
+  return start.start_clear != 0;
+}
+
+void AccessibilityOracle::AccessibleAlong(AccessStart* const* starts, const int64_t* call_counts, int64_t m,
+                                          const Vec3& unit, uint8_t* out) const {
+  // AccessibleUnitDirections' steps for each start, its rays gathered into streams.
+  const float t_far = impl_->tool.length > 0.0 ? static_cast<float>(impl_->tool.length) : kInfinity;
+  constexpr int kChunk = 64;
+  RTCRay rays[kChunk];
+  int64_t slots[kChunk];
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  // FacingUnit(unit, n) with its tests of `unit` alone made once.
+  const bool usable_unit = SquaredNorm(unit) != 0.0 && IsFinite(unit);
+  int64_t i = 0;
+  while (i < m) {
+    int k = 0;
+    for (; i < m && k < kChunk; ++i) {
+      out[i] = 0;
+      AccessStart& start = *starts[i];
+      if (!start.usable) continue;
+      const bool facing = usable_unit && Dot(unit, start.n) >= 0.0;
+      if (call_counts[i] >= kMinDirectionsForPlaneTest) {
+        if (start.below_plane < 0) start.below_plane = impl_->BelowPlane(start.point, start.n) ? 1 : 0;
+        if (start.below_plane != 0) {
+          if (facing) out[i] = impl_->Accept(start.centre, unit);
+          continue;
+        }
+      }
+      if (!StartClear(start) || !facing) continue;
+      rays[k] = MakeRay(start.centre, unit, 0.0f, t_far);
+      slots[k] = i;
+      ++k;
+    }
+    if (k == 0) continue;
+    if (k == 1) {
+      rtcOccluded1(impl_->ToolScene(), &context, &rays[0]);
+    } else {
+      rtcOccluded1M(impl_->ToolScene(), &context, rays, k, sizeof(RTCRay));
+    }
+    for (int j = 0; j < k; ++j) {
+      if (rays[j].tfar != -kInfinity) out[slots[j]] = impl_->Accept(starts[slots[j]]->centre, unit);
+    }
+  }
+}
+
 void AccessibilityOracle::Impl::TraceFromClearStart(const Vec3& n, const Vec3& centre, const Vec3* directions,
-                                                    int64_t count, uint8_t* out) const {
+                                                    int64_t count, bool unit, uint8_t* out) const {
   const float t_far = tool.length > 0.0 ? static_cast<float>(tool.length) : kInfinity;
 
   // Streams of up to kChunk rays: rtcOccluded1M measured ~15% faster than single rays.
@@ -351,7 +533,7 @@ void AccessibilityOracle::Impl::TraceFromClearStart(const Vec3& n, const Vec3& c
     int m = 0;
     Vec3 d;
     for (; i < count && m < kChunk; ++i) {
-      if (!Facing(directions[i], n, &d)) continue;
+      if (!(unit ? FacingUnit(d = directions[i], n) : Facing(directions[i], n, &d))) continue;
       rays[m] = MakeRay(centre, d, 0.0f, t_far);
       slots[m] = i;
       units[m] = d;

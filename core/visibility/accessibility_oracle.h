@@ -80,6 +80,20 @@ struct AccessSceneStats {
   bool two_sided = false;       // offsets on both sides (the mesh is not closed and consistent)
 };
 
+// What AccessibilityOracle::AccessibleDirections decides about a point before its rays (the
+// normalised normal, the ball centre, the tangent-plane test and the start check), kept so that
+// calls for the same point from several direction sets ask each question once: the plan serves
+// the same samples from the search's extra directions and from every refinement trial. Made by
+// PrepareStart; the two tests are answered when a call first needs them. One thread at a time.
+struct AccessStart {
+  Vec3 point;
+  Vec3 n;                   // Normalized(normal)
+  Vec3 centre;              // point + n * centre_offset()
+  bool usable = false;      // point and n finite, n non-zero
+  int8_t below_plane = -1;  // BelowTangentPlane(point, n): -1 not asked yet, else 0 or 1
+  int8_t start_clear = -1;  // StartClear(point, normal): -1 not asked yet, else 0 or 1
+};
+
 class AccessibilityOracle {
  public:
   // Builds the scenes for `mesh` (#V vertices, #F faces) and `tool`. The oracle keeps no
@@ -94,6 +108,13 @@ class AccessibilityOracle {
                                                                     const StopToken& stop = {});
   // The same with a choice of scene construction (the answers agree; only the cost differs).
   static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(const TriangleMesh& mesh, const ToolSpec& tool,
+                                                                    const AccessTolerance& tolerance,
+                                                                    const AccessSceneOptions& scene,
+                                                                    const StopToken& stop = {});
+  // The same, keeping `mesh` itself (shared) instead of its double copy: a caller that holds the
+  // mesh for longer than the oracle saves #F x 12 + #V x 24 bytes. The answers are the same.
+  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> Build(std::shared_ptr<const TriangleMesh> mesh,
+                                                                    const ToolSpec& tool,
                                                                     const AccessTolerance& tolerance,
                                                                     const AccessSceneOptions& scene,
                                                                     const StopToken& stop = {});
@@ -127,11 +148,38 @@ class AccessibilityOracle {
   void AccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions, int64_t count,
                             uint8_t* out) const;
 
+  // The start of AccessibleDirections(point, normal, ...), for AccessibleUnitDirections.
+  AccessStart PrepareStart(const Vec3& point, const Vec3& normal) const;
+
+  // AccessibleDirections(point, normal, directions, count, out) where `start` =
+  // PrepareStart(point, normal) and units[i] = Normalized(directions[i]) (what that call
+  // computes from each direction before anything else): the same answers, with the start's
+  // tests asked at most once over every call with the same `start`. Thread-safe for distinct
+  // `start`s.
+  void AccessibleUnitDirections(AccessStart& start, const Vec3* units, int64_t count, uint8_t* out) const;
+
+  // Several points along one unit direction, their rays traced as one stream: out[i] is the
+  // answer AccessibleUnitDirections(*starts[i], units, call_counts[i], ...) gives for the
+  // element `unit` of `units` (a call of call_counts[i] directions; the count decides whether
+  // the tangent-plane test is asked). Neighbouring points along one direction traverse the same
+  // parts of the scene, which costs less than rays from one point in many directions.
+  // Thread-safe for distinct starts.
+  void AccessibleAlong(AccessStart* const* starts, const int64_t* call_counts, int64_t m, const Vec3& unit,
+                       uint8_t* out) const;
+
+  // StartClear(point, normal) for a prepared start, the answer kept in `start`.
+  bool StartClear(AccessStart& start) const;
+
   // StartClear(point, normal), and when it is true also AccessibleDirections(point, normal,
   // directions, count, out) (else `out` is all 0), with the start ball's point query made once
   // instead of twice: the answers are those of the two calls. Thread-safe.
   bool StartClearAndAccessibleDirections(const Vec3& point, const Vec3& normal, const Vec3* directions, int64_t count,
                                          uint8_t* out) const;
+  // The same with units[i] = Normalized(directions[i]) given instead of the directions (what
+  // the call computes from each direction first), so that a caller with one direction set for
+  // many points normalises it once.
+  bool StartClearAndAccessibleUnitDirections(const Vec3& point, const Vec3& normal, const Vec3* units, int64_t count,
+                                             uint8_t* out) const;
 
   // out[i] = Accessible(queries[i]...) computed in parallel with oneTBB; the result does not
   // depend on scheduling. Errors: Cancelled/DeadlineExceeded from `stop` (out is then partial).
@@ -142,6 +190,12 @@ class AccessibilityOracle {
 
  private:
   explicit AccessibilityOracle(std::unique_ptr<Impl> impl);
+  // Both Build()s: with `copy_mesh` the oracle keeps a copy of *mesh (which it must not keep).
+  static absl::StatusOr<std::unique_ptr<AccessibilityOracle>> BuildShared(std::shared_ptr<const TriangleMesh> mesh,
+                                                                          bool copy_mesh, const ToolSpec& tool,
+                                                                          const AccessTolerance& tolerance,
+                                                                          const AccessSceneOptions& scene,
+                                                                          const StopToken& stop);
   std::unique_ptr<Impl> impl_;
 };
 

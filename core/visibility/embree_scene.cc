@@ -1,6 +1,7 @@
 #include "core/visibility/embree_scene.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -43,20 +44,47 @@ absl::Status EmbreeDevice::TakeError(const std::string& what) {
   return absl::InternalError(absl::StrCat(what, ": ", message));
 }
 
-absl::Status ValidateMesh(const TriangleMesh& mesh) {
+absl::Status ValidateMesh(const TriangleMesh& mesh, const StopToken& stop) {
+  // In parallel ranges; each range keeps its first bad element, and the first bad range's is the
+  // one reported, as in one pass: vertices first, then faces.
+  constexpr size_t kPerRange = 65536;
   const int64_t vertex_count = static_cast<int64_t>(mesh.vertices.size());
-  for (int64_t v = 0; v < vertex_count; ++v) {
-    if (!IsFinite(mesh.vertices[v])) {
-      return absl::InvalidArgumentError(absl::StrCat("vertex ", v, " has a non-finite coordinate"));
+  auto first_bad = [&](size_t n, auto&& bad) -> absl::StatusOr<size_t> {
+    const size_t ranges = (n + kPerRange - 1) / kPerRange;
+    std::vector<size_t> found(ranges, n);
+    SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t first_range, size_t last_range) {
+      for (size_t r = first_range; r < last_range; ++r) {
+        const size_t end = std::min(n, (r + 1) * kPerRange);
+        for (size_t i = r * kPerRange; i < end; ++i) {
+          if (bad(i)) {
+            found[r] = i;
+            break;
+          }
+        }
+      }
+    }));
+    for (size_t f : found) {
+      if (f != n) return f;
     }
+    return n;
+  };
+  SP_ASSIGN_OR_RETURN(const size_t v,
+                      first_bad(mesh.vertices.size(), [&](size_t i) { return !IsFinite(mesh.vertices[i]); }));
+  if (v != mesh.vertices.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("vertex ", v, " has a non-finite coordinate"));
   }
   // Embree indexes with 32-bit unsigned integers; TriangleMesh already uses int32 indices.
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+  auto bad_index = [&](int32_t i) { return i < 0 || i >= vertex_count; };
+  SP_ASSIGN_OR_RETURN(const size_t f, first_bad(mesh.faces.size(), [&](size_t i) {
+                        const Face& t = mesh.faces[i];
+                        return bad_index(t[0]) || bad_index(t[1]) || bad_index(t[2]);
+                      }));
+  if (f != mesh.faces.size()) {
     for (int k = 0; k < 3; ++k) {
-      const int32_t v = mesh.faces[f][k];
-      if (v < 0 || v >= vertex_count) {
+      const int32_t index = mesh.faces[f][k];
+      if (bad_index(index)) {
         return absl::InvalidArgumentError(
-            absl::StrCat("face ", f, " has vertex index ", v, " outside 0..", vertex_count - 1));
+            absl::StrCat("face ", f, " has vertex index ", index, " outside 0..", vertex_count - 1));
       }
     }
   }
@@ -64,7 +92,7 @@ absl::Status ValidateMesh(const TriangleMesh& mesh) {
 }
 
 bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh,
-                          const PlainTriangleOptions& options) {
+                          const PlainTriangleOptions& options, const StopToken& stop) {
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   if (geom == nullptr) return false;
   auto* vertices =
@@ -83,13 +111,18 @@ bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& 
     rtcReleaseGeometry(geom);
     return false;
   }
-  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-    for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(mesh.vertices[v][k]);
-  }
-  if (indices != nullptr) {
-    for (size_t f = 0; f < mesh.faces.size(); ++f) {
-      for (int k = 0; k < 3; ++k) indices[3 * f + k] = static_cast<uint32_t>(mesh.faces[f][k]);
+  // A stop leaves the buffers partly filled; the commit (CommitScene) then returns its status.
+  ParallelForChunks(mesh.vertices.size(), 65536, stop, [&](size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) {
+      for (int k = 0; k < 3; ++k) vertices[3 * v + k] = static_cast<float>(mesh.vertices[v][k]);
     }
+  }).IgnoreError();
+  if (indices != nullptr) {
+    ParallelForChunks(mesh.faces.size(), 65536, stop, [&](size_t begin, size_t end) {
+      for (size_t f = begin; f < end; ++f) {
+        for (int k = 0; k < 3; ++k) indices[3 * f + k] = static_cast<uint32_t>(mesh.faces[f][k]);
+      }
+    }).IgnoreError();
   }
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene, geom);
@@ -216,18 +249,27 @@ bool AttachGroups(RTCDevice device, RTCScene scene, const InflatedPieces* pieces
 
 }  // namespace
 
-bool IsClosedConsistent(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses) {
-  for (const Face& t : mesh.faces) {
-    if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) return false;
-  }
+bool IsClosedConsistent(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses, const StopToken& stop) {
+  if (uses.empty() || uses.size() % 2 != 0) return false;
   // Each directed edge once and its reverse once: every edge group is one forward and one
-  // backward use.
-  for (size_t i = 0; i < uses.size(); i += 2) {
-    if (i + 1 >= uses.size() || EdgeGroupEnd(uses, i) != i + 2 || uses[i].forward == uses[i + 1].forward) {
-      return false;
+  // backward use, i.e. uses come in pairs (2i, 2i + 1) of one edge, traversed both ways, and
+  // no use continues a pair's edge. Checked in parallel ranges (a yes-or-no answer).
+  std::atomic<bool> closed{true};
+  ParallelForChunks(mesh.faces.size(), 65536, stop, [&](size_t begin, size_t end) {
+    for (size_t f = begin; f < end && closed.load(std::memory_order_relaxed); ++f) {
+      const Face& t = mesh.faces[f];
+      if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) closed.store(false, std::memory_order_relaxed);
     }
-  }
-  return !uses.empty();
+  }).IgnoreError();  // a stop makes the answer meaningless; the caller checks the token
+  ParallelForChunks(uses.size() / 2, 32768, stop, [&](size_t begin, size_t end) {
+    for (size_t p = begin; p < end && closed.load(std::memory_order_relaxed); ++p) {
+      const EdgeUse &a = uses[2 * p], &b = uses[2 * p + 1];
+      const bool same_edge = a.lo == b.lo && a.hi == b.hi;
+      const bool continues = 2 * p + 2 < uses.size() && uses[2 * p + 2].lo == a.lo && uses[2 * p + 2].hi == a.hi;
+      if (!same_edge || continues || a.forward == b.forward) closed.store(false, std::memory_order_relaxed);
+    }
+  }).IgnoreError();
+  return closed.load();
 }
 
 absl::Status CommitScene(EmbreeDevice& device, RTCScene scene, const StopToken& stop, const std::string& what) {

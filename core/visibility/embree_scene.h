@@ -64,8 +64,9 @@ class EmbreeScene {
   std::unique_ptr<InflatedPieces> pieces_;
 };
 
-// Checks indices and coordinates: InvalidArgument naming the face or vertex.
-absl::Status ValidateMesh(const TriangleMesh& mesh);
+// Checks indices and coordinates: InvalidArgument naming the face or vertex (the first one, as
+// in one pass); Cancelled / DeadlineExceeded from `stop`, polled between parallel ranges.
+absl::Status ValidateMesh(const TriangleMesh& mesh, const StopToken& stop = {});
 
 // How the plain triangles are built. `share_indices`: Embree reads the index buffer from
 // mesh.faces (#F x 3 int32, validated) instead of a copy; the mesh must then outlive the scene.
@@ -74,9 +75,11 @@ struct PlainTriangleOptions {
 };
 
 // Attaches the mesh's triangles (primID == face index; degenerate faces are kept, Embree skips
-// them) to `scene`. Returns false if Embree could not allocate the buffers.
+// them) to `scene`, filling the buffers in parallel ranges. Returns false if Embree could not
+// allocate the buffers. Once `stop` fires the buffers are left partly filled; CommitScene with the
+// same token then returns its status.
 bool AttachPlainTriangles(RTCDevice device, RTCScene scene, const TriangleMesh& mesh,
-                          const PlainTriangleOptions& options = {});
+                          const PlainTriangleOptions& options = {}, const StopToken& stop = {});
 
 struct InflatedCounts {
   int64_t triangles = 0;
@@ -108,8 +111,9 @@ absl::Status AttachInflated(EmbreeDevice& device, EmbreeScene* scene, const Tria
                             bool full_capsules, const StopToken& stop, InflatedCounts* counts);
 
 // True if every undirected edge has exactly two faces that traverse it in opposite directions and
-// no face repeats a vertex. `uses` is SortedEdgeUses(mesh).
-bool IsClosedConsistent(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses);
+// no face repeats a vertex. `uses` is SortedEdgeUses(mesh). Once `stop` fires (polled between
+// parallel ranges) the answer is meaningless: callers check the token after the call.
+bool IsClosedConsistent(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses, const StopToken& stop = {});
 
 inline RTCRay MakeRay(const Vec3& origin, const Vec3& direction, float tnear, float tfar) {
   RTCRay ray;

@@ -29,9 +29,13 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> FaceAccessibility(const Access
 // The same for given points and unit normals (#P each; a zero normal gives 0 everywhere):
 // rows[k][p]. Each point's start ball is checked once and its rays to the directions with
 // d . n >= 0 are traced as one stream. `*rays` (may be null) is increased by the rays traced.
+// `starts` (may be null) keeps each point's start tests for later calls with the same points
+// and normals: empty, it is filled (#P); of size #P, its answers are used and completed (the
+// rows are the same either way).
 absl::StatusOr<std::vector<std::vector<uint8_t>>> PointAccessibility(
     const AccessibilityOracle& oracle, const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
-    const std::vector<Vec3>& directions, const StopToken& stop = {}, int64_t* rays = nullptr);
+    const std::vector<Vec3>& directions, const StopToken& stop = {}, int64_t* rays = nullptr,
+    std::vector<AccessStart>* starts = nullptr);
 
 }  // namespace sp
 

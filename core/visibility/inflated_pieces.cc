@@ -39,18 +39,18 @@ bool Roots(double A, double B, double C, double* t0, double* t1) {
   return true;
 }
 
-// Per-axis range of the arc u(phi) = cos(phi) m + sin(phi) w, |phi| <= alpha (m, w orthonormal).
-void ArcRange(const Vec3& m, const Vec3& w, double alpha, Vec3* lo, Vec3* hi) {
-  const double ca = std::cos(alpha), sa = std::sin(alpha);
+// Per-axis range of the arc u(phi) = cos(phi) m + sin(phi) w, |phi| <= alpha (m, w orthonormal,
+// alpha in [0, pi] given by ca = cos(alpha), sa = sin(alpha)).
+void ArcRange(const Vec3& m, const Vec3& w, double ca, double sa, Vec3* lo, Vec3* hi) {
   for (int i = 0; i < 3; ++i) {
     const double e0 = m[i] * ca - w[i] * sa, e1 = m[i] * ca + w[i] * sa;
-    const double radius = std::hypot(m[i], w[i]);
-    // The maximum of m_i cos(phi) + w_i sin(phi) is at phi = atan2(w_i, m_i), the minimum
-    // half a turn away; inside the arc they are the extremes, else the arc's ends are.
-    const double at_max = std::atan2(w[i], m[i]);
-    const double at_min = std::atan2(-w[i], -m[i]);
-    (*hi)[i] = std::fabs(at_max) <= alpha ? radius : std::max(e0, e1);
-    (*lo)[i] = std::fabs(at_min) <= alpha ? -radius : std::min(e0, e1);
+    const double radius = std::sqrt(m[i] * m[i] + w[i] * w[i]);
+    // m_i cos(phi) + w_i sin(phi) = radius cos(phi - phi_i) peaks at phi_i and is least half a
+    // turn away; inside the arc (|phi_i| <= alpha, i.e. m_i >= radius cos(alpha), and likewise
+    // -m_i for the least) they are the extremes, else the arc's ends are. Where the test is
+    // decided by round-off the two candidates agree to round-off, far below the boxes' pad.
+    (*hi)[i] = m[i] >= radius * ca ? radius : std::max(e0, e1);
+    (*lo)[i] = -m[i] >= radius * ca ? -radius : std::min(e0, e1);
   }
 }
 
@@ -58,6 +58,7 @@ void ArcRange(const Vec3& m, const Vec3& w, double alpha, Vec3* lo, Vec3* hi) {
 // the stop token is polled every few milliseconds.
 constexpr size_t kUsesPerRange = 65536;
 constexpr size_t kVerticesPerRange = 8192;
+constexpr size_t kFacesPerRange = 32768;
 
 // The pieces of a range of edges or vertices, concatenated in range order afterwards so that the
 // result does not depend on how the ranges were scheduled.
@@ -65,6 +66,9 @@ struct EdgePieces {
   std::vector<std::pair<int32_t, int32_t>> capsules;
   std::vector<Strip> strips;
   int64_t culled = 0;
+};
+struct RangeGroups {
+  std::vector<PieceGroup> groups;
 };
 struct VertexPieces {
   std::vector<Patch> patches;
@@ -74,8 +78,8 @@ struct VertexPieces {
 
 // The pieces of the edge whose uses are uses[i, j) (docs/ACCESSIBILITY.md, "Culled inflated
 // scene"): a capsule, one or two strips, or nothing.
-void AddEdgePieces(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses, size_t i, size_t j, bool two_sided,
-                   bool full_capsules, double margin, EdgePieces* out) {
+void AddEdgePieces(const TriangleMesh& mesh, const std::vector<Vec3>& face_normals, const std::vector<EdgeUse>& uses,
+                   size_t i, size_t j, bool two_sided, bool full_capsules, double margin, EdgePieces* out) {
   const int32_t lo = uses[i].lo, hi = uses[i].hi;
   auto capsule = [&] { out->capsules.emplace_back(lo, hi); };
   const Vec3 &a = mesh.vertices[lo], &b = mesh.vertices[hi];
@@ -85,7 +89,7 @@ void AddEdgePieces(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses, s
     return;
   }
   const int32_t f1 = uses[i].face, f2 = uses[i + 1].face;
-  Vec3 n1 = FaceNormal(mesh, f1), n2 = FaceNormal(mesh, f2);
+  Vec3 n1 = face_normals[f1], n2 = face_normals[f2];
   auto third = [&](int32_t f) {
     const Face& t = mesh.faces[f];
     for (int c = 0; c < 3; ++c) {
@@ -130,11 +134,17 @@ void AddEdgePieces(const TriangleMesh& mesh, const std::vector<EdgeUse>& uses, s
   if (!any) ++out->culled;
 }
 
+// Scratch buffers of AddVertexPieces, reused across the vertices of a range.
+struct VertexScratch {
+  std::vector<Vec3> rays;
+  std::vector<double> angles;
+};
+
 // Cone of a vertex: the unit vectors u with u . e_j <= 0 for every incident edge direction e_j
 // (the directions from v in which v is the closest point of the surface). Adds the pieces that
 // cover it to `out`.
 void AddVertexPieces(int32_t v, const Vec3& centre, const std::vector<Vec3>& edges, const Vec3& face_normal_sum,
-                     bool two_sided, double margin, VertexPieces* out) {
+                     bool two_sided, double margin, VertexScratch* scratch, VertexPieces* out) {
   if (static_cast<int>(edges.size()) > kMaxPatchValence) {
     out->spheres.push_back(v);
     return;
@@ -142,24 +152,27 @@ void AddVertexPieces(int32_t v, const Vec3& centre, const std::vector<Vec3>& edg
   // Extreme rays of a pointed polyhedral cone lie on two of its facet planes u . e_i = 0,
   // u . e_j = 0: the cross products of pairs of edges that satisfy every constraint. The slack
   // only absorbs round-off, which grows as the pair gets closer to parallel (true extreme rays
-  // satisfy the constraints exactly; accepting a few more rays only widens the cap).
-  std::vector<Vec3> rays;
+  // satisfy the constraints exactly; accepting a few more rays only widens the cap). Both
+  // signs of a pair's ray are tested with one set of dot products: with s' = -s, the rounded
+  // s' . e is exactly -(s . e).
+  std::vector<Vec3>& rays = scratch->rays;
+  rays.clear();
   for (size_t i = 0; i < edges.size(); ++i) {
     for (size_t j = i + 1; j < edges.size(); ++j) {
       const Vec3 w = Cross(edges[i], edges[j]);
       const double len = Norm(w);
       if (!(len > 1e-12)) continue;
       const double slack = 1e-9 + 1e-14 / len;
-      for (const Vec3& s : {w / len, -(w / len)}) {
-        bool inside = true;
-        for (const Vec3& e : edges) {
-          if (Dot(s, e) > slack) {
-            inside = false;
-            break;
-          }
-        }
-        if (inside) rays.push_back(s);
+      const Vec3 s = w / len;
+      bool plus = true, minus = true;
+      for (const Vec3& e : edges) {
+        const double h = Dot(s, e);
+        plus = plus && !(h > slack);
+        minus = minus && !(-h > slack);
+        if (!plus && !minus) break;
       }
+      if (plus) rays.push_back(s);
+      if (minus) rays.push_back(-s);
     }
   }
   const Vec3 n = Normalized(face_normal_sum);
@@ -202,7 +215,8 @@ void AddVertexPieces(int32_t v, const Vec3& centre, const std::vector<Vec3>& edg
   for (const Vec3& s : rays) line = line && std::fabs(Dot(s, s0)) >= 1.0 - 1e-9;
   if (line) {
     const Vec3 x_axis = AnyOrthogonal(s0), y_axis = Cross(s0, x_axis);
-    std::vector<double> angles;
+    std::vector<double>& angles = scratch->angles;
+    angles.clear();
     for (const Vec3& e : edges) angles.push_back(std::atan2(Dot(e, y_axis), Dot(e, x_axis)));
     std::sort(angles.begin(), angles.end());
     double gap = angles.front() + 2.0 * kPi - angles.back();
@@ -224,6 +238,24 @@ void AddVertexPieces(int32_t v, const Vec3& centre, const std::vector<Vec3>& edg
   out->spheres.push_back(v);
 }
 
+// Concatenates parts[r].*member for r in order into `out` (resized, not value-initialised):
+// each part is copied to its offset and freed in parallel ranges, so that the copies, the first
+// touch of `out` and the frees all run on every core.
+template <typename Part, typename T>
+absl::Status Concatenate(std::vector<Part>& parts, std::vector<T> Part::*member, PieceArray<T>* out,
+                         const StopToken& stop) {
+  std::vector<size_t> offsets(parts.size() + 1, 0);
+  for (size_t r = 0; r < parts.size(); ++r) offsets[r + 1] = offsets[r] + (parts[r].*member).size();
+  out->resize(offsets.back());
+  return ParallelForChunks(parts.size(), 1, stop, [&](size_t begin, size_t end) {
+    for (size_t r = begin; r < end; ++r) {
+      std::vector<T>& part = parts[r].*member;
+      std::copy(part.begin(), part.end(), out->begin() + static_cast<std::ptrdiff_t>(offsets[r]));
+      std::vector<T>().swap(part);
+    }
+  });
+}
+
 // Float bounds that hold [lo, hi] (rounded outwards, plus a relative pad): Embree must never cull
 // a piece whose double-precision test would hit. Monotone in each coordinate, so the padded union
 // of boxes holds every padded box.
@@ -241,10 +273,10 @@ void PadToFloat(const Vec3& lo, const Vec3& hi, double radius, float* lo_out, fl
 // groups of at most kMaxGroupPieces. Ranges of vertices run in parallel and are concatenated in
 // order, so the groups do not depend on scheduling.
 absl::Status GroupPieces(size_t vertex_count, const StopToken& stop, InflatedPieces* pieces) {
-  const std::vector<Strip>& strips = pieces->strips;
-  const std::vector<Patch>& patches = pieces->patches;
+  const PieceArray<Strip>& strips = pieces->strips;
+  const PieceArray<Patch>& patches = pieces->patches;
   const size_t ranges = std::max<size_t>(1, (vertex_count + kVerticesPerRange - 1) / kVerticesPerRange);
-  std::vector<std::vector<PieceGroup>> range_groups(ranges);
+  std::vector<RangeGroups> range_groups(ranges);
   SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t first_range, size_t last_range) {
     for (size_t r = first_range; r < last_range; ++r) {
       const int32_t v_begin = static_cast<int32_t>(r * kVerticesPerRange);
@@ -255,7 +287,7 @@ absl::Status GroupPieces(size_t vertex_count, const StopToken& stop, InflatedPie
       size_t p =
           std::lower_bound(patches.begin(), patches.end(), v_begin, [](const Patch& x, int32_t v) { return x.v < v; }) -
           patches.begin();
-      std::vector<PieceGroup>& out = range_groups[r];
+      std::vector<PieceGroup>& out = range_groups[r].groups;
       while (true) {
         // The next vertex with a piece, and its pieces.
         const int32_t sv = s < strips.size() ? strips[s].a : v_end;
@@ -296,14 +328,7 @@ absl::Status GroupPieces(size_t vertex_count, const StopToken& stop, InflatedPie
       }
     }
   }));
-  size_t total = 0;
-  for (const auto& g : range_groups) total += g.size();
-  pieces->groups.reserve(total);
-  for (auto& g : range_groups) {
-    pieces->groups.insert(pieces->groups.end(), g.begin(), g.end());
-    g = {};
-  }
-  return absl::OkStatus();
+  return Concatenate(range_groups, &RangeGroups::groups, &pieces->groups, stop);
 }
 
 }  // namespace
@@ -329,35 +354,40 @@ absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, con
     while (b > 0 && b < uses.size() && uses[b].lo == uses[b - 1].lo && uses[b].hi == uses[b - 1].hi) ++b;
     bounds[r] = b;
   }
+  // FaceNormal of every face, computed once instead of once per edge of the face.
+  std::vector<Vec3> face_normals(full_capsules ? 0 : mesh.faces.size());
+  SP_RETURN_IF_ERROR(ParallelForChunks(face_normals.size(), kFacesPerRange, stop, [&](size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) face_normals[f] = FaceNormal(mesh, static_cast<int32_t>(f));
+  }));
   std::vector<EdgePieces> edge_pieces(range_count);
   SP_RETURN_IF_ERROR(ParallelForChunks(range_count, 1, stop, [&](size_t first_range, size_t last_range) {
     for (size_t r = first_range; r < last_range; ++r) {
       EdgePieces& piece = edge_pieces[r];
+      // An edge has strips only with exactly two uses, and then one strip (one-sided: the convex
+      // and the concave case exclude each other) or two: reserved up front, not grown.
+      if (!full_capsules) piece.strips.reserve((bounds[r + 1] - bounds[r]) / (two_sided ? 1 : 2));
       for (size_t i = bounds[r]; i < bounds[r + 1];) {
         const size_t j = EdgeGroupEnd(uses, i);
-        AddEdgePieces(mesh, uses, i, j, two_sided, full_capsules, margin, &piece);
+        AddEdgePieces(mesh, face_normals, uses, i, j, two_sided, full_capsules, margin, &piece);
         i = j;
       }
     }
   }));
-  // Concatenated in range order into vectors of the exact size, each range freed once copied:
-  // the pieces are held about once, not twice.
-  size_t capsule_total = 0, strip_total = 0;
-  for (const EdgePieces& piece : edge_pieces) {
-    capsule_total += piece.capsules.size();
-    strip_total += piece.strips.size();
-  }
+  std::vector<Vec3>().swap(face_normals);
+  // Concatenated in range order into arrays of the exact size, each range freed once copied:
+  // the pieces are held about once, not twice. The capsules are few.
+  size_t capsule_total = 0;
+  for (const EdgePieces& piece : edge_pieces) capsule_total += piece.capsules.size();
   out.capsules.reserve(capsule_total);
-  out.strips.reserve(strip_total);
   std::vector<char> has_capsule(mesh.vertices.size(), 0);
   for (EdgePieces& piece : edge_pieces) {
     out.capsules.insert(out.capsules.end(), piece.capsules.begin(), piece.capsules.end());
-    out.strips.insert(out.strips.end(), piece.strips.begin(), piece.strips.end());
     out.culled_edges += piece.culled;
     for (const auto& [lo, hi] : piece.capsules) has_capsule[lo] = has_capsule[hi] = 1;
-    piece = EdgePieces{};
+    std::vector<std::pair<int32_t, int32_t>>().swap(piece.capsules);
   }
-  edge_pieces = {};
+  SP_RETURN_IF_ERROR(Concatenate(edge_pieces, &EdgePieces::strips, &out.strips, stop));
+  std::vector<EdgePieces>().swap(edge_pieces);
   SP_RETURN_IF_ERROR(stop.Check());
 
   // Vertices: a native capsule's spherical end already is the whole ball.
@@ -368,9 +398,12 @@ absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, con
   SP_RETURN_IF_ERROR(ParallelForChunks(vertex_ranges, 1, stop, [&](size_t first_range, size_t last_range) {
     std::vector<int32_t> neighbours;
     std::vector<Vec3> directions;
+    VertexScratch scratch;
     for (size_t r = first_range; r < last_range; ++r) {
       VertexPieces& piece = vertex_pieces[r];
       const size_t end = std::min(vertex_count, (r + 1) * kVerticesPerRange);
+      // At most one patch per vertex, two when two-sided (none with full capsules).
+      if (!full_capsules) piece.patches.reserve((end - r * kVerticesPerRange) * (two_sided ? 2 : 1));
       for (size_t v = r * kVerticesPerRange; v < end; ++v) {
         const int64_t first = corners.offsets[v], last = corners.offsets[v + 1];
         if (first == last || has_capsule[v]) continue;  // unreferenced, or a capsule's end covers it
@@ -393,24 +426,21 @@ absl::StatusOr<InflatedPieces> BuildInflatedPieces(const TriangleMesh& mesh, con
         neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
         directions.clear();
         for (int32_t u : neighbours) directions.push_back(Normalized(mesh.vertices[u] - mesh.vertices[v]));
-        AddVertexPieces(static_cast<int32_t>(v), mesh.vertices[v], directions, normal_sum, two_sided, margin, &piece);
+        AddVertexPieces(static_cast<int32_t>(v), mesh.vertices[v], directions, normal_sum, two_sided, margin, &scratch,
+                        &piece);
       }
     }
   }));
-  size_t patch_total = 0, sphere_total = 0;
-  for (const VertexPieces& piece : vertex_pieces) {
-    patch_total += piece.patches.size();
-    sphere_total += piece.spheres.size();
-  }
-  out.patches.reserve(patch_total);
+  size_t sphere_total = 0;
+  for (const VertexPieces& piece : vertex_pieces) sphere_total += piece.spheres.size();
   out.spheres.reserve(sphere_total);
   for (VertexPieces& piece : vertex_pieces) {
-    out.patches.insert(out.patches.end(), piece.patches.begin(), piece.patches.end());
     out.spheres.insert(out.spheres.end(), piece.spheres.begin(), piece.spheres.end());
     out.culled_vertices += piece.culled;
-    piece = VertexPieces{};
+    std::vector<int32_t>().swap(piece.spheres);
   }
-  vertex_pieces = {};
+  SP_RETURN_IF_ERROR(Concatenate(vertex_pieces, &VertexPieces::patches, &out.patches, stop));
+  std::vector<VertexPieces>().swap(vertex_pieces);
   SP_RETURN_IF_ERROR(GroupPieces(vertex_count, stop, &out));
   return out;
 }
@@ -474,9 +504,10 @@ void StripBounds(const InflatedPieces& pieces, const Strip& strip, Vec3* lo, Vec
   const Vec3 b = strip.origin + strip.edge;
   const Vec3 k = Normalized(strip.edge);
   const Vec3 w = Cross(k, strip.axis);
-  const double alpha = std::acos(std::clamp(strip.cos_limit, -1.0, 1.0));
+  // The strip's test is cos(phi) >= cos_limit: the arc |phi| <= acos(cos_limit).
+  const double ca = std::clamp(strip.cos_limit, -1.0, 1.0);
   Vec3 arc_lo, arc_hi;
-  ArcRange(strip.axis, w, alpha, &arc_lo, &arc_hi);
+  ArcRange(strip.axis, w, ca, std::sqrt(std::max(0.0, 1.0 - ca * ca)), &arc_lo, &arc_hi);
   for (int i = 0; i < 3; ++i) {
     (*lo)[i] = std::min(a[i], b[i]) + pieces.radius * arc_lo[i];
     (*hi)[i] = std::max(a[i], b[i]) + pieces.radius * arc_hi[i];
@@ -485,14 +516,17 @@ void StripBounds(const InflatedPieces& pieces, const Strip& strip, Vec3* lo, Vec
 
 void PatchBounds(const InflatedPieces& pieces, const Patch& patch, Vec3* lo, Vec3* hi) {
   const Vec3& v = patch.centre;
-  const double beta = std::acos(std::clamp(patch.cos_limit, -1.0, 1.0));
+  const double cos_beta = std::clamp(patch.cos_limit, -1.0, 1.0);
+  const double sin_beta = std::sqrt(std::max(0.0, 1.0 - cos_beta * cos_beta));
   for (int i = 0; i < 3; ++i) {
-    // Angle between the axis and +e_i (resp. -e_i): within beta the cap reaches +-1 on axis i,
-    // else its nearest point is beta closer.
-    const double to_plus = std::acos(std::clamp(patch.axis[i], -1.0, 1.0));
-    const double to_minus = kPi - to_plus;
-    const double up = to_plus <= beta ? 1.0 : std::cos(to_plus - beta);
-    const double down = to_minus <= beta ? -1.0 : -std::cos(to_minus - beta);
+    // With gamma the angle between the axis and +e_i (cos gamma = axis_i): within beta the cap
+    // reaches +1 on axis i, else its highest point is at angle gamma - beta from +e_i, height
+    // cos(gamma - beta); likewise for -e_i. As in ArcRange, a test decided by round-off picks
+    // between two values that agree to round-off.
+    const double a = std::clamp(patch.axis[i], -1.0, 1.0);
+    const double across = std::sqrt(std::max(0.0, 1.0 - a * a));
+    const double up = a >= cos_beta ? 1.0 : a * cos_beta + across * sin_beta;
+    const double down = -a >= cos_beta ? -1.0 : a * cos_beta - across * sin_beta;
     (*lo)[i] = v[i] + pieces.radius * down;
     (*hi)[i] = v[i] + pieces.radius * up;
   }

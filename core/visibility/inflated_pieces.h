@@ -16,6 +16,9 @@
 #define SETUP_PLANNER_CORE_VISIBILITY_INFLATED_PIECES_H_
 
 #include <cstdint>
+#include <memory>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -26,6 +29,30 @@
 #include "core/mesh/triangle_mesh.h"
 
 namespace sp::visibility_internal {
+
+// The allocator of the large piece arrays: resize() leaves new elements unwritten (the pieces
+// are trivially copyable and every element is assigned afterwards), so that the arrays are
+// first touched by the parallel copies that fill them, not by a serial value-initialisation.
+template <typename T>
+struct FillLaterAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = FillLaterAllocator<U>;
+  };
+  FillLaterAllocator() = default;
+  template <typename U>
+  FillLaterAllocator(const FillLaterAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U*) noexcept {
+    static_assert(std::is_trivially_copyable_v<U> && std::is_trivially_destructible_v<U>);
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <typename T>
+using PieceArray = std::vector<T, FillLaterAllocator<T>>;
 
 // Wedges wider than this keep a native capsule: a wide strip's box is almost a capsule's and a
 // user primitive costs more per test than Embree's native curve.
@@ -76,11 +103,11 @@ struct InflatedPieces {
   double margin_rad = 0.0;                            // angular margin added to every wedge and cone
   std::vector<std::pair<int32_t, int32_t>> capsules;  // edges (vertex pairs) kept as capsules
   std::vector<int32_t> spheres;                       // vertices that get a full native sphere
-  std::vector<Strip> strips;
-  std::vector<Patch> patches;
-  std::vector<PieceGroup> groups;  // every strip and patch in exactly one group, in order
-  int64_t culled_edges = 0;        // concave edges of one-sided scenes: no piece at all
-  int64_t culled_vertices = 0;     // vertices with an empty normal cone: no piece at all
+  PieceArray<Strip> strips;
+  PieceArray<Patch> patches;
+  PieceArray<PieceGroup> groups;  // every strip and patch in exactly one group, in order
+  int64_t culled_edges = 0;       // concave edges of one-sided scenes: no piece at all
+  int64_t culled_vertices = 0;    // vertices with an empty normal cone: no piece at all
 };
 
 // The pieces (except the offset faces) for `mesh` inflated by `radius` > 0. `uses` is

@@ -3,8 +3,10 @@
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
@@ -77,26 +79,65 @@ absl::StatusOr<std::unique_ptr<VertexBoxTree>> VertexBoxTree::Create(const Trian
 }
 
 absl::Status VertexBoxTree::Init(const TriangleMesh& mesh, const StopToken& stop) {
-  std::vector<char> referenced(mesh.vertices.size(), 0);
-  for (const Face& f : mesh.faces) {
-    for (int k = 0; k < 3; ++k) referenced[f[k]] = 1;
-  }
-  size_t count = 0;
-  for (char r : referenced) count += r != 0;
-  if (count == 0) return absl::OkStatus();
-  points_.reserve(count);
-  Vec3 lo = mesh.vertices[mesh.faces[0][0]], hi = lo;
-  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
-    if (!referenced[v]) continue;
-    const Vec3& x = mesh.vertices[v];
-    points_.push_back(x);
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], x[k]);
-      hi[k] = std::max(hi[k], x[k]);
-      scale_ = std::max(scale_, std::fabs(x[k]));
+  // The referenced vertices in vertex order, their box and scale: in parallel ranges of
+  // vertices (counted, then copied to their place), exact minima and maxima merged in order.
+  if (mesh.faces.empty()) return absl::OkStatus();
+  const size_t vertex_count = mesh.vertices.size();
+  std::unique_ptr<std::atomic<uint8_t>[]> referenced(new std::atomic<uint8_t>[vertex_count]);
+  SP_RETURN_IF_ERROR(ParallelForChunks(vertex_count, kExtremePoints, stop, [&](size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) referenced[v].store(0, std::memory_order_relaxed);
+  }));
+  SP_RETURN_IF_ERROR(ParallelForChunks(mesh.faces.size(), kExtremePoints, stop, [&](size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) {
+      for (int k = 0; k < 3; ++k) referenced[mesh.faces[f][k]].store(1, std::memory_order_relaxed);
     }
+  }));
+  struct Range {
+    size_t first = 0, count = 0;
+    Vec3 lo, hi;
+    double scale = 0.0;
+  };
+  const Vec3 start = mesh.vertices[mesh.faces[0][0]];
+  std::vector<Range> vertex_ranges((vertex_count + kExtremePoints - 1) / kExtremePoints,
+                                   Range{0, 0, start, start, 0.0});
+  auto range_end = [&](size_t r) { return std::min(vertex_count, (r + 1) * kExtremePoints); };
+  SP_RETURN_IF_ERROR(ParallelForChunks(vertex_ranges.size(), 1, stop, [&](size_t first_range, size_t last_range) {
+    for (size_t r = first_range; r < last_range; ++r) {
+      Range& out = vertex_ranges[r];
+      for (size_t v = r * kExtremePoints; v < range_end(r); ++v) {
+        if (referenced[v].load(std::memory_order_relaxed) == 0) continue;
+        ++out.count;
+        const Vec3& x = mesh.vertices[v];
+        for (int k = 0; k < 3; ++k) {
+          out.lo[k] = std::min(out.lo[k], x[k]);
+          out.hi[k] = std::max(out.hi[k], x[k]);
+          out.scale = std::max(out.scale, std::fabs(x[k]));
+        }
+      }
+    }
+  }));
+  size_t count = 0;
+  Vec3 lo = start, hi = start;
+  for (Range& r : vertex_ranges) {
+    r.first = count;
+    count += r.count;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], r.lo[k]);
+      hi[k] = std::max(hi[k], r.hi[k]);
+    }
+    scale_ = std::max(scale_, r.scale);
   }
-  SP_RETURN_IF_ERROR(stop.Check());
+  if (count == 0) return absl::OkStatus();
+  points_.resize(count);
+  SP_RETURN_IF_ERROR(ParallelForChunks(vertex_ranges.size(), 1, stop, [&](size_t first_range, size_t last_range) {
+    for (size_t r = first_range; r < last_range; ++r) {
+      size_t i = vertex_ranges[r].first;
+      for (size_t v = r * kExtremePoints; v < range_end(r); ++v) {
+        if (referenced[v].load(std::memory_order_relaxed) != 0) points_[i++] = mesh.vertices[v];
+      }
+    }
+  }));
+  referenced.reset();
   nodes_.resize(static_cast<size_t>(NodeCount(static_cast<int64_t>(points_.size()))));
   std::atomic<bool> stopped{false};
   Build(0, 0, static_cast<int32_t>(points_.size()), lo, hi, stop, &stopped);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include "absl/strings/str_cat.h"
@@ -28,45 +29,115 @@ Vec3 CutNormal(const Vec3& a, const Vec3& b, double tilt) {
   return Normalized(h * std::cos(tilt) - b * std::sin(tilt));
 }
 
-bool InsideAll(const std::vector<Vec3>& cuts, const Vec3& d) {
-  for (const Vec3& h : cuts) {
-    if (Dot(h, d) < 0.0) return false;
+}  // namespace
+
+namespace visibility_internal {
+
+DirectionColumns::DirectionColumns(const std::vector<Vec3>& directions) { Assign(directions); }
+
+void DirectionColumns::Assign(const std::vector<Vec3>& directions) {
+  x.resize(directions.size());
+  y.resize(directions.size());
+  z.resize(directions.size());
+  for (size_t i = 0; i < directions.size(); ++i) {
+    x[i] = directions[i].x;
+    y[i] = directions[i].y;
+    z[i] = directions[i].z;
   }
-  return true;
 }
 
-// Hemisphere(n) plus one cut per blocked direction still inside, visited nearest to `axis`
-// first. Each cut passes through b (tilted 1e-9 rad past it); it is perpendicular to the arc
-// from the axis to b, or with `local` the best (most accessible directions kept) of that and
-// the cuts perpendicular to the arcs from b's nearest accessible directions, which follow thin
-// accessible bands (a tool tilting along a slot) instead of cutting across them.
+// Two lanes of doubles (GCC and Clang vector extensions; SSE2 on x86-64). Each lane computes
+// Dot(h, d) = h.x d.x + h.y d.y + h.z d.z in that order, as Dot does, so every comparison sees
+// the same double as the scalar code would.
+using Lanes = double __attribute__((vector_size(16)));
+using LaneMask = int64_t __attribute__((vector_size(16)));
+
+inline Lanes LoadLanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+
+int64_t CountInside(const Vec3& h, const DirectionColumns& d) {
+  const size_t count = d.size();
+  const double* x = d.x.data();
+  const double* y = d.y.data();
+  const double* z = d.z.data();
+  const Lanes hx = {h.x, h.x}, hy = {h.y, h.y}, hz = {h.z, h.z}, zero = {0.0, 0.0};
+  LaneMask lanes = {0, 0};
+  size_t i = 0;
+  for (; i + 2 <= count; i += 2) {
+    const Lanes dot = hx * LoadLanes(x + i) + hy * LoadLanes(y + i) + hz * LoadLanes(z + i);
+    lanes -= dot >= zero;  // -1 per lane that holds
+  }
+  int64_t kept = lanes[0] + lanes[1];
+  for (; i < count; ++i) kept += (h.x * x[i] + h.y * y[i] + h.z * z[i]) >= 0.0;
+  return kept;
+}
+
+void KeepInside(const Vec3& h, const DirectionColumns& d, size_t begin, uint8_t* inside) {
+  const size_t count = d.size();
+  const double* x = d.x.data();
+  const double* y = d.y.data();
+  const double* z = d.z.data();
+  for (size_t i = begin; i < count; ++i) inside[i] &= (h.x * x[i] + h.y * y[i] + h.z * z[i]) >= 0.0;
+}
+
+int64_t CountInsideAll(const std::vector<Vec3>& cuts, const DirectionColumns& d) {
+  std::vector<uint8_t> inside(d.size(), 1);
+  for (const Vec3& h : cuts) KeepInside(h, d, 0, inside.data());
+  int64_t kept = 0;
+  for (uint8_t k : inside) kept += k;
+  return kept;
+}
+
 std::vector<Vec3> GreedyCuts(const Vec3& axis, const Vec3& n, const std::vector<Vec3>& accessible,
-                             const std::vector<Vec3>& blocked, bool local) {
+                             const DirectionColumns& accessible_columns, const std::vector<Vec3>& blocked, bool local) {
   constexpr double kTilt = 1e-9;
   constexpr int kLocalCandidates = 4;
+  std::vector<double> key(blocked.size());
+  for (size_t i = 0; i < blocked.size(); ++i) key[i] = Dot(axis, blocked[i]);
   std::vector<int> order(blocked.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int x, int y) { return Dot(axis, blocked[x]) > Dot(axis, blocked[y]); });
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return key[x] > key[y]; });
+  // inside[k]: the k-th blocked direction in visiting order is inside every cut made so far.
+  // A cut is made only at a direction still inside, and then tested against those after it:
+  // the same tests as checking every cut at each direction, each made once.
+  std::vector<Vec3> ordered(blocked.size());
+  for (size_t k = 0; k < order.size(); ++k) ordered[k] = blocked[order[k]];
+  const DirectionColumns ordered_columns(ordered);
+  std::vector<uint8_t> inside(ordered.size(), 1);
+  KeepInside(n, ordered_columns, 0, inside.data());
   std::vector<Vec3> cuts{n};
-  std::vector<std::pair<double, int>> near;
-  for (int i : order) {
-    const Vec3& b = blocked[i];
-    if (!InsideAll(cuts, b)) continue;
+  std::vector<double> away;  // -Dot(accessible[k], b)
+  if (local) away.resize(accessible.size());
+  for (size_t k = 0; k < ordered.size(); ++k) {
+    if (!inside[k]) continue;
+    const Vec3& b = ordered[k];
     Vec3 best_cut = CutNormal(axis, b, kTilt);
     if (local) {
-      near.clear();
-      for (size_t k = 0; k < accessible.size(); ++k) {
-        near.emplace_back(-Dot(accessible[k], b), static_cast<int>(k));
+      const double* x = accessible_columns.x.data();
+      const double* y = accessible_columns.y.data();
+      const double* z = accessible_columns.z.data();
+      for (size_t a = 0; a < accessible.size(); ++a) away[a] = -(x[a] * b.x + y[a] * b.y + z[a] * b.z);
+      // The kLocalCandidates smallest (away, index) pairs in increasing order: what
+      // std::partial_sort of the pairs yields (the pairs are distinct, so there are no ties).
+      int nearest[kLocalCandidates];
+      int m = 0;
+      for (int a = 0; a < static_cast<int>(accessible.size()); ++a) {
+        if (m == kLocalCandidates && !(away[a] < away[nearest[m - 1]])) continue;
+        int at = m < kLocalCandidates ? m++ : m - 1;
+        while (at > 0 && away[a] < away[nearest[at - 1]]) {
+          nearest[at] = nearest[at - 1];
+          --at;
+        }
+        nearest[at] = a;
       }
-      const int m = std::min<int>(kLocalCandidates, static_cast<int>(near.size()));
-      std::partial_sort(near.begin(), near.begin() + m, near.end());
       int64_t best_kept = -1;
       for (int c = -1; c < m; ++c) {
-        const Vec3 h = c < 0 ? best_cut : CutNormal(accessible[near[c].second], b, kTilt);
+        const Vec3 h = c < 0 ? best_cut : CutNormal(accessible[nearest[c]], b, kTilt);
         if (c >= 0 && !(Dot(h, axis) > 1e-9)) continue;
-        int64_t kept = 0;
-        for (const Vec3& d : accessible) kept += Dot(h, d) >= 0.0;
+        const int64_t kept = CountInside(h, accessible_columns);
         if (kept > best_kept) {
           best_kept = kept;
           best_cut = h;
@@ -74,13 +145,10 @@ std::vector<Vec3> GreedyCuts(const Vec3& axis, const Vec3& n, const std::vector<
       }
     }
     cuts.push_back(best_cut);
+    KeepInside(best_cut, ordered_columns, k + 1, inside.data());
   }
   return cuts;
 }
-
-}  // namespace
-
-namespace visibility_internal {
 
 Vec3 ClearestAccessibleDirection(const std::vector<Vec3>& accessible, const std::vector<Vec3>& blocked, const Vec3& n) {
   double best = -1.0;
@@ -110,6 +178,8 @@ VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& d
   std::vector<Vec3> accessible, blocked;
   const auto& dirs = directions.directions();
   if (map.start_clear) {
+    accessible.reserve(dirs.size() + map.refined_directions.size());
+    blocked.reserve(dirs.size() + map.refined_directions.size());
     for (int i = 0; i < directions.size(); ++i) {
       if (map.Accessible(i)) {
         accessible.push_back(dirs[i]);
@@ -147,13 +217,14 @@ VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& d
   for (const Vec3& d : accessible) {
     if (Dot(d, n) > Dot(normal_axis, n)) normal_axis = d;
   }
+  const visibility_internal::DirectionColumns accessible_columns(accessible);
   std::vector<Vec3> cuts;
   int64_t best_kept = -1;
   for (const Vec3& axis : {clear_axis, normal_axis}) {
     for (bool local : {false, true}) {
-      std::vector<Vec3> candidate = GreedyCuts(axis, n, accessible, blocked, local);
-      int64_t kept = 0;
-      for (const Vec3& d : accessible) kept += InsideAll(candidate, d);
+      std::vector<Vec3> candidate =
+          visibility_internal::GreedyCuts(axis, n, accessible, accessible_columns, blocked, local);
+      const int64_t kept = visibility_internal::CountInsideAll(candidate, accessible_columns);
       if (kept > best_kept) {
         best_kept = kept;
         cuts = std::move(candidate);

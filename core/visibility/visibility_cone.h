@@ -5,6 +5,7 @@
 #ifndef SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_CONE_H_
 #define SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_CONE_H_
 
+#include <cstdint>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -56,6 +57,31 @@ namespace visibility_internal {
 // above the plane d . n = 0), the first on ties. With no blocked direction the angle to the
 // nearest is taken as pi.
 Vec3 ClearestAccessibleDirection(const std::vector<Vec3>& accessible, const std::vector<Vec3>& blocked, const Vec3& n);
+
+// Unit directions stored as three coordinate columns, for loops the compiler vectorises.
+struct DirectionColumns {
+  DirectionColumns() = default;
+  explicit DirectionColumns(const std::vector<Vec3>& directions);
+  void Assign(const std::vector<Vec3>& directions);
+  size_t size() const { return x.size(); }
+  std::vector<double> x, y, z;
+};
+
+// The number of directions d of `d` with Dot(h, d) >= 0 (each Dot evaluated as Dot does).
+int64_t CountInside(const Vec3& h, const DirectionColumns& d);
+// inside[i] &= Dot(h, d[i]) >= 0 for i in [begin, d.size()).
+void KeepInside(const Vec3& h, const DirectionColumns& d, size_t begin, uint8_t* inside);
+// The number of directions of `d` inside every half-space {x : h . x >= 0} of `cuts`.
+int64_t CountInsideAll(const std::vector<Vec3>& cuts, const DirectionColumns& d);
+
+// FitVisibilityCone's cuts for one axis (exposed for its test): Hemisphere(n) first, then one
+// cut per blocked direction still inside, visited nearest to `axis` first (stable on ties).
+// Each cut passes through b, tilted 1e-9 rad past it, perpendicular to the arc from the axis to
+// b, or with `local` the best (most accessible directions kept, the first on ties) of that and
+// the cuts perpendicular to the arcs from b's 4 nearest accessible directions that keep the axis
+// strictly inside. `accessible_columns` holds `accessible`.
+std::vector<Vec3> GreedyCuts(const Vec3& axis, const Vec3& n, const std::vector<Vec3>& accessible,
+                             const DirectionColumns& accessible_columns, const std::vector<Vec3>& blocked, bool local);
 
 }  // namespace visibility_internal
 }  // namespace sp

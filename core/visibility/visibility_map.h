@@ -29,10 +29,13 @@ class DirectionSet {
   DirectionSet(int count, int neighbours);
   const std::vector<Vec3>& directions() const { return directions_; }
   const std::vector<std::vector<int>>& neighbours() const { return neighbours_; }
+  // Normalized(directions()[i]): what the oracle computes from each direction, made once.
+  const std::vector<Vec3>& units() const { return units_; }
   int size() const { return static_cast<int>(directions_.size()); }
 
  private:
   std::vector<Vec3> directions_;
+  std::vector<Vec3> units_;
   std::vector<std::vector<int>> neighbours_;
 };
 

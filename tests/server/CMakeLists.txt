@@ -8,7 +8,7 @@ protobuf_generate(TARGET sp_test_reflection_proto LANGUAGE cpp
 
 sp_test(server_test
   SOURCES server_mechanics_test.cc flag_spelling_test.cc upload_assembly_test.cc
-  DEPS sp_server sp_cli core_mesh sp_test_reflection_proto)
+  DEPS sp_server sp_cli sp_grpc_remote core_mesh sp_test_reflection_proto)
 
 # ctest alone does not build: make the test's inputs part of building server_test.
 add_dependencies(server_test sp_proto_python setup-planner-server)
@@ -19,7 +19,7 @@ sp_test(server_mhp_test
 
 sp_test(server_plan_test
   SOURCES plan_rpc_test.cc
-  DEPS sp_server_production sp_server sp_cli core_plan core_render_page)
+  DEPS sp_server_production sp_server sp_cli sp_grpc_remote core_plan core_render_page)
 if(EXISTS "${SP_THREE_JS}")
   target_compile_definitions(server_plan_test PRIVATE SP_HAVE_THREE_JS)
 endif()

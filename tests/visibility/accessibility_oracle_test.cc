@@ -1,5 +1,6 @@
 #include "core/visibility/accessibility_oracle.h"
 
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <string>
@@ -395,13 +396,10 @@ TEST(AccessibilityOracle, BatchIsCancelledByTheStopToken) {
 namespace sp {
 namespace {
 
-// The visibility map's combined call (one point query for the start) against the two calls it
-// replaces, StartClear then AccessibleDirections, on random open soups, the pocket box (faces on
-// the support plane, concave floors) and a sheet: tangent-plane samples, grazing directions
-// (d . n = 0 exactly), starts inside the part, a zero normal and a non-finite point.
-TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAccessibleDirections) {
-  std::mt19937_64 rng(2024);
-  std::uniform_real_distribution<double> coord(0.0, 10.0), unit(-1.0, 1.0), bary(0.0, 1.0);
+// Random open soups (with a zero-area face), the pocket box (faces on the support plane,
+// concave floors) and an open sheet: the meshes of the combined-call tests below.
+std::vector<TriangleMesh> QueryTestMeshes(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> coord(0.0, 10.0), unit(-1.0, 1.0);
   std::vector<TriangleMesh> meshes;
   for (int trial = 0; trial < 3; ++trial) {
     TriangleMesh soup;
@@ -428,6 +426,53 @@ TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAcces
     }
   }
   meshes.push_back(sheet);
+  return meshes;
+}
+
+// The visibility map's combined call (one point query for the start) against the two calls it
+// replaces, StartClear then AccessibleDirections, on random open soups, the pocket box (faces on
+// the support plane, concave floors) and a sheet: tangent-plane samples, grazing directions
+// (d . n = 0 exactly), starts inside the part, a zero normal and a non-finite point.
+// The oracle built over a shared mesh (no copy) answers as the one built over its own copy, and
+// keeps the mesh alive once the caller lets go of it; a null mesh is refused.
+TEST(AccessibilityOracle, ASharedMeshGivesTheAnswersOfACopiedOne) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> bary(0.0, 1.0);
+  const std::vector<Vec3> dirs = SphereDirections(64);
+  for (const TriangleMesh& mesh : QueryTestMeshes(rng)) {
+    for (const ToolSpec& tool : {Tool(0), Tool(0.4), Tool(0.4, 2.0, 1.2)}) {
+      auto copied = MustBuild(mesh, tool);
+      ASSERT_NE(copied, nullptr);
+      auto shared = std::make_shared<const TriangleMesh>(mesh);
+      std::weak_ptr<const TriangleMesh> watch = shared;
+      auto built = AccessibilityOracle::Build(std::move(shared), tool, AccessTolerance{}, AccessSceneOptions{});
+      ASSERT_TRUE(built.ok()) << built.status();
+      EXPECT_FALSE(watch.expired());  // the oracle holds it
+      for (int q = 0; q < 40; ++q) {
+        const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
+        const Face& t = mesh.faces[f];
+        double u = bary(rng), v = bary(rng);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        const Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        const Vec3 n = FaceNormal(mesh, f);
+        std::vector<uint8_t> got(dirs.size(), 7), want(dirs.size(), 9);
+        EXPECT_EQ((*built)->StartClearAndAccessibleDirections(p, n, dirs.data(), dirs.size(), got.data()),
+                  copied->StartClearAndAccessibleDirections(p, n, dirs.data(), dirs.size(), want.data()));
+        EXPECT_EQ(got, want) << "face " << f << " query " << q;
+      }
+      built->reset();
+      EXPECT_TRUE(watch.expired());
+    }
+  }
+  auto none = AccessibilityOracle::Build(std::shared_ptr<const TriangleMesh>(), Tool(1), AccessTolerance{},
+                                         AccessSceneOptions{});
+  EXPECT_EQ(none.status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAccessibleDirections) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), bary(0.0, 1.0);
+  const std::vector<TriangleMesh> meshes = QueryTestMeshes(rng);
   const std::vector<Vec3> base = SphereDirections(64);
   int64_t compared = 0, clear = 0, blocked_start = 0, plane = 0;
   for (const TriangleMesh& mesh : meshes) {
@@ -468,6 +513,159 @@ TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAcces
   EXPECT_GT(clear, compared / 10);
   EXPECT_GT(blocked_start, compared / 20);
   EXPECT_GT(plane, 10);
+}
+
+// A kept start (PrepareStart, then AccessibleUnitDirections over several direction sets) against
+// a fresh AccessibleDirections per set, and the map's unit-direction combined call against the
+// plain one: sets below and above the plane-test size in varying order, so each test is first
+// asked by either kind of call; zero, non-finite, scaled and grazing directions; a zero normal
+// and a non-finite point.
+TEST(AccessibilityOracle, AKeptStartGivesTheAnswersOfFreshCalls) {
+  std::mt19937_64 rng(4048);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), bary(0.0, 1.0);
+  const std::vector<TriangleMesh> meshes = QueryTestMeshes(rng);
+  const std::vector<Vec3> base = SphereDirections(48);
+  int64_t calls = 0, reached = 0, settled = 0, blocked_start = 0;
+  for (const TriangleMesh& mesh : meshes) {
+    for (const ToolSpec& tool : {Tool(0), Tool(0.4), Tool(1.5), Tool(0.4, 2.0, 1.2)}) {
+      auto oracle = MustBuild(mesh, tool);
+      ASSERT_NE(oracle, nullptr);
+      for (int q = 0; q < 60; ++q) {
+        const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
+        const Face& t = mesh.faces[f];
+        double u = bary(rng), v = bary(rng);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f) * (q % 4 == 3 ? 2.5 : 1.0);
+        if (q == 0) n = {0, 0, 0};
+        if (q == 1) p.x = std::numeric_limits<double>::quiet_NaN();
+        AccessStart start = oracle->PrepareStart(p, n);
+        for (int call = 0; call < 5; ++call) {
+          std::vector<Vec3> dirs;
+          const int size = (q + call) % 3 == 0 ? 1 + static_cast<int>(rng() % 3) : 4 + static_cast<int>(rng() % 40);
+          for (int i = 0; i < size; ++i) dirs.push_back(base[rng() % base.size()] * (i % 5 == 4 ? 3.0 : 1.0));
+          if (SquaredNorm(n) > 0 && size > 2) {
+            dirs[0] = Cross(n, Normalized(Vec3{unit(rng), unit(rng), unit(rng)}));  // grazing
+            dirs[1] = dirs[0] * -1.0;
+          }
+          if (call == 2 && size > 3) {
+            dirs[2] = {0, 0, 0};
+            dirs[3] = {std::numeric_limits<double>::infinity(), 0, 0};
+          }
+          std::vector<Vec3> units;
+          for (const Vec3& d : dirs) units.push_back(Normalized(d));
+          std::vector<uint8_t> got(dirs.size(), 7), want(dirs.size(), 0);
+          oracle->AccessibleUnitDirections(start, units.data(), static_cast<int64_t>(units.size()), got.data());
+          oracle->AccessibleDirections(p, n, dirs.data(), static_cast<int64_t>(dirs.size()), want.data());
+          ASSERT_EQ(got, want) << "r " << tool.radius << " face " << f << " query " << q << " call " << call;
+          std::vector<uint8_t> combined(dirs.size(), 7), plain(dirs.size(), 7);
+          const bool clear = oracle->StartClearAndAccessibleUnitDirections(
+              p, n, units.data(), static_cast<int64_t>(units.size()), combined.data());
+          ASSERT_EQ(clear, oracle->StartClearAndAccessibleDirections(p, n, dirs.data(),
+                                                                     static_cast<int64_t>(dirs.size()), plain.data()));
+          ASSERT_EQ(combined, plain) << "r " << tool.radius << " face " << f << " query " << q << " call " << call;
+          ++calls;
+          for (uint8_t g : got) reached += g;
+        }
+        settled += start.below_plane == 1;
+        blocked_start += start.start_clear == 0;
+      }
+    }
+  }
+  // Every branch was exercised.
+  EXPECT_GT(reached, calls);
+  EXPECT_GT(settled, 10);
+  EXPECT_GT(blocked_start, 10);
+}
+
+// Many points along one direction (AccessibleAlong) against each point's own call
+// (AccessibleUnitDirections over a set holding that direction): call sizes below and above the
+// plane-test size, kept starts asked first by either kind of call, points in random order with
+// repeats, zero normals, non-finite points, grazing and non-facing directions.
+TEST(AccessibilityOracle, AccessibleAlongIsEachPointsOwnCall) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), bary(0.0, 1.0);
+  const std::vector<TriangleMesh> meshes = QueryTestMeshes(rng);
+  const std::vector<Vec3> base = SphereDirections(24);
+  int64_t compared = 0, reached = 0;
+  for (const TriangleMesh& mesh : meshes) {
+    for (const ToolSpec& tool : {Tool(0), Tool(0.4), Tool(1.5), Tool(0.4, 2.0, 1.2)}) {
+      auto oracle = MustBuild(mesh, tool);
+      ASSERT_NE(oracle, nullptr);
+      std::vector<Vec3> points, normals;
+      for (int q = 0; q < 70; ++q) {
+        const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
+        const Face& t = mesh.faces[f];
+        double u = bary(rng), v = bary(rng);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f);
+        if (q == 0) n = {0, 0, 0};
+        if (q == 1) p.z = std::numeric_limits<double>::infinity();
+        points.push_back(p);
+        normals.push_back(n);
+      }
+      std::vector<AccessStart> along(points.size()), own(points.size());
+      for (size_t i = 0; i < points.size(); ++i) along[i] = own[i] = oracle->PrepareStart(points[i], normals[i]);
+      for (int round = 0; round < 4; ++round) {
+        std::vector<Vec3> set;
+        const int size = round % 2 == 0 ? 2 : 12;
+        for (int i = 0; i < size; ++i) set.push_back(Normalized(base[rng() % base.size()]));
+        if (round == 3) set[0] = Normalized(Cross(normals[5], Vec3{unit(rng), unit(rng), unit(rng)}));
+        std::vector<std::vector<uint8_t>> want(points.size(), std::vector<uint8_t>(set.size()));
+        for (size_t i = 0; i < points.size(); ++i) {
+          oracle->AccessibleUnitDirections(own[i], set.data(), static_cast<int64_t>(set.size()), want[i].data());
+        }
+        for (size_t k = 0; k < set.size(); ++k) {
+          std::vector<AccessStart*> which;
+          std::vector<size_t> index;
+          for (int j = 0; j < 90; ++j) {  // random order, with repeats
+            index.push_back(rng() % points.size());
+            which.push_back(&along[index.back()]);
+          }
+          const std::vector<int64_t> counts(which.size(), static_cast<int64_t>(set.size()));
+          std::vector<uint8_t> got(which.size(), 7);
+          oracle->AccessibleAlong(which.data(), counts.data(), static_cast<int64_t>(which.size()), set[k], got.data());
+          for (size_t j = 0; j < which.size(); ++j) {
+            ASSERT_EQ(got[j], want[index[j]][k]) << "r " << tool.radius << " point " << index[j] << " round " << round;
+            reached += got[j];
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(reached, compared / 10);
+  EXPECT_LT(reached, compared * 9 / 10);
+}
+
+// PointAccessibility keeping the points' starts over several calls (the plan's search and
+// refinement) gives the rows of calls without them; a kept vector of the wrong size is refused.
+TEST(PointAccessibility, KeptStartsGiveTheRowsOfFreshCalls) {
+  const TriangleMesh part = Part("pocket_box");
+  auto oracle = MustBuild(part, Tool(0.4));
+  ASSERT_NE(oracle, nullptr);
+  std::vector<Vec3> points, normals;
+  for (int32_t f = 0; f < static_cast<int32_t>(part.faces.size()); ++f) {
+    points.push_back(FaceCentroid(part, f));
+    normals.push_back(f % 9 == 0 ? Vec3{0, 0, 0} : FaceNormal(part, f) * (f % 2 ? 1.0 : -1.0));
+  }
+  const std::vector<Vec3> all = SphereDirections(40);
+  std::vector<AccessStart> starts;
+  int64_t reached = 0;
+  for (const std::vector<Vec3>& dirs :
+       {std::vector<Vec3>(all.begin(), all.begin() + 2), all, std::vector<Vec3>(all.begin() + 5, all.begin() + 11)}) {
+    auto kept = PointAccessibility(*oracle, points, normals, dirs, {}, nullptr, &starts);
+    auto fresh = PointAccessibility(*oracle, points, normals, dirs);
+    ASSERT_TRUE(kept.ok() && fresh.ok());
+    EXPECT_EQ(*kept, *fresh);
+    EXPECT_EQ(starts.size(), points.size());
+    for (const auto& row : *kept) reached += std::count(row.begin(), row.end(), 1);
+  }
+  EXPECT_GT(reached, 100);
+  std::vector<AccessStart> wrong(3);
+  EXPECT_EQ(PointAccessibility(*oracle, points, normals, all, {}, nullptr, &wrong).status().code(),
+            absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace

@@ -30,9 +30,9 @@ using visibility_internal::EmbreeScene;
 using visibility_internal::InflatedPieces;
 using visibility_internal::VertexBoxTree;
 
-template <typename T>
-bool SameBytes(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+template <typename Array>
+bool SameBytes(const Array& a, const Array& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0);
 }
 
 // A torus (closed, one-sided) with bumps so that edges are convex, concave and sharp.

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "core/common/angles.h"
 #include "core/mesh/part_generators.h"
@@ -299,6 +301,153 @@ TEST(ClearestAccessibleDirection, IsTheFullScanOnRandomAndDegenerateSets) {
     not_first += !(got == accessible.front());
   }
   EXPECT_GT(not_first, 200);  // the answer is usually not the first candidate
+}
+
+// ComputeVisibilityMaps (blocks of neighbouring samples, one stream per direction) against
+// ComputeVisibilityMap sample by sample: two parts and tool sizes, with refinement, samples in
+// random order with a duplicate, a zero normal and a non-finite point.
+TEST(VisibilityMaps, AreTheMapsOfEachSampleAlone) {
+  std::mt19937_64 rng(31);
+  for (const auto& [part_name, radius, refine] :
+       {std::tuple<std::string, double, int>{"pocket_box", 2.0, 0}, {"overhang", 1.0, 2}, {"torus", 0.0, 1}}) {
+    auto part = MakePart(part_name, {});
+    ASSERT_TRUE(part.ok()) << part.status();
+    ToolSpec tool;
+    tool.radius = radius;
+    auto oracle = AccessibilityOracle::Build(*part, tool);
+    ASSERT_TRUE(oracle.ok()) << oracle.status();
+    SamplingOptions sampling;
+    sampling.samples = 300;
+    sampling.seed = 5;
+    SurfaceSamples samples = *SampleSurface(*part, std::vector<bool>(part->faces.size(), true), sampling, {});
+    samples.points.push_back(samples.points[3]);
+    samples.normals.push_back(samples.normals[3]);
+    samples.normals[7] = {0, 0, 0};
+    samples.points[11].x = std::numeric_limits<double>::quiet_NaN();
+    std::vector<size_t> shuffle(samples.points.size());
+    for (size_t i = 0; i < shuffle.size(); ++i) shuffle[i] = i;
+    std::shuffle(shuffle.begin(), shuffle.end(), rng);
+    SurfaceSamples shuffled = samples;
+    for (size_t i = 0; i < shuffle.size(); ++i) {
+      shuffled.points[i] = samples.points[shuffle[i]];
+      shuffled.normals[i] = samples.normals[shuffle[i]];
+    }
+    shuffled.faces.assign(shuffled.points.size(), 0);
+    shuffled.weights.assign(shuffled.points.size(), 1.0);
+    const DirectionSet directions(96, 6);
+    VisibilityMapOptions options;
+    options.directions = 96;
+    options.refine_levels = refine;
+    auto maps = ComputeVisibilityMaps(**oracle, shuffled, directions, options);
+    ASSERT_TRUE(maps.ok()) << maps.status();
+    int64_t accessible = 0;
+    for (size_t i = 0; i < shuffled.points.size(); ++i) {
+      const VisibilityMap want =
+          ComputeVisibilityMap(**oracle, shuffled.points[i], shuffled.normals[i], directions, options);
+      const VisibilityMap& got = (*maps)[i];
+      ASSERT_EQ(got.start_clear, want.start_clear) << part_name << " sample " << i;
+      ASSERT_EQ(got.bits, want.bits) << part_name << " sample " << i;
+      ASSERT_EQ(got.refined_directions, want.refined_directions) << part_name << " sample " << i;
+      ASSERT_EQ(got.refined_accessible, want.refined_accessible) << part_name << " sample " << i;
+      accessible += got.AccessibleCount();
+    }
+    EXPECT_GT(accessible, 0) << part_name;
+  }
+}
+
+// The cuts as first written: every cut re-checked at each blocked direction, std::partial_sort
+// of (-d . b, index) pairs for the nearest accessible directions, scalar counts. GreedyCuts
+// computes the same with each test made once and vectorised counts.
+Vec3 ReferenceCutNormal(const Vec3& a, const Vec3& b, double tilt) {
+  Vec3 h = a - b * Dot(a, b);
+  if (SquaredNorm(h) < 1e-24) h = a;
+  h = Normalized(h);
+  return Normalized(h * std::cos(tilt) - b * std::sin(tilt));
+}
+
+bool ReferenceInsideAll(const std::vector<Vec3>& cuts, const Vec3& d) {
+  for (const Vec3& h : cuts) {
+    if (Dot(h, d) < 0.0) return false;
+  }
+  return true;
+}
+
+std::vector<Vec3> ReferenceGreedyCuts(const Vec3& axis, const Vec3& n, const std::vector<Vec3>& accessible,
+                                      const std::vector<Vec3>& blocked, bool local) {
+  constexpr double kTilt = 1e-9;
+  std::vector<int> order(blocked.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int x, int y) { return Dot(axis, blocked[x]) > Dot(axis, blocked[y]); });
+  std::vector<Vec3> cuts{n};
+  for (int i : order) {
+    const Vec3& b = blocked[i];
+    if (!ReferenceInsideAll(cuts, b)) continue;
+    Vec3 best_cut = ReferenceCutNormal(axis, b, kTilt);
+    if (local) {
+      std::vector<std::pair<double, int>> near;
+      for (size_t k = 0; k < accessible.size(); ++k) near.emplace_back(-Dot(accessible[k], b), static_cast<int>(k));
+      const int m = std::min<int>(4, static_cast<int>(near.size()));
+      std::partial_sort(near.begin(), near.begin() + m, near.end());
+      int64_t best_kept = -1;
+      for (int c = -1; c < m; ++c) {
+        const Vec3 h = c < 0 ? best_cut : ReferenceCutNormal(accessible[near[c].second], b, kTilt);
+        if (c >= 0 && !(Dot(h, axis) > 1e-9)) continue;
+        int64_t kept = 0;
+        for (const Vec3& d : accessible) kept += Dot(h, d) >= 0.0;
+        if (kept > best_kept) {
+          best_kept = kept;
+          best_cut = h;
+        }
+      }
+    }
+    cuts.push_back(best_cut);
+  }
+  return cuts;
+}
+
+// Random hemispheres split into accessible and blocked sets with degenerate members: exact
+// duplicates in both sets (ties in the visiting order and among the nearest), a blocked
+// direction equal to an accessible one, the antipode of the axis, grazing directions, fewer
+// than 4 accessible directions, no blocked direction, and odd and even set sizes.
+TEST(GreedyCuts, IsTheFirstWrittenConstructionOnRandomAndDegenerateSets) {
+  std::mt19937_64 rng(515);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int64_t cuts_made = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec3 n = trial % 5 == 0 ? Vec3{0, 0, 1} : Normalized(Vec3{unit(rng), unit(rng), unit(rng)});
+    const std::vector<Vec3> dirs = SphereDirections(8 + static_cast<int>(rng() % 250));
+    std::vector<Vec3> accessible, blocked;
+    for (const Vec3& d : dirs) {
+      if (Dot(d, n) < 0.0 && rng() % 4 != 0) continue;
+      (rng() % 3 == 0 ? blocked : accessible).push_back(d);
+    }
+    if (trial % 6 == 1) accessible.resize(std::min<size_t>(accessible.size(), 1 + rng() % 3));
+    if (accessible.empty()) accessible.push_back(n);
+    accessible.push_back(Normalized(Cross(n, Vec3{unit(rng), unit(rng), unit(rng)})));  // grazing
+    if (trial % 3 == 0) accessible.push_back(accessible.front());
+    if (trial % 4 == 0 && !blocked.empty()) blocked.push_back(blocked.front());
+    if (trial % 4 == 1) blocked.push_back(accessible.back());
+    const Vec3 axis = accessible[rng() % accessible.size()];
+    if (trial % 5 == 2) blocked.push_back(axis * -1.0);
+    if (trial % 11 == 0) blocked.clear();
+    std::shuffle(blocked.begin(), blocked.end(), rng);
+    const visibility_internal::DirectionColumns columns(accessible);
+    for (bool local : {false, true}) {
+      const std::vector<Vec3> got = visibility_internal::GreedyCuts(axis, n, accessible, columns, blocked, local);
+      const std::vector<Vec3> want = ReferenceGreedyCuts(axis, n, accessible, blocked, local);
+      ASSERT_EQ(got, want) << "trial " << trial << " local " << local;
+      int64_t kept = 0;
+      for (const Vec3& d : accessible) kept += ReferenceInsideAll(want, d);
+      ASSERT_EQ(visibility_internal::CountInsideAll(got, columns), kept) << "trial " << trial;
+      cuts_made += static_cast<int64_t>(got.size()) - 1;
+    }
+    const Vec3 h = Normalized(Vec3{unit(rng), unit(rng), unit(rng)});
+    int64_t inside = 0;
+    for (const Vec3& d : accessible) inside += Dot(h, d) >= 0.0;
+    ASSERT_EQ(visibility_internal::CountInside(h, columns), inside) << "trial " << trial;
+  }
+  EXPECT_GT(cuts_made, 1000);  // the sets are not trivially settled by the hemisphere
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-#include "client/remote_plan.h"
+#include "client/grpc_remote.h"
 
 #include <chrono>
 #include <memory>
@@ -14,7 +14,7 @@
 #include "grpcpp/grpcpp.h"
 #include "setupplanner/v1/setup_planner.grpc.pb.h"
 
-namespace sp::cli {
+namespace sp::cli::grpc_remote {
 namespace {
 
 namespace v1 = ::setupplanner::v1;
@@ -128,4 +128,4 @@ absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::s
   return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
 }
 
-}  // namespace sp::cli
+}  // namespace sp::cli::grpc_remote
