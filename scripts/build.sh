@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Configures and builds into BUILD_DIR (default build/). Shared by demo.sh, test.sh, CI and Docker.
-#   SP_SANITIZE=1  AddressSanitizer + UBSan build in build-asan/ (RelWithDebInfo)
+#   SP_SANITIZE=1  AddressSanitizer + UBSan build in build-asan/ (RelWithDebInfo with line tables
+#                  only, -g1: what the sanitizers' stack traces read, at a fraction of -g's build time)
 #   SP_TSAN=1      ThreadSanitizer build in build-tsan/
 #   SP_BUILD_DIR   override the build folder
 #   SP_TARGETS     build only these targets (space-separated), e.g. the container's two binaries
+#   SP_BUILD_BENCH=0  leave out bench/ (and the tests of its exhaustive reference)
 #   SP_REQUIRE_BROWSER=1  fail to configure unless three.js is there to embed into the HTML page
 #                  and the page's browser test can run (CI; scripts/install-deps.sh --browser)
 set -euo pipefail
@@ -14,7 +16,7 @@ flags=()
 dir=build
 if [[ "${SP_SANITIZE:-0}" == "1" ]]; then
   build_type=RelWithDebInfo
-  flags+=(-DSP_SANITIZE=ON)
+  flags+=(-DSP_SANITIZE=ON "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG")
   dir=build-asan
 elif [[ "${SP_TSAN:-0}" == "1" ]]; then
   build_type=RelWithDebInfo
@@ -22,6 +24,9 @@ elif [[ "${SP_TSAN:-0}" == "1" ]]; then
   dir=build-tsan
 fi
 dir=${SP_BUILD_DIR:-$dir}
+if [[ "${SP_BUILD_BENCH:-1}" == "0" ]]; then
+  flags+=(-DSP_BUILD_BENCH=OFF)
+fi
 if [[ "${SP_REQUIRE_BROWSER:-0}" == "1" ]]; then
   flags+=(-DSP_REQUIRE_THREE_JS=ON -DSP_REQUIRE_BROWSER_TEST=ON)
 fi

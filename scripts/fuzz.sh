@@ -24,8 +24,9 @@ if ! command -v clang++ >/dev/null; then
   echo "fuzz.sh: clang++ not found (apt-get install clang)" >&2
   exit 2
 fi
+# Line tables only (-g1): what a crash's stack trace reads.
 CC=clang CXX=clang++ cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSP_BUILD_FUZZ=ON \
-  -DSP_SANITIZE=ON -DSP_BUILD_TESTS=OFF -DSP_BUILD_BENCH=OFF >&2
+  -DSP_SANITIZE=ON -DSP_BUILD_TESTS=OFF -DSP_BUILD_BENCH=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" >&2
 build=(fuzz_make_seeds)
 for t in "${targets[@]}"; do build+=("fuzz_$t"); done
 cmake --build "$dir" -j"${SP_JOBS:-2}" --target "${build[@]}" >&2

@@ -4,50 +4,25 @@
 // the exact rows of two directions at every face centroid. Thread CPU time, so that runs on a
 // loaded machine stay comparable; side by side with another build, compile the same file there.
 //   stage_cpu PART [--tool-radius R] [--samples S] [--repeat N]
-#include <time.h>
-
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <string>
 #include <vector>
 
-#include "core/mesh/load_mesh.h"
+#include "bench/visibility/bench_part.h"
 #include "core/sampling/surface_samples.h"
 #include "core/visibility/accessibility_oracle.h"
 #include "core/visibility/visibility_cone.h"
 #include "core/visibility/visibility_map.h"
 
-namespace {
-
-double ThreadCpuSeconds() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace sp;
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s PART [--tool-radius R] [--samples S] [--repeat N]\n", argv[0]);
-    return 2;
-  }
-  double radius = 1.0;
-  int samples_wanted = 20000, repeat = 2;
-  for (int i = 2; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--tool-radius")) radius = std::atof(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--samples")) samples_wanted = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
-  }
-  auto loaded = LoadMeshFile(argv[1]);
-  if (!loaded.ok()) {
-    std::fprintf(stderr, "%s\n", std::string(loaded.status().message()).c_str());
-    return 1;
-  }
+  using bench::ThreadCpuSeconds;
+  bench::PartArgs args;
+  args.repeat = 2;
+  if (!bench::ParsePartArgs(argc, argv, "[--tool-radius R] [--samples S] [--repeat N]", &args)) return 2;
+  auto loaded = bench::LoadPart(args.part);
+  if (!loaded) return 1;
   const TriangleMesh& mesh = loaded->mesh;
-  auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{radius, 0, 0});
+  auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{args.tool_radius, 0, 0});
   if (!oracle.ok()) {
     std::fprintf(stderr, "%s\n", std::string(oracle.status().message()).c_str());
     return 1;
@@ -55,7 +30,7 @@ int main(int argc, char** argv) {
   const std::vector<bool> valid(mesh.faces.size(), true);
   SamplingOptions sampling;
   sampling.seed = 1;
-  sampling.samples = samples_wanted;
+  sampling.samples = args.samples;
   const SurfaceSamples samples = *SampleSurface(mesh, valid, sampling, {});
   const DirectionSet directions(256, 6);
   VisibilityMapOptions map_options;
@@ -63,7 +38,7 @@ int main(int argc, char** argv) {
   // Two setup directions of the 1M block's plan.
   const Vec3 setups[2] = {{0.15575687826541867, 0.15458775183511944, 0.9756241191440356},
                           {-0.1574596553455128, -0.15425404346958627, -0.9754035816069958}};
-  for (int rep = 0; rep < repeat; ++rep) {
+  for (int rep = 0; rep < args.repeat; ++rep) {
     const double t0 = ThreadCpuSeconds();
     std::vector<VisibilityMap> maps(samples.points.size());
     for (size_t s = 0; s < maps.size(); ++s) {

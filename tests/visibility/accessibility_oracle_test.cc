@@ -24,6 +24,15 @@ std::unique_ptr<AccessibilityOracle> MustBuild(const TriangleMesh& mesh, const T
   return oracle.ok() ? std::move(*oracle) : nullptr;
 }
 
+// A uniformly distributed point of face f (barycentric coordinates folded into the triangle).
+Vec3 RandomPointOnFace(const TriangleMesh& mesh, int32_t f, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> bary(0.0, 1.0);
+  const Face& t = mesh.faces[f];
+  double u = bary(rng), v = bary(rng);
+  if (u + v > 1) u = 1 - u, v = 1 - v;
+  return mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+}
+
 TriangleMesh Part(const std::string& name, int resolution = 1, double slot_width = 4.0) {
   PartOptions options;
   options.resolution = resolution;
@@ -130,7 +139,7 @@ INSTANTIATE_TEST_SUITE_P(
 // points on random faces, random directions.
 TEST(OracleMatchesBruteForce, RandomSoupsWithDegenerateFaces) {
   std::mt19937_64 rng(12345);
-  std::uniform_real_distribution<double> coord(0.0, 10.0), unit(-1.0, 1.0), bary(0.0, 1.0);
+  std::uniform_real_distribution<double> coord(0.0, 10.0), unit(-1.0, 1.0);
   int64_t compared = 0, ties = 0, mismatches = 0, accessible = 0;
   for (int trial = 0; trial < 12; ++trial) {
     TriangleMesh mesh;
@@ -155,10 +164,7 @@ TEST(OracleMatchesBruteForce, RandomSoupsWithDegenerateFaces) {
       const BruteForceAccess reference(mesh, tool);
       for (int q = 0; q < 60; ++q) {
         const int32_t f = static_cast<int32_t>(rng() % 30);
-        const Face& t = mesh.faces[f];
-        double u = bary(rng), v = bary(rng);
-        if (u + v > 1) u = 1 - u, v = 1 - v;
-        const Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        const Vec3 p = RandomPointOnFace(mesh, f, rng);
         const Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f);  // either side: open soup
         const Vec3 d = Normalized(Vec3{unit(rng), unit(rng), unit(rng)});
         const Verdict want = reference.Access(p, n, d);
@@ -437,7 +443,6 @@ std::vector<TriangleMesh> QueryTestMeshes(std::mt19937_64& rng) {
 // keeps the mesh alive once the caller lets go of it; a null mesh is refused.
 TEST(AccessibilityOracle, ASharedMeshGivesTheAnswersOfACopiedOne) {
   std::mt19937_64 rng(77);
-  std::uniform_real_distribution<double> bary(0.0, 1.0);
   const std::vector<Vec3> dirs = SphereDirections(64);
   for (const TriangleMesh& mesh : QueryTestMeshes(rng)) {
     for (const ToolSpec& tool : {Tool(0), Tool(0.4), Tool(0.4, 2.0, 1.2)}) {
@@ -450,10 +455,7 @@ TEST(AccessibilityOracle, ASharedMeshGivesTheAnswersOfACopiedOne) {
       EXPECT_FALSE(watch.expired());  // the oracle holds it
       for (int q = 0; q < 40; ++q) {
         const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
-        const Face& t = mesh.faces[f];
-        double u = bary(rng), v = bary(rng);
-        if (u + v > 1) u = 1 - u, v = 1 - v;
-        const Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        const Vec3 p = RandomPointOnFace(mesh, f, rng);
         const Vec3 n = FaceNormal(mesh, f);
         std::vector<uint8_t> got(dirs.size(), 7), want(dirs.size(), 9);
         EXPECT_EQ((*built)->StartClearAndAccessibleDirections(p, n, dirs.data(), dirs.size(), got.data()),
@@ -471,7 +473,7 @@ TEST(AccessibilityOracle, ASharedMeshGivesTheAnswersOfACopiedOne) {
 
 TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAccessibleDirections) {
   std::mt19937_64 rng(2024);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), bary(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const std::vector<TriangleMesh> meshes = QueryTestMeshes(rng);
   const std::vector<Vec3> base = SphereDirections(64);
   int64_t compared = 0, clear = 0, blocked_start = 0, plane = 0;
@@ -482,10 +484,7 @@ TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAcces
       ASSERT_NE(oracle, nullptr);
       for (int q = 0; q < 80; ++q) {
         const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
-        const Face& t = mesh.faces[f];
-        double u = bary(rng), v = bary(rng);
-        if (u + v > 1) u = 1 - u, v = 1 - v;
-        Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        Vec3 p = RandomPointOnFace(mesh, f, rng);
         Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f);
         if (q == 0) n = {0, 0, 0};
         if (q == 1) p.x = std::numeric_limits<double>::quiet_NaN();
@@ -522,7 +521,7 @@ TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAcces
 // and a non-finite point.
 TEST(AccessibilityOracle, AKeptStartGivesTheAnswersOfFreshCalls) {
   std::mt19937_64 rng(4048);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), bary(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const std::vector<TriangleMesh> meshes = QueryTestMeshes(rng);
   const std::vector<Vec3> base = SphereDirections(48);
   int64_t calls = 0, reached = 0, settled = 0, blocked_start = 0;
@@ -532,10 +531,7 @@ TEST(AccessibilityOracle, AKeptStartGivesTheAnswersOfFreshCalls) {
       ASSERT_NE(oracle, nullptr);
       for (int q = 0; q < 60; ++q) {
         const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
-        const Face& t = mesh.faces[f];
-        double u = bary(rng), v = bary(rng);
-        if (u + v > 1) u = 1 - u, v = 1 - v;
-        Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        Vec3 p = RandomPointOnFace(mesh, f, rng);
         Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f) * (q % 4 == 3 ? 2.5 : 1.0);
         if (q == 0) n = {0, 0, 0};
         if (q == 1) p.x = std::numeric_limits<double>::quiet_NaN();
@@ -584,7 +580,7 @@ TEST(AccessibilityOracle, AKeptStartGivesTheAnswersOfFreshCalls) {
 // repeats, zero normals, non-finite points, grazing and non-facing directions.
 TEST(AccessibilityOracle, AccessibleAlongIsEachPointsOwnCall) {
   std::mt19937_64 rng(99);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), bary(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const std::vector<TriangleMesh> meshes = QueryTestMeshes(rng);
   const std::vector<Vec3> base = SphereDirections(24);
   int64_t compared = 0, reached = 0;
@@ -595,10 +591,7 @@ TEST(AccessibilityOracle, AccessibleAlongIsEachPointsOwnCall) {
       std::vector<Vec3> points, normals;
       for (int q = 0; q < 70; ++q) {
         const int32_t f = static_cast<int32_t>(rng() % mesh.faces.size());
-        const Face& t = mesh.faces[f];
-        double u = bary(rng), v = bary(rng);
-        if (u + v > 1) u = 1 - u, v = 1 - v;
-        Vec3 p = mesh.vertices[t[0]] * (1 - u - v) + mesh.vertices[t[1]] * u + mesh.vertices[t[2]] * v;
+        Vec3 p = RandomPointOnFace(mesh, f, rng);
         Vec3 n = (rng() % 2 ? 1.0 : -1.0) * FaceNormal(mesh, f);
         if (q == 0) n = {0, 0, 0};
         if (q == 1) p.z = std::numeric_limits<double>::infinity();
