@@ -18,7 +18,7 @@
 
 namespace sp {
 
-// Two huge pages: a block this large always contains one whole, aligned huge page.
+// A smaller block cannot hold a whole, aligned huge page (a block of twice this always does).
 inline constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
 inline constexpr std::size_t kHugePageAdviceMinBytes = kHugePageBytes;
 
