@@ -34,12 +34,16 @@ alone=$(small)
 echo "$big through a one-worker server; small plan alone ${alone} s; $(uptime)"
 printf '%-9s %12s %18s %14s\n' timeout big_wall_s stop_to_free_ms small_wall_s
 for t in "${timeouts[@]}"; do
+  seen=$(wc -l <"$work/server.log")
   t0=$(now_ms)
   "$cli" plan "$big" --tool-radius 1 --server 127.0.0.1:$port --timeout "$t" --json "$work/big.json" \
     >/dev/null 2>&1 || true
   wall=$(seconds $(($(now_ms) - t0)))
   s=$(small)
-  # The big call's line is the last one with a stop before the small plan's OK line.
-  free=$(grep -E 'faces=[0-9]{6,}' "$work/server.log" | tail -1 | sed -n 's/.*stop_to_free_ms=\([0-9.]*\).*/\1/p')
-  printf '%-9s %12s %18s %14s\n' "$t" "$wall" "${free:-(finished)}" "$s"
+  # This call's line in the server log, if the call reached the server before its deadline (a
+  # short one ends at the client, while it still reads the mesh): "finished" without a stop.
+  line=$(tail -n +$((seen + 1)) "$work/server.log" | grep -E 'faces=[0-9]{6,}' | tail -1 || true)
+  free=$(sed -n 's/.*stop_to_free_ms=\([0-9.]*\).*/\1/p' <<<"$line")
+  [[ -n "$line" && -z "$free" ]] && free="(finished)"
+  printf '%-9s %12s %18s %14s\n' "$t" "$wall" "${free:-(not sent)}" "$s"
 done
