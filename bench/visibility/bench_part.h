@@ -11,10 +11,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/mesh/load_mesh.h"
+#include "core/sampling/surface_samples.h"
+#include "core/visibility/accessibility_oracle.h"
 
 namespace sp::bench {
 
@@ -51,6 +55,24 @@ inline std::optional<LoadedMesh> LoadPart(const char* path) {
     return std::nullopt;
   }
   return *std::move(loaded);
+}
+
+// The oracle of a ball of `radius` (no length, no holder), or null after printing why not.
+inline std::unique_ptr<AccessibilityOracle> BuildOracle(const TriangleMesh& mesh, double radius) {
+  auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{radius, 0, 0});
+  if (!oracle.ok()) {
+    std::fprintf(stderr, "%s\n", std::string(oracle.status().message()).c_str());
+    return nullptr;
+  }
+  return *std::move(oracle);
+}
+
+// `count` area-weighted samples over every face, seed 1 (the plan's default seed).
+inline SurfaceSamples AreaSamples(const TriangleMesh& mesh, int count) {
+  SamplingOptions sampling;
+  sampling.seed = 1;
+  sampling.samples = count;
+  return *SampleSurface(mesh, std::vector<bool>(mesh.faces.size(), true), sampling, {});
 }
 
 inline double ThreadCpuSeconds() {

@@ -23,15 +23,9 @@ int main(int argc, char** argv) {
   auto loaded = bench::LoadPart(args.part);
   if (!loaded) return 1;
   const TriangleMesh& mesh = loaded->mesh;
-  auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{args.tool_radius, 0, 0});
-  if (!oracle.ok()) {
-    std::fprintf(stderr, "%s\n", std::string(oracle.status().message()).c_str());
-    return 1;
-  }
-  SamplingOptions sampling;
-  sampling.seed = 1;
-  sampling.samples = args.samples;
-  const SurfaceSamples samples = *SampleSurface(mesh, std::vector<bool>(mesh.faces.size(), true), sampling, {});
+  const std::unique_ptr<AccessibilityOracle> oracle = bench::BuildOracle(mesh, args.tool_radius);
+  if (oracle == nullptr) return 1;
+  const SurfaceSamples samples = bench::AreaSamples(mesh, args.samples);
   const DirectionSet directions(256, 6);
   VisibilityMapOptions options;
   options.directions = 256;
@@ -40,11 +34,11 @@ int main(int argc, char** argv) {
     const double t0 = ThreadCpuSeconds();
     std::vector<VisibilityMap> alone(samples.points.size());
     for (size_t s = 0; s < alone.size(); ++s) {
-      alone[s] = ComputeVisibilityMap(**oracle, samples.points[s], samples.normals[s], directions, options);
+      alone[s] = ComputeVisibilityMap(*oracle, samples.points[s], samples.normals[s], directions, options);
     }
     const double t1 = ThreadCpuSeconds();
     std::vector<VisibilityMap> blocks;
-    one_thread.execute([&] { blocks = *ComputeVisibilityMaps(**oracle, samples, directions, options); });
+    one_thread.execute([&] { blocks = *ComputeVisibilityMaps(*oracle, samples, directions, options); });
     const double t2 = ThreadCpuSeconds();
     std::vector<VisibilityCone> cones;
     one_thread.execute([&] { cones = *FitVisibilityCones(blocks, samples, directions); });

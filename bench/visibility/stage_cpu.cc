@@ -22,16 +22,9 @@ int main(int argc, char** argv) {
   auto loaded = bench::LoadPart(args.part);
   if (!loaded) return 1;
   const TriangleMesh& mesh = loaded->mesh;
-  auto oracle = AccessibilityOracle::Build(mesh, ToolSpec{args.tool_radius, 0, 0});
-  if (!oracle.ok()) {
-    std::fprintf(stderr, "%s\n", std::string(oracle.status().message()).c_str());
-    return 1;
-  }
-  const std::vector<bool> valid(mesh.faces.size(), true);
-  SamplingOptions sampling;
-  sampling.seed = 1;
-  sampling.samples = args.samples;
-  const SurfaceSamples samples = *SampleSurface(mesh, valid, sampling, {});
+  const std::unique_ptr<AccessibilityOracle> oracle = bench::BuildOracle(mesh, args.tool_radius);
+  if (oracle == nullptr) return 1;
+  const SurfaceSamples samples = bench::AreaSamples(mesh, args.samples);
   const DirectionSet directions(256, 6);
   VisibilityMapOptions map_options;
   map_options.directions = 256;
@@ -42,7 +35,7 @@ int main(int argc, char** argv) {
     const double t0 = ThreadCpuSeconds();
     std::vector<VisibilityMap> maps(samples.points.size());
     for (size_t s = 0; s < maps.size(); ++s) {
-      maps[s] = ComputeVisibilityMap(**oracle, samples.points[s], samples.normals[s], directions, map_options);
+      maps[s] = ComputeVisibilityMap(*oracle, samples.points[s], samples.normals[s], directions, map_options);
     }
     const double t1 = ThreadCpuSeconds();
     int64_t cuts = 0;
@@ -51,13 +44,13 @@ int main(int argc, char** argv) {
     int64_t clear = 0, reached = 0;
     for (size_t f = 0; f < mesh.faces.size(); ++f) {
       const int32_t i = static_cast<int32_t>(f);
-      clear += (*oracle)->StartClear(FaceCentroid(mesh, i), FaceNormal(mesh, i));
+      clear += oracle->StartClear(FaceCentroid(mesh, i), FaceNormal(mesh, i));
     }
     const double t3 = ThreadCpuSeconds();
     for (size_t f = 0; f < mesh.faces.size(); ++f) {
       const int32_t i = static_cast<int32_t>(f);
       uint8_t out[2];
-      (*oracle)->AccessibleDirections(FaceCentroid(mesh, i), FaceNormal(mesh, i), setups, 2, out);
+      oracle->AccessibleDirections(FaceCentroid(mesh, i), FaceNormal(mesh, i), setups, 2, out);
       reached += out[0] + out[1];
     }
     const double t4 = ThreadCpuSeconds();
