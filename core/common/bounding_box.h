@@ -22,6 +22,12 @@ struct BoundingBox {
     min = {std::min(min.x, p.x), std::min(min.y, p.y), std::min(min.z, p.z)};
     max = {std::max(max.x, p.x), std::max(max.y, p.y), std::max(max.z, p.z)};
   }
+  // The box of both (boxes of parts of a point set merge into the box of the whole).
+  void Add(const BoundingBox& other) {
+    if (other.empty()) return;
+    Add(other.min);
+    Add(other.max);
+  }
   // 0 for an empty box.
   double Diagonal() const { return empty() ? 0.0 : Norm(max - min); }
 };

@@ -11,6 +11,7 @@
 #include <new>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/bounding_box.h"
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/edge_uses.h"
@@ -70,39 +71,33 @@ double SquaredDistanceToTriangle(const Vec3& q, const Vec3& a, const Vec3& b, co
 }
 
 // E: the larger of the bounding-box diagonal and the largest absolute coordinate, over every
-// vertex. Minima and maxima are exact, so the parallel ranges give the serial answer.
+// vertex (validated finite). Minima and maxima are exact, so the parallel ranges give the serial
+// answer.
 absl::StatusOr<double> Extent(const TriangleMesh& mesh, const StopToken& stop) {
   struct Range {
-    Vec3 lo, hi;
+    BoundingBox box;
     double max_abs = 0.0;
   };
   constexpr size_t kPerRange = 65536;
   const size_t n = mesh.vertices.size();
-  const Vec3 start = mesh.vertices[mesh.faces[0][0]];
-  std::vector<Range> ranges((n + kPerRange - 1) / kPerRange, Range{start, start, 0.0});
+  std::vector<Range> ranges((n + kPerRange - 1) / kPerRange);
   SP_RETURN_IF_ERROR(ParallelForChunks(ranges.size(), 1, stop, [&](size_t first_range, size_t last_range) {
     for (size_t r = first_range; r < last_range; ++r) {
       Range& out = ranges[r];
       const size_t end = std::min(n, (r + 1) * kPerRange);
       for (size_t i = r * kPerRange; i < end; ++i) {
         const Vec3& v = mesh.vertices[i];
-        for (int k = 0; k < 3; ++k) {
-          out.lo[k] = std::min(out.lo[k], v[k]);
-          out.hi[k] = std::max(out.hi[k], v[k]);
-          out.max_abs = std::max(out.max_abs, std::fabs(v[k]));
-        }
+        out.box.Add(v);
+        out.max_abs = std::max({out.max_abs, std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
       }
     }
   }));
-  Range all{start, start, 0.0};
+  Range all;
   for (const Range& r : ranges) {
-    for (int k = 0; k < 3; ++k) {
-      all.lo[k] = std::min(all.lo[k], r.lo[k]);
-      all.hi[k] = std::max(all.hi[k], r.hi[k]);
-    }
+    all.box.Add(r.box);
     all.max_abs = std::max(all.max_abs, r.max_abs);
   }
-  return std::max(Norm(all.hi - all.lo), all.max_abs);
+  return std::max(all.box.Diagonal(), all.max_abs);
 }
 
 }  // namespace
