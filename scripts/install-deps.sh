@@ -16,7 +16,7 @@ build_packages=(
   nlohmann-json3-dev libpng-dev zlib1g-dev
   libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-modeling-data-dev libocct-foundation-dev
   lib3mf-dev
-  python3 python3-grpcio python3-protobuf
+  python3 python3-grpcio python3-protobuf python3-numpy
   clang libclang-rt-14-dev clang-format ccache
 )
 runtime_packages=(

@@ -47,12 +47,17 @@ bool HugePagesWanted() {
 }  // namespace
 
 // The standard's operator new (malloc, the new-handler loop, bad_alloc) plus the advice. The
-// array and nothrow forms of libstdc++ call this one, and its operator delete calls free.
+// array and nothrow forms of libstdc++ call this one, and its operator delete calls free (which
+// takes posix_memalign's blocks too). A large block starts on a huge page: malloc's blocks start
+// 16 bytes past a 4 KiB page, which leaves up to 2 MiB of each in 4 KiB pages. The alignment
+// costs address space (up to 2 MiB per block), not resident memory: the gap is never written.
 void* operator new(std::size_t size) {
   if (size == 0) size = 1;
+  const bool large = size >= sp::kHugePageAdviceMinBytes && HugePagesWanted();
   for (;;) {
-    if (void* block = std::malloc(size)) {
-      if (size >= sp::kHugePageAdviceMinBytes && HugePagesWanted()) sp::AdviseHugePages(block, size);
+    void* block = nullptr;
+    if (large ? posix_memalign(&block, sp::kHugePageBytes, size) == 0 : (block = std::malloc(size)) != nullptr) {
+      if (large) sp::AdviseHugePages(block, size);
       return block;
     }
     std::new_handler handler = std::get_new_handler();

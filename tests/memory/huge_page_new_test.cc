@@ -86,6 +86,15 @@ TEST(HugePageNew, LargeBlocksOfOperatorNewAreAdvisedWhereItIsInstalled) {
   const char* setting = std::getenv("SP_HUGE_PAGES");
   const bool wanted = setting == nullptr || std::string(setting) != "0";
   EXPECT_EQ(Advised(reinterpret_cast<const void*>(inside)), wanted && KernelHasTransparentHugePages());
+  if (wanted) {
+    // It starts on a huge page, so its first huge page is advised too, and so is a block of
+    // exactly one huge page.
+    EXPECT_EQ(start % kHugePageBytes, 0u);
+    EXPECT_EQ(Advised(block.get()), KernelHasTransparentHugePages());
+    std::unique_ptr<char[]> one(new char[kHugePageBytes]);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(one.get()) % kHugePageBytes, 0u);
+    EXPECT_EQ(Advised(one.get()), KernelHasTransparentHugePages());
+  }
   // The block is ordinary memory: written, read back and freed by the standard operator delete.
   for (size_t i = 0; i < size; i += 4096) block[i] = static_cast<char>(i / 4096);
   int64_t mismatches = 0;
