@@ -190,25 +190,30 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   }
   Node& node = nodes_[index];
   const auto first = points_.begin() + begin, last = points_.begin() + end;
-  // Exact box, the exact slab about `axis`, and the cap.
-  auto exact_bounds = [&](const Vec3& axis) {
-    node.lo = node.hi = *first;
-    for (auto it = first; it != last; ++it) {
-      for (int k = 0; k < 3; ++k) {
-        node.lo[k] = std::min(node.lo[k], (*it)[k]);
-        node.hi[k] = std::max(node.hi[k], (*it)[k]);
-      }
-    }
+  // The exact slab about `axis` and the cap, given the node's exact box. The radius is the
+  // square root of the largest squared distance from the axis: sqrt is monotonic and correctly
+  // rounded, so that is the largest of the distances, bit for bit.
+  auto exact_slab = [&](const Vec3& axis) {
     node.centre = (node.lo + node.hi) * 0.5;
     node.axis = axis;
-    node.half_thickness = node.radius = 0.0;
+    node.half_thickness = 0.0;
+    double radius2 = 0.0;
     for (auto it = first; it != last; ++it) {
       const Vec3 offset = *it - node.centre;
       const double along = Dot(offset, node.axis);
       node.half_thickness = std::max(node.half_thickness, std::fabs(along));
-      node.radius = std::max(node.radius, Norm(offset - node.axis * along));
+      radius2 = std::max(radius2, SquaredNorm(offset - node.axis * along));
     }
+    node.radius = std::sqrt(radius2);
     FitCap(node, begin, end);
+  };
+  // The box of the node's points; an inner node's is the union of its children's (minima and
+  // maxima are exact, so it is the same box).
+  auto merge_boxes = [&](const Node& a, const Node& b) {
+    for (int k = 0; k < 3; ++k) {
+      node.lo[k] = std::min(a.lo[k], b.lo[k]);
+      node.hi[k] = std::max(a.hi[k], b.hi[k]);
+    }
   };
   if (end - begin <= kLeafSize) {
     // The patch's normal, estimated as the sum of the fan of cross products about the first
@@ -221,7 +226,14 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
         sum += Dot(c, sum) >= 0.0 ? c : -c;
       }
     }
-    exact_bounds(SquaredNorm(sum) > 0.0 ? Normalized(sum) : Vec3{0, 0, 1});
+    node.lo = node.hi = *first;
+    for (auto it = first; it != last; ++it) {
+      for (int k = 0; k < 3; ++k) {
+        node.lo[k] = std::min(node.lo[k], (*it)[k]);
+        node.hi[k] = std::max(node.hi[k], (*it)[k]);
+      }
+    }
+    exact_slab(SquaredNorm(sum) > 0.0 ? Normalized(sum) : Vec3{0, 0, 1});
     node.begin = begin;
     node.count = end - begin;
     return;
@@ -257,13 +269,10 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   // Nodes of up to kExactSlabPoints points (where tangent planes come close, so tightness pays):
   // exact bounds from their points. Larger ones: the union of the children's boxes, and a slab
   // that holds both children's slabs (valid, looser).
+  merge_boxes(a, b);
   if (end - begin <= kExactSlabPoints) {
-    exact_bounds(node_axis);
+    exact_slab(node_axis);
     return;
-  }
-  for (int k = 0; k < 3; ++k) {
-    node.lo[k] = std::min(a.lo[k], b.lo[k]);
-    node.hi[k] = std::max(a.hi[k], b.hi[k]);
   }
   node.centre = (node.lo + node.hi) * 0.5;
   node.axis = node_axis;
