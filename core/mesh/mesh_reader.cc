@@ -555,9 +555,17 @@ absl::StatusOr<PolygonSoup> ParsePly(absl::string_view bytes, const std::string&
     if (is_face && face_list < 0) {
       return Error(source, "element 'face' has no list property 'vertex_indices'");
     }
+    // Every entry takes at least a byte, so the data left bounds what a lying header can reserve.
+    const size_t plausible = static_cast<size_t>(
+        std::min<int64_t>({e.count, int64_t{1} << 22, static_cast<int64_t>(values.remaining_bytes())}));
     if (is_vertex) {
-      soup.points.reserve(static_cast<size_t>(std::min<int64_t>(e.count, 1 << 22)));
+      soup.points.reserve(plausible);
       vertex_base_count = e.count;
+    }
+    if (is_face) {
+      // Triangles, the usual case: no growth copies of the index arrays.
+      soup.polygon_offsets.reserve(soup.polygon_offsets.size() + plausible);
+      soup.polygon_indices.reserve(soup.polygon_indices.size() + 3 * plausible);
     }
     for (int64_t i = 0; i < e.count; ++i) {
       SP_RETURN_IF_ERROR(poll.Tick());

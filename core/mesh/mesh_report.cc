@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <utility>
 
 #include "core/common/parallel_for.h"
@@ -14,6 +13,7 @@ namespace sp {
 namespace {
 
 constexpr size_t kUseGrain = 65536;
+constexpr size_t kFaceGrain = 16384;
 
 // The uses of the valid faces' edges, and group_of[3 f + k] = the first use of the k-th edge
 // face f had when the table was built (-1 for invalid faces).
@@ -93,23 +93,41 @@ absl::StatusOr<MeshReport> AnalyzeAndOrient(TriangleMesh& mesh, const OrientOpti
   const double min_area = kDegenerateRelativeArea * r.bbox_diagonal * r.bbox_diagonal;
 
   // Degenerate and duplicate faces: among faces with the same vertex set, the first is kept.
-  std::vector<std::pair<Face, int32_t>> sorted_faces;
-  sorted_faces.reserve(mesh.faces.size());
-  for (int32_t f = 0; f < r.face_count; ++f) {
-    if ((f & 0xFFFF) == 0xFFFF) SP_RETURN_IF_ERROR(stop.Check());
-    const Face& t = mesh.faces[f];
-    const double area = FaceArea(mesh, f);
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || !(area > min_area)) {
-      r.degenerate_faces.push_back(f);
-      continue;
+  // Each face's area, test and vertex set in parallel ranges; the area is summed in face order.
+  std::vector<std::pair<Face, int32_t>> sorted_faces(mesh.faces.size());
+  std::vector<double> areas(mesh.faces.size());
+  SP_RETURN_IF_ERROR(ParallelForChunks(mesh.faces.size(), kFaceGrain, stop, [&](size_t begin, size_t end) {
+    for (size_t f = begin; f < end; ++f) {
+      const Face& t = mesh.faces[f];
+      const double area = FaceArea(mesh, static_cast<int32_t>(f));
+      const bool degenerate = t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || !(area > min_area);
+      areas[f] = degenerate ? -1.0 : area;  // areas are >= 0: -1 marks a degenerate face
+      Face key = t;
+      std::sort(key.begin(), key.end());
+      sorted_faces[f] = {key, static_cast<int32_t>(f)};
     }
-    r.surface_area += area;
-    Face s = t;
-    std::sort(s.begin(), s.end());
-    sorted_faces.push_back({s, f});
+  }));
+  for (int32_t f = 0; f < r.face_count; ++f) {
+    if (areas[f] < 0.0) {
+      r.degenerate_faces.push_back(f);
+    } else {
+      r.surface_area += areas[f];
+    }
   }
-  // (vertex set, face) pairs are distinct, so any sort gives this one order.
-  tbb::parallel_sort(sorted_faces.begin(), sorted_faces.end());
+  sorted_faces.erase(std::remove_if(sorted_faces.begin(), sorted_faces.end(),
+                                    [&](const std::pair<Face, int32_t>& e) { return areas[e.second] < 0.0; }),
+                     sorted_faces.end());
+  std::vector<double>().swap(areas);
+  // (vertex set, face) pairs are distinct, so any sort gives this one order; compared member by
+  // member (std::array's operator< goes through a generic lexicographic compare).
+  tbb::parallel_sort(sorted_faces.begin(), sorted_faces.end(),
+                     [](const std::pair<Face, int32_t>& a, const std::pair<Face, int32_t>& b) {
+                       const Face &x = a.first, &y = b.first;
+                       if (x[0] != y[0]) return x[0] < y[0];
+                       if (x[1] != y[1]) return x[1] < y[1];
+                       if (x[2] != y[2]) return x[2] < y[2];
+                       return a.second < b.second;
+                     });
   SP_RETURN_IF_ERROR(stop.Check());
   for (size_t i = 1; i < sorted_faces.size(); ++i) {
     if (sorted_faces[i].first != sorted_faces[i - 1].first) continue;
@@ -135,14 +153,15 @@ absl::StatusOr<MeshReport> AnalyzeAndOrient(TriangleMesh& mesh, const OrientOpti
   // Components (over every edge) and, with repair, consistent winding (over manifold edges).
   std::vector<int32_t> component(mesh.faces.size(), -1);
   uint32_t visited = 0;
+  std::vector<int32_t> queue;
   for (int32_t seed = 0; seed < r.face_count; ++seed) {
     if (!valid[seed] || component[seed] >= 0) continue;
     const int32_t id = static_cast<int32_t>(r.connected_components++);
-    std::deque<int32_t> queue{seed};
+    // First in, first out: queue[head] is the front.
+    queue.assign(1, seed);
     component[seed] = id;
-    while (!queue.empty()) {
-      const int32_t f = queue.front();
-      queue.pop_front();
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const int32_t f = queue[head];
       if ((++visited & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
       const Face t = mesh.faces[f];
       for (int k = 0; k < 3; ++k) {
