@@ -409,11 +409,13 @@ bool AccessibilityOracle::Impl::StartClearAndAccessible(const Vec3& point, const
   if (!IsFinite(point) || !IsFinite(normal)) return false;
   const Vec3 n = Normalized(normal);
   const Vec3 centre = point + n * offset;
-  if (Overlaps(centre, clearance)) return false;
   // ... then AccessibleDirections(point, normal, ...) without its start check, which asks the
-  // same question about the same centre.
-  if (SquaredNorm(n) == 0.0 || !IsFinite(n)) return true;
-  if (SettledByPlane(point, n, centre, directions, count, unit, out)) return true;
+  // same question about the same centre. A part below the tangent plane keeps the start clear,
+  // so when that test is asked and succeeds the point query is not needed.
+  const bool usable_n = SquaredNorm(n) != 0.0 && IsFinite(n);
+  if (usable_n && SettledByPlane(point, n, centre, directions, count, unit, out)) return true;
+  if (Overlaps(centre, clearance)) return false;
+  if (!usable_n) return true;
   TraceFromClearStart(n, centre, directions, count, unit, out);
   return true;
 }
@@ -465,8 +467,20 @@ void AccessibilityOracle::AccessibleUnitDirections(AccessStart& start, const Vec
 }
 
 bool AccessibilityOracle::StartClear(AccessStart& start) const {
-  if (start.start_clear < 0) start.start_clear = impl_->Overlaps(start.centre, impl_->clearance) ? 0 : 1;
+  if (start.start_clear < 0) {
+    // As StartClear(point, normal): a non-finite point or normal has no clear start.
+    const bool finite = IsFinite(start.point) && IsFinite(start.n);
+    start.start_clear = finite && !impl_->Overlaps(start.centre, impl_->clearance) ? 1 : 0;
+  }
   return start.start_clear != 0;
+}
+
+bool AccessibilityOracle::StartClearForCall(AccessStart& start, int64_t call_count) const {
+  if (start.start_clear < 0 && start.usable && call_count >= kMinDirectionsForPlaneTest) {
+    if (start.below_plane < 0) start.below_plane = impl_->BelowPlane(start.point, start.n) ? 1 : 0;
+    if (start.below_plane != 0) start.start_clear = 1;
+  }
+  return StartClear(start);
 }
 
 void AccessibilityOracle::AccessibleAlong(AccessStart* const* starts, const int64_t* call_counts, int64_t m,

@@ -170,6 +170,11 @@ class AccessibilityOracle {
   // StartClear(point, normal) for a prepared start, the answer kept in `start`.
   bool StartClear(AccessStart& start) const;
 
+  // The same for a start about to answer a call of `call_count` directions: when that call asks
+  // the tangent-plane test (AccessibleUnitDirections' rule) and it succeeds, the start is clear
+  // without its point query (BelowTangentPlane), so the test is asked first.
+  bool StartClearForCall(AccessStart& start, int64_t call_count) const;
+
   // StartClear(point, normal), and when it is true also AccessibleDirections(point, normal,
   // directions, count, out) (else `out` is all 0), with the start ball's point query made once
   // instead of twice: the answers are those of the two calls. Thread-safe.

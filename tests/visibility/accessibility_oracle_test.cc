@@ -471,6 +471,7 @@ TEST(AccessibilityOracle, ASharedMeshGivesTheAnswersOfACopiedOne) {
   EXPECT_EQ(none.status().code(), absl::StatusCode::kInvalidArgument);
 }
 
+// Also StartClearForCall on a kept start.
 TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAccessibleDirections) {
   std::mt19937_64 rng(2024);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -501,6 +502,13 @@ TEST(AccessibilityOracle, StartClearAndAccessibleDirectionsIsStartClearThenAcces
         if (want_start) oracle->AccessibleDirections(p, n, dirs.data(), count, want.data());
         ASSERT_EQ(start, want_start) << "r " << r << " face " << f << " query " << q;
         ASSERT_EQ(got, want) << "r " << r << " face " << f << " query " << q;
+        // A kept start's check for a call of `count` directions: the same answer, the plane
+        // test asked only by calls that ask it.
+        AccessStart kept = oracle->PrepareStart(p, n);
+        ASSERT_EQ(oracle->StartClearForCall(kept, count), want_start) << "r " << r << " face " << f << " query " << q;
+        if (count < 4) {
+          EXPECT_EQ(kept.below_plane, -1);
+        }
         ++compared;
         clear += start;
         blocked_start += !start;
