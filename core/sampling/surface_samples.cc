@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
+#include "tbb/parallel_sort.h"
 
 namespace sp {
 namespace {
@@ -58,30 +59,51 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
     return absl::InvalidArgumentError(
         absl::StrCat("face ", f, " has vertex index ", v, " outside 0..", vertex_count - 1));
   }
-  std::vector<int32_t> usable;
-  std::vector<double> areas;
-  for (int64_t f = 0; f < face_count; ++f) {
-    const double area = face_area[f];
-    if (!(area > 0.0) || !std::isfinite(area)) continue;
-    usable.push_back(static_cast<int32_t>(f));
-    areas.push_back(area);
-  }
+  // The faces that can be sampled, in face order: counted per range, then copied to their place.
+  constexpr size_t kFacesPerRange = 16384;
+  const size_t ranges = (static_cast<size_t>(face_count) + kFacesPerRange - 1) / kFacesPerRange;
+  auto sampled = [&](size_t f) { return face_area[f] > 0.0 && std::isfinite(face_area[f]); };
+  std::vector<size_t> first(ranges + 1, 0);
+  SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t begin, size_t end) {
+    for (size_t r = begin; r < end; ++r) {
+      const size_t last = std::min(static_cast<size_t>(face_count), (r + 1) * kFacesPerRange);
+      for (size_t f = r * kFacesPerRange; f < last; ++f) first[r + 1] += sampled(f);
+    }
+  }));
+  for (size_t r = 0; r < ranges; ++r) first[r + 1] += first[r];
+  std::vector<int32_t> usable(first.back());
+  std::vector<double> areas(first.back());
+  SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t begin, size_t end) {
+    for (size_t r = begin; r < end; ++r) {
+      size_t at = first[r];
+      const size_t last = std::min(static_cast<size_t>(face_count), (r + 1) * kFacesPerRange);
+      for (size_t f = r * kFacesPerRange; f < last; ++f) {
+        if (!sampled(f)) continue;
+        usable[at] = static_cast<int32_t>(f);
+        areas[at] = face_area[f];
+        ++at;
+      }
+    }
+  }));
 
   SurfaceSamples out;
   if (options.samples == 0) {
-    out.points.reserve(usable.size());
-    for (size_t i = 0; i < usable.size(); ++i) {
-      if ((i & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
-      out.points.push_back(FaceCentroid(mesh, usable[i]));
-      out.normals.push_back(FaceNormal(mesh, usable[i]));
-      out.faces.push_back(usable[i]);
-      out.weights.push_back(areas[i]);
-    }
+    const size_t n = usable.size();
+    out.points.resize(n);
+    out.normals.resize(n);
+    out.faces = usable;
+    out.weights = areas;
+    SP_RETURN_IF_ERROR(ParallelForChunks(n, kFacesPerRange, stop, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        out.points[i] = FaceCentroid(mesh, usable[i]);
+        out.normals[i] = FaceNormal(mesh, usable[i]);
+      }
+    }));
     return out;
   }
   if (usable.empty()) return out;
 
-  // Cumulative areas: face i owns [cumulative[i], cumulative[i + 1]).
+  // Cumulative areas: face i owns [cumulative[i], cumulative[i + 1]) (summed in order).
   std::vector<double> cumulative(usable.size() + 1, 0.0);
   for (size_t i = 0; i < usable.size(); ++i) cumulative[i + 1] = cumulative[i] + areas[i];
   const double total = cumulative.back();
@@ -91,31 +113,52 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
     int64_t order;
     Vec3 point;
   };
-  std::vector<Draw> draws;
-  draws.reserve(options.samples);
-  for (int64_t s = 0; s < options.samples; ++s) {
-    if ((s & 0xFFFF) == 0) SP_RETURN_IF_ERROR(stop.Check());
-    const double u = UnitDouble(rng) * total;
-    size_t slot =
-        static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin() - 1);
-    slot = std::min(slot, usable.size() - 1);
-    // Uniform point on the triangle by the square-root warp (Osada et al. 2002).
-    const double r1 = std::sqrt(UnitDouble(rng));
-    const double r2 = UnitDouble(rng);
-    const Face& t = mesh.faces[usable[slot]];
-    const Vec3& a = mesh.vertices[t[0]];
-    const Vec3& b = mesh.vertices[t[1]];
-    const Vec3& c = mesh.vertices[t[2]];
-    draws.push_back({slot, s, a * (1.0 - r1) + b * (r1 * (1.0 - r2)) + c * (r1 * r2)});
+  // Draw s takes the generator's numbers 3 s, 3 s + 1 and 3 s + 2 (the face, then the two warp
+  // coordinates): drawn in order, a batch at a time, and turned into points in parallel.
+  std::vector<Draw> draws(options.samples);
+  constexpr int64_t kDrawsPerBatch = 65536;
+  std::vector<double> numbers;
+  for (int64_t batch = 0; batch < options.samples; batch += kDrawsPerBatch) {
+    SP_RETURN_IF_ERROR(stop.Check());
+    const int64_t count = std::min(kDrawsPerBatch, options.samples - batch);
+    numbers.resize(3 * count);
+    for (double& x : numbers) x = UnitDouble(rng);
+    SP_RETURN_IF_ERROR(ParallelForChunks(count, 4096, stop, [&](size_t begin, size_t end) {
+      for (size_t i = begin; i < end; ++i) {
+        const double u = numbers[3 * i] * total;
+        size_t slot =
+            static_cast<size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin() - 1);
+        slot = std::min(slot, usable.size() - 1);
+        // Uniform point on the triangle by the square-root warp (Osada et al. 2002).
+        const double r1 = std::sqrt(numbers[3 * i + 1]);
+        const double r2 = numbers[3 * i + 2];
+        const Face& t = mesh.faces[usable[slot]];
+        const Vec3& a = mesh.vertices[t[0]];
+        const Vec3& b = mesh.vertices[t[1]];
+        const Vec3& c = mesh.vertices[t[2]];
+        const int64_t s = batch + static_cast<int64_t>(i);
+        draws[s] = {slot, s, a * (1.0 - r1) + b * (r1 * (1.0 - r2)) + c * (r1 * r2)};
+      }
+    }));
   }
-  std::stable_sort(draws.begin(), draws.end(), [](const Draw& x, const Draw& y) { return x.face_slot < y.face_slot; });
+  // By face, then in draw order (each (face, order) pair is distinct, so any sort gives this one).
+  tbb::parallel_sort(draws.begin(), draws.end(), [](const Draw& x, const Draw& y) {
+    return x.face_slot != y.face_slot ? x.face_slot < y.face_slot : x.order < y.order;
+  });
   const double weight = total / static_cast<double>(options.samples);
-  for (const Draw& d : draws) {
-    out.points.push_back(d.point);
-    out.normals.push_back(FaceNormal(mesh, usable[d.face_slot]));
-    out.faces.push_back(usable[d.face_slot]);
-    out.weights.push_back(weight);
-  }
+  const size_t n = draws.size();
+  out.points.resize(n);
+  out.normals.resize(n);
+  out.faces.resize(n);
+  out.weights.assign(n, weight);
+  SP_RETURN_IF_ERROR(ParallelForChunks(n, 4096, stop, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const Draw& d = draws[i];
+      out.points[i] = d.point;
+      out.normals[i] = FaceNormal(mesh, usable[d.face_slot]);
+      out.faces[i] = usable[d.face_slot];
+    }
+  }));
   return out;
 }
 

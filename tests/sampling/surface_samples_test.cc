@@ -1,6 +1,8 @@
 #include "core/sampling/surface_samples.h"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "core/mesh/part_generators.h"
 #include "gtest/gtest.h"
@@ -98,6 +100,100 @@ TEST(SampleSurface, WeightedSamplesLieOnTheirFaceFollowAreaAndRepeatForASeed) {
   auto c = SampleSurface(*box, {}, options);
   ASSERT_TRUE(c.ok());
   EXPECT_NE(c->points[0], a->points[0]);
+}
+
+// The sampling written as one serial loop (the first construction), for the comparison below.
+SurfaceSamples SerialReference(const TriangleMesh& mesh, const std::vector<bool>& valid, int64_t samples,
+                               uint64_t seed) {
+  std::vector<int32_t> usable;
+  std::vector<double> areas;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!valid.empty() && !valid[f]) continue;
+    const double area = FaceArea(mesh, static_cast<int32_t>(f));
+    if (!(area > 0.0) || !std::isfinite(area)) continue;
+    usable.push_back(static_cast<int32_t>(f));
+    areas.push_back(area);
+  }
+  SurfaceSamples out;
+  if (samples == 0) {
+    for (size_t i = 0; i < usable.size(); ++i) {
+      out.points.push_back(FaceCentroid(mesh, usable[i]));
+      out.normals.push_back(FaceNormal(mesh, usable[i]));
+      out.faces.push_back(usable[i]);
+      out.weights.push_back(areas[i]);
+    }
+    return out;
+  }
+  std::vector<double> cumulative(usable.size() + 1, 0.0);
+  for (size_t i = 0; i < usable.size(); ++i) cumulative[i + 1] = cumulative[i] + areas[i];
+  const double total = cumulative.back();
+  std::mt19937_64 rng(seed);
+  auto unit = [&] { return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0); };
+  struct Draw {
+    size_t slot;
+    Vec3 point;
+  };
+  std::vector<Draw> draws;
+  for (int64_t s = 0; s < samples; ++s) {
+    const double u = unit() * total;
+    size_t slot = std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin() - 1;
+    slot = std::min(slot, usable.size() - 1);
+    const double r1 = std::sqrt(unit());
+    const double r2 = unit();
+    const Face& t = mesh.faces[usable[slot]];
+    const Vec3 &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    draws.push_back({slot, a * (1.0 - r1) + b * (r1 * (1.0 - r2)) + c * (r1 * r2)});
+  }
+  std::stable_sort(draws.begin(), draws.end(), [](const Draw& x, const Draw& y) { return x.slot < y.slot; });
+  for (const Draw& d : draws) {
+    out.points.push_back(d.point);
+    out.normals.push_back(FaceNormal(mesh, usable[d.slot]));
+    out.faces.push_back(usable[d.slot]);
+    out.weights.push_back(total / static_cast<double>(samples));
+  }
+  return out;
+}
+
+// The parallel ranges and batches against the serial loop, bit for bit: a random soup of 40,000
+// faces with degenerate ones (a repeated index, collinear corners) and a mask, every sample count
+// from one face's worth to more than two batches of draws.
+TEST(SampleSurface, IsTheSerialLoopBitForBit) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> coordinate(-10.0, 10.0);
+  TriangleMesh mesh;
+  for (int i = 0; i < 20000; ++i) mesh.vertices.push_back({coordinate(rng), coordinate(rng), coordinate(rng)});
+  mesh.vertices.push_back({0, 0, 0});
+  mesh.vertices.push_back({1, 1, 1});
+  mesh.vertices.push_back({2, 2, 2});
+  std::vector<bool> valid;
+  for (int f = 0; f < 40000; ++f) {
+    const int32_t a = static_cast<int32_t>(rng() % 20000), b = static_cast<int32_t>(rng() % 20000),
+                  c = static_cast<int32_t>(rng() % 20000);
+    if (f % 97 == 0) {
+      mesh.faces.push_back({a, a, b});  // repeated index
+    } else if (f % 101 == 0) {
+      mesh.faces.push_back({20000, 20001, 20002});  // collinear
+    } else {
+      mesh.faces.push_back({a, b, c});
+    }
+    valid.push_back(f % 13 != 0);
+  }
+  for (const std::vector<bool>& mask : {std::vector<bool>{}, valid}) {
+    for (int64_t samples : {int64_t{0}, int64_t{1}, int64_t{20000}, int64_t{140000}}) {
+      SCOPED_TRACE(::testing::Message() << "samples " << samples << (mask.empty() ? "" : ", masked"));
+      SamplingOptions options;
+      options.samples = samples;
+      options.seed = 5;
+      auto got = SampleSurface(mesh, mask, options);
+      ASSERT_TRUE(got.ok()) << got.status();
+      const SurfaceSamples want = SerialReference(mesh, mask, samples, options.seed);
+      ASSERT_EQ(got->size(), want.size());
+      EXPECT_TRUE(got->points == want.points);
+      EXPECT_TRUE(got->normals == want.normals);
+      EXPECT_TRUE(got->faces == want.faces);
+      EXPECT_TRUE(got->weights == want.weights);
+    }
+  }
 }
 
 TEST(SampleSurface, StopTokenCancelsWeightedSampling) {
