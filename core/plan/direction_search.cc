@@ -357,6 +357,32 @@ std::vector<std::vector<int>> PlansFromScored(const CandidateDirections& cands, 
   return out;
 }
 
+absl::StatusOr<PairScan> EligiblePairs(const PlanContext& ctx, const CandidateDirections& cands, double total,
+                                       const StopToken& stop) {
+  const size_t c_count = cands.directions.size();
+  absl::Status status;
+  const std::vector<double> gram = WeightedGram(ctx, cands, stop, &status);
+  SP_RETURN_IF_ERROR(status);
+  PairScan scan;
+  std::vector<CandidatePair>& pairs = scan.pairs;
+  pairs.reserve(c_count > 1 ? c_count * (c_count - 1) / 2 : 0);
+  double best_covered = 0.0;
+  for (size_t a = 0; a < c_count; ++a) {
+    for (size_t b = a + 1; b < c_count; ++b) {
+      const double covered = cands.covered[a] + cands.covered[b] - gram[a * c_count + b];
+      pairs.push_back({static_cast<int>(a), static_cast<int>(b), covered});
+      best_covered = std::max(best_covered, covered);
+    }
+  }
+  const double floor = best_covered - kCoverageTolerance * total;
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    if (pairs[p].covered >= floor) scan.eligible.push_back(p);
+  }
+  auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
+  std::stable_sort(scan.eligible.begin(), scan.eligible.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
+  return scan;
+}
+
 std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
                                           int distinct, const StopToken& stop) {
   const size_t c_count = cands.directions.size();
@@ -368,30 +394,11 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
       scored.push_back({{static_cast<int>(c)}, {cands.covered[c], cands.quality[c], cands.frame[c]}});
     }
   } else {
-    absl::Status status;
-    const std::vector<double> gram = WeightedGram(ctx, cands, stop, &status);
-    if (!status.ok()) return {};
-    struct Pair {
-      int a, b;
-      double covered;
-    };
-    std::vector<Pair> pairs;
-    pairs.reserve(c_count * (c_count - 1) / 2);
-    double best_covered = 0.0;
-    for (size_t a = 0; a < c_count; ++a) {
-      for (size_t b = a + 1; b < c_count; ++b) {
-        const double covered = cands.covered[a] + cands.covered[b] - gram[a * c_count + b];
-        pairs.push_back({static_cast<int>(a), static_cast<int>(b), covered});
-        best_covered = std::max(best_covered, covered);
-      }
-    }
-    const double floor = best_covered - kCoverageTolerance * total;
-    std::vector<size_t> eligible;
-    for (size_t p = 0; p < pairs.size(); ++p) {
-      if (pairs[p].covered >= floor) eligible.push_back(p);
-    }
+    absl::StatusOr<PairScan> scan = EligiblePairs(ctx, cands, total, stop);
+    if (!scan.ok()) return {};
+    const std::vector<CandidatePair>& pairs = scan->pairs;
+    const std::vector<size_t>& eligible = scan->eligible;
     auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
-    std::stable_sort(eligible.begin(), eligible.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
     // Pair scores are computed ahead in parallel batches (a pair's score does not depend on the
     // scan) and cached; the scans below read them in the same order as if scored one by one.
     std::vector<PlanScore> pair_score(pairs.size());

@@ -56,6 +56,21 @@ std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirectio
 // Sample-level score of candidate indices `picks` (coverage, Q, frame count).
 PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, const std::vector<int>& picks);
 
+// The pairs a < b of candidates, in that order, with their coverage covered[a] + covered[b] -
+// G[a, b]; and the eligible ones (coverage within kCoverageTolerance x `total` of the best), by
+// the bound Q(a) + Q(b) on their Q, highest first (ties in pair order): what the pair search
+// scans. Errors: from `stop`.
+struct CandidatePair {
+  int a, b;
+  double covered;
+};
+struct PairScan {
+  std::vector<CandidatePair> pairs;
+  std::vector<size_t> eligible;  // indices into pairs
+};
+absl::StatusOr<PairScan> EligiblePairs(const PlanContext& ctx, const CandidateDirections& cands, double total,
+                                       const StopToken& stop);
+
 // A plan of candidate indices and its sample-level score.
 struct ScoredPlan {
   std::vector<int> picks;

@@ -75,30 +75,13 @@ std::vector<std::vector<int>> SerialSearchPlans(const PlanContext& ctx, const Ca
       scored.push_back({{static_cast<int>(c)}, {cands.covered[c], cands.quality[c], cands.frame[c]}});
     }
   } else {
-    absl::Status status;
-    const std::vector<double> gram = WeightedGram(ctx, cands, stop, &status);
-    if (!status.ok()) return {};
-    struct Pair {
-      int a, b;
-      double covered;
-    };
-    std::vector<Pair> pairs;
-    pairs.reserve(c_count * (c_count - 1) / 2);
-    double best_covered = 0.0;
-    for (size_t a = 0; a < c_count; ++a) {
-      for (size_t b = a + 1; b < c_count; ++b) {
-        const double covered = cands.covered[a] + cands.covered[b] - gram[a * c_count + b];
-        pairs.push_back({static_cast<int>(a), static_cast<int>(b), covered});
-        best_covered = std::max(best_covered, covered);
-      }
-    }
-    const double floor = best_covered - kCoverageTolerance * total;
-    std::vector<size_t> eligible;
-    for (size_t p = 0; p < pairs.size(); ++p) {
-      if (pairs[p].covered >= floor) eligible.push_back(p);
-    }
+    // The pairs and their order of the scan are the production's (checked against their
+    // definition by EligiblePairs.AreEveryPairInBoundOrder); the scan below is the serial one.
+    absl::StatusOr<PairScan> scan = EligiblePairs(ctx, cands, total, stop);
+    if (!scan.ok()) return {};
+    const std::vector<CandidatePair>& pairs = scan->pairs;
+    const std::vector<size_t>& eligible = scan->eligible;
     auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
-    std::stable_sort(eligible.begin(), eligible.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
     // Branch and bound for the best Q among eligible pairs with at least `frames` frame
     // directions: Q(a, b) <= Q(a) + Q(b), so the scan stops once the bound cannot beat the best.
     std::vector<uint8_t> done(pairs.size(), 0);
@@ -298,6 +281,56 @@ TEST(WeightedGram, IsTheWeightOfTheSamplesBothCandidatesServe) {
       }
     }
   }
+}
+
+// Against the definition: every pair a < b once, in order, with its coverage from the samples
+// both serve; the eligible ones exactly those within the tolerance of the best coverage, ordered
+// by Q(a) + Q(b) from the highest, ties in pair order.
+TEST(EligiblePairs, AreEveryPairInBoundOrder) {
+  std::mt19937_64 rng(77);
+  for (const auto& [samples, candidates, equal, density, duplicates] :
+       {std::tuple<size_t, size_t, bool, double, bool>{300, 30, false, 0.5, false},
+        {200, 25, true, 1.0, true},
+        {65, 12, false, 0.0, false},
+        {130, 2, true, 1.0, false},
+        {100, 1, false, 0.7, false}}) {
+    const SearchInput in = RandomSearch(rng, samples, candidates, equal, density, duplicates, /*two_walls=*/false);
+    double total = 0.0;
+    for (double w : in.ctx.samples.weights) total += w;
+    absl::StatusOr<PairScan> scan = EligiblePairs(in.ctx, in.cands, total, StopToken());
+    ASSERT_TRUE(scan.ok()) << scan.status();
+    const CandidateDirections& c = in.cands;
+    ASSERT_EQ(scan->pairs.size(), candidates * (candidates - 1) / 2);
+    double best = 0.0;
+    size_t p = 0;
+    for (size_t a = 0; a < candidates; ++a) {
+      for (size_t b = a + 1; b < candidates; ++b, ++p) {
+        ASSERT_EQ(scan->pairs[p].a, static_cast<int>(a));
+        ASSERT_EQ(scan->pairs[p].b, static_cast<int>(b));
+        double either = 0.0;
+        for (size_t i = 0; i < samples; ++i) {
+          if (c.Served(a, i) || c.Served(b, i)) either += Weight(in.ctx, i);
+        }
+        EXPECT_NEAR(scan->pairs[p].covered, either, 1e-9 * (1.0 + either));
+        best = std::max(best, scan->pairs[p].covered);
+      }
+    }
+    std::vector<size_t> want;
+    for (size_t q = 0; q < scan->pairs.size(); ++q) {
+      if (scan->pairs[q].covered >= best - kCoverageTolerance * total) want.push_back(q);
+    }
+    auto bound = [&](size_t q) { return c.quality[scan->pairs[q].a] + c.quality[scan->pairs[q].b]; };
+    std::stable_sort(want.begin(), want.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
+    EXPECT_EQ(scan->eligible, want);
+    for (size_t k = 1; k < scan->eligible.size(); ++k) {
+      EXPECT_GE(bound(scan->eligible[k - 1]), bound(scan->eligible[k]));
+    }
+  }
+  StopToken stopped;
+  stopped.RequestStop();
+  std::mt19937_64 again(78);
+  const SearchInput in = RandomSearch(again, 100, 10, true, 0.5, false, false);
+  EXPECT_EQ(EligiblePairs(in.ctx, in.cands, 1.0, stopped).status().code(), absl::StatusCode::kCancelled);
 }
 
 TEST(SearchPlans, MatchTheSerialBranchAndBoundOnRandomAndDegenerateCandidates) {
