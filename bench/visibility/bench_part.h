@@ -1,5 +1,6 @@
 // What the one-part drivers of bench/visibility share: their command line
-// (PART [--tool-radius R] [--samples S] [--repeat N] [--threads N]), the part loaded, and the CPU
+// (PART [--tool-radius R] [--samples S] [--repeat N] [--threads N]), the part loaded (with its
+// oracle and samples for the map drivers), and the CPU
 // clocks they report (a thread's, for single-thread work on a loaded machine; the process's, for
 // work spread over oneTBB's and Embree's threads).
 #ifndef SETUP_PLANNER_BENCH_VISIBILITY_BENCH_PART_H_
@@ -19,6 +20,7 @@
 #include "core/mesh/load_mesh.h"
 #include "core/sampling/surface_samples.h"
 #include "core/visibility/accessibility_oracle.h"
+#include "core/visibility/visibility_map.h"
 
 namespace sp::bench {
 
@@ -73,6 +75,29 @@ inline SurfaceSamples AreaSamples(const TriangleMesh& mesh, int count) {
   sampling.seed = 1;
   sampling.samples = count;
   return *SampleSurface(mesh, std::vector<bool>(mesh.faces.size(), true), sampling, {});
+}
+
+// What the map drivers time: the part, its oracle, `args.samples` area-weighted samples, and the
+// plan's 256 directions with the maps' options for them.
+struct MapSetup {
+  LoadedMesh loaded;
+  std::unique_ptr<AccessibilityOracle> oracle;
+  SurfaceSamples samples;
+  DirectionSet directions{256, 6};
+  VisibilityMapOptions options;
+};
+
+// The set-up for `args`, or null after printing why not.
+inline std::unique_ptr<MapSetup> SetUpMaps(const PartArgs& args) {
+  auto setup = std::make_unique<MapSetup>();
+  std::optional<LoadedMesh> loaded = LoadPart(args.part);
+  if (!loaded) return nullptr;
+  setup->loaded = *std::move(loaded);
+  setup->oracle = BuildOracle(setup->loaded.mesh, args.tool_radius);
+  if (setup->oracle == nullptr) return nullptr;
+  setup->samples = AreaSamples(setup->loaded.mesh, args.samples);
+  setup->options.directions = setup->directions.size();
+  return setup;
 }
 
 inline double ThreadCpuSeconds() {

@@ -20,15 +20,12 @@ int main(int argc, char** argv) {
   using bench::ThreadCpuSeconds;
   bench::PartArgs args;
   if (!bench::ParsePartArgs(argc, argv, "[--tool-radius R] [--samples S] [--repeat N]", &args)) return 2;
-  auto loaded = bench::LoadPart(args.part);
-  if (!loaded) return 1;
-  const TriangleMesh& mesh = loaded->mesh;
-  const std::unique_ptr<AccessibilityOracle> oracle = bench::BuildOracle(mesh, args.tool_radius);
-  if (oracle == nullptr) return 1;
-  const SurfaceSamples samples = bench::AreaSamples(mesh, args.samples);
-  const DirectionSet directions(256, 6);
-  VisibilityMapOptions options;
-  options.directions = 256;
+  const std::unique_ptr<bench::MapSetup> setup = bench::SetUpMaps(args);
+  if (setup == nullptr) return 1;
+  const std::unique_ptr<AccessibilityOracle>& oracle = setup->oracle;
+  const SurfaceSamples& samples = setup->samples;
+  const DirectionSet& directions = setup->directions;
+  const VisibilityMapOptions& options = setup->options;
   tbb::task_arena one_thread(1);
   for (int rep = 0; rep < args.repeat; ++rep) {
     const double t0 = ThreadCpuSeconds();

@@ -19,15 +19,13 @@ int main(int argc, char** argv) {
   bench::PartArgs args;
   args.repeat = 2;
   if (!bench::ParsePartArgs(argc, argv, "[--tool-radius R] [--samples S] [--repeat N]", &args)) return 2;
-  auto loaded = bench::LoadPart(args.part);
-  if (!loaded) return 1;
-  const TriangleMesh& mesh = loaded->mesh;
-  const std::unique_ptr<AccessibilityOracle> oracle = bench::BuildOracle(mesh, args.tool_radius);
-  if (oracle == nullptr) return 1;
-  const SurfaceSamples samples = bench::AreaSamples(mesh, args.samples);
-  const DirectionSet directions(256, 6);
-  VisibilityMapOptions map_options;
-  map_options.directions = 256;
+  const std::unique_ptr<bench::MapSetup> setup = bench::SetUpMaps(args);
+  if (setup == nullptr) return 1;
+  const TriangleMesh& mesh = setup->loaded.mesh;
+  const std::unique_ptr<AccessibilityOracle>& oracle = setup->oracle;
+  const SurfaceSamples& samples = setup->samples;
+  const DirectionSet& directions = setup->directions;
+  const VisibilityMapOptions& map_options = setup->options;
   // Two setup directions of the 1M block's plan.
   const Vec3 setups[2] = {{0.15575687826541867, 0.15458775183511944, 0.9756241191440356},
                           {-0.1574596553455128, -0.15425404346958627, -0.9754035816069958}};
