@@ -1,8 +1,8 @@
 // What the one-part drivers of bench/visibility share: their command line
 // (PART [--tool-radius R] [--samples S] [--repeat N] [--threads N]), the part loaded (with its
-// oracle and samples for the map drivers), and the CPU
-// clocks they report (a thread's, for single-thread work on a loaded machine; the process's, for
-// work spread over oneTBB's and Embree's threads).
+// oracle and samples for the map drivers), and the CPU clocks they report (a thread's, for
+// single-thread work on a loaded machine; the process's, for work spread over oneTBB's and
+// Embree's threads).
 #ifndef SETUP_PLANNER_BENCH_VISIBILITY_BENCH_PART_H_
 #define SETUP_PLANNER_BENCH_VISIBILITY_BENCH_PART_H_
 
