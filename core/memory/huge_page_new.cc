@@ -44,6 +44,12 @@ bool HugePagesWanted() {
   return wanted;
 }
 
+// A block of `size` bytes starting on a huge page, or null.
+void* HugePageAlignedBlock(std::size_t size) {
+  void* block = nullptr;
+  return posix_memalign(&block, sp::kHugePageBytes, size) == 0 ? block : nullptr;
+}
+
 }  // namespace
 
 // The standard's operator new (malloc, the new-handler loop, bad_alloc) plus the advice. The
@@ -55,8 +61,8 @@ void* operator new(std::size_t size) {
   if (size == 0) size = 1;
   const bool large = size >= sp::kHugePageAdviceMinBytes && HugePagesWanted();
   for (;;) {
-    void* block = nullptr;
-    if (large ? posix_memalign(&block, sp::kHugePageBytes, size) == 0 : (block = std::malloc(size)) != nullptr) {
+    void* block = large ? HugePageAlignedBlock(size) : std::malloc(size);
+    if (block != nullptr) {
       if (large) sp::AdviseHugePages(block, size);
       return block;
     }

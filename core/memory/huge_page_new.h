@@ -1,11 +1,12 @@
 // The planner's executables (the CLI, the server and the drivers in bench/ that time its stages)
 // link huge_page_new.cc, which replaces the global operator new: a block of
-// kHugePageAdviceMinBytes or more starts on a huge page and is advised for transparent huge
-// pages (madvise MADV_HUGEPAGE) as it is allocated. Why: a plan of a million faces writes about half a gigabyte
-// of fresh memory (the mesh, the edge table, the inflated pieces, the scene buffers), and on 4 KiB
-// pages the kernel takes a page fault for every 4 KiB of it; with 2 MiB pages it takes one per
-// 2 MiB (docs/PERFORMANCE.md, "Page faults"). Nothing else changes: the memory comes from malloc
-// (posix_memalign for the large blocks) and goes back with free, as with the standard operator new.
+// kHugePageAdviceMinBytes or more starts on a huge page and is advised for transparent huge pages
+// (madvise MADV_HUGEPAGE) as it is allocated. Why: a plan of a million faces writes about half a
+// gigabyte of fresh memory (the mesh, the edge table, the inflated pieces, the scene buffers), and
+// on 4 KiB pages the kernel takes a page fault for every 4 KiB of it; with 2 MiB pages it takes one
+// per 2 MiB (docs/PERFORMANCE.md, "Page faults"). Nothing else changes: the memory comes from
+// malloc (posix_memalign for the large blocks) and goes back with free, as with the standard
+// operator new.
 //
 // Where the kernel has transparent huge pages set to "never", or has none, the advice does
 // nothing. SP_HUGE_PAGES=0 in the environment turns it off (read once, at the first large block).

@@ -59,32 +59,11 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
     return absl::InvalidArgumentError(
         absl::StrCat("face ", f, " has vertex index ", v, " outside 0..", vertex_count - 1));
   }
-  // The faces that can be sampled, in face order: counted per range, then copied to their place.
+  // The faces that can be sampled, in face order.
   constexpr size_t kFacesPerRange = 16384;
-  const size_t ranges = (static_cast<size_t>(face_count) + kFacesPerRange - 1) / kFacesPerRange;
-  auto sampled = [&](size_t f) { return face_area[f] > 0.0 && std::isfinite(face_area[f]); };
-  std::vector<size_t> first(ranges + 1, 0);
-  SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t begin, size_t end) {
-    for (size_t r = begin; r < end; ++r) {
-      const size_t last = std::min(static_cast<size_t>(face_count), (r + 1) * kFacesPerRange);
-      for (size_t f = r * kFacesPerRange; f < last; ++f) first[r + 1] += sampled(f);
-    }
-  }));
-  for (size_t r = 0; r < ranges; ++r) first[r + 1] += first[r];
-  std::vector<int32_t> usable(first.back());
-  std::vector<double> areas(first.back());
-  SP_RETURN_IF_ERROR(ParallelForChunks(ranges, 1, stop, [&](size_t begin, size_t end) {
-    for (size_t r = begin; r < end; ++r) {
-      size_t at = first[r];
-      const size_t last = std::min(static_cast<size_t>(face_count), (r + 1) * kFacesPerRange);
-      for (size_t f = r * kFacesPerRange; f < last; ++f) {
-        if (!sampled(f)) continue;
-        usable[at] = static_cast<int32_t>(f);
-        areas[at] = face_area[f];
-        ++at;
-      }
-    }
-  }));
+  SP_ASSIGN_OR_RETURN(const std::vector<int32_t> usable,
+                      ParallelSelect(static_cast<size_t>(face_count), kFacesPerRange, stop,
+                                     [&](size_t f) { return face_area[f] > 0.0 && std::isfinite(face_area[f]); }));
 
   SurfaceSamples out;
   if (options.samples == 0) {
@@ -92,11 +71,12 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
     out.points.resize(n);
     out.normals.resize(n);
     out.faces = usable;
-    out.weights = areas;
+    out.weights.resize(n);
     SP_RETURN_IF_ERROR(ParallelForChunks(n, kFacesPerRange, stop, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i) {
         out.points[i] = FaceCentroid(mesh, usable[i]);
         out.normals[i] = FaceNormal(mesh, usable[i]);
+        out.weights[i] = face_area[usable[i]];
       }
     }));
     return out;
@@ -105,7 +85,7 @@ absl::StatusOr<SurfaceSamples> SampleSurface(const TriangleMesh& mesh, const std
 
   // Cumulative areas: face i owns [cumulative[i], cumulative[i + 1]) (summed in order).
   std::vector<double> cumulative(usable.size() + 1, 0.0);
-  for (size_t i = 0; i < usable.size(); ++i) cumulative[i + 1] = cumulative[i] + areas[i];
+  for (size_t i = 0; i < usable.size(); ++i) cumulative[i + 1] = cumulative[i] + face_area[usable[i]];
   const double total = cumulative.back();
   std::mt19937_64 rng(options.seed);
   struct Draw {

@@ -121,6 +121,11 @@ struct AccessibilityOracle::Impl {
   bool BelowPlane(const Vec3& point, const Vec3& n) const {
     return vertex_tree != nullptr && vertex_tree->AllBelow(point, n, offset - clearance);
   }
+  // The same for a kept start, asked at most once (the answer kept in `start`).
+  bool BelowPlane(AccessStart& start) const {
+    if (start.below_plane < 0) start.below_plane = BelowPlane(start.point, start.n) ? 1 : 0;
+    return start.below_plane != 0;
+  }
 
   RTCScene ToolScene() const { return tool_scene ? tool_scene->get() : plain->get(); }
   RTCScene HolderScene() const { return holder_scene ? holder_scene->get() : plain->get(); }
@@ -456,8 +461,7 @@ void AccessibilityOracle::AccessibleUnitDirections(AccessStart& start, const Vec
   std::fill(out, out + count, uint8_t{0});
   if (!start.usable) return;
   if (count >= kMinDirectionsForPlaneTest) {
-    if (start.below_plane < 0) start.below_plane = impl_->BelowPlane(start.point, start.n) ? 1 : 0;
-    if (start.below_plane != 0) {
+    if (impl_->BelowPlane(start)) {
       impl_->FillSettled(start.n, start.centre, units, count, /*unit=*/true, out);
       return;
     }
@@ -477,8 +481,7 @@ bool AccessibilityOracle::StartClear(AccessStart& start) const {
 
 bool AccessibilityOracle::StartClearForCall(AccessStart& start, int64_t call_count) const {
   if (start.start_clear < 0 && start.usable && call_count >= kMinDirectionsForPlaneTest) {
-    if (start.below_plane < 0) start.below_plane = impl_->BelowPlane(start.point, start.n) ? 1 : 0;
-    if (start.below_plane != 0) start.start_clear = 1;
+    if (impl_->BelowPlane(start)) start.start_clear = 1;
   }
   return StartClear(start);
 }
@@ -503,8 +506,7 @@ void AccessibilityOracle::AccessibleAlong(AccessStart* const* starts, const int6
       if (!start.usable) continue;
       const bool facing = usable_unit && Dot(unit, start.n) >= 0.0;
       if (call_counts[i] >= kMinDirectionsForPlaneTest) {
-        if (start.below_plane < 0) start.below_plane = impl_->BelowPlane(start.point, start.n) ? 1 : 0;
-        if (start.below_plane != 0) {
+        if (impl_->BelowPlane(start)) {
           if (facing) out[i] = impl_->Accept(start.centre, unit);
           continue;
         }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 
+#include "core/common/bounding_box.h"
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/sampling/sphere_directions.h"
@@ -207,14 +208,6 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
     node.radius = std::sqrt(radius2);
     FitCap(node, begin, end);
   };
-  // The box of the node's points; an inner node's is the union of its children's (minima and
-  // maxima are exact, so it is the same box).
-  auto merge_boxes = [&](const Node& a, const Node& b) {
-    for (int k = 0; k < 3; ++k) {
-      node.lo[k] = std::min(a.lo[k], b.lo[k]);
-      node.hi[k] = std::max(a.hi[k], b.hi[k]);
-    }
-  };
   if (end - begin <= kLeafSize) {
     // The patch's normal, estimated as the sum of the fan of cross products about the first
     // point, each turned to agree with the running sum (the point order is arbitrary). Any
@@ -226,13 +219,10 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
         sum += Dot(c, sum) >= 0.0 ? c : -c;
       }
     }
-    node.lo = node.hi = *first;
-    for (auto it = first; it != last; ++it) {
-      for (int k = 0; k < 3; ++k) {
-        node.lo[k] = std::min(node.lo[k], (*it)[k]);
-        node.hi[k] = std::max(node.hi[k], (*it)[k]);
-      }
-    }
+    BoundingBox box;
+    for (auto it = first; it != last; ++it) box.Add(*it);
+    node.lo = box.min;
+    node.hi = box.max;
     exact_slab(SquaredNorm(sum) > 0.0 ? Normalized(sum) : Vec3{0, 0, 1});
     node.begin = begin;
     node.count = end - begin;
@@ -269,7 +259,12 @@ void VertexBoxTree::Build(int32_t index, int32_t begin, int32_t end, Vec3 lo, Ve
   // Nodes of up to kExactSlabPoints points (where tangent planes come close, so tightness pays):
   // exact bounds from their points. Larger ones: the union of the children's boxes, and a slab
   // that holds both children's slabs (valid, looser).
-  merge_boxes(a, b);
+  // The box of an inner node's points is the union of its children's (minima and maxima are
+  // exact, so it is the box of its points).
+  BoundingBox box{a.lo, a.hi};
+  box.Add(BoundingBox{b.lo, b.hi});
+  node.lo = box.min;
+  node.hi = box.max;
   if (end - begin <= kExactSlabPoints) {
     exact_slab(node_axis);
     return;

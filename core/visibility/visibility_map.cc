@@ -142,7 +142,8 @@ absl::StatusOr<std::vector<VisibilityMap>> ComputeVisibilityMaps(const Accessibi
         const Vec3 n = Normalized(samples.normals[s]);
         AccessStart& start = starts[at - first];
         start = oracle.PrepareStart(point, n);
-        map.start_clear = IsFinite(point) && IsFinite(n) && oracle.StartClearForCall(start, count);
+        // False for a non-finite point or normal, as in StartClearAndAccessibleUnitDirections.
+        map.start_clear = oracle.StartClearForCall(start, count);
         if (!map.start_clear || !start.usable) continue;
         live[m] = &start;
         live_sample[m] = s;
