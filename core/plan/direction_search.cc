@@ -378,7 +378,7 @@ absl::StatusOr<PairScan> EligiblePairs(const PlanContext& ctx, const CandidateDi
   for (size_t p = 0; p < pairs.size(); ++p) {
     if (pairs[p].covered >= floor) scan.eligible.push_back(p);
   }
-  auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
+  auto bound = [&](size_t p) { return QualityBound(cands, pairs[p]); };
   std::stable_sort(scan.eligible.begin(), scan.eligible.end(), [&](size_t x, size_t y) { return bound(x) > bound(y); });
   return scan;
 }
@@ -398,7 +398,7 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
     if (!scan.ok()) return {};
     const std::vector<CandidatePair>& pairs = scan->pairs;
     const std::vector<size_t>& eligible = scan->eligible;
-    auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
+    auto bound = [&](size_t p) { return QualityBound(cands, pairs[p]); };
     // Pair scores are computed ahead in parallel batches (a pair's score does not depend on the
     // scan) and cached; the scans below read them in the same order as if scored one by one.
     std::vector<PlanScore> pair_score(pairs.size());

@@ -64,6 +64,10 @@ struct CandidatePair {
   int a, b;
   double covered;
 };
+// Q(a) + Q(b): the bound on the pair's Q that orders the scan.
+inline double QualityBound(const CandidateDirections& cands, const CandidatePair& pair) {
+  return cands.quality[pair.a] + cands.quality[pair.b];
+}
 struct PairScan {
   std::vector<CandidatePair> pairs;
   std::vector<size_t> eligible;  // indices into pairs

@@ -81,7 +81,7 @@ std::vector<std::vector<int>> SerialSearchPlans(const PlanContext& ctx, const Ca
     if (!scan.ok()) return {};
     const std::vector<CandidatePair>& pairs = scan->pairs;
     const std::vector<size_t>& eligible = scan->eligible;
-    auto bound = [&](size_t p) { return cands.quality[pairs[p].a] + cands.quality[pairs[p].b]; };
+    auto bound = [&](size_t p) { return QualityBound(cands, pairs[p]); };
     // Branch and bound for the best Q among eligible pairs with at least `frames` frame
     // directions: Q(a, b) <= Q(a) + Q(b), so the scan stops once the bound cannot beat the best.
     std::vector<uint8_t> done(pairs.size(), 0);
