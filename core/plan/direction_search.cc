@@ -19,6 +19,8 @@ constexpr size_t kMaxScoredPairs = 2000;
 // The Gram matrix is summed in this many fixed chunks of samples (deterministic at any thread
 // count: each chunk has its own matrix, added in chunk order).
 constexpr size_t kGramChunks = 4;
+// Extra candidate directions traced per ServeSamples call in BuildCandidates.
+constexpr size_t kExtraPerBatch = 32;
 
 int FrameCount(const CandidateDirections& cands, const std::vector<int>& picks) {
   int n = 0;
@@ -40,33 +42,23 @@ AndPopcount(const uint64_t* a, const uint64_t* b, size_t words) {
   return count;
 }
 
+// Whether every reachable sample has the same weight (area-weighted sampling).
+bool EqualWeights(const PlanContext& ctx) {
+  const size_t w = ctx.reachable.size();
+  bool equal = w > 0;
+  for (size_t i = 1; i < w && equal; ++i) equal = Weight(ctx, i) == Weight(ctx, 0);
+  return equal;
+}
+
 }  // namespace
 
 std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
                                  absl::Status* status) {
   const size_t c_count = cands.directions.size();
   const size_t w = ctx.reachable.size();
-  const size_t words = cands.words;
   std::vector<double> gram(c_count * c_count, 0.0);
-  bool equal_weights = w > 0;
-  for (size_t i = 1; i < w && equal_weights; ++i) equal_weights = Weight(ctx, i) == Weight(ctx, 0);
-  if (equal_weights) {
-    // Area-weighted sampling: one weight, so the Gram matrix is popcounts.
-    const double weight = Weight(ctx, 0);
-    *status = ParallelForChunks(c_count, 4, stop, [&](size_t begin, size_t end) {
-      for (size_t a = begin; a < end; ++a) {
-        const uint64_t* ra = &cands.served[a * words];
-        for (size_t b = a + 1; b < c_count; ++b) {
-          const uint64_t* rb = &cands.served[b * words];
-          gram[a * c_count + b] = weight * static_cast<double>(AndPopcount(ra, rb, words));
-        }
-      }
-    });
-    return gram;
-  }
-  // Centroid samples (one per face, its area): samples served by exactly the same candidates are
-  // merged first (weights summed), then each distinct column adds its weight to every pair of
-  // its set bits.
+  // Samples served by exactly the same candidates are merged first (weights summed), then each
+  // distinct column adds its weight to every pair of its set bits.
   const size_t cw = (c_count + 63) / 64;
   std::vector<uint64_t> columns(w * cw, 0);
   *status = ParallelForChunks(w, 1024, stop, [&](size_t begin, size_t end) {
@@ -273,13 +265,17 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
       }
     }
   }));
-  if (!extra.empty()) {
-    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, extra, stop));
-    SP_RETURN_IF_ERROR(ParallelForChunks(extra.size(), 1, stop, [&](size_t begin, size_t end) {
+  // The extra directions are traced a batch at a time, each batch's byte rows packed into `served`
+  // before the next: the rows of all of them at once were the plan's peak memory.
+  for (size_t first = 0; first < extra.size(); first += kExtraPerBatch) {
+    const std::vector<Vec3> batch(extra.begin() + first,
+                                  extra.begin() + std::min(extra.size(), first + kExtraPerBatch));
+    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, batch, stop));
+    SP_RETURN_IF_ERROR(ParallelForChunks(batch.size(), 1, stop, [&](size_t begin, size_t end) {
       for (size_t k = begin; k < end; ++k) {
-        const size_t c = d_count + k;
+        const size_t c = d_count + first + k;
         for (size_t i = 0; i < w; ++i) {
-          if (rows[k][i] && Dot(extra[k], ctx.samples.normals[ctx.reachable[i]]) >= 0.0) {
+          if (rows[k][i] && Dot(batch[k], ctx.samples.normals[ctx.reachable[i]]) >= 0.0) {
             out.served[c * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
           }
         }
@@ -360,20 +356,37 @@ std::vector<std::vector<int>> PlansFromScored(const CandidateDirections& cands, 
 absl::StatusOr<PairScan> EligiblePairs(const PlanContext& ctx, const CandidateDirections& cands, double total,
                                        const StopToken& stop) {
   const size_t c_count = cands.directions.size();
-  absl::Status status;
-  const std::vector<double> gram = WeightedGram(ctx, cands, stop, &status);
-  SP_RETURN_IF_ERROR(status);
   PairScan scan;
   std::vector<CandidatePair>& pairs = scan.pairs;
-  pairs.reserve(c_count > 1 ? c_count * (c_count - 1) / 2 : 0);
-  double best_covered = 0.0;
-  for (size_t a = 0; a < c_count; ++a) {
-    for (size_t b = a + 1; b < c_count; ++b) {
-      const double covered = cands.covered[a] + cands.covered[b] - gram[a * c_count + b];
-      pairs.push_back({static_cast<int>(a), static_cast<int>(b), covered});
-      best_covered = std::max(best_covered, covered);
-    }
+  pairs.resize(c_count > 1 ? c_count * (c_count - 1) / 2 : 0);
+  // Pairs (a, b) in order: those of a start after the a * (2 C - a - 1) / 2 pairs of 0 .. a - 1.
+  auto fill_rows = [&](auto&& shared) {
+    return ParallelForChunks(c_count, 4, stop, [&](size_t begin, size_t end) {
+      for (size_t a = begin; a < end; ++a) {
+        if (a + 1 >= c_count) continue;  // the last candidate starts no pair
+        CandidatePair* pair = &pairs[a * (2 * c_count - a - 1) / 2];
+        for (size_t b = a + 1; b < c_count; ++b, ++pair) {
+          *pair = {static_cast<int>(a), static_cast<int>(b), cands.covered[a] + cands.covered[b] - shared(a, b)};
+        }
+      }
+    });
+  };
+  if (EqualWeights(ctx)) {
+    // One weight: G[a, b] is it times a popcount, computed where it is used instead of held as a
+    // C x C matrix beside the pairs.
+    const double weight = Weight(ctx, 0);
+    SP_RETURN_IF_ERROR(fill_rows([&](size_t a, size_t b) {
+      const uint64_t *ra = &cands.served[a * cands.words], *rb = &cands.served[b * cands.words];
+      return weight * static_cast<double>(AndPopcount(ra, rb, cands.words));
+    }));
+  } else {
+    absl::Status status;
+    const std::vector<double> gram = WeightedGram(ctx, cands, stop, &status);
+    SP_RETURN_IF_ERROR(status);
+    SP_RETURN_IF_ERROR(fill_rows([&](size_t a, size_t b) { return gram[a * c_count + b]; }));
   }
+  double best_covered = 0.0;
+  for (const CandidatePair& pair : pairs) best_covered = std::max(best_covered, pair.covered);
   const double floor = best_covered - kCoverageTolerance * total;
   for (size_t p = 0; p < pairs.size(); ++p) {
     if (pairs[p].covered >= floor) scan.eligible.push_back(p);
@@ -401,15 +414,20 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
     auto bound = [&](size_t p) { return QualityBound(cands, pairs[p]); };
     // Pair scores are computed ahead in parallel batches (a pair's score does not depend on the
     // scan) and cached; the scans below read them in the same order as if scored one by one.
-    std::vector<PlanScore> pair_score(pairs.size());
-    std::vector<uint8_t> have(pairs.size(), 0);
+    // Few pairs are ever scored: a pair's score sits in `scores` at its slot (-1: not scored).
+    std::vector<int32_t> slot(pairs.size(), -1);
+    std::vector<PlanScore> scores;
+    auto have = [&](size_t p) { return slot[p] >= 0; };
+    auto pair_score = [&](size_t p) -> const PlanScore& { return scores[slot[p]]; };
     auto score_pairs = [&](const std::vector<size_t>& ps) {
+      const size_t first = scores.size();
+      scores.resize(first + ps.size());
       const absl::Status status = ParallelForChunks(ps.size(), 1, stop, [&](size_t begin, size_t end) {
         for (size_t k = begin; k < end; ++k)
-          pair_score[ps[k]] = ScorePicks(ctx, cands, {pairs[ps[k]].a, pairs[ps[k]].b});
+          scores[first + k] = ScorePicks(ctx, cands, {pairs[ps[k]].a, pairs[ps[k]].b});
       });
       if (!status.ok()) return false;
-      for (size_t p : ps) have[p] = 1;
+      for (size_t k = 0; k < ps.size(); ++k) slot[ps[k]] = static_cast<int32_t>(first + k);
       return true;
     };
     std::vector<uint8_t> done(pairs.size(), 0);
@@ -420,10 +438,10 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
         if (done[p]) continue;
         done[p] = 1;
         fresh.push_back(p);
-        if (!have[p]) unscored.push_back(p);
+        if (!have(p)) unscored.push_back(p);
       }
       if (!score_pairs(unscored)) return false;
-      for (size_t p : fresh) scored.push_back({{pairs[p].a, pairs[p].b}, pair_score[p]});
+      for (size_t p : fresh) scored.push_back({{pairs[p].a, pairs[p].b}, pair_score(p)});
       return true;
     };
     // Branch and bound for the best Q among eligible pairs with at least `frames` frame
@@ -442,7 +460,7 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
           const size_t p = eligible[j];
           if (cands.frame[pairs[p].a] + cands.frame[pairs[p].b] < frames) continue;
           if (bound(p) <= best_q) break;
-          if (!have[p]) ahead.push_back(p);
+          if (!have(p)) ahead.push_back(p);
         }
         if (!score_pairs(ahead)) return {};
         batch = std::min(2 * batch, kMaxBatch);
@@ -453,8 +471,8 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
             ended = true;
             break;
           }
-          if (!have[p]) break;  // past the batch scored ahead
-          const PlanScore& sc = pair_score[p];
+          if (!have(p)) break;  // past the batch scored ahead
+          const PlanScore& sc = pair_score(p);
           if (!done[p]) {
             done[p] = 1;
             scored.push_back({{pairs[p].a, pairs[p].b}, sc});
@@ -480,14 +498,17 @@ std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const Candidat
         if (extra++ >= kMaxScoredPairs) break;
         listed_pairs.push_back(p);
       }
+      // The first pairs by decreasing coverage, ties in pair order (a stable sort's order), as
+      // many as the budget left: only those are sorted.
+      const size_t wanted = std::min(pairs.size(), 2 * kMaxScoredPairs - std::min(extra, 2 * kMaxScoredPairs));
       std::vector<size_t> by_coverage(pairs.size());
       std::iota(by_coverage.begin(), by_coverage.end(), size_t{0});
-      std::stable_sort(by_coverage.begin(), by_coverage.end(),
-                       [&](size_t x, size_t y) { return pairs[x].covered > pairs[y].covered; });
-      for (size_t p : by_coverage) {
-        if (extra++ >= 2 * kMaxScoredPairs) break;
-        listed_pairs.push_back(p);
-      }
+      const auto wider = [&](size_t x, size_t y) {
+        return pairs[x].covered != pairs[y].covered ? pairs[x].covered > pairs[y].covered : x < y;
+      };
+      std::partial_sort(by_coverage.begin(), by_coverage.begin() + wanted, by_coverage.end(), wider);
+      by_coverage.resize(wanted);
+      listed_pairs.insert(listed_pairs.end(), by_coverage.begin(), by_coverage.end());
     }
     if (!add_pairs(listed_pairs)) return {};
   }

@@ -49,7 +49,8 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
                                                     const std::vector<Vec3>& engine, const StopToken& stop);
 
 // G[a * C + b] for candidates a < b (0 elsewhere): the weight of the reachable samples both a and
-// b serve. Summed in fixed chunks of samples, each in sample order, so the same at any thread
+// b serve, for any weights (EligiblePairs computes the entries of equal weights as popcounts
+// instead). Summed in fixed chunks of samples, each in sample order, so the same at any thread
 // count. On a stop, `status` is set from `stop` and the matrix is partial.
 std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
                                  absl::Status* status);

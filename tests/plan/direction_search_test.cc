@@ -252,7 +252,7 @@ SearchInput RandomSearch(std::mt19937_64& rng, size_t samples, size_t c_count, b
 
 TEST(WeightedGram, IsTheWeightOfTheSamplesBothCandidatesServe) {
   std::mt19937_64 rng(2024);
-  // Equal weights (the popcount path) and unequal ones (merged columns), dense, sparse, empty,
+  // Equal weights and unequal ones (merged columns either way), dense, sparse, empty,
   // duplicate rows, and more than 64 samples so that rows span words.
   const struct {
     size_t samples, candidates;
