@@ -24,4 +24,4 @@ target_sources(sp_cli PRIVATE mhp_command.cc mhp_instance_json.cc)
 target_link_libraries(sp_cli PUBLIC core_mhp)
 
 add_executable(setup-planner main.cc)
-target_link_libraries(setup-planner PRIVATE sp_cli sp_huge_page_new sp_options sp_sanitizers)
+target_link_libraries(setup-planner PRIVATE sp_cli sp_huge_page_new sp_huge_page_heap sp_options sp_sanitizers)

@@ -7,6 +7,7 @@
 
 #include "client/command.h"
 #include "core/cad/step_subprocess.h"
+#include "core/memory/huge_page_heap.h"
 
 namespace {
 
@@ -51,6 +52,8 @@ void PrintUsage(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First: whatever runs before this runs twice when the program re-executes itself.
+  sp::ReexecWithHugePageHeap(argv);
   // A child started by core/cad/step_subprocess.h to read one STEP file.
   if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   if (argc < 2) {

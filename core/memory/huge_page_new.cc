@@ -25,6 +25,14 @@ bool AdviseHugePages(void* block, std::size_t size) {
   return madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE) == 0;
 }
 
+bool HugePagesWanted() {
+  static const bool wanted = [] {
+    const char* value = std::getenv("SP_HUGE_PAGES");
+    return value == nullptr || std::strcmp(value, "0") != 0;
+  }();
+  return wanted;
+}
+
 #ifdef SP_SANITIZER_BUILD
 bool HugePageNewInstalled() { return false; }
 #else
@@ -35,14 +43,6 @@ bool HugePageNewInstalled() { return true; }
 
 #ifndef SP_SANITIZER_BUILD
 namespace {
-
-bool HugePagesWanted() {
-  static const bool wanted = [] {
-    const char* value = std::getenv("SP_HUGE_PAGES");
-    return value == nullptr || std::strcmp(value, "0") != 0;
-  }();
-  return wanted;
-}
 
 // A block of `size` bytes starting on a huge page, or null.
 void* HugePageAlignedBlock(std::size_t size) {
@@ -59,7 +59,7 @@ void* HugePageAlignedBlock(std::size_t size) {
 // costs address space (up to 2 MiB per block), not resident memory: the gap is never written.
 void* operator new(std::size_t size) {
   if (size == 0) size = 1;
-  const bool large = size >= sp::kHugePageAdviceMinBytes && HugePagesWanted();
+  const bool large = size >= sp::kHugePageAdviceMinBytes && sp::HugePagesWanted();
   for (;;) {
     void* block = large ? HugePageAlignedBlock(size) : std::malloc(size);
     if (block != nullptr) {

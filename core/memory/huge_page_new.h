@@ -9,7 +9,7 @@
 // operator new.
 //
 // Where the kernel has transparent huge pages set to "never", or has none, the advice does
-// nothing. SP_HUGE_PAGES=0 in the environment turns it off (read once, at the first large block).
+// nothing. SP_HUGE_PAGES=0 in the environment turns it off (read once: HugePagesWanted()).
 // Sanitizer builds keep their runtime's operator new (it must see every allocation), so there
 // the replacement is compiled out and HugePageNewInstalled() is false.
 #ifndef SETUP_PLANNER_CORE_MEMORY_HUGE_PAGE_NEW_H_
@@ -26,6 +26,9 @@ inline constexpr std::size_t kHugePageAdviceMinBytes = kHugePageBytes;
 // Advises the whole huge pages inside [block, block + size) for transparent huge pages. Returns
 // false if there is none or the kernel refused (no transparent huge pages).
 bool AdviseHugePages(void* block, std::size_t size);
+
+// False when SP_HUGE_PAGES is "0" in the environment (read once, at the first call).
+bool HugePagesWanted();
 
 // True when this build replaces operator new (not a sanitizer build).
 bool HugePageNewInstalled();

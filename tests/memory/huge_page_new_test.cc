@@ -6,38 +6,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "gtest/gtest.h"
+#include "tests/memory/vm_flags.h"
 
 namespace sp {
 namespace {
-
-// The VmFlags of the mapping that holds `address` (/proc/self/smaps), or "" if none does.
-std::string VmFlagsAt(const void* address) {
-  const auto at = reinterpret_cast<std::uintptr_t>(address);
-  std::ifstream smaps("/proc/self/smaps");
-  std::string line;
-  bool inside = false;
-  while (std::getline(smaps, line)) {
-    unsigned long long begin = 0, end = 0;
-    char dash = 0;
-    std::istringstream fields(line);
-    if (fields >> std::hex >> begin >> dash >> end && dash == '-') {
-      inside = begin <= at && at < end;
-    } else if (inside && line.rfind("VmFlags:", 0) == 0) {
-      return line.substr(8) + " ";
-    }
-  }
-  return "";
-}
-
-bool KernelHasTransparentHugePages() { return std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled").good(); }
-
-bool Advised(const void* address) { return VmFlagsAt(address).find(" hg ") != std::string::npos; }
 
 // A fresh anonymous mapping of `size` bytes, unmapped on destruction.
 struct Mapping {
@@ -65,10 +41,10 @@ TEST(AdviseHugePages, AdvisesTheWholeHugePagesInsideABlockAndNothingAround) {
   ASSERT_LE(reinterpret_cast<std::uintptr_t>(block + size), base + mapping.size);
   const bool advised = AdviseHugePages(block, size);
   EXPECT_EQ(advised, KernelHasTransparentHugePages());
-  EXPECT_FALSE(Advised(block));  // the partial page before
-  EXPECT_EQ(Advised(aligned + kHugePageBytes), advised);
-  EXPECT_EQ(Advised(aligned + 2 * kHugePageBytes - 4096), advised);
-  EXPECT_FALSE(Advised(aligned + 2 * kHugePageBytes));  // the partial page after
+  EXPECT_FALSE(AdvisedForHugePages(block));  // the partial page before
+  EXPECT_EQ(AdvisedForHugePages(aligned + kHugePageBytes), advised);
+  EXPECT_EQ(AdvisedForHugePages(aligned + 2 * kHugePageBytes - 4096), advised);
+  EXPECT_FALSE(AdvisedForHugePages(aligned + 2 * kHugePageBytes));  // the partial page after
   // A block without a whole huge page is left alone.
   EXPECT_FALSE(AdviseHugePages(aligned + 4096, kHugePageBytes));
 }
@@ -85,15 +61,15 @@ TEST(HugePageNew, LargeBlocksOfOperatorNewAreAdvisedWhereItIsInstalled) {
   // SP_HUGE_PAGES=0 turns the advice off.
   const char* setting = std::getenv("SP_HUGE_PAGES");
   const bool wanted = setting == nullptr || std::string(setting) != "0";
-  EXPECT_EQ(Advised(reinterpret_cast<const void*>(inside)), wanted && KernelHasTransparentHugePages());
+  EXPECT_EQ(AdvisedForHugePages(reinterpret_cast<const void*>(inside)), wanted && KernelHasTransparentHugePages());
   if (wanted) {
     // It starts on a huge page, so its first huge page is advised too, and so is a block of
     // exactly one huge page.
     EXPECT_EQ(start % kHugePageBytes, 0u);
-    EXPECT_EQ(Advised(block.get()), KernelHasTransparentHugePages());
+    EXPECT_EQ(AdvisedForHugePages(block.get()), KernelHasTransparentHugePages());
     std::unique_ptr<char[]> one(new char[kHugePageBytes]);
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(one.get()) % kHugePageBytes, 0u);
-    EXPECT_EQ(Advised(one.get()), KernelHasTransparentHugePages());
+    EXPECT_EQ(AdvisedForHugePages(one.get()), KernelHasTransparentHugePages());
   }
   // The block is ordinary memory: written, read back and freed by the standard operator delete.
   for (size_t i = 0; i < size; i += 4096) block[i] = static_cast<char>(i / 4096);
