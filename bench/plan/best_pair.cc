@@ -1,5 +1,5 @@
 // best_pair: the exhaustive reference of docs/QUALITY.md.
-//   best_pair MESH --tool-radius R [--weld-tolerance T] [--candidates N] [--circle-step-deg S]
+//   best_pair PART --tool-radius R [--weld-tolerance T] [--candidates N] [--circle-step-deg S]
 //             [--coverage-tolerance F]
 //             [--direction x,y,z ...] [--plan PLAN.json] [--json OUT.json]
 // Scores every pair of candidate directions (the part's axes, its large planar normals, the great
@@ -24,6 +24,7 @@
 #include "bench/plan/best_pair_search.h"
 #include "bench/plan/candidate_directions.h"
 #include "bench/plan/face_reach_table.h"
+#include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/load_mesh.h"
 #include "core/visibility/accessibility_oracle.h"
@@ -70,7 +71,7 @@ absl::StatusOr<Options> ParseOptions(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg.rfind("--", 0) != 0) {
-      if (!o.mesh.empty()) return absl::InvalidArgumentError(absl::StrCat("a second MESH '", arg, "'"));
+      if (!o.mesh.empty()) return absl::InvalidArgumentError(absl::StrCat("a second PART '", arg, "'"));
       o.mesh = arg;
       continue;
     }
@@ -103,7 +104,7 @@ absl::StatusOr<Options> ParseOptions(int argc, char** argv) {
       return absl::InvalidArgumentError(absl::StrCat("unknown option ", arg));
     }
   }
-  if (o.mesh.empty()) return absl::InvalidArgumentError("expected a MESH file");
+  if (o.mesh.empty()) return absl::InvalidArgumentError("expected a PART file (mesh, STEP or 3MF)");
   if (!(o.tool_radius >= 0)) return absl::InvalidArgumentError("--tool-radius R >= 0 is required");
   if (!(o.coverage_tolerance >= 0 && o.coverage_tolerance < 1)) {
     return absl::InvalidArgumentError("--coverage-tolerance must be in [0, 1)");
@@ -159,9 +160,16 @@ void PrintSet(const char* label, const FaceReachTable& table, const std::vector<
 }
 
 absl::Status Run(const Options& o) {
-  LoadOptions load;
-  load.weld.relative_tolerance = o.weld_tolerance;
-  SP_ASSIGN_OR_RETURN(const LoadedMesh loaded, LoadMeshFile(o.mesh, load));
+  // Every input the CLI reads (STEP and 3MF too, with the CLI's default tessellation), so the
+  // table scores the same triangles the plan was made on. STEP is read in a child process, as the
+  // CLI reads it: a file that crashes OpenCASCADE is an error, not a crash of the reference.
+  PartLoadOptions load;
+  load.mesh.weld.relative_tolerance = o.weld_tolerance;
+  load.step_in_child = true;
+  load.step_worker.seconds = 0;
+  load.step_worker.memory_mb = 0;
+  SP_ASSIGN_OR_RETURN(const LoadedPart part, LoadPartFile(o.mesh, load));
+  const LoadedMesh& loaded = part.loaded;
   std::vector<Vec3> scored = o.directions;
   if (!o.plan.empty()) {
     SP_ASSIGN_OR_RETURN(const std::vector<Vec3> plan, PlanDirections(o.plan));
@@ -225,6 +233,8 @@ absl::Status Run(const Options& o) {
 }  // namespace sp::reference
 
 int main(int argc, char** argv) {
+  // The child that reads one STEP file (core/cad/step_subprocess.h).
+  if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   const auto options = sp::reference::ParseOptions(argc, argv);
   absl::Status status = options.status();
   if (status.ok()) status = sp::reference::Run(*options);

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <string>
 
+#include "core/cad/load_part.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/mesh/part_generators.h"
 #include "gmock/gmock.h"
@@ -51,6 +52,29 @@ TEST(BestPairCli, PlanDirectionsAreScoredOnTheSameTableAsThePairs) {
   const auto t = nlohmann::json::parse(ReadWholeFile(out));
   EXPECT_LT(t["scored"]["coverage"].get<double>(), t["max_coverage"].get<double>() - 0.0025);
   EXPECT_GT(t["scored"]["axis_angles_deg"][0].get<double>(), 10.0);
+}
+
+// A STEP part is read as the CLI reads it: the same triangles as core/cad's LoadPartFile with the
+// CLI's defaults. The plate's holes run along Z, so +-Z reach every face.
+TEST(BestPairCli, StepPartsAreScoredOnTheTrianglesThePlanUses) {
+  const std::string part = std::string(SP_SOURCE_DIR) + "/tests/data/step/plate_caxif.stp";
+  auto loaded = LoadPartFile(part);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  const std::string out = kDir + "/best_pair_cli_step.json";
+  const auto run = RunCommand(kTool + " " + part + " --tool-radius 1 --candidates 40 --json " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(ReadWholeFile(out));
+  EXPECT_EQ(j["faces"].get<size_t>(), loaded->loaded.mesh.faces.size());
+  EXPECT_NEAR(j["best"]["coverage"].get<double>(), 1.0, 1e-12);
+  const auto& d = j["best"]["directions"];
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0][2].get<double>() * d[1][2].get<double>(), -1.0);
+
+  const std::string crash =
+      std::string(SP_SOURCE_DIR) + "/tests/data/fuzz/step/regression-occt-segv-unclosed-point.stp";
+  const auto crashed = RunCommand(kTool + " " + crash + " --tool-radius 1");
+  EXPECT_EQ(crashed.exit_code, 1);
+  EXPECT_THAT(crashed.err, HasSubstr("regression-occt-segv-unclosed-point.stp"));
 }
 
 TEST(BestPairCli, BadInputIsReportedWithItsName) {
