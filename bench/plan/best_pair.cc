@@ -1,5 +1,6 @@
 // best_pair: the exhaustive reference of docs/QUALITY.md.
 //   best_pair PART --tool-radius R [--weld-tolerance T] [--candidates N] [--circle-step-deg S]
+//             [--all-solids]
 //             [--coverage-tolerance F]
 //             [--direction x,y,z ...] [--plan PLAN.json] [--json OUT.json]
 // Scores every pair of candidate directions (the part's axes, its large planar normals, the great
@@ -45,6 +46,7 @@ struct Options {
   std::vector<Vec3> directions;
   std::string plan;
   std::string json;
+  bool all_solids = false;  // a STEP file of several solids, planned together (the CLI's --all-solids)
 };
 
 absl::StatusOr<double> ParseDouble(const std::string& name, const std::string& text) {
@@ -76,6 +78,10 @@ absl::StatusOr<Options> ParseOptions(int argc, char** argv) {
       continue;
     }
     const std::string name = arg.substr(2);
+    if (name == "all-solids") {
+      o.all_solids = true;
+      continue;
+    }
     if (i + 1 >= argc) return absl::InvalidArgumentError(absl::StrCat(arg, " needs a value"));
     const std::string value = argv[++i];
     if (name == "tool-radius") {
@@ -165,6 +171,7 @@ absl::Status Run(const Options& o) {
   // CLI reads it: a file that crashes OpenCASCADE is an error, not a crash of the reference.
   PartLoadOptions load;
   load.mesh.weld.relative_tolerance = o.weld_tolerance;
+  load.step.all_solids = o.all_solids;
   load.step_in_child = true;
   load.step_worker.seconds = 0;
   load.step_worker.memory_mb = 0;

@@ -4,7 +4,7 @@
 # REF_BUILD_DIR (default build/) supplies bench/plan/best_pair and the generator; PLAN_BUILD_DIR
 # (default REF_BUILD_DIR) the `setup-planner` whose plans are judged, e.g. the build of an older commit for
 # the baseline. Parts: every mesh of examples/, of the shared corpus and its step/ folder when
-# present (the same file only once; STEP only when the loader reads it), and generated parts.
+# present (the same file only once; a STEP file of several solids with --all-solids), and generated parts.
 # The corpus is $SP_CORPUS, else ../shared/corpus or ../../shared/corpus (from a worktree).
 # Ball radii 0.5 % and 2 % of the bounding-box diagonal, weld tolerance 1e-6. Each plan's setup
 # directions are scored by best_pair on the same exact per-face table as the candidate pairs.
@@ -62,9 +62,17 @@ for part in "${parts[@]}"; do
     path=$part
     label=$(basename "$part")
   fi
+  # A STEP file of several solids is planned and judged as one part (--all-solids).
+  solids=()
   if ! "$generator" mesh-info "$path" --weld-tolerance 1e-6 --json >"$work/info.json" 2>"$work/err"; then
-    echo "quality_table: skipped $label: $(head -c 200 "$work/err")" >&2
-    continue
+    if grep -q -- --all-solids "$work/err" &&
+       "$generator" mesh-info "$path" --weld-tolerance 1e-6 --all-solids --json >"$work/info.json" 2>"$work/err"; then
+      solids=(--all-solids)
+      label="$label (all solids)"
+    else
+      echo "quality_table: skipped $label: $(head -c 200 "$work/err")" >&2
+      continue
+    fi
   fi
   diagonal=$(/usr/bin/python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["bbox_diagonal"]))' "$work/info.json")
   for fraction in $radii; do
@@ -73,7 +81,7 @@ for part in "${parts[@]}"; do
     ref_json="$work/ref.json"
     status=ok
     # shellcheck disable=SC2086  # the extra options are meant to split
-    if ! "$planner" plan "$path" --weld-tolerance 1e-6 --tool-radius "$radius" ${SP_QUALITY_PLAN_ARGS:-} \
+    if ! "$planner" plan "$path" "${solids[@]}" --weld-tolerance 1e-6 --tool-radius "$radius" ${SP_QUALITY_PLAN_ARGS:-} \
          --json "$plan_json" >/dev/null \
          2>"$work/err"; then
       echo "quality_table: plan failed on $label r=$radius: $(head -c 200 "$work/err")" >&2
@@ -81,7 +89,7 @@ for part in "${parts[@]}"; do
     fi
     plan_arg=()
     [[ $status == ok ]] && plan_arg=(--plan "$plan_json")
-    if ! "$best_pair" "$path" --tool-radius "$radius" --weld-tolerance 1e-6 --candidates "$candidates" \
+    if ! "$best_pair" "$path" "${solids[@]}" --tool-radius "$radius" --weld-tolerance 1e-6 --candidates "$candidates" \
          "${plan_arg[@]}" --json "$ref_json" >/dev/null 2>"$work/err"; then
       echo "quality_table: best_pair failed on $label r=$radius: $(head -c 200 "$work/err")" >&2
       continue

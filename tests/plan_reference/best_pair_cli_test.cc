@@ -1,9 +1,12 @@
 // `bench/plan/best_pair` as bench/plan/quality_table.sh runs it: the best pair and a plan's
 // directions in the JSON, and bad input reported with the file's name.
+#include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <string>
 
 #include "core/cad/load_part.h"
+#include "core/mesh/mesh_report.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/mesh/part_generators.h"
 #include "gmock/gmock.h"
@@ -54,6 +57,11 @@ TEST(BestPairCli, PlanDirectionsAreScoredOnTheSameTableAsThePairs) {
   EXPECT_GT(t["scored"]["axis_angles_deg"][0].get<double>(), 10.0);
 }
 
+int64_t ValidFaces(const LoadedMesh& loaded) {
+  const std::vector<bool> valid = ValidFaceMask(loaded.report);
+  return std::count(valid.begin(), valid.end(), true);
+}
+
 // A STEP part is read as the CLI reads it: the same triangles as core/cad's LoadPartFile with the
 // CLI's defaults. The plate's holes run along Z, so +-Z reach every face.
 TEST(BestPairCli, StepPartsAreScoredOnTheTrianglesThePlanUses) {
@@ -64,7 +72,7 @@ TEST(BestPairCli, StepPartsAreScoredOnTheTrianglesThePlanUses) {
   const auto run = RunCommand(kTool + " " + part + " --tool-radius 1 --candidates 40 --json " + out);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto j = nlohmann::json::parse(ReadWholeFile(out));
-  EXPECT_EQ(j["faces"].get<size_t>(), loaded->loaded.mesh.faces.size());
+  EXPECT_EQ(j["faces"].get<int64_t>(), ValidFaces(loaded->loaded));
   EXPECT_NEAR(j["best"]["coverage"].get<double>(), 1.0, 1e-12);
   const auto& d = j["best"]["directions"];
   ASSERT_EQ(d.size(), 2u);
@@ -75,6 +83,22 @@ TEST(BestPairCli, StepPartsAreScoredOnTheTrianglesThePlanUses) {
   const auto crashed = RunCommand(kTool + " " + crash + " --tool-radius 1");
   EXPECT_EQ(crashed.exit_code, 1);
   EXPECT_THAT(crashed.err, HasSubstr("regression-occt-segv-unclosed-point.stp"));
+}
+
+// A file of several solids is an error unless --all-solids, which judges them as one part.
+TEST(BestPairCli, AllSolidsJudgesAMultiSolidStepFileAsOnePart) {
+  const std::string part = std::string(SP_SOURCE_DIR) + "/tests/data/step/pr2_four_solids.stp";
+  const auto one = RunCommand(kTool + " " + part + " --tool-radius 2");
+  EXPECT_EQ(one.exit_code, 1);
+  EXPECT_THAT(one.err, HasSubstr("--all-solids"));
+  PartLoadOptions options;
+  options.step.all_solids = true;
+  auto loaded = LoadPartFile(part, options);
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  const std::string out = kDir + "/best_pair_cli_solids.json";
+  const auto all = RunCommand(kTool + " " + part + " --all-solids --tool-radius 2 --candidates 40 --json " + out);
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_EQ(nlohmann::json::parse(ReadWholeFile(out))["faces"].get<int64_t>(), ValidFaces(loaded->loaded));
 }
 
 TEST(BestPairCli, BadInputIsReportedWithItsName) {
