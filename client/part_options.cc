@@ -20,7 +20,7 @@ const std::set<std::string>& PartOptionSwitches() {
 }
 
 absl::StatusOr<PartLoadOptions> ParsePartLoadOptions(const Args& args) {
-  PartLoadOptions o;
+  PartLoadOptions o = UsersOwnFileOptions();
   SP_ASSIGN_OR_RETURN(o.mesh.weld.relative_tolerance, args.GetDouble("weld-tolerance", 0.0));
   SP_ASSIGN_OR_RETURN(o.step.deflection, args.GetDouble("deflection", 0.0));
   if (args.Has("deflection") && !(o.step.deflection > 0)) {
@@ -34,12 +34,6 @@ absl::StatusOr<PartLoadOptions> ParsePartLoadOptions(const Args& args) {
   }
   o.step.solid = static_cast<int>(solid);
   o.step.all_solids = args.Has("all-solids");
-  // OpenCASCADE 7.6.3 crashes on some malformed files (a one-character typo in a point can do
-  // it): the CLI reads STEP in a child process too, without time or memory limits (the user's own
-  // file), so such a file is an error message, not a crash.
-  o.step_in_child = true;
-  o.step_worker.seconds = 0;
-  o.step_worker.memory_mb = 0;
   SP_RETURN_IF_ERROR(ValidateStepOptions(o.step));
   return o;
 }

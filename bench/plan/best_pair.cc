@@ -166,15 +166,11 @@ void PrintSet(const char* label, const FaceReachTable& table, const std::vector<
 }
 
 absl::Status Run(const Options& o) {
-  // Every input the CLI reads (STEP and 3MF too, with the CLI's default tessellation), so the
-  // table scores the same triangles the plan was made on. STEP is read in a child process, as the
-  // CLI reads it: a file that crashes OpenCASCADE is an error, not a crash of the reference.
-  PartLoadOptions load;
+  // Every input the CLI reads, as it reads them (STEP and 3MF too, with the CLI's default
+  // tessellation), so the table scores the same triangles the plan was made on.
+  PartLoadOptions load = UsersOwnFileOptions();
   load.mesh.weld.relative_tolerance = o.weld_tolerance;
   load.step.all_solids = o.all_solids;
-  load.step_in_child = true;
-  load.step_worker.seconds = 0;
-  load.step_worker.memory_mb = 0;
   SP_ASSIGN_OR_RETURN(const LoadedPart part, LoadPartFile(o.mesh, load));
   const LoadedMesh& loaded = part.loaded;
   std::vector<Vec3> scored = o.directions;

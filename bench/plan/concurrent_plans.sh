@@ -7,15 +7,13 @@
 # --workers N. Tool radius 1.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source bench/plan/heightfield_part.sh
 build=${1:-build}
 part=${2:-}
 n=${3:-4}
 workers=${4:-$n}
 source bench/plan/bench_server.sh
-if [[ -z "$part" ]]; then
-  part="$work/heightfield158.ply"
-  /usr/bin/python3 bench/plan/heightfield.py "$part" 158 >/dev/null
-fi
+part=$(heightfield_part "$part" 158 "$work")
 start_server "$build" --workers "$workers" --max-concurrent "$n"
 plan() { "$build"/client/setup-planner plan "$part" --tool-radius 1 --server 127.0.0.1:$port --json "$1" >/dev/null; }
 now() { date +%s.%N; }

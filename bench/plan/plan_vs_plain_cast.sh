@@ -8,6 +8,7 @@
 # wall times and their ratio (target: plan / plain cast <= 0.6).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source bench/plan/heightfield_part.sh
 build=${1:-build}
 part=${2:-}
 radius=${3:-1}
@@ -15,10 +16,7 @@ repeats=${4:-3}
 cores=${5:-$(seq -s, 0 $(($(nproc) - 1)))}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-if [[ -z "$part" ]]; then
-  part="$work/heightfield500.ply"
-  /usr/bin/python3 bench/plan/heightfield.py "$part" 500 >/dev/null
-fi
+part=$(heightfield_part "$part" 500 "$work")
 plans=() casts=()
 for _ in $(seq "$repeats"); do
   /usr/bin/time -f '%e' -o "$work/t" taskset -c "$cores" "$build"/client/setup-planner plan "$part" \

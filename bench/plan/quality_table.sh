@@ -4,7 +4,7 @@
 # REF_BUILD_DIR (default build/) supplies bench/plan/best_pair and the generator; PLAN_BUILD_DIR
 # (default REF_BUILD_DIR) the `setup-planner` whose plans are judged, e.g. the build of an older commit for
 # the baseline. Parts: every mesh of examples/, of the shared corpus and its step/ folder when
-# present (the same file only once; a STEP file of several solids with --all-solids), and generated parts.
+# present (the same file only once; STEP with --all-solids, every solid as one part), and generated parts.
 # The corpus is $SP_CORPUS, else ../shared/corpus or ../../shared/corpus (from a worktree).
 # Ball radii 0.5 % and 2 % of the bounding-box diagonal, weld tolerance 1e-6. Each plan's setup
 # directions are scored by best_pair on the same exact per-face table as the candidate pairs.
@@ -62,18 +62,15 @@ for part in "${parts[@]}"; do
     path=$part
     label=$(basename "$part")
   fi
-  # A STEP file of several solids is planned and judged as one part (--all-solids).
+  # Every solid of a STEP file, planned and judged as one part (for one solid, that solid).
   solids=()
-  if ! "$generator" mesh-info "$path" --weld-tolerance 1e-6 --json >"$work/info.json" 2>"$work/err"; then
-    if grep -q -- --all-solids "$work/err" &&
-       "$generator" mesh-info "$path" --weld-tolerance 1e-6 --all-solids --json >"$work/info.json" 2>"$work/err"; then
-      solids=(--all-solids)
-      label="$label (all solids)"
-    else
-      echo "quality_table: skipped $label: $(head -c 200 "$work/err")" >&2
-      continue
-    fi
+  [[ "$path" == *.stp || "$path" == *.step ]] && solids=(--all-solids)
+  if ! "$generator" mesh-info "$path" "${solids[@]}" --weld-tolerance 1e-6 --json >"$work/info.json" 2>"$work/err"; then
+    echo "quality_table: skipped $label: $(head -c 200 "$work/err")" >&2
+    continue
   fi
+  solid_count=$(/usr/bin/python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1])).get("source", {}).get("solids", [])))' "$work/info.json")
+  ((solid_count > 1)) && label="$label (all solids)"
   diagonal=$(/usr/bin/python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["bbox_diagonal"]))' "$work/info.json")
   for fraction in $radii; do
     radius=$(/usr/bin/python3 -c "import sys; print('%.4g' % (float(sys.argv[1]) * float(sys.argv[2])))" "$fraction" "$diagonal")

@@ -8,6 +8,7 @@
 # 0.5 1 2 3 6 (tool radius 1). The small plan is a generated pocket box (576 faces, tool radius 2).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source bench/plan/heightfield_part.sh
 build=${1:-build}
 big=${2:-}
 shift $(($# > 2 ? 2 : $#))
@@ -15,10 +16,7 @@ timeouts=("$@")
 [[ ${#timeouts[@]} -gt 0 ]] || timeouts=(0.5 1 2 3 6)
 cli="$build"/client/setup-planner
 source bench/plan/bench_server.sh
-if [[ -z "$big" ]]; then
-  big="$work/heightfield500.ply"
-  /usr/bin/python3 bench/plan/heightfield.py "$big" 500 >/dev/null
-fi
+big=$(heightfield_part "$big" 500 "$work")
 "$cli" generate pocket_box "$work/small.stl" --resolution 3 >/dev/null
 start_server "$build" --workers 1 --max-faces 4000000
 now_ms() { echo $(($(date +%s%N) / 1000000)); }

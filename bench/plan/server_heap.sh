@@ -8,15 +8,13 @@
 # per server, 2 rounds of the two servers. Tool radius 1.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source bench/plan/heightfield_part.sh
 build=${1:-build}
 part=${2:-}
 plans=${3:-8}
 rounds=${4:-2}
 source bench/plan/bench_server.sh
-if [[ -z "$part" ]]; then
-  part="$work/heightfield158.ply"
-  /usr/bin/python3 bench/plan/heightfield.py "$part" 158 >/dev/null
-fi
+part=$(heightfield_part "$part" 158 "$work")
 heap=glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=2097152
 for _ in $(seq "$rounds"); do
   for mode in default heap; do

@@ -12,6 +12,7 @@
 # "whole plan" adds it to the stages.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+source bench/plan/heightfield_part.sh
 build=${1:-build}
 part=${2:-}
 radius=${3:-1}
@@ -19,10 +20,7 @@ repeats=${4:-3}
 cli="$build"/client/setup-planner
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-if [[ -z "$part" ]]; then
-  part="$work/heightfield500.ply"
-  /usr/bin/python3 bench/plan/heightfield.py "$part" 500 >/dev/null
-fi
+part=$(heightfield_part "$part" 500 "$work")
 for r in $(seq "$repeats"); do
   for cores in 0 0,1; do
     /usr/bin/time -f '%e %M' -o "$work/time" taskset -c "$cores" "$cli" plan "$part" --tool-radius "$radius" \
