@@ -4,6 +4,7 @@
 #                  only, -g1: what the sanitizers' stack traces read, at a fraction of -g's build time)
 #   SP_TSAN=1      ThreadSanitizer build in build-tsan/
 #   SP_BUILD_DIR   override the build folder
+#   SP_CCACHE=0    do not use ccache
 #   SP_TARGETS     build only these targets (space-separated), e.g. the container's two binaries
 #   SP_BUILD_BENCH=0  leave out bench/ (and the tests of its exhaustive reference)
 #   SP_REQUIRE_BROWSER=1  fail to configure unless three.js is there to embed into the HTML page
@@ -29,6 +30,14 @@ if [[ "${SP_BUILD_BENCH:-1}" == "0" ]]; then
 fi
 if [[ "${SP_REQUIRE_BROWSER:-0}" == "1" ]]; then
   flags+=(-DSP_REQUIRE_THREE_JS=ON -DSP_REQUIRE_BROWSER_TEST=ON)
+fi
+
+# A compiler cache when one is installed (scripts/install-deps.sh installs ccache): paths are taken
+# relative to the checkout, so a fresh clone elsewhere on the same machine (CI) reuses the objects.
+# SP_CCACHE=0 builds without it.
+if [[ "${SP_CCACHE:-1}" == "1" ]] && command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
+  flags+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
 
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE="$build_type" "${flags[@]}" "$@" >&2
