@@ -41,6 +41,7 @@ endif()
 include(cmake/SetupPlanner.cmake)
 
 add_subdirectory(core)
+add_subdirectory(app)
 add_subdirectory(proto)
 add_subdirectory(api)
 add_subdirectory(server)

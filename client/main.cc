@@ -7,7 +7,7 @@
 
 #include "client/command.h"
 #include "core/cad/step_subprocess.h"
-#include "core/memory/huge_page_heap.h"
+#include "app/memory/huge_page_heap.h"
 
 namespace {
 

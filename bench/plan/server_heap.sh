@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A one-worker server planning the same part again and again, with glibc's malloc defaults and
-# with the huge-page heap the CLI gives itself (core/memory/huge_page_heap.h), interleaved
+# with the huge-page heap the CLI gives itself (app/memory/huge_page_heap.h), interleaved
 # (docs/DEPLOY.md, "Huge pages"): per server, the wall time of each plan at the client and the
 # server's resident memory after the last (VmRSS) and at its peak (VmHWM).
 #   bench/plan/server_heap.sh [BUILD_DIR] [PART] [PLANS] [ROUNDS]

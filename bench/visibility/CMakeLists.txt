@@ -5,7 +5,7 @@ target_link_libraries(visibility_bench PRIVATE core_visibility core_sampling cor
   benchmark::benchmark CGAL::CGAL TBB::tbb sp_options sp_sanitizers)
 target_compile_definitions(visibility_bench PRIVATE SP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The drivers that time the plan's stages link the executables' operator new (core/memory).
+# The drivers that time the plan's stages link the executables' operator new (app/memory).
 # CPU time of the visibility stage's maps and cones and of the per-face start checks and rows.
 add_executable(stage_cpu stage_cpu.cc)
 target_link_libraries(stage_cpu PRIVATE core_visibility core_sampling core_mesh sp_huge_page_new sp_options sp_sanitizers)

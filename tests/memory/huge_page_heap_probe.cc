@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/memory/huge_page_heap.h"
+#include "app/memory/huge_page_heap.h"
 #include "tests/memory/vm_flags.h"
 
 int main(int /*argc*/, char** argv) {

@@ -1,11 +1,11 @@
-#include "core/memory/huge_page_heap.h"
+#include "app/memory/huge_page_heap.h"
 
 #include <cstdio>
 #include <fstream>
 #include <string>
 
 #include "absl/strings/match.h"
-#include "core/memory/huge_page_new.h"
+#include "app/memory/huge_page_new.h"
 #include "gtest/gtest.h"
 #include "tests/memory/vm_flags.h"
 

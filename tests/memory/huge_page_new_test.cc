@@ -1,4 +1,4 @@
-#include "core/memory/huge_page_new.h"
+#include "app/memory/huge_page_new.h"
 
 #include <sys/mman.h>
 #include <unistd.h>

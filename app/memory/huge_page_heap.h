@@ -10,8 +10,8 @@
 //
 // The server does not do this: a long-lived process reuses what its earlier requests freed, and
 // there the heap measured slower (docs/DEPLOY.md, "Huge pages").
-#ifndef SETUP_PLANNER_CORE_MEMORY_HUGE_PAGE_HEAP_H_
-#define SETUP_PLANNER_CORE_MEMORY_HUGE_PAGE_HEAP_H_
+#ifndef SETUP_PLANNER_APP_MEMORY_HUGE_PAGE_HEAP_H_
+#define SETUP_PLANNER_APP_MEMORY_HUGE_PAGE_HEAP_H_
 
 #include <optional>
 #include <string>
@@ -34,4 +34,4 @@ void ReexecWithHugePageHeap(char** argv);
 
 }  // namespace sp
 
-#endif  // SETUP_PLANNER_CORE_MEMORY_HUGE_PAGE_HEAP_H_
+#endif  // SETUP_PLANNER_APP_MEMORY_HUGE_PAGE_HEAP_H_

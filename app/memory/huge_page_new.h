@@ -12,8 +12,8 @@
 // nothing. SP_HUGE_PAGES=0 in the environment turns it off (read once: HugePagesWanted()).
 // Sanitizer builds keep their runtime's operator new (it must see every allocation), so there
 // the replacement is compiled out and HugePageNewInstalled() is false.
-#ifndef SETUP_PLANNER_CORE_MEMORY_HUGE_PAGE_NEW_H_
-#define SETUP_PLANNER_CORE_MEMORY_HUGE_PAGE_NEW_H_
+#ifndef SETUP_PLANNER_APP_MEMORY_HUGE_PAGE_NEW_H_
+#define SETUP_PLANNER_APP_MEMORY_HUGE_PAGE_NEW_H_
 
 #include <cstddef>
 
@@ -35,4 +35,4 @@ bool HugePageNewInstalled();
 
 }  // namespace sp
 
-#endif  // SETUP_PLANNER_CORE_MEMORY_HUGE_PAGE_NEW_H_
+#endif  // SETUP_PLANNER_APP_MEMORY_HUGE_PAGE_NEW_H_

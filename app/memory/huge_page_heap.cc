@@ -1,4 +1,4 @@
-#include "core/memory/huge_page_heap.h"
+#include "app/memory/huge_page_heap.h"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "core/memory/huge_page_new.h"
+#include "app/memory/huge_page_new.h"
 
 namespace sp {
 
