@@ -106,21 +106,7 @@ absl::StatusOr<StepOptions> StepOptionsFromProto(const v1::LoadOptions& options)
   if (options.step_angular_deflection_deg() != 0) out.angular_deflection_deg = options.step_angular_deflection_deg();
   out.solid = options.step_solid();
   out.all_solids = options.step_all_solids();
-  absl::Status valid = ValidateStepOptions(out);
-  if (!valid.ok()) {
-    // The core names CLI options; the API names its fields.
-    std::string message(valid.message());
-    for (const auto& [flag, field] :
-         {std::pair<std::string, std::string>{"--angular-deflection", "load.step_angular_deflection_deg"},
-          {"--deflection", "load.step_deflection"},
-          {"--all-solids", "load.step_all_solids"},
-          {"--solid", "load.step_solid"}}) {
-      for (size_t at = message.find(flag); at != std::string::npos; at = message.find(flag, at + field.size())) {
-        message.replace(at, flag.size(), field);
-      }
-    }
-    return absl::InvalidArgumentError(message);
-  }
+  SP_RETURN_IF_ERROR(ValidateStepOptions(out));
   return out;
 }
 

@@ -6,12 +6,21 @@
 #ifndef SETUP_PLANNER_API_STATUS_CONVERT_H_
 #define SETUP_PLANNER_API_STATUS_CONVERT_H_
 
+#include <string>
+
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 #include "grpcpp/support/status.h"
 
 namespace sp::api {
 
-// Same code and message; codes outside 0..16 become UNKNOWN.
+// The name a client of the service knows for an option the core names (core/common/field_error.h):
+// its field in the request ("step.solid" -> "load.step_solid"), or for a limit of the server its
+// flag ("step_worker.seconds" -> "--step-timeout"). Names the request spells alike are kept.
+std::string ServiceFieldName(absl::string_view core_name);
+
+// Same code, and the message with every option it names spelled by ServiceFieldName; codes
+// outside 0..16 become UNKNOWN.
 grpc::Status ToGrpcStatus(const absl::Status& status);
 absl::Status FromGrpcStatus(const grpc::Status& status);
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 
 namespace sp::cli {
 
@@ -20,7 +21,12 @@ int RunHealth(const CommandArgs& args);
 int RunAccess(const CommandArgs& args);
 int RunVisibility(const CommandArgs& args);
 
-// Prints "setup-planner <command>: <message>" to stderr and returns the exit code for `status`.
+// The CLI's flag for an option the core names (core/common/field_error.h), e.g. "step.solid" ->
+// "--solid"; a name without a flag of its own is returned as it is.
+std::string CliFlagName(absl::string_view core_name);
+
+// Prints "setup-planner COMMAND: MESSAGE" on stderr, every option the message names spelled as
+// the CLI's flag, and returns the exit code for `status` (2 for bad input, else 1).
 int ReportError(const std::string& command, const absl::Status& status);
 
 }  // namespace sp::cli

@@ -37,6 +37,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "core/common/angles.h"
+#include "core/common/field_error.h"
 #include "core/common/status_macros.h"
 
 namespace sp {
@@ -284,8 +285,12 @@ absl::StatusOr<CadTessellation> ReadStepLocked(absl::string_view bytes, const st
   const int solid_count = solids.Extent();
   if (options.solid > 0) {
     if (options.solid > solid_count) {
-      return Error(source, absl::StrCat("--solid ", options.solid, " (load.step_solid): the file has ", solid_count,
-                                        solid_count == 1 ? " solid" : " solids"));
+      return PrefixMessage(FieldMessage()
+                               .Field("step.solid")
+                               .Text(absl::StrCat(" ", options.solid, ": the file has ", solid_count,
+                                                  solid_count == 1 ? " solid" : " solids"))
+                               .Status(),
+                           absl::StrCat(source, ": "));
     }
     planned = solids(options.solid);
     out.topology = CadTopology::kSolid;
@@ -301,10 +306,14 @@ absl::StatusOr<CadTessellation> ReadStepLocked(absl::string_view bytes, const st
         absl::StrAppend(&list, "\n  solid ", s.index, s.name.empty() ? "" : absl::StrCat(" '", s.name, "'"), ": ",
                         s.faces, " faces, bounding box ", BoxText(s.bounds));
       }
-      return Error(source, absl::StrCat("the file has ", solid_count,
-                                        " solids; pick one with --solid I (load.step_solid) or plan them together with "
-                                        "--all-solids (load.step_all_solids):",
-                                        list));
+      return PrefixMessage(FieldMessage()
+                               .Text(absl::StrCat("the file has ", solid_count, " solids; pick one with "))
+                               .Field("step.solid")
+                               .Text(" I or plan them together with ")
+                               .Field("step.all_solids")
+                               .Text(absl::StrCat(":", list))
+                               .Status(),
+                           absl::StrCat(source, ": "));
     }
     BRep_Builder builder;
     TopoDS_Compound compound;
@@ -334,8 +343,13 @@ absl::StatusOr<CadTessellation> ReadStepLocked(absl::string_view bytes, const st
   }
   out.deflection = options.deflection > 0 ? options.deflection : kDefaultRelativeDeflection * diagonal;
   if (out.deflection < kMinRelativeDeflection * diagonal) {
-    return Error(source, absl::StrFormat("--deflection %g is below the limit %g x the part's diagonal (%g)",
-                                         out.deflection, kMinRelativeDeflection, kMinRelativeDeflection * diagonal));
+    return PrefixMessage(
+        FieldMessage()
+            .Field("step.deflection")
+            .Text(absl::StrFormat(" %g is below the limit %g x the part's diagonal (%g)", out.deflection,
+                                  kMinRelativeDeflection, kMinRelativeDeflection * diagonal))
+            .Status(),
+        absl::StrCat(source, ": "));
   }
   out.angular_deflection_rad = options.angular_deflection_deg * kDegToRad;
 

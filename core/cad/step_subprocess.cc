@@ -19,6 +19,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/cad/tessellation_wire.h"
+#include "core/common/field_error.h"
 
 extern char** environ;
 
@@ -163,14 +164,24 @@ absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const s
   }
   if (!stopped.ok()) return stopped;
   if (timed_out) {
-    return Error(source_name, absl::StrCat("reading the STEP file took longer than the limit of ", limits.seconds,
-                                           " s, --step-timeout)"));
+    return PrefixMessage(
+        FieldMessage()
+            .Text(absl::StrCat("reading the STEP file took longer than the limit (", limits.seconds, " s, "))
+            .Field("step_worker.seconds")
+            .Text(")")
+            .Status(),
+        absl::StrCat(source_name, ": "));
   }
   if (WIFSIGNALED(wait_status)) {
     const int sig = WTERMSIG(wait_status);
     if (sig == SIGXCPU) {
-      return Error(source_name, absl::StrCat("reading the STEP file used more CPU time than the limit of ",
-                                             limits.seconds, " s, --step-timeout)"));
+      return PrefixMessage(
+          FieldMessage()
+              .Text(absl::StrCat("reading the STEP file used more CPU time than the limit (", limits.seconds, " s, "))
+              .Field("step_worker.seconds")
+              .Text(")")
+              .Status(),
+          absl::StrCat(source_name, ": "));
     }
     return Error(
         source_name,

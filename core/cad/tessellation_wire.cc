@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/field_error.h"
 #include "core/common/status_macros.h"
 
 namespace sp {
@@ -110,6 +111,7 @@ std::string EncodeStepReply(const absl::StatusOr<CadTessellation>& reply) {
   w.Put<int32_t>(static_cast<int32_t>(reply.status().code()));
   if (!reply.ok()) {
     w.PutString(reply.status().message());
+    w.PutString(EncodedFields(reply.status()));  // which options the message names
     return w.Take();
   }
   const CadTessellation& t = *reply;
@@ -149,9 +151,9 @@ absl::StatusOr<CadTessellation> DecodeStepReply(absl::string_view bytes, const s
   int32_t code = 0;
   if (!r.Get(&magic) || magic != kReplyMagic || !r.Get(&code)) return malformed;
   if (code != 0) {
-    std::string message;
-    if (!r.GetString(&message) || !r.done() || code < 1 || code > 16) return malformed;
-    return absl::Status(static_cast<absl::StatusCode>(code), message);
+    std::string message, fields;
+    if (!r.GetString(&message) || !r.GetString(&fields) || !r.done() || code < 1 || code > 16) return malformed;
+    return WithEncodedFields(absl::Status(static_cast<absl::StatusCode>(code), message), fields);
   }
   CadTessellation t;
   uint64_t points = 0;

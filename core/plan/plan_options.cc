@@ -5,14 +5,13 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/field_error.h"
 #include "core/common/status_macros.h"
 
 namespace sp {
 namespace {
 
-absl::Status Bad(const std::string& field, const std::string& why) {
-  return absl::InvalidArgumentError(absl::StrCat(field, ": ", why));
-}
+absl::Status Bad(const std::string& field, const std::string& why) { return FieldError(field, why); }
 
 }  // namespace
 
@@ -34,7 +33,14 @@ absl::Status ValidatePlanOptions(const PlanOptions& o) {
   if (o.samples < 0 || o.samples > kMaxSamples)
     return Bad("samples", absl::StrCat(o.samples, " is outside 0..", kMaxSamples, " (0 = auto)"));
   if (!std::isfinite(o.stepover) || o.stepover < 0) return Bad("stepover", "must be a finite number >= 0");
-  if (o.stepover > 0 && o.tool.radius == 0) return Bad("stepover", "a scallop height needs tool.radius > 0");
+  if (o.stepover > 0 && o.tool.radius == 0) {
+    return FieldMessage()
+        .Field("stepover")
+        .Text(": a scallop height needs ")
+        .Field("tool.radius")
+        .Text(" > 0")
+        .Status();
+  }
   return absl::OkStatus();
 }
 

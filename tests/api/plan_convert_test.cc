@@ -5,6 +5,7 @@
 #include <random>
 
 #include "api/status_convert.h"
+#include "core/common/field_error.h"
 #include "gtest/gtest.h"
 
 namespace sp::testing {
@@ -261,6 +262,26 @@ TEST(StatusConvert, EveryCanonicalCodeAndMessageSurvivesBothWays) {
             grpc::StatusCode::UNKNOWN);
   EXPECT_EQ(api::ToGrpcStatus(absl::InvalidArgumentError("tool.radius: negative")).error_message(),
             "tool.radius: negative");
+}
+
+TEST(StatusConvert, OptionsTheCoreNamesAreSpelledAsTheRequestsFields) {
+  const absl::Status solid = PrefixMessage(FieldMessage()
+                                               .Text("pick ")
+                                               .Field("step.solid")
+                                               .Text(" or ")
+                                               .Field("step.all_solids")
+                                               .Text(" (step.solid)")
+                                               .Status(),
+                                           "part.stp: ");
+  // Only the recorded names are spelled: the same words in free text stay as they are.
+  EXPECT_EQ(api::ToGrpcStatus(solid).error_message(),
+            "part.stp: pick load.step_solid or load.step_all_solids (step.solid)");
+  EXPECT_EQ(api::ToGrpcStatus(FieldError("step.deflection", "-1 must be > 0")).error_message(),
+            "load.step_deflection: -1 must be > 0");
+  EXPECT_EQ(api::ToGrpcStatus(FieldError("step_worker.seconds", "x")).error_message(), "--step-timeout: x");
+  // Names the request spells alike are kept.
+  EXPECT_EQ(api::ToGrpcStatus(FieldError("tool.radius", "negative")).error_message(), "tool.radius: negative");
+  EXPECT_EQ(api::ToGrpcStatus(FieldError("tool.radius", "negative")).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
 }
 
 }  // namespace

@@ -7,6 +7,6 @@ target_include_directories(cad_test SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 
 sp_test(cad_cli_test
   SOURCES cad_cli_test.cc
-  DEPS core_cad core_render nlohmann_json::nlohmann_json)
+  DEPS core_cad core_render sp_cli nlohmann_json::nlohmann_json)
 add_dependencies(cad_cli_test setup-planner)
 target_compile_definitions(cad_cli_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")

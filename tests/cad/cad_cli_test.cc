@@ -4,8 +4,10 @@
 #include <cmath>
 #include <string>
 
+#include "client/command.h"
 #include "core/cad/step_subprocess.h"
 #include "core/cad/threemf_io.h"
+#include "core/common/field_error.h"
 #include "core/mesh/mesh_reader.h"
 #include "core/mesh/mesh_writer.h"
 #include "core/mesh/part_generators.h"
@@ -191,6 +193,13 @@ TEST(StepSubprocess, ChildReadsTheSameTessellationAsThisProcess) {
   ASSERT_FALSE(listed.ok());
   EXPECT_EQ(listed.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(std::string(listed.status().message()), HasSubstr("four.stp: the file has 4 solids"));
+  // The options the message names keep their identity across the process boundary.
+  const std::vector<NamedField> fields = NamedFields(listed.status());
+  ASSERT_EQ(fields.size(), 2u);
+  EXPECT_EQ(fields[0].name, "step.solid");
+  EXPECT_EQ(fields[1].name, "step.all_solids");
+  EXPECT_THAT(std::string(SpellFields(listed.status(), cli::CliFlagName).message()),
+              HasSubstr("pick one with --solid I or plan them together with --all-solids:"));
   // A cancelled request kills the child.
   StopToken stop;
   stop.RequestStop();

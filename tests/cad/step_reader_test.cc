@@ -9,6 +9,7 @@
 
 #include "core/cad/load_part.h"
 #include "core/common/angles.h"
+#include "core/common/field_error.h"
 #include "core/mesh/mesh_reader.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -136,8 +137,8 @@ TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
   const std::string message(listed.status().message());
   EXPECT_THAT(message, HasSubstr(path));
   EXPECT_THAT(message, HasSubstr("4 solids"));
-  EXPECT_THAT(message, HasSubstr("--solid"));
-  EXPECT_THAT(message, HasSubstr("--all-solids"));
+  EXPECT_THAT(message, HasSubstr("pick one with step.solid I or plan them together with step.all_solids:"));
+  ASSERT_EQ(NamedFields(listed.status()).size(), 2u);
   int total_faces = 0;
   for (int i = 1; i <= 4; ++i) {
     std::smatch m;
@@ -184,7 +185,12 @@ TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
   too_far.step.solid = 5;
   auto bad = LoadPartFile(path, too_far);
   ASSERT_FALSE(bad.ok());
-  EXPECT_THAT(std::string(bad.status().message()), HasSubstr("--solid 5"));
+  // The core names the option by its own name and records where, for a front end to spell it.
+  EXPECT_THAT(std::string(bad.status().message()), HasSubstr("step.solid 5: the file has"));
+  const std::vector<NamedField> fields = NamedFields(bad.status());
+  ASSERT_EQ(fields.size(), 1u);
+  EXPECT_EQ(fields[0].name, "step.solid");
+  EXPECT_EQ(bad.status().message().substr(fields[0].offset, 10), "step.solid");
 }
 
 TEST(StepReader, ShellWithoutSolidIsPlannedAsFacesAndSaysSo) {
@@ -220,17 +226,24 @@ TEST(StepReader, BadFilesAreCleanErrorsNamingTheFile) {
   }
 }
 
+// The option at fault is named (and recorded: core/common/field_error.h) by its StepOptions member.
+std::vector<std::string> FieldNames(const absl::Status& status) {
+  std::vector<std::string> out;
+  for (const NamedField& f : NamedFields(status)) out.push_back(f.name);
+  return out;
+}
+
 TEST(StepReader, OptionsOutOfRangeNameTheOption) {
   StepOptions o;
   o.deflection = -1;
-  EXPECT_THAT(std::string(ValidateStepOptions(o).message()), HasSubstr("--deflection"));
+  EXPECT_EQ(FieldNames(ValidateStepOptions(o)), std::vector<std::string>{"step.deflection"});
   o = {};
   o.angular_deflection_deg = 0.01;
-  EXPECT_THAT(std::string(ValidateStepOptions(o).message()), HasSubstr("--angular-deflection"));
+  EXPECT_EQ(FieldNames(ValidateStepOptions(o)), std::vector<std::string>{"step.angular_deflection_deg"});
   o = {};
   o.solid = 1;
   o.all_solids = true;
-  EXPECT_THAT(std::string(ValidateStepOptions(o).message()), HasSubstr("--all-solids"));
+  EXPECT_EQ(FieldNames(ValidateStepOptions(o)), (std::vector<std::string>{"step.solid", "step.all_solids"}));
   PartLoadOptions tiny;
   tiny.step.deflection = 1e-6;  // below 1e-5 x the bracket's 127 mm diagonal
   auto part = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), tiny);

@@ -203,7 +203,7 @@ std::vector<OptionCase> OptionCases() {
     cases.push_back(std::move(c));
   };
   add(
-      "NegativeToolRadius", "--tool-radius -1", "tool.radius: must be a finite number >= 0",
+      "NegativeToolRadius", "--tool-radius -1", "--tool-radius: must be a finite number >= 0",
       [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(-1); }, "tool.radius: must be a finite number >= 0");
   add(
       "NanToolRadius", "--tool-radius nan", "--tool-radius: 'nan' is not a finite number",
@@ -211,32 +211,32 @@ std::vector<OptionCase> OptionCases() {
       "tool.radius: must be a finite number >= 0");
   add(
       "AbsurdToolRadius", "--tool-radius 1e9",
-      "tool.radius: 1e+09 is more than 100 times the part's bounding-box diagonal (53.8516)",
+      "--tool-radius: 1e+09 is more than 100 times the part's bounding-box diagonal (53.8516)",
       [](v1::PlanRequest* r) { r->mutable_tool()->set_radius(1e9); },
       "tool.radius: 1e+09 is more than 100 times the part's bounding-box diagonal (53.8516)");
   add(
-      "ScallopWithZeroRadius", "--tool-radius 0 --stepover 1", "stepover: a scallop height needs tool.radius > 0",
+      "ScallopWithZeroRadius", "--tool-radius 0 --stepover 1", "--stepover: a scallop height needs --tool-radius > 0",
       [](v1::PlanRequest* r) {
         r->mutable_tool()->set_radius(0);
         r->mutable_options()->set_stepover(1);
       },
       "stepover: a scallop height needs tool.radius > 0");
   add(
-      "SetupsTooMany", "--tool-radius 1 --setups 17", "setups: 17 is outside 1..16",
+      "SetupsTooMany", "--tool-radius 1 --setups 17", "--setups: 17 is outside 1..16",
       [](v1::PlanRequest* r) { r->mutable_options()->set_setups(17); }, "setups: 17 is outside 1..16");
   add(
-      "SetupsNegative", "--tool-radius 1 --setups -1", "setups: -1 is outside 1..16",
+      "SetupsNegative", "--tool-radius 1 --setups -1", "--setups: -1 is outside 1..16",
       [](v1::PlanRequest* r) { r->mutable_options()->set_setups(-1); }, "setups: -1 is outside 1..16");
   add(
-      "ClustersOutOfRange", "--tool-radius 1 --clusters 99999", "clusters: 99999 is outside 0..5000 (0 = default)",
+      "ClustersOutOfRange", "--tool-radius 1 --clusters 99999", "--clusters: 99999 is outside 0..5000 (0 = default)",
       [](v1::PlanRequest* r) { r->mutable_options()->set_clusters(99999); },
       "clusters: 99999 is outside 0..5000 (0 = default)");
   add(
-      "DirectionsOutOfRange", "--tool-radius 1 --directions 3", "directions: 3 is outside 16..20000 (0 = default)",
+      "DirectionsOutOfRange", "--tool-radius 1 --directions 3", "--directions: 3 is outside 16..20000 (0 = default)",
       [](v1::PlanRequest* r) { r->mutable_options()->set_directions(3); },
       "directions: 3 is outside 16..20000 (0 = default)");
   add(
-      "AlternativesOutOfRange", "--tool-radius 1 --alternatives 17", "alternatives: 17 is outside 0..16",
+      "AlternativesOutOfRange", "--tool-radius 1 --alternatives 17", "--alternatives: 17 is outside 0..16",
       [](v1::PlanRequest* r) { r->mutable_options()->set_alternatives(17); }, "alternatives: 17 is outside 0..16");
   return cases;
 }

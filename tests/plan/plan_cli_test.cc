@@ -86,15 +86,15 @@ TEST(PlanCli, BadOptionsExitTwoNamingTheOption) {
   const std::string part = Generated("box");
   const std::pair<std::string, std::string> cases[] = {
       {"", "--tool-radius is required"},
-      {"--tool-radius -1", "tool.radius"},
-      {"--tool-radius 1 --setups 0", "setups: 0 is outside 1..16"},
+      {"--tool-radius -1", "--tool-radius: must be a finite number >= 0"},
+      {"--tool-radius 1 --setups 0", "--setups: 0 is outside 1..16"},
       {"--tool-radius 1 --setups many", "--setups"},
-      {"--tool-radius 1 --alternatives -1", "alternatives: -1 is outside 0..16"},
-      {"--tool-radius 1 --directions 2", "directions: 2 is outside"},
+      {"--tool-radius 1 --alternatives -1", "--alternatives: -1 is outside 0..16"},
+      {"--tool-radius 1 --directions 2", "--directions: 2 is outside"},
       {"--tool-radius 1 --cluster-method fuzzy", "--cluster-method"},
       {"--tool-radius 1 --algorithm magic", "--algorithm"},
       {"--tool-radius abc", "--tool-radius"},
-      {"--tool-radius 0 --stepover 1", "stepover"},
+      {"--tool-radius 0 --stepover 1", "--stepover: a scallop height needs --tool-radius > 0"},
   };
   for (const auto& [flags, message] : cases) {
     const auto run = RunCommand(kCli + " plan " + part + " " + flags);

@@ -211,7 +211,7 @@ TEST(StepRpc, ACrashingOrHangingReaderIsAnErrorAndTheServerKeepsServing) {
     const auto start = std::chrono::steady_clock::now();
     const grpc::Status status = Call(server, FileRequest(v1::MESH_FORMAT_STEP, bytes, "h.stp"), &response);
     EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-    EXPECT_THAT(status.error_message(), HasSubstr("longer than the limit of 0.5 s"));
+    EXPECT_THAT(status.error_message(), HasSubstr("longer than the limit (0.5 s, --step-timeout)"));
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
   }
 }
