@@ -1,11 +1,11 @@
 # The command-line client. Commands live in a library so tests can call them in-process.
 add_library(sp_cli STATIC args.cc report_error.cc mesh_info_command.cc generate_command.cc
-  plan_command.cc plan_json.cc part_options.cc)
+  plan_command.cc plan_json.cc part_options.cc tool_options.cc)
 # The gRPC client side (remote plan, health) is the plugin setup-planner-remote.so, opened on the
 # first remote call (remote_plugin.h), so a local run never maps gRPC, protobuf and OpenSSL.
 target_sources(sp_cli PRIVATE remote_plan_calls.cc health_command.cc)
 target_include_directories(sp_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sp_cli PUBLIC core_cad core_plan core_render core_render_page core_mesh nlohmann_json::nlohmann_json absl::strings
+target_link_libraries(sp_cli PUBLIC sp_app core_cad core_plan core_render core_render_page core_mesh nlohmann_json::nlohmann_json absl::strings
   absl::str_format PRIVATE core_plugin sp_options sp_sanitizers)
 add_dependencies(sp_cli setup-planner-remote)
 

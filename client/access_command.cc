@@ -12,6 +12,7 @@
 #include "client/args.h"
 #include "client/command.h"
 #include "client/part_options.h"
+#include "client/tool_options.h"
 #include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
 #include "core/visibility/accessibility_oracle.h"
@@ -33,20 +34,11 @@ absl::StatusOr<Vec3> ParseDirection(const std::string& text) {
   return Normalized(d);
 }
 
-absl::StatusOr<ToolSpec> ParseTool(const Args& args) {
-  if (!args.Has("tool-radius")) return absl::InvalidArgumentError("--tool-radius R is required");
-  ToolSpec tool;
-  SP_ASSIGN_OR_RETURN(tool.radius, args.GetDouble("tool-radius", 0.0));
-  SP_ASSIGN_OR_RETURN(tool.length, args.GetDouble("tool-length", 0.0));
-  SP_ASSIGN_OR_RETURN(tool.holder_radius, args.GetDouble("holder-radius", 0.0));
-  return tool;
-}
-
 absl::Status Run(const Args& args, std::ostream& out) {
   if (args.positional().size() != 1) {
     return absl::InvalidArgumentError("expected exactly one MESH file");
   }
-  SP_ASSIGN_OR_RETURN(const ToolSpec tool, ParseTool(args));
+  SP_ASSIGN_OR_RETURN(const ToolSpec tool, ParseToolOptions(args));
   const std::vector<std::string> texts = args.GetAll("direction");
   if (texts.empty()) return absl::InvalidArgumentError("at least one --direction x,y,z is required");
   std::vector<Vec3> directions;
@@ -107,7 +99,8 @@ absl::Status Run(const Args& args, std::ostream& out) {
 }  // namespace
 
 int RunAccess(const CommandArgs& argv) {
-  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "direction"}, {"json"}};
+  OptionSpec spec{{"direction"}, {"json"}};
+  spec.with_value.insert(ToolOptionsWithValue().begin(), ToolOptionsWithValue().end());
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);

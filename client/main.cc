@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "app/memory/huge_page_heap.h"
 #include "client/command.h"
 #include "core/cad/step_subprocess.h"
-#include "app/memory/huge_page_heap.h"
 
 namespace {
 

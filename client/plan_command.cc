@@ -8,18 +8,17 @@
 #include <mutex>
 
 #include "absl/strings/str_cat.h"
+#include "app/plan_part.h"
 #include "client/args.h"
 #include "client/command.h"
 #include "client/part_options.h"
 #include "client/plan_json.h"
 #include "client/remote_plan.h"
-#include "core/cad/cad_face_results.h"
+#include "client/tool_options.h"
 #include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/mesh_writer.h"
-#include "core/plan/plan_setups.h"
 #include "core/render/cad_face_colors.h"
-#include "core/render/page/plan_page.h"
 #include "core/render/plan_render.h"
 
 namespace sp::cli {
@@ -44,7 +43,6 @@ class TerminalProgress : public Progress {
 
 absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
   PlanOptions o;
-  if (!args.Has("tool-radius")) return absl::InvalidArgumentError("--tool-radius is required");
   auto number = [&](const char* name, double fallback) { return args.GetDouble(name, fallback); };
   // Integers that fit an int; ranges are ValidatePlanOptions' business.
   auto integer = [&](const char* name, int64_t fallback) -> absl::StatusOr<int64_t> {
@@ -56,12 +54,7 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
   };
   absl::StatusOr<double> d;
   absl::StatusOr<int64_t> i;
-  if (!(d = number("tool-radius", 0)).ok()) return d.status();
-  o.tool.radius = *d;
-  if (!(d = number("tool-length", 0)).ok()) return d.status();
-  o.tool.length = *d;
-  if (!(d = number("holder-radius", 0)).ok()) return d.status();
-  o.tool.holder_radius = *d;
+  SP_ASSIGN_OR_RETURN(o.tool, ParseToolOptions(args));
   if (!(d = number("stepover", 0)).ok()) return d.status();
   o.stepover = *d;
   // Ranges are checked by ValidatePlanOptions (core/plan/plan_options.h), the one validator the
@@ -106,10 +99,10 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 }  // namespace
 
 int RunPlan(const CommandArgs& argv) {
-  OptionSpec spec{
-      {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
-       "seed", "stepover", "algorithm", "alternatives", "json", "ply", "png", "html", "color-by", "server", "timeout"},
-      {"no-refine"}};
+  OptionSpec spec{{"setups", "clusters", "cluster-method", "directions", "samples", "seed", "stepover", "algorithm",
+                   "alternatives", "json", "ply", "png", "html", "color-by", "server", "timeout"},
+                  {"no-refine"}};
+  spec.with_value.insert(ToolOptionsWithValue().begin(), ToolOptionsWithValue().end());
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);
@@ -160,7 +153,13 @@ int RunPlan(const CommandArgs& argv) {
       stop.SetDeadline(StopToken::Clock::now() +
                        std::chrono::duration_cast<StopToken::Clock::duration>(std::chrono::duration<double>(*timeout)));
     }
-    plan = PlanSetups(part->loaded, *options, stop, progress.get());
+    absl::StatusOr<app::PartPlan> planned = app::PlanPart(*part, *options, stop, progress.get());
+    if (planned.ok()) {
+      plan = std::move(planned->plan);
+      cad_faces = std::move(planned->cad_faces);
+    } else {
+      plan = planned.status();
+    }
   }
   progress.reset();
   if (!plan.ok()) return ReportError("plan", plan.status());
@@ -168,16 +167,7 @@ int RunPlan(const CommandArgs& argv) {
     part = LoadPartFile(path, *load);
     if (!part.ok()) return ReportError("plan", part.status());
   }
-  if (!args->Has("server")) {
-    source = part->source;
-    if (source.has_cad_faces()) {
-      // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
-      auto faces = CadFaceResults(part->loaded.mesh, plan->face_setup, static_cast<int32_t>(plan->setups.size()),
-                                  source.triangle_face, source.face_count);
-      if (!faces.ok()) return ReportError("plan", faces.status());
-      cad_faces = std::move(*faces);
-    }
-  }
+  if (!args->Has("server")) source = part->source;
   const std::vector<int32_t>& triangle_cad_face = source.triangle_face;
   const LoadedMesh* loaded = part.ok() ? &part->loaded : nullptr;
 
@@ -217,13 +207,7 @@ int RunPlan(const CommandArgs& argv) {
     if (absl::Status s = WritePng(args->Get("png"), *image); !s.ok()) return ReportError("plan", s);
   }
   if (args->Has("html")) {
-    PlanPageOptions page;
-    page.title = path;
-    page.tool_radius = options->tool.radius;
-    page.stepover = options->stepover;
-    // The page names a triangle's B-rep face 1-based (FreeCAD's FaceN), 0 = none.
-    for (int32_t f : triangle_cad_face) page.triangle_cad_face.push_back(f + 1);
-    auto html = PlanPageHtml(loaded->mesh, *plan, page);
+    auto html = app::PlanPage(*loaded, source, *plan, *options, path);
     if (!html.ok()) return ReportError("plan", html.status());
     if (absl::Status s = WriteFileBytes(args->Get("html"), *html); !s.ok()) return ReportError("plan", s);
   }

@@ -8,6 +8,7 @@
 #include "client/args.h"
 #include "client/command.h"
 #include "client/part_options.h"
+#include "client/tool_options.h"
 #include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
 #include "core/visibility/visibility_cone.h"
@@ -23,12 +24,8 @@ absl::Status Run(const Args& args, std::ostream& out) {
   if (args.positional().size() != 1) {
     return absl::InvalidArgumentError("expected exactly one MESH file");
   }
-  if (!args.Has("tool-radius")) return absl::InvalidArgumentError("--tool-radius R is required");
+  SP_ASSIGN_OR_RETURN(const ToolSpec tool, ParseToolOptions(args));
   if (!args.Has("face")) return absl::InvalidArgumentError("--face I is required");
-  ToolSpec tool;
-  SP_ASSIGN_OR_RETURN(tool.radius, args.GetDouble("tool-radius", 0.0));
-  SP_ASSIGN_OR_RETURN(tool.length, args.GetDouble("tool-length", 0.0));
-  SP_ASSIGN_OR_RETURN(tool.holder_radius, args.GetDouble("holder-radius", 0.0));
   SP_ASSIGN_OR_RETURN(const int64_t face, args.GetInt("face", 0));
   VisibilityMapOptions options;
   SP_ASSIGN_OR_RETURN(const int64_t count, args.GetInt("directions", options.directions));
@@ -124,7 +121,8 @@ absl::Status Run(const Args& args, std::ostream& out) {
 }  // namespace
 
 int RunVisibility(const CommandArgs& argv) {
-  OptionSpec spec{{"tool-radius", "tool-length", "holder-radius", "face", "directions", "refine"}, {"json"}};
+  OptionSpec spec{{"face", "directions", "refine"}, {"json"}};
+  spec.with_value.insert(ToolOptionsWithValue().begin(), ToolOptionsWithValue().end());
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);

@@ -5,14 +5,14 @@
 add_library(sp_server STATIC worker_pool.cc plan_request.cc upload_assembly.cc call_reactors.cc
   planner_service.cc server_runner.cc flag_spelling.cc)
 target_include_directories(sp_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sp_server PUBLIC sp_api sp_proto gRPC::grpc++
+target_link_libraries(sp_server PUBLIC sp_app sp_api sp_proto gRPC::grpc++
   gRPC::grpc++_reflection Threads::Threads PRIVATE absl::strings absl::str_format sp_options
   sp_sanitizers)
 
 add_library(sp_server_production STATIC production_backend.cc)
 target_include_directories(sp_server_production PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_server_production PUBLIC sp_server PRIVATE sp_options sp_sanitizers)
-target_link_libraries(sp_server_production PRIVATE core_plan core_mhp core_render_page sp_api)
+target_link_libraries(sp_server_production PRIVATE sp_app core_plan core_mhp sp_api)
 
 add_executable(setup-planner-server main.cc)
 target_link_libraries(setup-planner-server PRIVATE sp_server_production sp_server absl::flags

@@ -1,6 +1,7 @@
 #include "server/plan_request.h"
 
 #include "api/plan_convert.h"
+#include "app/plan_part.h"
 #include "core/common/status_macros.h"
 
 namespace sp::server {
@@ -40,15 +41,11 @@ absl::Status PlanRequest(const PlannerBackend& backend, const RequestLimits& lim
     const bool named = request.mesh().has_file() && !request.mesh().file().name().empty();
     SP_ASSIGN_OR_RETURN(
         *response->mutable_html_page(),
-        backend.render_page(mesh, plan, options, named ? request.mesh().file().name() : "mesh",
-                            part.source.has_cad_faces() ? part.source.triangle_face : std::vector<int32_t>{}));
+        backend.render_page(mesh, part.source, plan, options, named ? request.mesh().file().name() : "mesh"));
   }
   api::SetupPlanToProto(plan, response->mutable_plan());
-  // Results per B-rep face, from the plan's per-triangle setups (the plan itself is unchanged).
   if (part.source.has_cad_faces()) {
-    SP_ASSIGN_OR_RETURN(const std::vector<CadFaceResult> cad_faces,
-                        CadFaceResults(mesh.mesh, plan.face_setup, static_cast<int32_t>(plan.setups.size()),
-                                       part.source.triangle_face, part.source.face_count));
+    SP_ASSIGN_OR_RETURN(const std::vector<CadFaceResult> cad_faces, app::CadFacesOf(mesh, part.source, plan));
     api::CadFacesToProto(cad_faces, part.source.triangle_face, response->mutable_plan());
   }
   api::MeshSummaryToProto(mesh, response->mutable_mesh());

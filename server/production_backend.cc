@@ -1,10 +1,10 @@
 #include "server/production_backend.h"
 
 #include "api/mhp_convert.h"
+#include "app/plan_part.h"
 #include "core/common/status_macros.h"
 #include "core/mhp/mhp.h"
 #include "core/plan/plan_setups.h"
-#include "core/render/page/plan_page.h"
 
 namespace sp::server {
 namespace {
@@ -41,16 +41,7 @@ PlannerBackend ProductionBackend() {
   backend.plan = [](const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop, Progress* progress) {
     return PlanSetups(mesh, options, stop, progress);
   };
-  backend.render_page = [](const LoadedMesh& mesh, const SetupPlan& plan, const PlanOptions& options,
-                           const std::string& title, const std::vector<int32_t>& triangle_cad_face) {
-    // The CLI's `plan --html` options, so both give the same bytes.
-    PlanPageOptions page;
-    page.title = title;
-    page.tool_radius = options.tool.radius;
-    page.stepover = options.stepover;
-    for (int32_t f : triangle_cad_face) page.triangle_cad_face.push_back(f + 1);  // "FaceN" is 1-based
-    return PlanPageHtml(mesh.mesh, plan, page);
-  };
+  backend.render_page = app::PlanPage;
   backend.solve_mhp = SolveMhpRequest;
   return backend;
 }

@@ -11,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "core/cad/cad_part.h"
 #include "core/cad/step_subprocess.h"
 #include "core/common/progress.h"
 #include "core/common/stop_token.h"
@@ -26,11 +27,10 @@ struct PlannerBackend {
   std::function<absl::Status(const PlanOptions&, const LoadedMesh&)> validate;
   // PlanSetups: must poll `stop` and return its status when it trips; `progress` may be null.
   std::function<absl::StatusOr<SetupPlan>(const LoadedMesh&, const PlanOptions&, const StopToken&, Progress*)> plan;
-  // The HTML page of a plan for PlanRequest.html_page (null: such requests are UNIMPLEMENTED).
-  // `title` names the mesh (the client's file name, or "mesh").
-  // `triangle_cad_face`: #F 0-based B-rep face per triangle for STEP input, else empty.
-  std::function<absl::StatusOr<std::string>(const LoadedMesh&, const SetupPlan&, const PlanOptions&,
-                                            const std::string& title, const std::vector<int32_t>& triangle_cad_face)>
+  // The HTML page of a plan for PlanRequest.html_page, as app::PlanPage (null: such requests are
+  // UNIMPLEMENTED). `title` names the mesh (the client's file name, or "mesh").
+  std::function<absl::StatusOr<std::string>(const LoadedMesh&, const PartSource&, const SetupPlan&, const PlanOptions&,
+                                            const std::string& title)>
       render_page;
   // The bare MHP solver with its proto conversion (null: SolveMhp is UNIMPLEMENTED).
   std::function<absl::Status(const setupplanner::v1::MhpRequest&, const StopToken&, setupplanner::v1::MhpResponse*)>

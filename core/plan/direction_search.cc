@@ -28,7 +28,7 @@ int FrameCount(const CandidateDirections& cands, const std::vector<int>& picks) 
   return n;
 }
 
-double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
+double Weight(const PlanScene& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
 
 // Set bits of a & b over `words` words. Built twice, with the POPCNT instruction and without,
 // the loader picking one for the CPU: a baseline x86-64 build otherwise calls libgcc's popcount.
@@ -43,7 +43,7 @@ AndPopcount(const uint64_t* a, const uint64_t* b, size_t words) {
 }
 
 // Whether every reachable sample has the same weight (area-weighted sampling).
-bool EqualWeights(const PlanContext& ctx) {
+bool EqualWeights(const PlanScene& ctx) {
   const size_t w = ctx.reachable.size();
   bool equal = w > 0;
   for (size_t i = 1; i < w && equal; ++i) equal = Weight(ctx, i) == Weight(ctx, 0);
@@ -52,7 +52,7 @@ bool EqualWeights(const PlanContext& ctx) {
 
 }  // namespace
 
-std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
+std::vector<double> WeightedGram(const PlanScene& ctx, const CandidateDirections& cands, const StopToken& stop,
                                  absl::Status* status) {
   const size_t c_count = cands.directions.size();
   const size_t w = ctx.reachable.size();
@@ -227,8 +227,9 @@ absl::StatusOr<std::vector<Vec3>> FrameDirections(const FaceFrame& faces, const 
   return out;
 }
 
-absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std::vector<Vec3>& frame,
-                                                    const std::vector<Vec3>& engine, const StopToken& stop) {
+absl::StatusOr<CandidateDirections> BuildCandidates(const PlanScene& ctx, PlanCache& cache,
+                                                    const std::vector<Vec3>& frame, const std::vector<Vec3>& engine,
+                                                    const StopToken& stop) {
   CandidateDirections out;
   const size_t w = ctx.reachable.size();
   out.words = (w + 63) / 64;
@@ -270,7 +271,7 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
   for (size_t first = 0; first < extra.size(); first += kExtraPerBatch) {
     const std::vector<Vec3> batch(extra.begin() + first,
                                   extra.begin() + std::min(extra.size(), first + kExtraPerBatch));
-    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, batch, stop));
+    SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, cache, batch, stop));
     SP_RETURN_IF_ERROR(ParallelForChunks(batch.size(), 1, stop, [&](size_t begin, size_t end) {
       for (size_t k = begin; k < end; ++k) {
         const size_t c = d_count + first + k;
@@ -300,7 +301,7 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
   return out;
 }
 
-PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, const std::vector<int>& picks) {
+PlanScore ScorePicks(const PlanScene& ctx, const CandidateDirections& cands, const std::vector<int>& picks) {
   PlanScore score;
   score.frame_directions = FrameCount(cands, picks);
   for (size_t i = 0; i < ctx.reachable.size(); ++i) {
@@ -353,7 +354,7 @@ std::vector<std::vector<int>> PlansFromScored(const CandidateDirections& cands, 
   return out;
 }
 
-absl::StatusOr<PairScan> EligiblePairs(const PlanContext& ctx, const CandidateDirections& cands, double total,
+absl::StatusOr<PairScan> EligiblePairs(const PlanScene& ctx, const CandidateDirections& cands, double total,
                                        const StopToken& stop) {
   const size_t c_count = cands.directions.size();
   PairScan scan;
@@ -396,7 +397,7 @@ absl::StatusOr<PairScan> EligiblePairs(const PlanContext& ctx, const CandidateDi
   return scan;
 }
 
-std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
+std::vector<std::vector<int>> SearchPlans(const PlanScene& ctx, const CandidateDirections& cands, int size,
                                           int distinct, const StopToken& stop) {
   const size_t c_count = cands.directions.size();
   double total = 0.0;

@@ -45,17 +45,18 @@ struct CandidateDirections {
 // `frame`, `engine` and AxisCircleDirections() are added after the sampled ones (exact duplicates
 // dropped);
 // their served bits cost one oracle pass over the reachable samples. Errors: from `stop`.
-absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std::vector<Vec3>& frame,
-                                                    const std::vector<Vec3>& engine, const StopToken& stop);
+absl::StatusOr<CandidateDirections> BuildCandidates(const PlanScene& ctx, PlanCache& cache,
+                                                    const std::vector<Vec3>& frame, const std::vector<Vec3>& engine,
+                                                    const StopToken& stop);
 
 // G[a * C + b] for candidates a < b (0 elsewhere): the weight of the reachable samples both a and
 // b serve, for any weights (EligiblePairs computes the entries of equal weights as popcounts
 // instead). Summed in fixed chunks of samples, each in sample order, so the same at any thread
 // count. On a stop, `status` is set from `stop` and the matrix is partial.
-std::vector<double> WeightedGram(const PlanContext& ctx, const CandidateDirections& cands, const StopToken& stop,
+std::vector<double> WeightedGram(const PlanScene& ctx, const CandidateDirections& cands, const StopToken& stop,
                                  absl::Status* status);
 // Sample-level score of candidate indices `picks` (coverage, Q, frame count).
-PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, const std::vector<int>& picks);
+PlanScore ScorePicks(const PlanScene& ctx, const CandidateDirections& cands, const std::vector<int>& picks);
 
 // The pairs a < b of candidates, in that order, with their coverage covered[a] + covered[b] -
 // G[a, b]; and the eligible ones (coverage within kCoverageTolerance x `total` of the best), by
@@ -73,7 +74,7 @@ struct PairScan {
   std::vector<CandidatePair> pairs;
   std::vector<size_t> eligible;  // indices into pairs
 };
-absl::StatusOr<PairScan> EligiblePairs(const PlanContext& ctx, const CandidateDirections& cands, double total,
+absl::StatusOr<PairScan> EligiblePairs(const PlanScene& ctx, const CandidateDirections& cands, double total,
                                        const StopToken& stop);
 
 // A plan of candidate indices and its sample-level score.
@@ -91,7 +92,7 @@ std::vector<std::vector<int>> PlansFromScored(const CandidateDirections& cands, 
 // (DistinctPlans); then (when not already listed) the plan of largest coverage and the best plan
 // made of frame directions only. Exact on the samples: every pair's coverage is computed, and Q
 // is found by a branch and bound on the bound Q(a, b) <= Q(a) + Q(b).
-std::vector<std::vector<int>> SearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
+std::vector<std::vector<int>> SearchPlans(const PlanScene& ctx, const CandidateDirections& cands, int size,
                                           int distinct, const StopToken& stop);
 
 // Bits of the reachable samples that `picks` serve.

@@ -20,8 +20,8 @@ Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
 
 // The six candidates of one tilt are cast together, so each sample's start ball is checked once
 // per batch rather than once per candidate.
-absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service,
-                              const StopToken& stop, StageClock& clock) {
+absl::Status RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vector<Vec3>& directions,
+                              SampleService& service, const StopToken& stop, StageClock& clock) {
   constexpr int kAzimuths = 6;
   constexpr int kMaxTrials = 48;
   SampleScore best = ScoreSamples(ctx, directions, service);
@@ -36,7 +36,7 @@ absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, S
         std::vector<Vec3> candidates;
         for (int a = 0; a < kAzimuths; ++a) candidates.push_back(Tilt(directions[k], steps[step], a * kPi / 3));
         trials += kAzimuths;
-        SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> served, ServeSamples(ctx, candidates, stop));
+        SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> served, ServeSamples(ctx, cache, candidates, stop));
         int pick = -1;
         for (int a = 0; a < kAzimuths; ++a) {
           SP_RETURN_IF_ERROR(stop.Check());

@@ -17,8 +17,8 @@ namespace sp::plan_internal {
 // the best of the six when the sample-level Q rises and the served weight does not fall (at most
 // 48 trial directions). `service` holds the rows of `directions` and is kept in step.
 // Errors: from `stop`.
-absl::Status RefineDirections(PlanContext& ctx, std::vector<Vec3>& directions, SampleService& service,
-                              const StopToken& stop, StageClock& clock);
+absl::Status RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vector<Vec3>& directions,
+                              SampleService& service, const StopToken& stop, StageClock& clock);
 
 }  // namespace sp::plan_internal
 

@@ -22,7 +22,7 @@ struct DualClusters {
   int64_t splits = 0;
 };
 
-absl::StatusOr<DualClusters> SplitUntilDualsAreNonEmpty(const PlanContext& ctx,
+absl::StatusOr<DualClusters> SplitUntilDualsAreNonEmpty(const PlanScene& ctx,
                                                         std::vector<std::vector<int32_t>> clusters,
                                                         const StopToken& stop) {
   DualClusters out;
@@ -51,7 +51,7 @@ absl::StatusOr<DualClusters> SplitUntilDualsAreNonEmpty(const PlanContext& ctx,
   return out;
 }
 
-Vec3 WeightedMeanNormal(const PlanContext& ctx, const std::vector<int32_t>& members) {
+Vec3 WeightedMeanNormal(const PlanScene& ctx, const std::vector<int32_t>& members) {
   Vec3 sum;
   for (int32_t s : members) sum += ctx.samples.weights[s] * ctx.samples.normals[s];
   return Norm(sum) > 0 ? Normalized(sum) : ctx.samples.normals[members.front()];
@@ -59,7 +59,7 @@ Vec3 WeightedMeanNormal(const PlanContext& ctx, const std::vector<int32_t>& memb
 
 }  // namespace
 
-absl::StatusOr<MhpStageResult> SolveTwoSetups(PlanContext& ctx, const std::vector<int32_t>& subset,
+absl::StatusOr<MhpStageResult> SolveTwoSetups(const PlanScene& ctx, const std::vector<int32_t>& subset,
                                               const PlanOptions& options, const StopToken& stop) {
   MhpStageResult out;
   std::vector<Vec3> normals;

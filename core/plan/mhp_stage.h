@@ -33,7 +33,7 @@ struct MhpStageResult {
 };
 
 // `subset`: indices of reachable samples. Errors: the MHP solvers', Cancelled/DeadlineExceeded.
-absl::StatusOr<MhpStageResult> SolveTwoSetups(PlanContext& ctx, const std::vector<int32_t>& subset,
+absl::StatusOr<MhpStageResult> SolveTwoSetups(const PlanScene& ctx, const std::vector<int32_t>& subset,
                                               const PlanOptions& options, const StopToken& stop);
 
 // The paper's E for any directions, with visibility as the hard constraint it is in §3.3: each

@@ -9,7 +9,7 @@
 
 namespace sp::plan_internal {
 
-double ServableWeight(const PlanContext& ctx, const CandidateDirections& cands) {
+double ServableWeight(const PlanScene& ctx, const CandidateDirections& cands) {
   std::vector<int> all(cands.directions.size());
   for (size_t c = 0; c < all.size(); ++c) all[c] = static_cast<int>(c);
   const std::vector<uint64_t> mask = ServedMask(cands, all);
@@ -20,7 +20,7 @@ double ServableWeight(const PlanContext& ctx, const CandidateDirections& cands) 
   return weight;
 }
 
-std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& cands, std::vector<int> picks, int target,
+std::vector<int> AddSetups(const PlanScene& ctx, const CandidateDirections& cands, std::vector<int> picks, int target,
                            bool until_reached, const StopToken& stop) {
   const size_t w = ctx.reachable.size();
   double total = 0.0;
@@ -81,17 +81,17 @@ std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& ca
   return picks;
 }
 
-absl::StatusOr<std::vector<int>> CoverLeftoverFaces(PlanContext& ctx, const CandidateDirections& cands,
-                                                    const std::vector<int32_t>& faces, size_t picks_count,
-                                                    size_t max_count, double tolerance_area, const StopToken& stop,
-                                                    double* left_reachable_area) {
+absl::StatusOr<std::vector<int>> CoverLeftoverFaces(const PlanScene& ctx, PlanCache& cache,
+                                                    const CandidateDirections& cands, const std::vector<int32_t>& faces,
+                                                    size_t picks_count, size_t max_count, double tolerance_area,
+                                                    const StopToken& stop, double* left_reachable_area) {
   std::vector<Vec3> points, normals;
   for (int32_t f : faces) {
     points.push_back(ctx.faces.centroids[f]);
     normals.push_back(ctx.faces.normals[f]);
   }
   SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows,
-                      PointAccessibility(*ctx.oracle, points, normals, cands.directions, stop, &ctx.rays));
+                      PointAccessibility(*ctx.oracle, points, normals, cands.directions, stop, &cache.rays));
   std::vector<uint8_t> open(faces.size(), 0);  // reachable by some candidate, not yet by a pick
   double left = 0.0;
   for (size_t i = 0; i < faces.size(); ++i) {

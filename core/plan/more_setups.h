@@ -15,7 +15,7 @@
 namespace sp::plan_internal {
 
 // Weight of the reachable samples some candidate serves.
-double ServableWeight(const PlanContext& ctx, const CandidateDirections& cands);
+double ServableWeight(const PlanScene& ctx, const CandidateDirections& cands);
 
 // Adds candidates to `picks` one at a time, on the samples: the one serving the most weight no
 // pick serves yet, among those within kCoverageTolerance * area / kMaxSetups of that gain the one
@@ -23,7 +23,7 @@ double ServableWeight(const PlanContext& ctx, const CandidateDirections& cands);
 // with `until_reached`, also once what is left of the servable weight is within
 // kCoverageTolerance of the part's area (or nothing more can be served). Once `stop` fires it
 // returns what it has (the caller checks the token).
-std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& cands, std::vector<int> picks, int target,
+std::vector<int> AddSetups(const PlanScene& ctx, const CandidateDirections& cands, std::vector<int> picks, int target,
                            bool until_reached, const StopToken& stop);
 
 // `--setups auto` on the faces: `faces` are valid faces no pick reaches. Their exact rows over
@@ -31,10 +31,10 @@ std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& ca
 // `tolerance_area` and picks has fewer than `max_count` entries, the candidate reaching the most
 // of that area is added (ties: lower index). Returns the picks added; `*left_reachable_area` is
 // the reachable area still unreached. Errors: from `stop`.
-absl::StatusOr<std::vector<int>> CoverLeftoverFaces(PlanContext& ctx, const CandidateDirections& cands,
-                                                    const std::vector<int32_t>& faces, size_t picks_count,
-                                                    size_t max_count, double tolerance_area, const StopToken& stop,
-                                                    double* left_reachable_area);
+absl::StatusOr<std::vector<int>> CoverLeftoverFaces(const PlanScene& ctx, PlanCache& cache,
+                                                    const CandidateDirections& cands, const std::vector<int32_t>& faces,
+                                                    size_t picks_count, size_t max_count, double tolerance_area,
+                                                    const StopToken& stop, double* left_reachable_area);
 
 }  // namespace sp::plan_internal
 

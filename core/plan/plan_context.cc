@@ -5,7 +5,8 @@
 
 namespace sp::plan_internal {
 
-absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx, const std::vector<Vec3>& directions,
+absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(const PlanScene& ctx, PlanCache& cache,
+                                                               const std::vector<Vec3>& directions,
                                                                const StopToken& stop) {
   std::vector<Vec3> points, normals;
   points.reserve(ctx.reachable.size());
@@ -14,15 +15,17 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> ServeSamples(PlanContext& ctx,
     points.push_back(ctx.samples.points[s]);
     normals.push_back(ctx.samples.normals[s]);
   }
-  return PointAccessibility(*ctx.oracle, points, normals, directions, stop, &ctx.rays, &ctx.reachable_starts);
+  return PointAccessibility(*ctx.oracle, points, normals, directions, stop, &cache.rays, &cache.reachable_starts);
 }
 
-absl::StatusOr<std::vector<uint8_t>> ServeSamples(PlanContext& ctx, const Vec3& direction, const StopToken& stop) {
-  SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows, ServeSamples(ctx, std::vector<Vec3>{direction}, stop));
+absl::StatusOr<std::vector<uint8_t>> ServeSamples(const PlanScene& ctx, PlanCache& cache, const Vec3& direction,
+                                                  const StopToken& stop) {
+  SP_ASSIGN_OR_RETURN(std::vector<std::vector<uint8_t>> rows,
+                      ServeSamples(ctx, cache, std::vector<Vec3>{direction}, stop));
   return std::move(rows[0]);
 }
 
-SampleScore ScoreSamples(const PlanContext& ctx, const std::vector<Vec3>& directions, const SampleService& service) {
+SampleScore ScoreSamples(const PlanScene& ctx, const std::vector<Vec3>& directions, const SampleService& service) {
   SampleScore score;
   for (size_t i = 0; i < ctx.reachable.size(); ++i) {
     const int32_t s = ctx.reachable[i];

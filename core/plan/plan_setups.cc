@@ -21,7 +21,8 @@ namespace sp {
 namespace {
 
 using plan_internal::CandidateDirections;
-using plan_internal::PlanContext;
+using plan_internal::PlanCache;
+using plan_internal::PlanScene;
 using plan_internal::PlanScore;
 using plan_internal::StageClock;
 
@@ -65,7 +66,7 @@ PlanScore FaceScore(const Shortlisted& s) {
 
 // Sample-level plans of one or two setups (with auto: one when one reaches what any candidate
 // does within the tolerance, else two), best first; `distinct` of them distinct.
-std::vector<std::vector<int>> SamplePlans(const PlanContext& ctx, const CandidateDirections& cands,
+std::vector<std::vector<int>> SamplePlans(const PlanScene& ctx, const CandidateDirections& cands,
                                           const PlanOptions& options, const StopToken& stop) {
   const int distinct = std::max(1, options.alternatives);
   if (options.auto_setups) {
@@ -88,6 +89,202 @@ std::string DescribeDirections(const std::vector<Vec3>& d) {
   return out;
 }
 
+// What the search steps leave for the exact check on the faces.
+struct Shortlist {
+  CandidateDirections cands;
+  std::vector<Shortlisted> plans;  // best first by the sample-level search; refinements after
+};
+
+// The face-level choice among the short list.
+struct Choice {
+  std::vector<Shortlisted> plans;  // the short list, each with its face assignment
+  Shortlisted chosen;
+  std::vector<size_t> ranked_input;  // the short-listed plans that were ranked (indices)
+  std::vector<size_t> order;         // ranks of ranked_input, best first
+};
+
+// The part's totals: every face unassigned so far, the valid faces' count and area.
+void CountPart(const LoadedMesh& loaded, const PlanScene& scene, SetupPlan& plan) {
+  const std::vector<bool>& valid = scene.faces.valid;
+  plan.face_setup.assign(loaded.mesh.faces.size(), kUnassignedFace);
+  plan.stats.faces = static_cast<int64_t>(loaded.mesh.faces.size());
+  plan.stats.valid_faces = std::count(valid.begin(), valid.end(), true);
+  plan.stats.samples = scene.samples.size();
+  plan.stats.directions = static_cast<int64_t>(scene.directions.size());
+  for (size_t f = 0; f < valid.size(); ++f) {
+    if (valid[f]) plan.total_area += scene.faces.areas[f];
+  }
+}
+
+// Tang & Liu 2005, §4-5: the exact MHP of the samples' clusters and their duals. Its directions
+// join the candidates; its clusters and duals are reported.
+absl::StatusOr<plan_internal::MhpStageResult> SolveMhp(const PlanScene& scene, const PlanOptions& options,
+                                                       const StopToken& stop, StageClock& clock) {
+  clock.Begin("mhp");
+  SP_ASSIGN_OR_RETURN(plan_internal::MhpStageResult mhp, SolveTwoSetups(scene, scene.reachable, options, stop));
+  clock.End();
+  return mhp;
+}
+
+// Coverage first (docs/MHP.md): the candidates and the best sample-level plans over them, grown to
+// K setups where asked, then the local refinement of the best.
+absl::StatusOr<Shortlist> ShortlistPlans(const PlanScene& scene, PlanCache& cache,
+                                         const plan_internal::MhpStageResult& mhp, const PlanOptions& options,
+                                         const StopToken& stop, StageClock& clock) {
+  Shortlist out;
+  clock.Begin("search");
+  std::vector<Vec3> engine = {mhp.directions[0], mhp.directions[1]};
+  for (const Vec3& d : mhp.more_directions) engine.push_back(d);
+  SP_ASSIGN_OR_RETURN(std::vector<Vec3> frame, plan_internal::FrameDirections(scene.faces, stop));
+  SP_ASSIGN_OR_RETURN(out.cands, plan_internal::BuildCandidates(scene, cache, frame, engine, stop));
+  std::vector<std::vector<int>> picks = SamplePlans(scene, out.cands, options, stop);
+  SP_RETURN_IF_ERROR(stop.Check());
+  clock.End();
+
+  if (options.setups > 2 || options.auto_setups) {
+    clock.Begin("more_setups");
+    for (size_t k = 0; k < picks.size(); ++k) {
+      if (options.auto_setups && picks[k].size() < 2) continue;
+      picks[k] = plan_internal::AddSetups(scene, out.cands, picks[k], options.auto_setups ? kMaxSetups : options.setups,
+                                          options.auto_setups, stop);
+      SP_RETURN_IF_ERROR(stop.Check());
+      clock.Report(static_cast<double>(k + 1) / static_cast<double>(picks.size()));
+    }
+    clock.End();
+  }
+  for (const auto& p : picks) out.plans.push_back(FromPicks(out.cands, p));
+
+  if (options.refine && !picks.empty()) {
+    clock.Begin("refine");
+    const size_t sources = std::min<size_t>(kRefinedPlans, picks.size());
+    for (size_t k = 0; k < sources; ++k) {
+      Shortlisted refined = out.plans[k];
+      plan_internal::SampleService service = plan_internal::ServiceOf(out.cands, picks[k], scene.reachable.size());
+      SP_RETURN_IF_ERROR(RefineDirections(scene, cache, refined.directions, service, stop, clock));
+      if (refined.directions == out.plans[k].directions) continue;
+      refined.frame = FrameFlags(out.cands, refined.directions);
+      refined.refined_from = static_cast<int>(k);
+      out.plans.push_back(std::move(refined));
+    }
+    clock.End();
+  }
+  return out;
+}
+
+// Every short-listed plan exactly on the faces (the face rows of all their directions traced in
+// one pass, one start check per face), ranked (plan_ranking.h). A refinement replaces its source
+// only when it covers no less and serves better, exactly. With no plan, every valid face stays
+// unassigned.
+absl::StatusOr<Choice> ChooseOnFaces(const PlanScene& scene, PlanCache& cache, std::vector<Shortlisted> shortlist,
+                                     const SetupPlan& plan, const StopToken& stop, FaceRowCache& face_rows) {
+  std::vector<Vec3> all;
+  for (const Shortlisted& s : shortlist) all.insert(all.end(), s.directions.begin(), s.directions.end());
+  SP_RETURN_IF_ERROR(FillFaceRows(scene.faces, *scene.oracle, all, stop, &face_rows, &cache.rays));
+  for (Shortlisted& s : shortlist) {
+    SP_ASSIGN_OR_RETURN(s.faces, AssignFaces(scene.faces, *scene.oracle, s.directions, stop, &face_rows));
+  }
+  Choice out;
+  out.plans = std::move(shortlist);
+  const std::vector<Shortlisted>& assigned = out.plans;
+  for (size_t k = 0; k < assigned.size(); ++k) {
+    const Shortlisted& s = assigned[k];
+    if (s.refined_from >= 0) {
+      const Shortlisted& source = assigned[s.refined_from];
+      if (!(s.faces.served_quality > source.faces.served_quality &&
+            s.faces.assigned_area >= source.faces.assigned_area)) {
+        continue;
+      }
+    }
+    out.ranked_input.push_back(k);
+  }
+  std::vector<PlanScore> scores;
+  for (size_t k : out.ranked_input) scores.push_back(FaceScore(assigned[k]));
+  out.order = plan_internal::RankPlans(scores, plan.total_area);
+  if (!out.order.empty()) out.chosen = assigned[out.ranked_input[out.order[0]]];
+  if (out.chosen.directions.empty()) {
+    out.chosen.faces.face_setup = plan.face_setup;
+    for (size_t f = 0; f < scene.faces.valid.size(); ++f) {
+      if (!scene.faces.valid[f]) out.chosen.faces.face_setup[f] = kInvalidFace;
+    }
+  }
+  return out;
+}
+
+std::vector<int32_t> UnassignedFaces(const Shortlisted& plan) {
+  std::vector<int32_t> out;
+  for (size_t f = 0; f < plan.faces.face_setup.size(); ++f) {
+    if (plan.faces.face_setup[f] == kUnassignedFace) out.push_back(static_cast<int32_t>(f));
+  }
+  return out;
+}
+
+// `--setups auto`: faces still unreached that some candidate reaches get more setups (the plan
+// is returned as it is when none is added).
+absl::StatusOr<Shortlisted> CoverLeftovers(const PlanScene& scene, PlanCache& cache, const CandidateDirections& cands,
+                                           Shortlisted chosen, double total_area, const StopToken& stop,
+                                           StageClock& clock, FaceRowCache& face_rows) {
+  const std::vector<int32_t> unassigned = UnassignedFaces(chosen);
+  if (chosen.directions.empty() || unassigned.empty()) return chosen;
+  clock.Begin("cover_leftover");
+  double left = 0.0;
+  SP_ASSIGN_OR_RETURN(std::vector<int> added,
+                      plan_internal::CoverLeftoverFaces(scene, cache, cands, unassigned, chosen.directions.size(),
+                                                        kMaxSetups, kCoverageTolerance * total_area, stop, &left));
+  if (!added.empty()) {
+    for (int c : added) {
+      chosen.directions.push_back(cands.directions[c]);
+      chosen.frame.push_back(cands.frame[c]);
+    }
+    chosen.refined_from = -1;
+    SP_ASSIGN_OR_RETURN(chosen.faces, AssignFaces(scene.faces, *scene.oracle, chosen.directions, stop, &face_rows));
+  }
+  clock.End();
+  return chosen;
+}
+
+// The faces no candidate direction reaches (only the unassigned ones need checking), with their
+// area.
+absl::Status FindUnreachable(const PlanScene& scene, PlanCache& cache, const CandidateDirections& cands,
+                             const Shortlisted& chosen, const StopToken& stop, SetupPlan& plan) {
+  const std::vector<int32_t> unassigned = UnassignedFaces(chosen);
+  const std::vector<Vec3>& any_directions = cands.directions.empty() ? scene.directions : cands.directions;
+  SP_ASSIGN_OR_RETURN(std::vector<uint8_t> reachable,
+                      ReachableFromAny(scene.faces, *scene.oracle, unassigned, any_directions, stop, &cache.rays));
+  for (size_t i = 0; i < unassigned.size(); ++i) {
+    if (reachable[i]) continue;
+    plan.unreachable_faces.push_back(unassigned[i]);
+    plan.unreachable_area += scene.faces.areas[unassigned[i]];
+  }
+  plan.reachable_area = plan.total_area - plan.unreachable_area;
+  return absl::OkStatus();
+}
+
+// The distinct runners-up of the ranking, up to options.alternatives.
+void ListAlternatives(const Choice& choice, const Shortlisted& chosen, const PlanOptions& options, SetupPlan& plan) {
+  std::vector<std::vector<Vec3>> listed;
+  for (size_t k : choice.order) {
+    if (static_cast<int>(plan.alternatives.size()) >= options.alternatives) break;
+    const Shortlisted& s = k == choice.order[0] ? chosen : choice.plans[choice.ranked_input[k]];
+    bool distinct = true;
+    for (const auto& other : listed) distinct = distinct && plan_internal::DistinctPlans(s.directions, other);
+    if (!distinct) continue;
+    listed.push_back(s.directions);
+    plan.alternatives.push_back(plan_internal::MakeAlternative(s.directions, s.frame, s.faces, plan.total_area));
+  }
+}
+
+std::string SelectionNote(const Shortlist& shortlist, const Choice& choice, const Shortlisted& chosen,
+                          const PlanScene& scene) {
+  int frames = 0;
+  for (uint8_t f : chosen.frame) frames += f;
+  return absl::StrFormat(
+      "coverage first over %d candidate directions (%d sampled, the part's axes and largest planar-face "
+      "normals, the MHP directions); %d plans checked exactly on the faces; %d of %d chosen directions are "
+      "frame directions: %s",
+      shortlist.cands.directions.size(), scene.directions.size(), choice.ranked_input.size(), frames,
+      chosen.directions.size(), DescribeDirections(chosen.directions));
+}
+
 }  // namespace
 
 absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions& options, const StopToken& stop,
@@ -96,141 +293,40 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   SP_RETURN_IF_ERROR(stop.Check());
   SetupPlan plan;
   StageClock clock(&plan.stats, progress);
-  PlanContext ctx;
-  SP_RETURN_IF_ERROR(plan_internal::RunVisibilityStage(loaded, options, stop, clock, &ctx));
-  const std::vector<bool>& valid = ctx.faces.valid;
-  plan.face_setup.assign(loaded.mesh.faces.size(), kUnassignedFace);
-  plan.stats.faces = static_cast<int64_t>(loaded.mesh.faces.size());
-  plan.stats.valid_faces = std::count(valid.begin(), valid.end(), true);
-  plan.stats.samples = ctx.samples.size();
-  plan.stats.directions = static_cast<int64_t>(ctx.directions.size());
-  for (size_t f = 0; f < valid.size(); ++f) {
-    if (valid[f]) plan.total_area += ctx.faces.areas[f];
-  }
+  SP_ASSIGN_OR_RETURN(PlanScene scene, plan_internal::RunVisibilityStage(loaded, options, stop, clock));
+  PlanCache cache;
+  CountPart(loaded, scene, plan);
 
-  std::vector<Shortlisted> shortlist;
-  CandidateDirections cands;
+  Shortlist shortlist;
   std::vector<SphericalPolygon> duals;
-  if (!ctx.reachable.empty()) {
-    clock.Begin("mhp");
-    SP_ASSIGN_OR_RETURN(plan_internal::MhpStageResult mhp, SolveTwoSetups(ctx, ctx.reachable, options, stop));
+  if (!scene.reachable.empty()) {
+    SP_ASSIGN_OR_RETURN(plan_internal::MhpStageResult mhp, SolveMhp(scene, options, stop, clock));
     plan.mhp_feasible = mhp.feasible;
     plan.mhp_note = mhp.note;
     plan.clusters = std::move(mhp.clusters);
-    duals = std::move(mhp.duals);
     plan.stats.clusters = static_cast<int64_t>(plan.clusters.size());
-    clock.End();
-
-    clock.Begin("search");
-    std::vector<Vec3> engine = {mhp.directions[0], mhp.directions[1]};
-    for (const Vec3& d : mhp.more_directions) engine.push_back(d);
-    SP_ASSIGN_OR_RETURN(std::vector<Vec3> frame, plan_internal::FrameDirections(ctx.faces, stop));
-    SP_ASSIGN_OR_RETURN(cands, plan_internal::BuildCandidates(ctx, frame, engine, stop));
-    std::vector<std::vector<int>> picks = SamplePlans(ctx, cands, options, stop);
-    SP_RETURN_IF_ERROR(stop.Check());
-    clock.End();
-
-    if (options.setups > 2 || options.auto_setups) {
-      clock.Begin("more_setups");
-      for (size_t k = 0; k < picks.size(); ++k) {
-        if (options.auto_setups && picks[k].size() < 2) continue;
-        picks[k] = plan_internal::AddSetups(ctx, cands, picks[k], options.auto_setups ? kMaxSetups : options.setups,
-                                            options.auto_setups, stop);
-        SP_RETURN_IF_ERROR(stop.Check());
-        clock.Report(static_cast<double>(k + 1) / static_cast<double>(picks.size()));
-      }
-      clock.End();
-    }
-    for (const auto& p : picks) shortlist.push_back(FromPicks(cands, p));
-
-    if (options.refine && !picks.empty()) {
-      clock.Begin("refine");
-      const size_t sources = std::min<size_t>(kRefinedPlans, picks.size());
-      for (size_t k = 0; k < sources; ++k) {
-        Shortlisted refined = shortlist[k];
-        plan_internal::SampleService service = plan_internal::ServiceOf(cands, picks[k], ctx.reachable.size());
-        SP_RETURN_IF_ERROR(RefineDirections(ctx, refined.directions, service, stop, clock));
-        if (refined.directions == shortlist[k].directions) continue;
-        refined.frame = FrameFlags(cands, refined.directions);
-        refined.refined_from = static_cast<int>(k);
-        shortlist.push_back(std::move(refined));
-      }
-      clock.End();
-    }
+    duals = std::move(mhp.duals);
+    SP_ASSIGN_OR_RETURN(shortlist, ShortlistPlans(scene, cache, mhp, options, stop, clock));
   } else {
     plan.mhp_feasible = false;
     plan.mhp_note = "no sample is accessible from any sampled direction with this tool";
   }
 
-  // Every short-listed plan exactly on the faces; the face rows of all their directions are
-  // traced in one pass (one start check per face).
   clock.Begin("assign");
   FaceRowCache face_rows;
-  {
-    std::vector<Vec3> all;
-    for (const Shortlisted& s : shortlist) all.insert(all.end(), s.directions.begin(), s.directions.end());
-    SP_RETURN_IF_ERROR(FillFaceRows(ctx.faces, *ctx.oracle, all, stop, &face_rows, &ctx.rays));
-  }
-  for (Shortlisted& s : shortlist) {
-    SP_ASSIGN_OR_RETURN(s.faces, AssignFaces(ctx.faces, *ctx.oracle, s.directions, stop, &face_rows));
-  }
-  // A refinement replaces its source only when it covers no less and serves better, exactly.
-  std::vector<size_t> ranked_input;  // indices into shortlist
-  for (size_t k = 0; k < shortlist.size(); ++k) {
-    const Shortlisted& s = shortlist[k];
-    if (s.refined_from >= 0) {
-      const Shortlisted& source = shortlist[s.refined_from];
-      if (!(s.faces.served_quality > source.faces.served_quality &&
-            s.faces.assigned_area >= source.faces.assigned_area)) {
-        continue;
-      }
-    }
-    ranked_input.push_back(k);
-  }
-  std::vector<PlanScore> scores;
-  for (size_t k : ranked_input) scores.push_back(FaceScore(shortlist[k]));
-  const std::vector<size_t> order = plan_internal::RankPlans(scores, plan.total_area);
-  Shortlisted chosen;
-  if (!order.empty()) chosen = shortlist[ranked_input[order[0]]];
-  if (chosen.directions.empty()) {
-    chosen.faces.face_setup = plan.face_setup;
-    for (size_t f = 0; f < valid.size(); ++f) {
-      if (!valid[f]) chosen.faces.face_setup[f] = kInvalidFace;
-    }
-  }
+  SP_ASSIGN_OR_RETURN(Choice choice, ChooseOnFaces(scene, cache, std::move(shortlist.plans), plan, stop, face_rows));
   // The unrefined answer: the chosen plan's source when it is a refinement.
-  const Shortlisted* unrefined = &chosen;
-  if (chosen.refined_from >= 0) unrefined = &shortlist[chosen.refined_from];
-  plan.unrefined_directions = unrefined->directions;
-  plan.unrefined_served_quality = unrefined->faces.served_quality;
-  plan.unrefined_coverage = plan.total_area > 0 ? unrefined->faces.assigned_area / plan.total_area : 0.0;
+  const Shortlisted& unrefined =
+      choice.chosen.refined_from >= 0 ? choice.plans[choice.chosen.refined_from] : choice.chosen;
+  plan.unrefined_directions = unrefined.directions;
+  plan.unrefined_served_quality = unrefined.faces.served_quality;
+  plan.unrefined_coverage = plan.total_area > 0 ? unrefined.faces.assigned_area / plan.total_area : 0.0;
   clock.End();
 
-  // `--setups auto`: faces still unreached that some candidate reaches get more setups.
-  std::vector<int32_t> unassigned;
-  auto collect_unassigned = [&] {
-    unassigned.clear();
-    for (size_t f = 0; f < chosen.faces.face_setup.size(); ++f) {
-      if (chosen.faces.face_setup[f] == kUnassignedFace) unassigned.push_back(static_cast<int32_t>(f));
-    }
-  };
-  collect_unassigned();
-  if (options.auto_setups && !chosen.directions.empty() && !unassigned.empty()) {
-    clock.Begin("cover_leftover");
-    double left = 0.0;
-    SP_ASSIGN_OR_RETURN(std::vector<int> added,
-                        plan_internal::CoverLeftoverFaces(ctx, cands, unassigned, chosen.directions.size(), kMaxSetups,
-                                                          kCoverageTolerance * plan.total_area, stop, &left));
-    if (!added.empty()) {
-      for (int c : added) {
-        chosen.directions.push_back(cands.directions[c]);
-        chosen.frame.push_back(cands.frame[c]);
-      }
-      chosen.refined_from = -1;
-      SP_ASSIGN_OR_RETURN(chosen.faces, AssignFaces(ctx.faces, *ctx.oracle, chosen.directions, stop, &face_rows));
-      collect_unassigned();
-    }
-    clock.End();
+  Shortlisted chosen = choice.chosen;
+  if (options.auto_setups) {
+    SP_ASSIGN_OR_RETURN(chosen, CoverLeftovers(scene, cache, shortlist.cands, std::move(chosen), plan.total_area, stop,
+                                               clock, face_rows));
   }
 
   clock.Begin("report");
@@ -238,46 +334,16 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   plan.served_quality = chosen.faces.served_quality;
   plan.assigned_area = chosen.faces.assigned_area;
   plan.coverage = plan.total_area > 0 ? plan.assigned_area / plan.total_area : 0.0;
-  // Unassigned faces: reachable from some candidate direction (just not the chosen ones), or from
-  // none: only these need their whole set of directions checked.
-  const std::vector<Vec3>& any_directions = cands.directions.empty() ? ctx.directions : cands.directions;
-  SP_ASSIGN_OR_RETURN(std::vector<uint8_t> reachable,
-                      ReachableFromAny(ctx.faces, *ctx.oracle, unassigned, any_directions, stop, &ctx.rays));
-  for (size_t i = 0; i < unassigned.size(); ++i) {
-    if (reachable[i]) continue;
-    plan.unreachable_faces.push_back(unassigned[i]);
-    plan.unreachable_area += ctx.faces.areas[unassigned[i]];
-  }
-  plan.reachable_area = plan.total_area - plan.unreachable_area;
+  SP_RETURN_IF_ERROR(FindUnreachable(scene, cache, shortlist.cands, chosen, stop, plan));
   // The last ray is cast: the scenes go before FillSetups allocates its edge table and patches,
   // which would otherwise sit on top of them at the plan's peak memory.
-  ctx.oracle.reset();
+  scene.oracle.reset();
   SP_RETURN_IF_ERROR(
-      plan_internal::FillSetups(loaded, ctx.faces, options, chosen.directions, chosen.frame, face_rows, stop, plan));
+      plan_internal::FillSetups(loaded, scene.faces, options, chosen.directions, chosen.frame, face_rows, stop, plan));
   plan.objective = plan_internal::ClusterObjective(duals, chosen.directions, &plan.clusters);
-  if (options.alternatives > 0) {
-    std::vector<std::vector<Vec3>> listed;
-    for (size_t k : order) {
-      if (static_cast<int>(plan.alternatives.size()) >= options.alternatives) break;
-      const Shortlisted& s = k == order[0] ? chosen : shortlist[ranked_input[k]];
-      bool distinct = true;
-      for (const auto& other : listed) distinct = distinct && plan_internal::DistinctPlans(s.directions, other);
-      if (!distinct) continue;
-      listed.push_back(s.directions);
-      plan.alternatives.push_back(plan_internal::MakeAlternative(s.directions, s.frame, s.faces, plan.total_area));
-    }
-  }
-  if (!chosen.directions.empty()) {
-    int frames = 0;
-    for (uint8_t f : chosen.frame) frames += f;
-    plan.selection_note = absl::StrFormat(
-        "coverage first over %d candidate directions (%d sampled, the part's axes and largest planar-face "
-        "normals, the MHP directions); %d plans checked exactly on the faces; %d of %d chosen directions are "
-        "frame directions: %s",
-        cands.directions.size(), ctx.directions.size(), ranked_input.size(), frames, chosen.directions.size(),
-        DescribeDirections(chosen.directions));
-  }
-  plan.stats.rays = ctx.rays;
+  if (options.alternatives > 0) ListAlternatives(choice, chosen, options, plan);
+  if (!chosen.directions.empty()) plan.selection_note = SelectionNote(shortlist, choice, chosen, scene);
+  plan.stats.rays = scene.visibility_rays + cache.rays;
   clock.End();
   return plan;
 }

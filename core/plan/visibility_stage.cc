@@ -11,7 +11,7 @@ namespace {
 
 // Visibility maps and cones of every sample, in chunks so progress can be reported and the stop
 // token is honoured between chunks as well as inside them.
-absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int direction_count, StageClock& clock,
+absl::Status ComputeCones(PlanScene& ctx, const DirectionSet& directions, int direction_count, StageClock& clock,
                           const StopToken& stop) {
   const int64_t n = ctx.samples.size();
   const int64_t chunk = std::max<int64_t>(1024, n / 20);
@@ -35,7 +35,7 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
     // ball already overlaps the part.
     for (size_t s = 0; s < maps.size(); ++s) {
       if (!maps[s].start_clear) continue;
-      for (const Vec3& d : directions.directions()) ctx.rays += Dot(d, part.normals[s]) >= 0.0;
+      for (const Vec3& d : directions.directions()) ctx.visibility_rays += Dot(d, part.normals[s]) >= 0.0;
     }
     SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones, FitVisibilityCones(maps, part, directions, stop));
     for (auto& c : cones) ctx.cones.push_back(std::move(c));
@@ -43,7 +43,6 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
     clock.Report(static_cast<double>(end) / static_cast<double>(n));
   }
   ctx.reachable.clear();
-  ctx.reachable_starts.clear();
   for (int64_t s = 0; s < n; ++s) {
     if (!ctx.cones[s].accessible_from_nowhere) ctx.reachable.push_back(static_cast<int32_t>(s));
   }
@@ -52,32 +51,33 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
 
 }  // namespace
 
-absl::Status RunVisibilityStage(const LoadedMesh& loaded, const PlanOptions& options, const StopToken& stop,
-                                StageClock& clock, PlanContext* ctx) {
+absl::StatusOr<PlanScene> RunVisibilityStage(const LoadedMesh& loaded, const PlanOptions& options,
+                                             const StopToken& stop, StageClock& clock) {
+  PlanScene scene;
   const std::vector<bool> valid = ValidFaceMask(loaded.report);
   clock.Begin("sample");
-  ctx->faces = MakeFaceFrame(loaded.mesh, valid);
+  scene.faces = MakeFaceFrame(loaded.mesh, valid);
   const int64_t valid_faces = std::count(valid.begin(), valid.end(), true);
   SamplingOptions sampling;
   sampling.seed = options.seed;
   sampling.samples = options.samples > 0 ? options.samples : (valid_faces > kAutoSampleLimit ? kAutoSampleLimit : 0);
-  SP_ASSIGN_OR_RETURN(ctx->samples, SampleSurface(loaded.mesh, valid, sampling, stop));
+  SP_ASSIGN_OR_RETURN(scene.samples, SampleSurface(loaded.mesh, valid, sampling, stop));
   clock.End();
 
   clock.Begin("scene");
   // PlanSetups drops the oracle before it returns, so the oracle can read the loaded mesh instead
   // of keeping its own copy (a non-owning pointer).
   const std::shared_ptr<const TriangleMesh> mesh(std::shared_ptr<void>(), &loaded.mesh);
-  SP_ASSIGN_OR_RETURN(ctx->oracle,
+  SP_ASSIGN_OR_RETURN(scene.oracle,
                       AccessibilityOracle::Build(mesh, options.tool, AccessTolerance{}, AccessSceneOptions{}, stop));
   clock.End();
 
   clock.Begin("visibility");
   const int direction_count = EffectiveDirections(options);
   const DirectionSet directions(direction_count, 6);
-  SP_RETURN_IF_ERROR(ComputeCones(*ctx, directions, direction_count, clock, stop));
+  SP_RETURN_IF_ERROR(ComputeCones(scene, directions, direction_count, clock, stop));
   clock.End();
-  return absl::OkStatus();
+  return scene;
 }
 
 }  // namespace sp::plan_internal

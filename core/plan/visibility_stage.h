@@ -1,6 +1,6 @@
 // Stages 1-3 of the plan (docs/ARCHITECTURE.md): surface samples, the accessibility scene, and the
 // visibility map and cone of every sample over the D sampled directions (Tang & Liu 2005, §3.2).
-// Fills the PlanContext the later stages share.
+// Makes the scene the later stages share.
 #ifndef SETUP_PLANNER_CORE_PLAN_VISIBILITY_STAGE_H_
 #define SETUP_PLANNER_CORE_PLAN_VISIBILITY_STAGE_H_
 
@@ -13,8 +13,8 @@
 namespace sp::plan_internal {
 
 // Precondition: ValidatePlanOptions(options, mesh) is OK. Errors: Cancelled / DeadlineExceeded.
-absl::Status RunVisibilityStage(const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop,
-                                StageClock& clock, PlanContext* ctx);
+absl::StatusOr<PlanScene> RunVisibilityStage(const LoadedMesh& mesh, const PlanOptions& options, const StopToken& stop,
+                                             StageClock& clock);
 
 }  // namespace sp::plan_internal
 

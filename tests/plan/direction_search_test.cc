@@ -23,7 +23,7 @@ namespace {
 
 // Pairs whose Q is computed beyond those the branch and bound needs, for the alternatives.
 constexpr size_t kMaxScoredPairs = 2000;
-double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
+double Weight(const PlanScene& ctx, size_t i) { return ctx.samples.weights[ctx.reachable[i]]; }
 
 std::vector<Vec3> SerialFrameDirections(const FaceFrame& faces) {
   std::vector<Vec3> out = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -58,7 +58,7 @@ std::vector<Vec3> SerialFrameDirections(const FaceFrame& faces) {
   return out;
 }
 
-std::vector<std::vector<int>> SerialSearchPlans(const PlanContext& ctx, const CandidateDirections& cands, int size,
+std::vector<std::vector<int>> SerialSearchPlans(const PlanScene& ctx, const CandidateDirections& cands, int size,
                                                 int distinct, const StopToken& stop) {
   const size_t c_count = cands.directions.size();
   double total = 0.0;
@@ -199,7 +199,7 @@ TEST(FrameDirections, MatchTheMapGroupingOnRandomAndDegenerateFaces) {
 // `c_count` candidates each serving a random subset (dense or sparse), some of them frame
 // directions; covered and quality as BuildCandidates sums them.
 struct SearchInput {
-  PlanContext ctx;
+  PlanScene ctx;
   CandidateDirections cands;
 };
 
