@@ -1,4 +1,4 @@
-// MhpRequest / MhpResponse <-> the core MHP types (core/mhp/mhp.h, seed sections 3.3 and 4.3):
+// MhpRequest / MhpResponse <-> the core MHP types (core/mhp/mhp.h; Tang & Liu 2005, §3.3 and §4.3):
 // the SolveMhp RPC's edge. Part of the API library (api/) with the plan conversion.
 #ifndef SETUP_PLANNER_API_MHP_CONVERT_H_
 #define SETUP_PLANNER_API_MHP_CONVERT_H_

@@ -1,5 +1,5 @@
 // Parses the MHP instance JSON that `setup-planner mhp` reads (the MHP stage of docs/MHP.md,
-// the seed's section 4): {"normals": [[x,y,z], ...], "weights": [w, ...], "duals": [null |
+// Tang & Liu 2005, §4): {"normals": [[x,y,z], ...], "weights": [w, ...], "duals": [null |
 // [[hx,hy,hz], ...], ...]}. Shared by the CLI and the fuzzer (fuzz/mhp_json_fuzzer.cc).
 #ifndef SETUP_PLANNER_CLIENT_MHP_INSTANCE_JSON_H_
 #define SETUP_PLANNER_CLIENT_MHP_INSTANCE_JSON_H_

@@ -135,7 +135,7 @@ int RunPlan(const CommandArgs& argv) {
   }
   auto timeout = args->GetDouble("timeout", 0.0);
   if (!timeout.ok()) return ReportError("plan", timeout.status());
-  // A negative timeout was silently "no deadline"; it is a mistake (docs/ERRORS.md).
+  // A negative timeout is a mistake, not "no deadline" (docs/ERRORS.md).
   if (*timeout < 0) {
     return ReportError("plan", absl::InvalidArgumentError(absl::StrCat(
                                    "--timeout: ", *timeout, " must be a finite number of seconds >= 0 (0 = none)")));

@@ -2,7 +2,7 @@
 // inputs kept in tests/data/fuzz/ are replayed by an ordinary g++ GoogleTest binary
 // (tests/fuzz/fuzz_replay_test.cc) as well as by the clang fuzzers. They cover what a user or a
 // client can hand us before the pipeline starts: the mesh readers and loader (Mesh stage,
-// core/mesh), the MHP instance JSON (client/mhp_instance_json.h, seed section 4) and the
+// core/mesh), the MHP instance JSON (client/mhp_instance_json.h, Tang & Liu 2005, §4) and the
 // PlanRequest decoding and validation of the service (api/plan_convert.h, ValidatePlanOptions).
 //
 // Every function accepts any bytes. It returns normally when the input is rejected with a status

@@ -28,7 +28,7 @@ using SteadyClock = std::chrono::steady_clock;
 //
 // StopMoment keeps when a call began to be stopped: its deadline, or the first cancel (the client's,
 // or a stream whose client is gone), whichever came first. The log line reports how long the worker
-// went on after it: the worker-free latency of issue 15's target (docs/PERFORMANCE.md, "Cancellation").
+// went on after it: the worker-free latency of docs/PERFORMANCE.md, "Cancellation".
 class StopMoment {
  public:
   void SetDeadline(SteadyClock::time_point deadline) {

@@ -29,7 +29,7 @@ struct CandidateOptions {
 // (once per +-pair); then SphereDirections(spread). Deterministic; duplicates removed, the
 // earlier kept (so the axes stay exact).
 // The part's own frame: the first part of CandidateDirections (axes and planar normals), whose
-// directions need no angle plate or sine vise (issue 13, criterion 3).
+// directions need no angle plate or sine vise (docs/QUALITY.md, "frame pair").
 std::vector<Vec3> FrameDirections(const TriangleMesh& mesh, const std::vector<bool>& valid,
                                   const CandidateOptions& options = {});
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The standard exactness check of issue 15: bench/plan/compare_plans.sh on the example parts, a
+# The standard exactness check of a speed change: bench/plan/compare_plans.sh on the example parts, a
 # generated pocket box and height-field blocks of 100k (and with --big 1M) faces, with 2 and 3 setups.
 #   bench/plan/compare_plan_suite.sh BASE_CLI NEW_CLI [--big]
 # Exit 0 only when every plan is identical.

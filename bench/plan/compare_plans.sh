@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Are two builds' plans identical? Issue 15's exactness rule: a speed change keeps the same face
+# Are two builds' plans identical? The exactness rule: a speed change keeps the same face
 # assignment, directions and every other field for the same input and seed; only the stage timings
 # may differ.
 #   bench/plan/compare_plans.sh BASE_CLI NEW_CLI PART [PLAN OPTIONS...]

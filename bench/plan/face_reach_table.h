@@ -4,8 +4,8 @@
 // access` prints) and, if it does, d_k . n_f. Faces whose rows are identical over all candidates
 // are merged (their areas summed), which changes no score.
 //
-// Scores of a set S of directions (Tang & Liu 2005, section 4, read for real parts as in
-// issue 13): coverage = area of the faces some d in S reaches; Q = sum over faces of
+// Scores of a set S of directions (Tang & Liu 2005, §4, read for real parts as
+// docs/QUALITY.md does): coverage = area of the faces some d in S reaches; Q = sum over faces of
 // area * max over the reaching d in S of d . n (0 when none reaches).
 #ifndef SETUP_PLANNER_BENCH_PLAN_FACE_REACH_TABLE_H_
 #define SETUP_PLANNER_BENCH_PLAN_FACE_REACH_TABLE_H_

@@ -1,4 +1,4 @@
-// The baseline of issue 15's 1M-face target ("the whole plan at most 0.6x a plain 256-ray cast"):
+// The baseline of the 1M-face comparison (docs/PERFORMANCE.md: the whole plan against a plain 256-ray cast):
 // loads the part as `setup-planner plan` does, builds a plain Embree scene of its triangles and
 // casts D rays (the Fibonacci directions of the visibility map, core/sampling) from every face
 // centroid, any-hit, on every core. What a naive visibility computation of every face costs, with

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 15's 1M-face target: the whole plan against a plain Embree cast of D rays from every face
+# The 1M-face comparison of docs/PERFORMANCE.md: the whole plan against a plain Embree cast of D rays from every face
 # centroid (bench/plan/plain_cast.cc), both whole processes (load, build, work) on the same part,
 # interleaved so that drift of a shared machine hits both alike.
 #   bench/plan/plan_vs_plain_cast.sh [BUILD_DIR] [PART] [TOOL_RADIUS] [REPEATS] [CORES]

@@ -109,7 +109,7 @@ def fmt(pair):
     return " ".join("(" + ", ".join(f"{c:.2f}" for c in d) + ")" for d in pair["directions"])
 best_dirs = fmt(best)
 frame = fmt(ref["frame_pair"]) if ref.get("frame_pair") else "none"
-# Target (issue 13): no coverage gap beyond the 0.25 % tolerance, Q >= 0.99 of the best Q.
+# Target (docs/QUALITY.md): no coverage gap beyond the 0.25 % tolerance, Q >= 0.99 of the best Q.
 miss = []
 if gap > 100 * ref["coverage_tolerance"] + 1e-9: miss.append("coverage")
 if ratio < 0.99: miss.append("Q")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The issue 15 scenario: a server with one worker, a big plan through `plan --server --timeout T`,
+# The cancellation scenario of docs/PERFORMANCE.md: a server with one worker, a big plan through `plan --server --timeout T`,
 # then at once a small plan. Prints, per T: the big call's wall time at the client, how long the
 # server's worker ran on after the deadline (its log's stop_to_free_ms; target <= 200 ms) and the
 # small plan's wall time against the same plan alone (the time it waited behind the big one).

@@ -1,4 +1,4 @@
-// Weighted Gaussian image (seed section 3.1, Definition 1, and section 5.1): the samples' unit
+// Weighted Gaussian image (Tang & Liu 2005, §3.1, Definition 1, and §5.1): the samples' unit
 // normals clustered into m representative normals whose weights are the samples' summed area.
 // Used by the plan stage between sampling and the duals.
 #ifndef SETUP_PLANNER_CORE_GAUSS_IMAGE_GAUSS_IMAGE_H_

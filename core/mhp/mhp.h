@@ -1,4 +1,4 @@
-// Maximum hemispherical partitioning (MHP), seed section 3.3 (problem), section 4.3 (the sweep
+// Maximum hemispherical partitioning (MHP), Tang & Liu 2005, §3.3 (problem), §4.3 (the sweep
 // MHP_Point about each pivot normal) and Appendix B (the optimal direction of one side). Used by
 // core/plan (two setup directions from the clustered Gauss image and its visibility duals), the
 // SolveMhp RPC and `setup-planner mhp`.
@@ -81,9 +81,8 @@ struct MhpOptions {
   // together): once reached, the remaining searches stop, their circles count in
   // stats.truncated_circles and MhpSolution::proven_optimal is false. Must be >= 0 (else
   // InvalidArgument). A node costs O(k) polygon intersections for k general-dual normals on
-  // the circle: about 100-250 us at k = 40-60, 0.4 ms at k = 100, so the default bounds a
-  // pathological solve to under a minute at k <= 60 and a few minutes at k = 100-200 (the
-  // StopToken applies as well).
+  // the circle, so the default bounds a pathological solve to minutes (docs/PERFORMANCE.md,
+  // "MHP sweep"; the StopToken applies as well).
   int64_t max_branch_nodes = 200'000;
   // Sweeps the pivots in parallel (oneTBB, core/common/parallel_for.h). The answer is the same
   // either way, bit for bit (E, directions, split, proven_optimal: docs/MHP.md, "The parallel
@@ -96,7 +95,7 @@ struct MhpOptions {
 // "duals[1]: length ...") for wrong lengths, non-finite values, zero normals, negative weights.
 absl::Status ValidateMhpInstance(const MhpInstance& instance);
 
-// The sweep of seed section 4.3: for each pivot, one angular sort (O(m log m), exact
+// The sweep of Tang & Liu 2005, §4.3: for each pivot, one angular sort (O(m log m), exact
 // comparisons) and a sliding window over the sorted normals whose side sums and dual
 // intersections are kept in two-stack aggregates, so each circle costs O(1) aggregate updates
 // (O(e) polygon work for duals with e edges). O(m^2 log m) for hemisphere duals.

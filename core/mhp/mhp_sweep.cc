@@ -1,4 +1,4 @@
-// The sweep of seed section 4.3 (MHP_Point about each pivot), made incremental.
+// The sweep of Tang & Liu 2005, §4.3 (MHP_Point about each pivot), made incremental.
 //
 // About a pivot a, the circles through a are the lines through the origin in the plane
 // orthogonal to a. The other normals (except the antipode of a, which lies on every such

@@ -1,4 +1,4 @@
-// Internal to core/mhp: the two windows of the sweep about one pivot (seed section 4.3, made
+// Internal to core/mhp: the two windows of the sweep about one pivot (Tang & Liu 2005, §4.3, made
 // incremental; docs/MHP.md, "The sweep"). The normals other than the pivot are grouped into rays
 // of equal angle about it; the circle through ray s puts a contiguous window of the doubled ray
 // sequence on each side, and both windows only move forward as s advances.

@@ -1,6 +1,6 @@
 // The whole pipeline (docs/ARCHITECTURE.md): Mesh -> SurfaceSamples -> GaussImage -> Accessibility
-// -> Duals -> MhpSolution -> SetupPlan. Implements the seed's sections 3-5 with coverage put first
-// (docs/MHP.md, "What the planner optimises") and the extension of section 6 for K > 2. The
+// -> Duals -> MhpSolution -> SetupPlan. Implements Tang & Liu 2005, §3-5, with coverage put first
+// (docs/MHP.md, "What the planner optimises") and the extension of its §6 for K > 2. The
 // stages, in order: plan_options (validation), visibility_stage, mhp_stage, direction_search and
 // local_refinement, more_setups, plan_report.
 #ifndef SETUP_PLANNER_CORE_PLAN_PLAN_SETUPS_H_

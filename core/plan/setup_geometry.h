@@ -1,4 +1,4 @@
-// Per-setup geometry of the result (seed section 1: a setup is a direction N the part is turned to
+// Per-setup geometry of the result (Tang & Liu 2005, §1: a setup is a direction N the part is turned to
 // face the spindle): the rotation that brings N onto the machine's +Z, edge-connected patches of a
 // setup's faces, and the ball-end scallop height for a stepover. Used by plan_setups.cc.
 #ifndef SETUP_PLANNER_CORE_PLAN_SETUP_GEOMETRY_H_

@@ -1,5 +1,5 @@
 // Uniform point sets on the unit sphere: the D candidate tool directions over which visibility
-// maps are sampled (Tang & Liu 2005, section 3.2: V(p) as a region of the sphere S). Used by
+// maps are sampled (Tang & Liu 2005, §3.2: V(p) as a region of the sphere S). Used by
 // core/visibility (maps and cones) and core/plan.
 #ifndef SETUP_PLANNER_CORE_SAMPLING_SPHERE_DIRECTIONS_H_
 #define SETUP_PLANNER_CORE_SAMPLING_SPHERE_DIRECTIONS_H_

@@ -1,10 +1,10 @@
 // Surface samples: the points whose accessibility the visibility stage computes (the "structured
-// points" approximating the surface F in Tang & Liu 2005, section 3.1). Pipeline stage
+// points" approximating the surface F in Tang & Liu 2005, §3.1). Pipeline stage
 // Mesh -> SurfaceSamples, used by core/visibility and core/plan.
 //
 // By default one sample per valid face at its centroid; optionally W samples distributed by area,
 // each remembering its face. Every sample carries its face's outward unit normal and an area
-// weight (the weighted Gaussian image of section 3.1 sums these weights).
+// weight (the weighted Gaussian image of Tang & Liu 2005, §3.1, sums these weights).
 #ifndef SETUP_PLANNER_CORE_SAMPLING_SURFACE_SAMPLES_H_
 #define SETUP_PLANNER_CORE_SAMPLING_SURFACE_SAMPLES_H_
 

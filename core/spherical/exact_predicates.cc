@@ -1,5 +1,5 @@
-// The only translation unit of the project that includes CGAL (keeps compile time and memory
-// down; NOTES-deps: ~10 s and ~1 GB per CGAL translation unit).
+// The only translation unit of the project that includes CGAL (a CGAL translation unit
+// is slow to compile and needs much memory).
 #include "core/spherical/exact_predicates.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -1,5 +1,5 @@
 // Exact sign predicates on double-precision direction vectors, shared by the spherical polygon
-// code and the MHP sweep (seed sections 3.3 and 4.3: every membership of a normal in a side, and
+// code and the MHP sweep (Tang & Liu 2005, §3.3 and §4.3: every membership of a normal in a side, and
 // every angular comparison around a pivot, is one of these signs). The results are the signs of
 // the real-number expressions evaluated on the given doubles: no tolerance, no rounding error.
 // CGAL (Epick filtered predicates and an exact rational fallback) is used only in the .cc file.

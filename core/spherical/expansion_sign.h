@@ -5,7 +5,7 @@
 // exact_predicates.h fall back here when their floating-point filter cannot decide, which
 // happens whenever the exact value is zero: three coplanar normals with zero components
 // (z = 0 on every side face of a prism), or the repeated constraint normals of neighbouring
-// visibility duals. Seed sections 3.3 and 4.3 decide every side membership with these signs.
+// visibility duals. Every side membership of Tang & Liu 2005, §3.3 and §4.3, is decided with these signs.
 //
 // Each function returns false (and leaves *sign alone) when a non-zero input component lies
 // outside [2^-120, 2^120]: there the error terms could underflow and the caller must use its

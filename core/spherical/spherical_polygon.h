@@ -1,8 +1,8 @@
 // Closed convex regions of the unit sphere given as intersections of half-spaces through the
-// origin: the duals V*_i of the MHP problem (seed section 3.3) and the visibility cones that the
-// visibility stage intersects into cluster duals (seed section 4). Used by core/visibility
+// origin: the duals V*_i of the MHP problem (Tang & Liu 2005, §3.3) and the visibility cones that the
+// visibility stage intersects into cluster duals (Tang & Liu 2005, §4). Used by core/visibility
 // (building and intersecting duals) and core/mhp (side feasibility and the optimal direction of
-// one side, seed Appendix B).
+// one side, Tang & Liu 2005, Appendix B).
 //
 // Every sign that decides membership, emptiness, clipping or the combinatorial shape is computed
 // exactly from the double-precision input normals (CGAL exact predicates, kept inside the .cc

@@ -532,7 +532,7 @@ void AccessibilityOracle::Impl::TraceFromClearStart(const Vec3& n, const Vec3& c
                                                     int64_t count, bool unit, uint8_t* out) const {
   const float t_far = tool.length > 0.0 ? static_cast<float>(tool.length) : kInfinity;
 
-  // Streams of up to kChunk rays: rtcOccluded1M measured ~15% faster than single rays.
+  // Streams of up to kChunk rays: rtcOccluded1M amortises the per-call cost of single rays.
   constexpr int kChunk = 64;
   RTCRay rays[kChunk];
   int64_t slots[kChunk];

@@ -1,5 +1,5 @@
 // Tool accessibility of surface points by configuration-space ray casting: the visibility test
-// behind V(p) in Tang & Liu 2005, section 3.2 (with the tool size of footnote 3). Pipeline stage
+// behind V(p) in Tang & Liu 2005, §3.2 (with the tool size of footnote 3). Pipeline stage
 // SurfaceSamples -> Accessibility; core/plan builds one oracle per (mesh, tool) and queries it
 // from many threads; core/visibility's maps and cones are built on it.
 //

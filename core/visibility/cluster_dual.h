@@ -1,5 +1,5 @@
 // Duals of normal clusters: V*(n_i) = the intersection of the visibility cones of the samples
-// whose normals form cluster i (Tang & Liu 2005, section 3.2, Fig. 4, and section 4.2). Pipeline
+// whose normals form cluster i (Tang & Liu 2005, §3.2, Fig. 4, and §4.2). Pipeline
 // stage Accessibility -> Duals, consumed by core/mhp through core/plan. An empty dual is a
 // result, not an error: it names the samples that emptied it so the planner can split the
 // cluster.

@@ -1,5 +1,5 @@
 // Exact per-face accessibility along a few chosen directions: the check core/plan runs on the
-// setup directions the MHP stage picks (Tang & Liu 2005, section 4: each face is then machined
+// setup directions the MHP stage picks (Tang & Liu 2005, §4: each face is then machined
 // from one of them), and what `setup-planner access` prints. Uses the definition of
 // accessibility_oracle.h at each face centroid, not the cone approximation.
 #ifndef SETUP_PLANNER_CORE_VISIBILITY_FACE_ACCESS_H_

@@ -1,7 +1,7 @@
 // The cutting tool of the accessibility definition (docs/ACCESSIBILITY.md): a ball-end mill with a
 // cylindrical shank of the same radius and an optional holder. Used by core/visibility (the
-// configuration-space scenes) and carried in core/plan's PlanOptions. Tang & Liu 2005, footnote 3
-// of section 3.2: "the size of the tool ... need also be considered".
+// configuration-space scenes) and carried in core/plan's PlanOptions. Tang & Liu 2005, §3.2,
+// footnote 3: "the size of the tool ... need also be considered".
 #ifndef SETUP_PLANNER_CORE_VISIBILITY_TOOL_H_
 #define SETUP_PLANNER_CORE_VISIBILITY_TOOL_H_
 

@@ -1,5 +1,5 @@
 // Visibility cones: a convex spherical polygon inside each sample's sampled accessible set,
-// the convex approximation of V(p) that Tang & Liu 2005 (section 4.2) assume ("V(ni) is usually
+// the convex approximation of V(p) that Tang & Liu 2005, §4.2, assume ("V(ni) is usually
 // approximated by a convex spherical polygon"). Pipeline stage Accessibility -> Duals; the duals
 // of cluster_dual.h intersect these cones. Construction and guarantee: docs/ACCESSIBILITY.md.
 #ifndef SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_CONE_H_

@@ -1,6 +1,6 @@
 // Visibility maps V(p) of surface samples over a uniform set of D sphere directions, with
 // optional adaptive refinement near the boundary between accessible and blocked directions
-// (Tang & Liu 2005, section 3.2, Fig. 3: V(p) as a region of the sphere). Pipeline stage
+// (Tang & Liu 2005, §3.2, Fig. 3: V(p) as a region of the sphere). Pipeline stage
 // SurfaceSamples -> Accessibility; the cones of visibility_cone.h are fitted to these maps.
 #ifndef SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_MAP_H_
 #define SETUP_PLANNER_CORE_VISIBILITY_VISIBILITY_MAP_H_

@@ -137,7 +137,7 @@ class PlanJobsTest(unittest.TestCase):
 
     def test_alternatives_switch_and_back(self):
         alts = self.jobs.alternatives
-        # Today's API offers the MHP answer before refinement; issue 13's served alternatives add more.
+        # The API offers at least the plan and the MHP answer before refinement.
         self.assertGreaterEqual(len(alts), 2)
         self.assertEqual(alts[0].label, "the plan")
         for k in list(range(1, len(alts))) + [0]:

@@ -1,4 +1,4 @@
-// The pieces of the sweep (issue 15), each against a plain reference: the sliding window against
+// The pieces of the sweep, each against a plain reference: the sliding window against
 // sums and intersections recomputed from scratch, the circle order against atan2, the separable
 // assignments against every line through the circle's units (and the zonotope property the
 // search's bounds rely on), and the on-circle search against evaluating all 2^k assignments.

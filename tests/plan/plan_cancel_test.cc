@@ -1,4 +1,4 @@
-// Cancellation inside every stage of a real plan (issue 15): a cancel requested while stage S runs
+// Cancellation inside every stage of a real plan: a cancel requested while stage S runs
 // must end the plan with CANCELLED before the next stage begins. Latencies are printed, never
 // asserted (bench/plan/plan_cancel_bench measures them at 1M faces for docs/PERFORMANCE.md).
 #include <algorithm>

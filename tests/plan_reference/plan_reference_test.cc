@@ -183,7 +183,7 @@ TEST(FaceReachTable, VerdictsAgreeWithBruteForceGeometry) {
   }
 }
 
-// Issue 13's parts with answers known by construction (core/mesh/part_generators.h): over the
+// Parts with answers known by construction (core/mesh/part_generators.h): over the
 // default candidate set, the best pair is the two openings' axes, it reaches everything any
 // candidate reaches, and every other pair reaches at least 0.25 % of the area less.
 struct KnownAnswer {

@@ -1,4 +1,4 @@
-// The oracle's scene build (issue 15): the same pieces and tree on one thread as on many, and a
+// The oracle's scene build: the same pieces and tree on one thread as on many, and a
 // stopped token ends every step, including Embree's BVH build inside rtcCommitScene.
 #include <embree3/rtcore.h>
 #include <tbb/task_arena.h>
