@@ -29,7 +29,7 @@ if [[ "${SP_BUILD_BENCH:-1}" == "0" ]]; then
   flags+=(-DSP_BUILD_BENCH=OFF)
 fi
 if [[ "${SP_REQUIRE_BROWSER:-0}" == "1" ]]; then
-  flags+=(-DSP_REQUIRE_THREE_JS=ON -DSP_REQUIRE_BROWSER_TEST=ON)
+  flags+=(-DSP_REQUIRE_BROWSER_TEST=ON)
 fi
 
 # A compiler cache when one is installed (scripts/install-deps.sh installs ccache): paths are taken

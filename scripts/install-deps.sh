@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The single list of system dependencies (Debian 12 packages). Used by scripts/demo.sh,
 # scripts/test.sh, CI and docker/Dockerfile. Idempotent: a fast no-op when everything is present.
-#   scripts/install-deps.sh            build + test dependencies
+#   scripts/install-deps.sh            build + test dependencies, and three.js for the HTML page:
+#                                      `npm ci` in web/ (pinned by web/package-lock.json, from the
+#                                      npm registry; node and npm are installed for it when needed)
 #   scripts/install-deps.sh --runtime  only the shared libraries the binaries need at run time
 #   (see below for --container, --browser and --freecad)
 set -euo pipefail
@@ -28,12 +30,11 @@ runtime_packages=(
 )
 # Extra groups, each for one kind of test that .ci/run adds (a flag each, combinable):
 #   --container  buildah + debootstrap (scripts/container-test.sh)
-#   --browser    headless Chromium + Node, then `npm ci` in web/: three.js (embedded into the HTML
-#                plan page at build time) and playwright-core (its browser test), as
-#                web/package-lock.json pins them, from the npm registry
+#   --browser    headless Chromium + Node for the HTML page's browser test, then `npm ci` in web/
+#                (playwright-core drives Chromium; three.js as by default)
 #   --freecad    headless FreeCAD and its Python gRPC (tests of the FreeCAD CAM add-on)
 container_packages=(buildah debootstrap)
-browser_packages=(chromium nodejs)
+browser_packages=(chromium)
 freecad_packages=(freecad-python3 python3-grpcio python3-protobuf xvfb)
 
 packages=()
@@ -49,28 +50,35 @@ done
 if [[ $# -eq 0 ]]; then
   packages=("${build_packages[@]}")
 fi
-browser=0
+web=0
 for arg in "$@"; do
-  if [[ "$arg" == "--browser" ]]; then browser=1; fi
+  if [[ "$arg" == "--browser" ]]; then web=1; fi
 done
-# Debian's nodejs has npm in its own package; some repackaged nodejs builds include it.
-if [[ $browser == 1 ]] && ! command -v npm >/dev/null; then
-  packages+=(npm)
-fi
+if [[ $# -eq 0 ]]; then web=1; fi
 
 # web/node_modules from the lock file, unless it already holds exactly the packages the lock file
 # pins (npm keeps its copy of the lock in node_modules/.package-lock.json).
-npm_ci() {
-  local web want have
-  web="$(cd "$(dirname "$0")/.." && pwd)/web"
-  want=$(grep '"integrity"' "$web/package-lock.json" | sort)
-  have=$(grep '"integrity"' "$web/node_modules/.package-lock.json" 2>/dev/null | sort || true)
-  if [[ -n "$want" && "$want" == "$have" ]]; then
-    return 0
-  fi
-  echo "install-deps: npm ci in $web" >&2
-  (cd "$web" && npm ci --ignore-scripts --no-audit --no-fund >&2)
+web_dir="$(cd "$(dirname "$0")/.." && pwd)/web"
+web_current() {
+  local want have
+  want=$(grep '"integrity"' "$web_dir/package-lock.json" | sort)
+  have=$(grep '"integrity"' "$web_dir/node_modules/.package-lock.json" 2>/dev/null | sort || true)
+  [[ -n "$want" && "$want" == "$have" ]]
 }
+npm_ci() {
+  if web_current; then return 0; fi
+  echo "install-deps: npm ci in $web_dir" >&2
+  (cd "$web_dir" && npm ci --ignore-scripts --no-audit --no-fund >&2)
+}
+# Node runs `npm ci` (and the browser test): installed when web/node_modules is not current or
+# --browser asks for it. Debian's nodejs has npm in its own package; some repackaged nodejs builds
+# include it.
+if [[ $web == 1 ]]; then
+  if [[ " $* " == *" --browser "* ]] || ! web_current; then
+    packages+=(nodejs)
+    if ! command -v npm >/dev/null; then packages+=(npm); fi
+  fi
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -79,7 +87,7 @@ for p in "${packages[@]}"; do
   fi
 done
 if [[ ${#missing[@]} -eq 0 ]]; then
-  if [[ $browser == 1 ]]; then npm_ci; fi
+  if [[ $web == 1 ]]; then npm_ci; fi
   exit 0
 fi
 
@@ -91,4 +99,4 @@ echo "install-deps: installing ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
 $sudo apt-get update -qq
 $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-if [[ $browser == 1 ]]; then npm_ci; fi
+if [[ $web == 1 ]]; then npm_ci; fi

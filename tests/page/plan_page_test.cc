@@ -327,7 +327,7 @@ TEST(PlanPage, WithoutThreeJsIsFailedPreconditionSayingHowToGetIt) {
   EXPECT_FALSE(PlanPageAvailable());
   const auto page = PlanPageHtml(Icosphere(1, 1), SetupPlan{});
   EXPECT_EQ(page.status().code(), absl::StatusCode::kFailedPrecondition);
-  EXPECT_THAT(std::string(page.status().message()), HasSubstr("npm ci --prefix web"));
+  EXPECT_THAT(std::string(page.status().message()), HasSubstr("-DSP_HTML=ON"));
 }
 
 #endif  // SP_HAVE_THREE_JS

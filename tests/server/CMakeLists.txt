@@ -20,7 +20,7 @@ sp_test(server_mhp_test
 sp_test(server_plan_test
   SOURCES plan_rpc_test.cc
   DEPS sp_server_production sp_server sp_cli sp_grpc_remote core_plan core_render_page)
-if(EXISTS "${SP_THREE_JS}")
+if(SP_HTML)
   target_compile_definitions(server_plan_test PRIVATE SP_HAVE_THREE_JS)
 endif()
 
@@ -43,7 +43,7 @@ set_tests_properties(server_manifests PROPERTIES TIMEOUT 300)
 sp_test(server_step_test
   SOURCES step_rpc_test.cc
   DEPS sp_server_production sp_server sp_cli core_cad core_plan core_render_page nlohmann_json::nlohmann_json)
-if(EXISTS "${SP_THREE_JS}")
+if(SP_HTML)
   target_compile_definitions(server_step_test PRIVATE SP_HAVE_THREE_JS)
 endif()
 add_dependencies(server_step_test setup-planner)

@@ -1,21 +1,23 @@
 # The self-contained HTML page of a plan (plan_page.h): the page's own template and script, and
-# three.js from the npm registry (web/package-lock.json pins it; `npm ci --prefix web` installs it),
-# all embedded into the library at build time, so generating a page needs neither node nor a network.
-# Without three.js the library still builds and PlanPageHtml returns FailedPrecondition.
+# three.js from the npm registry (web/package-lock.json pins it; scripts/install-deps.sh runs
+# `npm ci` in web/), all embedded into the library at build time, so generating a page needs
+# neither node nor a network. three.js is an ordinary build dependency: without it the configure
+# step fails, unless SP_HTML=OFF builds everything else with a PlanPageHtml that is
+# FailedPrecondition.
 set(SP_THREE_JS "${PROJECT_SOURCE_DIR}/web/node_modules/three/build/three.cjs" CACHE FILEPATH
     "three.js (CommonJS build) embedded into the HTML plan page")
-option(SP_REQUIRE_THREE_JS "Fail to configure when SP_THREE_JS is missing (CI)" OFF)
+option(SP_HTML "Embed three.js for the HTML plan page (plan --html, PlanRequest.html_page)" ON)
 
 set(three_input "")
-if(EXISTS "${SP_THREE_JS}")
+if(NOT SP_HTML)
+  message(STATUS "HTML plan page: off (SP_HTML=OFF), `plan --html` will report it")
+elseif(EXISTS "${SP_THREE_JS}")
   set(three_input "${SP_THREE_JS}")
   message(STATUS "HTML plan page: embedding ${SP_THREE_JS}")
-elseif(SP_REQUIRE_THREE_JS)
-  message(FATAL_ERROR "SP_THREE_JS=${SP_THREE_JS} does not exist: run `npm ci --prefix web` "
-          "(scripts/install-deps.sh --browser does) or set SP_THREE_JS")
 else()
-  message(STATUS "HTML plan page: ${SP_THREE_JS} not found, `plan --html` will report it "
-          "(run `npm ci --prefix web` and reconfigure)")
+  message(FATAL_ERROR "three.js for the HTML plan page is missing (SP_THREE_JS=${SP_THREE_JS}): "
+          "run scripts/install-deps.sh (it runs `npm ci` in web/ as web/package-lock.json pins it), "
+          "or set SP_THREE_JS, or configure with -DSP_HTML=OFF to build without the page")
 endif()
 
 set(embedded "")

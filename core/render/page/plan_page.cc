@@ -222,8 +222,8 @@ absl::StatusOr<std::string> PlanPageHtml(const TriangleMesh& mesh, const SetupPl
                                          const PlanPageOptions& options) {
   if (!PlanPageAvailable()) {
     return absl::FailedPreconditionError(
-        "html page: this build has no three.js embedded (run `npm ci --prefix web` in the source tree, "
-        "then reconfigure and rebuild; docs/USAGE.md)");
+        "html page: this build has no three.js embedded (it was configured with -DSP_HTML=OFF; run "
+        "scripts/install-deps.sh, then reconfigure with -DSP_HTML=ON and rebuild; docs/USAGE.md)");
   }
   if (absl::Status s = CheckPlan(mesh, plan, options); !s.ok()) return s;
   // No "<" at all inside the JSON's <script> element (so no "</script" or "<!--" can end or
