@@ -10,6 +10,10 @@
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
+# three.js for the server's HTML page: install-deps.sh runs `npm ci` in web/ as
+# web/package-lock.json pins it (node, npm and the npm registry), unless the context already
+# carries web/node_modules exactly as the lock file pins it (scripts/container-test.sh does).
+COPY web/ web/
 # Root in the container: install-deps.sh calls apt-get without sudo.
 RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .

@@ -13,7 +13,8 @@
 #    finds every library of both binaries and their plugins; the server started from the image (its
 #    entry point and CMD, only the port changed) answers health SERVING and lists the service by
 #    reflection, from the host and to the image's own client (its HEALTHCHECK); `setup-planner plan --server` on a bundled part gives the same JSON as the in-process
-#    plan, stage timings aside; SIGTERM drains and exits 0 within the grace period.
+#    plan, stage timings aside; a plan request with html_page returns the same page as the host's
+#    `plan --html`; SIGTERM drains and exits 0 within the grace period.
 # Prints the image size and the build time. Host binaries come from $SP_BUILD_DIR (default build/,
 # built if missing).
 set -euo pipefail
@@ -81,8 +82,11 @@ if ! "${bah[@]}" inspect --type image docker.io/library/debian:bookworm >/dev/nu
   "${bah[@]}" tag docker.io/library/debian:bookworm docker.io/library/debian:bookworm-slim
 fi
 
-# 2. Build on a clean checkout of HEAD.
+# 2. Build on a clean checkout of HEAD, with the host's web/node_modules (three.js, as
+# web/package-lock.json pins it) so that the build stage needs no node; the Dockerfile's
+# install-deps.sh runs `npm ci` itself when it is absent or differs from the lock file.
 git -C "$repo" archive --format=tar HEAD | tar -C "$work" --one-top-level=src -xf -
+if [[ -d web/node_modules ]]; then cp -a web/node_modules "$work/src/web/"; fi
 # apt inside the build reuses (and fills) the host's package cache when there is one; the
 # compiler cache of the build stage lives in $cache/ccache, so a new commit recompiles only what
 # changed (the Dockerfile's SP_CMAKE_ARGS and CCACHE_* arguments; empty, i.e. no cache, elsewhere).
@@ -178,6 +182,38 @@ EOF
 say "plan --server on $part: same JSON as in-process (timings aside)"
 done
 
+# The HTML page: the image's server embeds three.js (a configure without it fails), so a request
+# with html_page returns the page, the same bytes as the host's `plan --html` of the same file.
+page_part=examples/block_featuretype.stl
+"$client" plan "$page_part" --weld-tolerance 1e-6 --tool-radius 0.5 --html "$work/local.html" >/dev/null ||
+  fail "in-process plan --html of $page_part"
+protoc -I proto --python_out="$work" proto/setupplanner/v1/setup_planner.proto
+/usr/bin/python3 - "$work" "127.0.0.1:$port" "$page_part" "$work/local.html" <<'EOF' || fail "the server's html_page of $page_part"
+import sys
+sys.path.insert(0, sys.argv[1])
+import grpc
+from setupplanner.v1 import setup_planner_pb2 as pb
+path = sys.argv[3]
+request = pb.PlanRequest(html_page=True)
+request.mesh.file.format = pb.MESH_FORMAT_STL
+request.mesh.file.data = open(path, "rb").read()
+request.mesh.file.name = path
+request.load.weld_relative_tolerance = 1e-6
+request.tool.radius = 0.5
+channel = grpc.insecure_channel(sys.argv[2], options=[("grpc.max_receive_message_length", 64 << 20)])
+plan = channel.unary_unary("/setupplanner.v1.SetupPlanner/Plan", request_serializer=pb.PlanRequest.SerializeToString,
+                           response_deserializer=pb.PlanResponse.FromString)
+try:
+    page = plan(request, timeout=300).html_page
+except grpc.RpcError as e:
+    print(f"container-test: html_page request: {e.code().name}: {e.details()}", file=sys.stderr)
+    sys.exit(1)
+same = page == open(sys.argv[4], "rb").read()
+print(f"container-test: html_page of {path}: {len(page)} bytes, {'the same as' if same else 'DIFFERENT from'}"
+      " the host's plan --html", file=sys.stderr)
+sys.exit(0 if page and same else 1)
+EOF
+
 stop_start=$(date +%s.%N)
 # SIGTERM to the server process itself (a child of buildah run), as a container runtime would send.
 # The server process among the descendants of our `buildah run`.
@@ -209,9 +245,10 @@ say "SIGTERM: drained and exited 0 in $stop_seconds s (grace $grace s)"
 size=$("${bah[@]}" images --noheading --format '{{.Size}}' "$image")
 say "image $image: $size, build ${build_seconds} s"
 # vfs stores every layer as a full copy, so drop the untagged images of this and earlier builds,
-# except the ones the next build reuses: each stage's steps up to its install-deps.sh RUN.
+# except the ones the next build reuses: each stage's steps up to its install-deps.sh RUN (and
+# the web/ copy before it).
 keep=$(awk '/STEP [0-9]+\/[0-9]+:/ {step = $0; next}
-            /^--> / && step ~ /FROM|WORKDIR|install-deps/ {id = $NF; print substr(id, 1, 11)}' "$work/build.log")
+            /^--> / && step ~ /FROM|WORKDIR|install-deps|COPY web/ {id = $NF; print substr(id, 1, 11)}' "$work/build.log")
 for id in $("${bah[@]}" images --noheading --filter dangling=true --format '{{.ID}}'); do
   grep -qx "${id:0:11}" <<<"$keep" || "${bah[@]}" rmi "$id" >/dev/null 2>&1 || true
 done
