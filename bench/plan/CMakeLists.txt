@@ -15,7 +15,7 @@ target_link_libraries(best_pair PRIVATE plan_reference core_cad nlohmann_json::n
 add_executable(plan_cancel_bench plan_cancel_bench.cc)
 target_link_libraries(plan_cancel_bench PRIVATE core_plan core_mesh sp_huge_page_new sp_options sp_sanitizers)
 
-# The plain-Embree baseline of the 1M-face target (docs/PERFORMANCE.md, "A million faces").
+# The plain-Embree baseline of the 1M-face plan (docs/PERFORMANCE.md, "A million faces").
 add_executable(plain_cast plain_cast.cc)
 target_link_libraries(plain_cast PRIVATE core_visibility core_sampling core_mesh core_common TBB::tbb sp_huge_page_new
   sp_options sp_sanitizers)

@@ -7,7 +7,7 @@ The block spans [0, 100] x [0, 100] x [0, z(x, y)] with a bumpy top z = 15 + 3 s
 + 2 sin((x + y) / 13); the top and the bottom are N x N grids of quads (two triangles each) and the
 four walls one quad per boundary cell, so the part has 4 N^2 + 8 N faces (N = 500: 1,004,000). Every
 edge is shared by exactly two faces and the faces are wound outward. Used by bench/plan/ for the
-1M-face plan figures of docs/PERFORMANCE.md (the issue's "height-field block"); needs numpy
+1M-face plan figures of docs/PERFORMANCE.md ("Test parts"); needs numpy
 (python3-numpy, installed by scripts/install-deps.sh).
 """
 import sys

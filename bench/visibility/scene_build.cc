@@ -1,5 +1,5 @@
 // Wall and CPU time of AccessibilityOracle::Build alone, the plan's `scene` stage (docs/PERFORMANCE.md,
-// "Scene build"), and a checksum of the built scene's counts so that two builds can be compared.
+// "A million faces"), and a checksum of the built scene's counts so that two builds can be compared.
 // CPU time is the process's user + system time (getrusage), which covers every oneTBB and Embree
 // thread; `--threads N` caps oneTBB (and so Embree's builds) with tbb::global_control.
 //   scene_build PART [--tool-radius R] [--repeat N] [--threads N]

@@ -1,5 +1,5 @@
-// CPU time of the visibility stage's pieces on one thread (docs/PERFORMANCE.md, "Visibility and
-// assignment stages"): the maps and cones of `samples` area-weighted samples over 256
+// CPU time of the visibility stage's pieces on one thread (docs/PERFORMANCE.md, "100k plan"
+// and "A million faces"): the maps and cones of `samples` area-weighted samples over 256
 // directions (the plan's defaults), then the assign stage's per-face work, the start check and
 // the exact rows of two directions at every face centroid. Thread CPU time, so that runs on a
 // loaded machine stay comparable; side by side with another build, compile the same file there.
