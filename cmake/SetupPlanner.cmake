@@ -71,7 +71,9 @@ function(sp_plugin name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} sp_options sp_sanitizers)
 endfunction()
 
-# sp_test(NAME SOURCES ... DEPS ...): one GoogleTest binary, registered with CTest.
+# sp_test(NAME SOURCES ... DEPS ...): one GoogleTest binary, registered with CTest. Its tests are
+# named after the tests/ folder that declares them (`plan.PlanSetups.X`, `server.StepRpc.Y`), so
+# `ctest -R '^plan\.'` selects the tests of one folder.
 function(sp_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -79,5 +81,6 @@ function(sp_test name)
                         sp_options sp_sanitizers)
   target_compile_definitions(${name} PRIVATE
     SP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SP_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
+  gtest_discover_tests(${name} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()

@@ -9,6 +9,8 @@
 #   SP_BUILD_BENCH=0  leave out bench/ (and the tests of its exhaustive reference)
 #   SP_REQUIRE_BROWSER=1  fail to configure unless three.js is there to embed into the HTML page
 #                  and the page's browser test can run (CI; scripts/install-deps.sh --browser)
+#   SP_REQUIRE_FREECAD=1  fail to configure unless the FreeCAD add-on tests can run (freecadcmd and
+#                  xvfb-run; CI; scripts/install-deps.sh --freecad)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -30,6 +32,9 @@ if [[ "${SP_BUILD_BENCH:-1}" == "0" ]]; then
 fi
 if [[ "${SP_REQUIRE_BROWSER:-0}" == "1" ]]; then
   flags+=(-DSP_REQUIRE_THREE_JS=ON -DSP_REQUIRE_BROWSER_TEST=ON)
+fi
+if [[ "${SP_REQUIRE_FREECAD:-0}" == "1" ]]; then
+  flags+=(-DSP_REQUIRE_FREECAD_TEST=ON)
 fi
 
 # A compiler cache when one is installed (scripts/install-deps.sh installs ccache): paths are taken
