@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/common/margins.h"
+
 namespace sp::mhp_internal {
 
 void OnCircle::Set(const MergedInstance& merged, int a, int b, const std::vector<int>& on_circle) {
@@ -43,7 +45,7 @@ void CandidateEvaluator::Evaluate(const OnCircle& circle, const SideBase& base, 
     SplitKey key = at;
     key.rank += static_cast<int64_t>(r);
     // The margin covers the rounding of the norms and of t . N (|N| = 1 up to an ulp).
-    if (best_->Dominates(scored_[r].bound * (1.0 + 1e-12), key)) {
+    if (best_->Dominates(PaddedBound(scored_[r].bound), key)) {
       if (sorted) {
         stats_->pruned += static_cast<int64_t>(scored_.size() - r);  // the rest too
         break;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/margins.h"
 #include "core/common/parallel_for.h"
 #include "core/common/status_macros.h"
 #include "core/mhp/circle_candidates.h"
@@ -252,7 +253,7 @@ bool PivotSweep::QuickPrune(int a, int s, int opposite, const Vec3& up_sum, cons
     weight += rays_[opposite].weight;
   }
   if (k > 3) return false;
-  const double bound = (Norm(up_sum) + Norm(down_sum) + weight) * (1.0 + 1e-12);
+  const double bound = PaddedBound(Norm(up_sum) + Norm(down_sum) + weight);
   if (!out_->best.Dominates(bound, SplitKey{a, s, 0, 0})) return false;
   MhpStats& stats = out_->stats;
   ++stats.circles;

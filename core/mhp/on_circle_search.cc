@@ -7,6 +7,7 @@
 #include <optional>
 #include <utility>
 
+#include "core/common/margins.h"
 #include "core/common/status_macros.h"
 
 namespace sp::mhp_internal {
@@ -191,7 +192,7 @@ double OnCircleSearch::ZonotopeBound(const Node& node) {
   for (const Separable& c : bound_candidates_) {
     bound = std::max(bound, Norm(node.t[0] + c.s1) + Norm(node.t[1] + total - c.s1));
   }
-  return bound * (1.0 + 1e-12);
+  return PaddedBound(bound);
 }
 
 // The same argument with h_c1, h_c2 in place of the norms (support functions are convex
@@ -212,7 +213,7 @@ bool OnCircleSearch::SupportZonotopeBoundBeatsBest(const Node& node, double slac
               return x.bound != y.bound ? x.bound > y.bound : x.index < y.index;
             });
   for (const CandidateEvaluator::Scored& o : bound_order_) {
-    if (best_->Dominates(o.bound * (1.0 + 1e-12) + slack, next_key_)) return false;
+    if (best_->Dominates(PaddedBound(o.bound) + slack, next_key_)) return false;
     const Vec3& s1 = bound_candidates_[o.index].s1;
     const double h = Support(node.c[0], node.t[0] + s1) + Support(node.c[1], node.t[1] + total - s1);
     if (!best_->Dominates(h + slack, next_key_)) return true;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/common/angles.h"
+#include "core/common/margins.h"
 #include "core/common/status_macros.h"
 
 namespace sp::plan_internal {
@@ -20,8 +21,8 @@ Vec3 Tilt(const Vec3& d, double angle, double azimuth) {
 
 // The six candidates of one tilt are cast together, so each sample's start ball is checked once
 // per batch rather than once per candidate.
-absl::Status RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vector<Vec3>& directions,
-                              SampleService& service, const StopToken& stop, StageClock& clock) {
+absl::StatusOr<std::vector<Vec3>> RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vector<Vec3> directions,
+                                                   SampleService service, const StopToken& stop, StageClock& clock) {
   constexpr int kAzimuths = 6;
   constexpr int kMaxTrials = 48;
   SampleScore best = ScoreSamples(ctx, directions, service);
@@ -45,7 +46,7 @@ absl::Status RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vecto
           std::swap(service.served[k], served[a]);
           const SampleScore score = ScoreSamples(ctx, trial_dirs, service);
           std::swap(service.served[k], served[a]);
-          if (score.quality > best.quality * (1 + 1e-12) && score.covered >= best.covered) {
+          if (Improves(score.quality, best.quality) && score.covered >= best.covered) {
             best = score;
             pick = a;
           }
@@ -59,7 +60,7 @@ absl::Status RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vecto
       clock.Report(std::min(1.0, trials / static_cast<double>(kMaxTrials)));
     }
   }
-  return absl::OkStatus();
+  return directions;
 }
 
 }  // namespace sp::plan_internal

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "core/common/stop_token.h"
 #include "core/plan/plan_context.h"
 #include "core/plan/stage_clock.h"
@@ -15,10 +15,10 @@ namespace sp::plan_internal {
 
 // Pattern search: tilt one direction at a time by 4, 2, 1, 0.5 degrees in six azimuths and keep
 // the best of the six when the sample-level Q rises and the served weight does not fall (at most
-// 48 trial directions). `service` holds the rows of `directions` and is kept in step.
-// Errors: from `stop`.
-absl::Status RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vector<Vec3>& directions,
-                              SampleService& service, const StopToken& stop, StageClock& clock);
+// 48 trial directions). `service` holds the rows of `directions`. Returns the refined directions
+// (`directions` when no tilt helps). Errors: from `stop`.
+absl::StatusOr<std::vector<Vec3>> RefineDirections(const PlanScene& ctx, PlanCache& cache, std::vector<Vec3> directions,
+                                                   SampleService service, const StopToken& stop, StageClock& clock);
 
 }  // namespace sp::plan_internal
 

@@ -103,17 +103,22 @@ struct Choice {
   std::vector<size_t> order;         // ranks of ranked_input, best first
 };
 
-// The part's totals: every face unassigned so far, the valid faces' count and area.
-void CountPart(const LoadedMesh& loaded, const PlanScene& scene, SetupPlan& plan) {
+// What is planned: the faces, the valid ones and their area.
+struct PartCounts {
+  int64_t faces = 0;
+  int64_t valid_faces = 0;
+  double valid_area = 0.0;
+};
+
+PartCounts CountPart(const PlanScene& scene) {
   const std::vector<bool>& valid = scene.faces.valid;
-  plan.face_setup.assign(loaded.mesh.faces.size(), kUnassignedFace);
-  plan.stats.faces = static_cast<int64_t>(loaded.mesh.faces.size());
-  plan.stats.valid_faces = std::count(valid.begin(), valid.end(), true);
-  plan.stats.samples = scene.samples.size();
-  plan.stats.directions = static_cast<int64_t>(scene.directions.size());
+  PartCounts out;
+  out.faces = static_cast<int64_t>(valid.size());
+  out.valid_faces = std::count(valid.begin(), valid.end(), true);
   for (size_t f = 0; f < valid.size(); ++f) {
-    if (valid[f]) plan.total_area += scene.faces.areas[f];
+    if (valid[f]) out.valid_area += scene.faces.areas[f];
   }
+  return out;
 }
 
 // Tang & Liu 2005, §4-5: the exact MHP of the samples' clusters and their duals. Its directions
@@ -160,7 +165,8 @@ absl::StatusOr<Shortlist> ShortlistPlans(const PlanScene& scene, PlanCache& cach
     for (size_t k = 0; k < sources; ++k) {
       Shortlisted refined = out.plans[k];
       plan_internal::SampleService service = plan_internal::ServiceOf(out.cands, picks[k], scene.reachable.size());
-      SP_RETURN_IF_ERROR(RefineDirections(scene, cache, refined.directions, service, stop, clock));
+      SP_ASSIGN_OR_RETURN(refined.directions,
+                          RefineDirections(scene, cache, refined.directions, std::move(service), stop, clock));
       if (refined.directions == out.plans[k].directions) continue;
       refined.frame = FrameFlags(out.cands, refined.directions);
       refined.refined_from = static_cast<int>(k);
@@ -242,35 +248,43 @@ absl::StatusOr<Shortlisted> CoverLeftovers(const PlanScene& scene, PlanCache& ca
   return chosen;
 }
 
+struct Unreachable {
+  std::vector<int32_t> faces;
+  double area = 0.0;
+};
+
 // The faces no candidate direction reaches (only the unassigned ones need checking), with their
 // area.
-absl::Status FindUnreachable(const PlanScene& scene, PlanCache& cache, const CandidateDirections& cands,
-                             const Shortlisted& chosen, const StopToken& stop, SetupPlan& plan) {
+absl::StatusOr<Unreachable> FindUnreachable(const PlanScene& scene, PlanCache& cache, const CandidateDirections& cands,
+                                            const Shortlisted& chosen, const StopToken& stop) {
   const std::vector<int32_t> unassigned = UnassignedFaces(chosen);
   const std::vector<Vec3>& any_directions = cands.directions.empty() ? scene.directions : cands.directions;
   SP_ASSIGN_OR_RETURN(std::vector<uint8_t> reachable,
                       ReachableFromAny(scene.faces, *scene.oracle, unassigned, any_directions, stop, &cache.rays));
+  Unreachable out;
   for (size_t i = 0; i < unassigned.size(); ++i) {
     if (reachable[i]) continue;
-    plan.unreachable_faces.push_back(unassigned[i]);
-    plan.unreachable_area += scene.faces.areas[unassigned[i]];
+    out.faces.push_back(unassigned[i]);
+    out.area += scene.faces.areas[unassigned[i]];
   }
-  plan.reachable_area = plan.total_area - plan.unreachable_area;
-  return absl::OkStatus();
+  return out;
 }
 
 // The distinct runners-up of the ranking, up to options.alternatives.
-void ListAlternatives(const Choice& choice, const Shortlisted& chosen, const PlanOptions& options, SetupPlan& plan) {
+std::vector<PlanAlternative> ListAlternatives(const Choice& choice, const Shortlisted& chosen,
+                                              const PlanOptions& options, double total_area) {
+  std::vector<PlanAlternative> out;
   std::vector<std::vector<Vec3>> listed;
   for (size_t k : choice.order) {
-    if (static_cast<int>(plan.alternatives.size()) >= options.alternatives) break;
+    if (static_cast<int>(out.size()) >= options.alternatives) break;
     const Shortlisted& s = k == choice.order[0] ? chosen : choice.plans[choice.ranked_input[k]];
     bool distinct = true;
     for (const auto& other : listed) distinct = distinct && plan_internal::DistinctPlans(s.directions, other);
     if (!distinct) continue;
     listed.push_back(s.directions);
-    plan.alternatives.push_back(plan_internal::MakeAlternative(s.directions, s.frame, s.faces, plan.total_area));
+    out.push_back(plan_internal::MakeAlternative(s.directions, s.frame, s.faces, total_area));
   }
+  return out;
 }
 
 std::string SelectionNote(const Shortlist& shortlist, const Choice& choice, const Shortlisted& chosen,
@@ -295,7 +309,13 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   StageClock clock(&plan.stats, progress);
   SP_ASSIGN_OR_RETURN(PlanScene scene, plan_internal::RunVisibilityStage(loaded, options, stop, clock));
   PlanCache cache;
-  CountPart(loaded, scene, plan);
+  const PartCounts counts = CountPart(scene);
+  plan.face_setup.assign(loaded.mesh.faces.size(), kUnassignedFace);
+  plan.stats.faces = counts.faces;
+  plan.stats.valid_faces = counts.valid_faces;
+  plan.stats.samples = scene.samples.size();
+  plan.stats.directions = static_cast<int64_t>(scene.directions.size());
+  plan.total_area = counts.valid_area;
 
   Shortlist shortlist;
   std::vector<SphericalPolygon> duals;
@@ -334,14 +354,17 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   plan.served_quality = chosen.faces.served_quality;
   plan.assigned_area = chosen.faces.assigned_area;
   plan.coverage = plan.total_area > 0 ? plan.assigned_area / plan.total_area : 0.0;
-  SP_RETURN_IF_ERROR(FindUnreachable(scene, cache, shortlist.cands, chosen, stop, plan));
+  SP_ASSIGN_OR_RETURN(Unreachable unreachable, FindUnreachable(scene, cache, shortlist.cands, chosen, stop));
+  plan.unreachable_faces = std::move(unreachable.faces);
+  plan.unreachable_area = unreachable.area;
+  plan.reachable_area = plan.total_area - plan.unreachable_area;
   // The last ray is cast: the scenes go before FillSetups allocates its edge table and patches,
   // which would otherwise sit on top of them at the plan's peak memory.
   scene.oracle.reset();
   SP_RETURN_IF_ERROR(
       plan_internal::FillSetups(loaded, scene.faces, options, chosen.directions, chosen.frame, face_rows, stop, plan));
   plan.objective = plan_internal::ClusterObjective(duals, chosen.directions, &plan.clusters);
-  if (options.alternatives > 0) ListAlternatives(choice, chosen, options, plan);
+  if (options.alternatives > 0) plan.alternatives = ListAlternatives(choice, chosen, options, plan.total_area);
   if (!chosen.directions.empty()) plan.selection_note = SelectionNote(shortlist, choice, chosen, scene);
   plan.stats.rays = scene.visibility_rays + cache.rays;
   clock.End();
