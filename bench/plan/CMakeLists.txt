@@ -7,7 +7,7 @@ target_link_libraries(plan_reference PUBLIC core_visibility core_sampling core_m
   sp_sanitizers PRIVATE sp_options)
 
 add_executable(best_pair best_pair.cc)
-target_link_libraries(best_pair PRIVATE plan_reference core_cad nlohmann_json::nlohmann_json absl::strings
+target_link_libraries(best_pair PRIVATE plan_reference core_cad sp_cli nlohmann_json::nlohmann_json absl::strings
   sp_options sp_sanitizers)
 
 # Cancel latency of a real plan, stage by stage (docs/PERFORMANCE.md, "Cancellation"); the shell

@@ -25,7 +25,9 @@
 #include "bench/plan/best_pair_search.h"
 #include "bench/plan/candidate_directions.h"
 #include "bench/plan/face_reach_table.h"
+#include "client/command.h"
 #include "core/cad/load_part.h"
+#include "core/common/field_error.h"
 #include "core/common/status_macros.h"
 #include "core/mesh/load_mesh.h"
 #include "core/visibility/accessibility_oracle.h"
@@ -242,7 +244,9 @@ int main(int argc, char** argv) {
   absl::Status status = options.status();
   if (status.ok()) status = sp::reference::Run(*options);
   if (!status.ok()) {
-    std::fprintf(stderr, "best_pair: %s\n", std::string(status.message()).c_str());
+    // Its options are the CLI's: a bad one is named by the CLI's flag.
+    const std::string message(sp::SpellFields(status, sp::cli::CliFlagName).message());
+    std::fprintf(stderr, "best_pair: %s\n", message.c_str());
     return 1;
   }
   return 0;

@@ -85,7 +85,7 @@ TEST(AccessCli, BadUsageExitsTwoNamingTheOption) {
   EXPECT_THAT(bad_direction.err, HasSubstr("--direction '0,0,0'"));
   auto negative = RunCommand(kCli + " access " + path + " --tool-radius -1 --direction 0,0,1");
   EXPECT_EQ(negative.exit_code, 2);
-  EXPECT_THAT(negative.err, HasSubstr("tool.radius"));
+  EXPECT_THAT(negative.err, HasSubstr("--tool-radius: must be a finite number >= 0"));
   auto missing = RunCommand(kCli + " access /nonexistent.stl --tool-radius 1 --direction 0,0,1");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("/nonexistent.stl"));
