@@ -1,3 +1,8 @@
 # The application layer: the use cases the front ends (client/, server/) call, and process policy.
 # Above core/ (the algorithms), below the front ends; docs/ARCHITECTURE.md draws the layers.
 add_subdirectory(memory)
+
+# The STEP worker (step_worker_main.cc), started by core/cad/step_subprocess.h: the only program that
+# links OpenCASCADE (core_cad_step). Installed beside setup-planner and setup-planner-server.
+add_executable(setup-planner-step-worker step_worker_main.cc)
+target_link_libraries(setup-planner-step-worker PRIVATE core_cad_step core_cad absl::strings sp_options sp_sanitizers)

@@ -1,6 +1,8 @@
-// The gRPC client itself: what remote_plan.h promises, with the same contracts, built into the
-// plugin setup-planner-remote.so and into tests that talk to an in-process server (they link the
-// generated protobuf code already, and one process may register it only once).
+// The client side of the gRPC service (proto/setupplanner/v1/setup_planner.proto): runs a plan on
+// a setup-planner-server and hands back the same core SetupPlan the in-process PlanSetups would
+// return (the conversion is api/plan_convert.h, shared with the server), so `setup-planner
+// plan --server` prints and writes exactly what the local run does. Also the health query of
+// `setup-planner health`.
 #ifndef SETUP_PLANNER_CLIENT_GRPC_REMOTE_H_
 #define SETUP_PLANNER_CLIENT_GRPC_REMOTE_H_
 
@@ -15,13 +17,25 @@
 
 namespace sp::cli::grpc_remote {
 
-// remote_plan.h, PlanViaServer.
+// Streams the bytes of `mesh_path` (format from its extension) with UploadPlan to `address`
+// (host:port) in 1 MiB chunks, with its size and SHA-256, and converts the result back. The mesh is
+// never parsed here: the server reads it. `load` travels as weld tolerance and orientation repair;
+// the server applies its own size limits. `progress` (may be null) receives the server's progress
+// events in order. `timeout_seconds` > 0 sets the call's deadline, which covers reading the file,
+// the upload and the plan (the server stops the plan when it expires); <= 0 waits without one.
+// Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
+// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy or
+// the mesh is over its limits, DeadlineExceeded, Unavailable when nothing answers at `address`).
+// For a STEP file the server also returns its results per B-rep face: `cad_faces` and
+// `triangle_cad_face` (when not null) receive them (empty for mesh files).
 absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds, std::vector<CadFaceResult>* cad_faces = nullptr,
                                         PartSource* source = nullptr);
 
-// remote_plan.h, QueryHealth.
+// The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole
+// server): "SERVING", "NOT_SERVING", "UNKNOWN"; or the call's error (Unavailable, NotFound for an
+// unknown service, DeadlineExceeded).
 absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service, double timeout_seconds);
 
 }  // namespace sp::cli::grpc_remote

@@ -5,7 +5,7 @@
 
 #include "client/args.h"
 #include "client/command.h"
-#include "client/remote_plan.h"
+#include "client/grpc_remote.h"
 
 namespace sp::cli {
 
@@ -18,7 +18,7 @@ int RunHealth(const CommandArgs& argv) {
   }
   auto timeout = args->GetDouble("timeout", 5.0);
   if (!timeout.ok()) return ReportError("health", timeout.status());
-  auto status = QueryHealth(args->Get("server"), args->Get("service"), *timeout);
+  auto status = grpc_remote::QueryHealth(args->Get("server"), args->Get("service"), *timeout);
   if (!status.ok()) {
     // Unreachable or unknown service is "not healthy", never a usage error.
     std::fprintf(stderr, "setup-planner health: %s\n", std::string(status.status().message()).c_str());

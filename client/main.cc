@@ -5,9 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "client/command.h"
-#include "core/cad/step_subprocess.h"
 #include "app/memory/huge_page_heap.h"
+#include "client/command.h"
 
 namespace {
 
@@ -54,8 +53,6 @@ void PrintUsage(std::FILE* out) {
 int main(int argc, char** argv) {
   // First: whatever runs before this runs twice when the program re-executes itself.
   sp::ReexecWithHugePageHeap(argv);
-  // A child started by core/cad/step_subprocess.h to read one STEP file.
-  if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   if (argc < 2) {
     PrintUsage(stderr);
     return 2;

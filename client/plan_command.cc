@@ -10,9 +10,9 @@
 #include "absl/strings/str_cat.h"
 #include "client/args.h"
 #include "client/command.h"
+#include "client/grpc_remote.h"
 #include "client/part_options.h"
 #include "client/plan_json.h"
-#include "client/remote_plan.h"
 #include "core/cad/cad_face_results.h"
 #include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
@@ -151,7 +151,8 @@ int RunPlan(const CommandArgs& argv) {
   PartSource source;                     // from the server, or from the local reader below
   std::vector<CadFaceResult> cad_faces;  // STEP: per B-rep face, from the server or computed below
   if (args->Has("server")) {
-    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces, &source);
+    plan = grpc_remote::PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces,
+                                      &source);
   } else {
     part = LoadPartFile(path, *load);
     if (!part.ok()) return ReportError("plan", part.status());

@@ -10,9 +10,6 @@ target_compile_options(sp_options INTERFACE -Wall -Wextra)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(sp_options INTERFACE -fno-tree-slp-vectorize)
 endif()
-# Position-independent code (CMAKE_POSITION_INDEPENDENT_CODE, for the plugins) with the
-# optimisations of a program: no exported function of ours is ever replaced at run time.
-target_compile_options(sp_options INTERFACE -fno-semantic-interposition)
 if(SP_WARNINGS_AS_ERRORS)
   target_compile_options(sp_options INTERFACE -Werror)
 endif()
@@ -45,30 +42,6 @@ function(sp_module name)
   target_include_directories(core_${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(core_${name} PUBLIC ${ARG_PUBLIC_DEPS} sp_sanitizers
                         PRIVATE ${ARG_PRIVATE_DEPS} sp_options)
-endfunction()
-
-# Plugins (core/plugin/plugin_loader.h) are built into the build tree's lib/setup-planner, where an
-# installed program keeps them too (<prefix>/lib/setup-planner beside <prefix>/bin).
-set(SP_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/setup-planner)
-
-# sp_plugin(NAME SOURCES ... [DEPS ...]): the shared object NAME.so in SP_PLUGIN_OUTPUT_DIR. Only
-# symbols marked SP_PLUGIN_EXPORT are visible; the rest, including the plugin's copy of project
-# code, stays inside it.
-function(sp_plugin name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_library(${name} MODULE ${ARG_SOURCES})
-  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${SP_PLUGIN_OUTPUT_DIR}
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE "SP_PLUGIN_EXPORT=__attribute__((visibility(\"default\")))")
-  # A symbol missing from the plugin and its libraries fails this link, not the first STEP file a
-  # user opens. (clang's sanitizer runtimes live in the executable, so not there.)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_link_options(${name} PRIVATE -Wl,--no-undefined)
-  endif()
-  # Nothing of the static libraries it links is exported either.
-  target_link_options(${name} PRIVATE -Wl,--exclude-libs,ALL)
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} sp_options sp_sanitizers)
 endfunction()
 
 # sp_test(NAME SOURCES ... DEPS ...): one GoogleTest binary, registered with CTest.

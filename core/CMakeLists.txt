@@ -1,5 +1,5 @@
 # Modules in dependency order; each uses only those listed before it (docs/ARCHITECTURE.md).
-foreach(module common plugin mesh cad sampling spherical gauss_image visibility mhp plan render render/page)
+foreach(module common mesh cad sampling spherical gauss_image visibility mhp plan render render/page)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

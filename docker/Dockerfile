@@ -1,11 +1,11 @@
 # setup-planner-server image (docs/DEPLOY.md). Build from the repository root:
 #   docker build -f docker/Dockerfile -t setup-planner:dev .
 # Built and checked without a Docker daemon by scripts/container-test.sh (buildah; CI runs it).
-# The build stage installs what CI installs (scripts/install-deps.sh) and builds the two binaries
+# The build stage installs what CI installs (scripts/install-deps.sh) and builds the binaries
 # with the same scripts/build.sh; the tests run on the host in CI (.ci/run) with the same scripts,
-# so they are not built again here. The runtime stage carries the two binaries, their plugins
-# (lib/setup-planner beside bin/, core/plugin/plugin_loader.h) and the shared libraries of
-# `scripts/install-deps.sh --runtime` (ldd inside the image finds every one).
+# so they are not built again here. The runtime stage carries the two binaries, the STEP worker
+# beside them in bin/ (the only one that needs OpenCASCADE, core/cad/step_subprocess.h) and the
+# shared libraries of `scripts/install-deps.sh --runtime` (ldd inside the image finds every one).
 
 FROM debian:bookworm AS build
 WORKDIR /src
@@ -19,7 +19,7 @@ ARG SP_CMAKE_ARGS=
 ARG CCACHE_DIR=
 ARG CCACHE_BASEDIR=
 # SP_BUILD_DIR pins the folder scripts/build.sh prints, so the COPY below finds it.
-RUN SP_BUILD_DIR=/src/build SP_JOBS=2 SP_TARGETS="setup-planner-server setup-planner" \
+RUN SP_BUILD_DIR=/src/build SP_JOBS=2 SP_TARGETS="setup-planner-server setup-planner setup-planner-step-worker" \
     scripts/build.sh -DSP_BUILD_TESTS=OFF -DSP_BUILD_BENCH=OFF $SP_CMAKE_ARGS
 
 FROM debian:bookworm-slim AS runtime
@@ -28,7 +28,7 @@ RUN /tmp/install-deps.sh --runtime && rm -rf /var/lib/apt/lists/* /tmp/install-d
 RUN useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin planner
 COPY --from=build /src/build/server/setup-planner-server /usr/local/bin/setup-planner-server
 COPY --from=build /src/build/client/setup-planner /usr/local/bin/setup-planner
-COPY --from=build /src/build/lib/setup-planner /usr/local/lib/setup-planner
+COPY --from=build /src/build/app/setup-planner-step-worker /usr/local/bin/setup-planner-step-worker
 USER 10001
 EXPOSE 50051
 HEALTHCHECK --interval=15s --timeout=5s --start-period=5s --retries=3 \

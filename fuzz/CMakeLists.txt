@@ -35,6 +35,7 @@ sp_fuzzer(off sp_fuzz_mesh)
 sp_fuzzer(mhp_json sp_fuzz_mhp_json)
 sp_fuzzer(plan_request sp_fuzz_plan_request)
 sp_fuzzer(step sp_fuzz_cad)
+add_dependencies(fuzz_step setup-planner-step-worker)
 sp_fuzzer(threemf sp_fuzz_cad)
 
 add_custom_target(sp_fuzzers DEPENDS fuzz_stl_ascii fuzz_stl_binary fuzz_obj fuzz_ply fuzz_off

@@ -7,11 +7,6 @@
 namespace sp::fuzz {
 namespace {
 
-std::string& StepWorkerExecutable() {
-  static std::string executable;
-  return executable;
-}
-
 void FuzzPart(MeshFormat format, const uint8_t* data, size_t size) {
   const absl::string_view bytes(reinterpret_cast<const char*>(data), size);
   PartLoadOptions options;
@@ -20,8 +15,6 @@ void FuzzPart(MeshFormat format, const uint8_t* data, size_t size) {
   options.mesh.limits.max_elements = 2'000'000;
   // STEP goes through the child process, as on the server: OpenCASCADE 7.6.3 itself crashes on
   // some files (tests/data/fuzz/step/regression-occt-segv-*), which must end as a status.
-  options.step_in_child = true;
-  options.step_worker.executable = StepWorkerExecutable();
   options.step_worker.seconds = 20;  // under libFuzzer's -timeout=25
   absl::StatusOr<LoadedPart> part = LoadPartBytes(bytes, format, "fuzz", options);
   if (!part.ok()) {
@@ -51,8 +44,6 @@ void FuzzPart(MeshFormat format, const uint8_t* data, size_t size) {
 }
 
 }  // namespace
-
-void SetStepWorkerExecutable(const std::string& executable) { StepWorkerExecutable() = executable; }
 
 void FuzzStepFile(const uint8_t* data, size_t size) { FuzzPart(MeshFormat::kStep, data, size); }
 void Fuzz3mfFile(const uint8_t* data, size_t size) { FuzzPart(MeshFormat::k3mf, data, size); }

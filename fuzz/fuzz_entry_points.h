@@ -29,11 +29,9 @@ void FuzzBinaryStlBody(const uint8_t* data, size_t size);
 
 // `data` is a whole STEP file (or a 3MF package), read with the default options (at most 2 million
 // triangles): STEP in a child process as the server does (core/cad/step_subprocess.h; the worker
-// binary is SetStepWorkerExecutable's, default this process's own, whose main must call
-// MaybeRunStepWorker), 3MF in this process. Checks: every failure is InvalidArgument or
-// ResourceExhausted naming the source; an accepted part has finite vertices, indices in range
-// and (STEP) one B-rep face label in range per triangle.
-void SetStepWorkerExecutable(const std::string& executable);
+// setup-planner-step-worker of the same build), 3MF in this process. Checks: every failure is
+// InvalidArgument or ResourceExhausted naming the source; an accepted part has finite vertices,
+// indices in range and (STEP) one B-rep face label in range per triangle.
 void FuzzStepFile(const uint8_t* data, size_t size);
 void Fuzz3mfFile(const uint8_t* data, size_t size);
 

@@ -10,7 +10,8 @@
 # 2. `buildah bud` (chroot isolation, vfs storage, --pull=never, layers cached) on a clean checkout
 #    of HEAD (git archive: uncommitted changes are not in the image).
 # 3. Checks: the image runs as uid 10001 with entry point setup-planner-server; ldd inside the image
-#    finds every library of both binaries and their plugins; the server started from the image (its
+#    finds every library of the three programs, and only the STEP worker maps OpenCASCADE; the
+#    server started from the image (its
 #    entry point and CMD, only the port changed) answers health SERVING and lists the service by
 #    reflection, from the host and to the image's own client (its HEALTHCHECK); `setup-planner plan --server` on a bundled part gives the same JSON as the in-process
 #    plan, stage timings aside; SIGTERM drains and exits 0 within the grace period.
@@ -106,11 +107,16 @@ config() { "${bah[@]}" inspect --type image --format "$1" "$image"; }
 ctr=$("${bah[@]}" from --pull=never "$image")
 run=("${bah[@]}" run --isolation chroot --network host "$ctr" --)
 [[ "$("${run[@]}" id -u)" == "10001" ]] || fail "a process in the image does not run as uid 10001"
-"${run[@]}" sh -c 'ldd /usr/local/bin/setup-planner-server /usr/local/bin/setup-planner /usr/local/lib/setup-planner/*.so' \
+"${run[@]}" sh -c 'ldd /usr/local/bin/setup-planner-server /usr/local/bin/setup-planner /usr/local/bin/setup-planner-step-worker' \
   >"$work/ldd.txt" 2>&1 ||
   { cat "$work/ldd.txt" >&2; fail "ldd inside the image"; }
 if grep -q "not found" "$work/ldd.txt"; then grep "not found" "$work/ldd.txt" >&2; fail "missing libraries"; fi
 say "ldd: $(grep -c '=>' "$work/ldd.txt") library lines, none missing"
+# OpenCASCADE (libTK*) is the STEP worker's alone: the server and the CLI read STEP through it.
+"${run[@]}" sh -c 'ldd /usr/local/bin/setup-planner-server /usr/local/bin/setup-planner' >"$work/ldd-front.txt" 2>&1
+if grep -q "libTK" "$work/ldd-front.txt"; then fail "the server or the CLI links OpenCASCADE"; fi
+grep -q "libTKSTEP" <<<"$("${run[@]}" ldd /usr/local/bin/setup-planner-step-worker)" ||
+  fail "the STEP worker does not link OpenCASCADE's STEP reader"
 
 build=${SP_BUILD_DIR:-build}
 if [[ ! -x "$build/client/setup-planner" ]]; then
@@ -134,7 +140,7 @@ done
 grep -q "listening on port $port" "$work/server.log" || { cat "$work/server.log" >&2; fail "the server does not listen on $port"; }
 
 [[ "$("$client" health --server "127.0.0.1:$port" --timeout 10)" == "SERVING" ]] || fail "health is not SERVING"
-# The image's own HEALTHCHECK command: its client opens the gRPC plugin inside the image.
+# The image's own HEALTHCHECK command, with the image's client.
 [[ "$("${run[@]}" setup-planner health --server "127.0.0.1:$port" --timeout 10)" == "SERVING" ]] ||
   fail "setup-planner health inside the image is not SERVING"
 [[ "$("$client" health --server "127.0.0.1:$port" --service setupplanner.v1.SetupPlanner --timeout 10)" == "SERVING" ]] ||
@@ -155,8 +161,8 @@ print("container-test: reflection lists", ", ".join(names), file=sys.stderr)
 sys.exit(0 if "setupplanner.v1.SetupPlanner" in names else 1)
 EOF
 
-# An STL, and a STEP part: the image's server reads STEP with its OpenCASCADE in a child process
-# and returns the results per B-rep face ("cad_faces") that the host computes in-process.
+# An STL, and a STEP part: the image's server reads STEP with the worker beside it in the image and
+# returns the results per B-rep face ("cad_faces") that the host computes with its own worker.
 for part in examples/block_featuretype.stl tests/data/step/l_bracket_caxif.stp; do
 plan_args=(plan "$part" --weld-tolerance 1e-6 --tool-radius 0.5 --json -)
 "$client" "${plan_args[@]}" >"$work/local.json" || fail "in-process plan of $part"

@@ -17,3 +17,5 @@ target_link_libraries(sp_server_production PRIVATE core_plan core_mhp core_rende
 add_executable(setup-planner-server main.cc)
 target_link_libraries(setup-planner-server PRIVATE sp_server_production sp_server absl::flags
   absl::flags_parse absl::flags_usage absl::strings sp_huge_page_new sp_options sp_sanitizers)
+# It reads STEP files through the worker (core/cad/step_subprocess.h).
+add_dependencies(setup-planner-server setup-planner-step-worker)

@@ -13,7 +13,6 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
-#include "core/cad/step_subprocess.h"
 #include "server/flag_spelling.h"
 #include "server/production_backend.h"
 #include "server/server_runner.h"
@@ -36,8 +35,6 @@ ABSL_FLAG(double, shutdown_grace_seconds, 10.0,
           "on SIGTERM/SIGINT, time running calls get to finish before they are cancelled");
 
 int main(int argc, char** argv) {
-  // A child started by core/cad/step_subprocess.h to read one STEP file of a request.
-  if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   absl::SetProgramUsageMessage(
       "setup-planner-server [--listen ADDR] [--max-message-mb N] [--max-upload-mb N] "
       "[--max-concurrent N] [--max-faces N] [--workers N] [--shutdown-grace-seconds S] [--step-timeout S] "

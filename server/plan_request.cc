@@ -9,7 +9,6 @@ RequestLimits LimitsOf(const ServiceOptions& options, absl::StatusCode over_face
   RequestLimits limits;
   limits.max_faces = options.max_faces;
   limits.over_face_limit = over_face_limit;
-  limits.step_in_child = options.step_in_child;
   limits.step_worker = options.step_worker;
   return limits;
 }
@@ -21,7 +20,6 @@ absl::Status PlanRequest(const PlannerBackend& backend, const RequestLimits& lim
   PartLoadOptions load;
   SP_ASSIGN_OR_RETURN(load.mesh, api::LoadOptionsFromProto(request.load()));
   SP_ASSIGN_OR_RETURN(load.step, api::StepOptionsFromProto(request.load()));
-  load.step_in_child = limits.step_in_child;
   load.step_worker = limits.step_worker;
   SP_ASSIGN_OR_RETURN(PlanOptions options, api::PlanOptionsFromProto(request.tool(), request.options()));
   if (progress != nullptr) progress->Report("load", 0.0);

@@ -21,8 +21,7 @@ struct RequestLimits {
   // The code a mesh over max_faces gets: INVALID_ARGUMENT for Plan and StreamPlan (as documented
   // since v1), RESOURCE_EXHAUSTED for UploadPlan.
   absl::StatusCode over_face_limit = absl::StatusCode::kInvalidArgument;
-  // How STEP files are read (ServiceOptions::step_in_child, step_worker).
-  bool step_in_child = true;
+  // How STEP files are read (ServiceOptions::step_worker).
   StepWorkerLimits step_worker;
 };
 

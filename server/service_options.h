@@ -50,9 +50,7 @@ struct ServiceOptions {
   int worker_threads = 0;
   // Receives one line per request; null writes it to stderr.
   std::function<void(const std::string&)> log;
-  // STEP files are read in a child process with these limits (core/cad/step_subprocess.h);
-  // false reads them in the server's own process (tests only).
-  bool step_in_child = true;
+  // STEP files are read in a child process with these limits (core/cad/step_subprocess.h).
   StepWorkerLimits step_worker;
 };
 

@@ -1,5 +1,5 @@
 # One GoogleTest binary per module (tests/<module>/), plus the CLI and server tests.
-foreach(dir common memory plugin mesh cad sampling spherical gauss_image visibility mhp plan render page api client server faults fuzz freecad)
+foreach(dir common memory mesh cad sampling spherical gauss_image visibility mhp plan render page api client server faults fuzz freecad)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

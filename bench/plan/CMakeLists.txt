@@ -9,6 +9,8 @@ target_link_libraries(plan_reference PUBLIC core_visibility core_sampling core_m
 add_executable(best_pair best_pair.cc)
 target_link_libraries(best_pair PRIVATE plan_reference core_cad nlohmann_json::nlohmann_json absl::strings
   sp_options sp_sanitizers)
+# It reads STEP files through the worker (core/cad/step_subprocess.h).
+add_dependencies(best_pair setup-planner-step-worker)
 
 # Cancel latency of a real plan, stage by stage (docs/PERFORMANCE.md, "Cancellation"); the shell
 # scripts beside this file drive the CLI.

@@ -236,8 +236,6 @@ absl::Status Run(const Options& o) {
 }  // namespace sp::reference
 
 int main(int argc, char** argv) {
-  // The child that reads one STEP file (core/cad/step_subprocess.h).
-  if (const int worker = sp::MaybeRunStepWorker(argc, argv); worker >= 0) return worker;
   const auto options = sp::reference::ParseOptions(argc, argv);
   absl::Status status = options.status();
   if (status.ok()) status = sp::reference::Run(*options);

@@ -40,9 +40,10 @@ absl::StatusOr<LoadedPart> FinishPart(CadTessellation tessellation, const std::s
 absl::StatusOr<LoadedPart> LoadPartBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                          const PartLoadOptions& options, const StopToken& stop) {
   if (format == MeshFormat::kStep) {
-    SP_ASSIGN_OR_RETURN(CadTessellation t, options.step_in_child ? ReadStepInChild(bytes, source_name, options.step,
-                                                                                   options.step_worker, stop)
-                                                                 : ReadStep(bytes, source_name, options.step, stop));
+    SP_ASSIGN_OR_RETURN(CadTessellation t,
+                        options.step_in_process != nullptr
+                            ? options.step_in_process(bytes, source_name, options.step, stop)
+                            : ReadStepInChild(bytes, source_name, options.step, options.step_worker, stop));
     if (t.soup.polygon_count() > options.mesh.limits.max_elements) {
       return absl::InvalidArgumentError(absl::StrCat(source_name, ": the tessellation has ", t.soup.polygon_count(),
                                                      " triangles, more than the limit of ",
@@ -64,7 +65,6 @@ absl::StatusOr<LoadedPart> LoadPartBytes(absl::string_view bytes, MeshFormat for
 
 PartLoadOptions UsersOwnFileOptions() {
   PartLoadOptions o;
-  o.step_in_child = true;
   o.step_worker.seconds = 0;
   o.step_worker.memory_mb = 0;
   return o;

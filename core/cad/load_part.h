@@ -16,12 +16,19 @@
 
 namespace sp {
 
+// A STEP reader that runs in the calling process: ReadStep (step_reader.h), whose definition is in
+// the library core_cad_step, the one that links OpenCASCADE.
+using InProcessStepReader = absl::StatusOr<CadTessellation> (*)(absl::string_view bytes, const std::string& source_name,
+                                                                const StepOptions& options, const StopToken& stop);
+
 struct PartLoadOptions {
   LoadOptions mesh;  // welding, orientation repair, size limits (every format)
   StepOptions step;  // tessellation and solid choice (STEP only)
-  // Read STEP in a child process with `step_worker`'s limits (step_subprocess.h) rather than in
-  // this one: for input nobody vouches for (the server).
-  bool step_in_child = false;
+  // STEP is read in a child process with `step_worker`'s limits (step_subprocess.h), so a file
+  // that crashes OpenCASCADE costs that process only, and a program that links core_cad never
+  // maps OpenCASCADE. A program that links core_cad_step may set &ReadStep here to read in its own
+  // process instead (the tests of the reader).
+  InProcessStepReader step_in_process = nullptr;
   StepWorkerLimits step_worker;
 };
 
@@ -41,9 +48,8 @@ struct LoadedPart {
 absl::StatusOr<LoadedPart> FinishPart(CadTessellation tessellation, const std::string& source_name,
                                       const LoadOptions& options);
 
-// Reads `bytes` in `format`: mesh formats as LoadMeshBytes, STEP with ReadStep (in this process,
-// or ReadStepInChild with options.step_in_child),
-// 3MF with Read3mf. Errors name `source_name` (see the readers' headers).
+// Reads `bytes` in `format`: mesh formats as LoadMeshBytes, STEP with ReadStepInChild (or
+// options.step_in_process), 3MF with Read3mf. Errors name `source_name` (see the readers' headers).
 absl::StatusOr<LoadedPart> LoadPartBytes(absl::string_view bytes, MeshFormat format, const std::string& source_name,
                                          const PartLoadOptions& options = {}, const StopToken& stop = {});
 // The same for a file, its format from the extension. NotFound when it does not exist.

@@ -5,37 +5,26 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/mman.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "core/cad/tessellation_wire.h"
+#include "core/common/status_macros.h"
 
 extern char** environ;
 
 namespace sp {
 namespace {
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
 
 absl::Status Error(const std::string& source, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat(source, ": ", what));
@@ -51,18 +40,6 @@ bool WriteAll(int fd, absl::string_view bytes) {
   return true;
 }
 
-std::string ReadAllFromFd(int fd) {
-  std::string out;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fd, buffer, sizeof(buffer));
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    out.append(buffer, static_cast<size_t>(n));
-  }
-  return out;
-}
-
 // Closes a descriptor on scope exit.
 struct Fd {
   int fd = -1;
@@ -71,30 +48,28 @@ struct Fd {
   }
 };
 
+// `executable`, or the first of StepWorkerCandidates() that exists when it is "".
+absl::StatusOr<std::string> FindStepWorker(const std::string& executable, const std::string& source_name) {
+  const std::vector<std::string> candidates =
+      executable.empty() ? StepWorkerCandidates() : std::vector<std::string>{executable};
+  for (const std::string& path : candidates) {
+    if (::access(path.c_str(), X_OK) == 0) return path;
+  }
+  return absl::FailedPreconditionError(absl::StrCat(source_name, ": reading STEP needs the program ", kStepWorkerName,
+                                                    " (installed beside setup-planner and setup-planner-server); "
+                                                    "no executable at ",
+                                                    absl::StrJoin(candidates, ", ")));
+}
+
 }  // namespace
 
-int MaybeRunStepWorker(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], kStepWorkerFlag) != 0) return -1;
-  const double seconds = argc > 2 ? std::atof(argv[2]) : 120.0;
-  const long long memory_mb = argc > 3 ? std::atoll(argv[3]) : 4096;
-  rlimit none{0, 0};
-  ::setrlimit(RLIMIT_CORE, &none);
-  if (seconds > 0) {
-    const rlim_t cpu = static_cast<rlim_t>(std::ceil(seconds)) + 1;
-    rlimit limit{cpu, cpu + 1};
-    ::setrlimit(RLIMIT_CPU, &limit);
-  }
-  // Sanitizers reserve terabytes of address space: an RLIMIT_AS would stop them at start-up.
-  if (memory_mb > 0 && !kSanitized) {
-    const rlim_t bytes = static_cast<rlim_t>(memory_mb) << 20;
-    rlimit limit{bytes, bytes};
-    ::setrlimit(RLIMIT_AS, &limit);
-  }
-  const std::string input = ReadAllFromFd(STDIN_FILENO);
-  absl::StatusOr<StepRequest> request = DecodeStepRequest(input);
-  absl::StatusOr<CadTessellation> reply =
-      request.ok() ? ReadStep(request->bytes, request->source_name, request->options) : request.status();
-  return WriteAll(STDOUT_FILENO, EncodeStepReply(reply)) ? 0 : 3;
+std::vector<std::string> StepWorkerCandidates() {
+  std::vector<std::string> candidates;
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) candidates.push_back((self.parent_path() / kStepWorkerName).string());
+  candidates.push_back(SP_STEP_WORKER_BUILD_PATH);
+  return candidates;
 }
 
 absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const std::string& source_name,
@@ -102,7 +77,7 @@ absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const s
                                                 const StopToken& stop) {
   if (absl::Status s = ValidateStepOptions(options); !s.ok()) return s;
   if (bytes.empty()) return Error(source_name, "the file is empty");
-  const std::string executable = limits.executable.empty() ? "/proc/self/exe" : limits.executable;
+  SP_ASSIGN_OR_RETURN(const std::string executable, FindStepWorker(limits.executable, source_name));
   Fd request;
   request.fd = ::memfd_create("sp-step-request", MFD_CLOEXEC);
   if (request.fd < 0) return absl::InternalError(absl::StrCat("step worker: memfd_create: ", std::strerror(errno)));
@@ -123,8 +98,8 @@ absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const s
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   const std::string seconds = absl::StrCat(limits.seconds);
   const std::string memory = absl::StrCat(limits.memory_mb);
-  std::vector<char*> argv = {const_cast<char*>(executable.c_str()), const_cast<char*>(kStepWorkerFlag),
-                             const_cast<char*>(seconds.c_str()), const_cast<char*>(memory.c_str()), nullptr};
+  std::vector<char*> argv = {const_cast<char*>(executable.c_str()), const_cast<char*>(seconds.c_str()),
+                             const_cast<char*>(memory.c_str()), nullptr};
   pid_t pid = -1;
   const int spawned = ::posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);

@@ -1,13 +1,15 @@
 // STEP read in a child process with a time and a memory limit, for input nobody vouches for (the
 // server). OpenCASCADE's STEP parser and mesher are large C++ code that a hostile file can drive
 // into a crash, a stack overflow or an endless loop; in a child such a file costs one process, not
-// the server. The child is this program's own binary started with kStepWorkerFlag, so main() of
-// every program that reads STEP this way must call MaybeRunStepWorker first.
+// the server. The child is the executable setup-planner-step-worker (app/step_worker_main.cc), the
+// only program that links OpenCASCADE, started as `setup-planner-step-worker SECONDS MEMORY_MB`
+// (the limits below) with the request on stdin and the reply on stdout (tessellation_wire.h).
 #ifndef SETUP_PLANNER_CORE_CAD_STEP_SUBPROCESS_H_
 #define SETUP_PLANNER_CORE_CAD_STEP_SUBPROCESS_H_
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
@@ -17,22 +19,25 @@
 
 namespace sp {
 
-inline constexpr char kStepWorkerFlag[] = "--sp-step-worker";
+inline constexpr char kStepWorkerName[] = "setup-planner-step-worker";
 
 struct StepWorkerLimits {
-  // Binary to start (its main() calls MaybeRunStepWorker); "" = this process's own executable.
+  // The worker to start; "" = the first of StepWorkerCandidates() that exists.
   std::string executable;
   double seconds = 120.0;    // wall-clock limit of one read (the CPU limit is one second more); 0 = none
   int64_t memory_mb = 4096;  // address-space limit (RLIMIT_AS); 0 = none; not applied in sanitizer builds
 };
 
-// When argv[1] is kStepWorkerFlag: reads one request on stdin, writes the reply on stdout and
-// returns the exit code for main(). Otherwise returns -1 and does nothing.
-int MaybeRunStepWorker(int argc, char** argv);
+// Where the worker is looked for, in this order: kStepWorkerName in the folder of this process's
+// executable (an installed program and the container keep the worker beside setup-planner and
+// setup-planner-server), then the build tree's app/ folder this library was compiled for (programs
+// and tests run from the build tree, whose executables live in different folders).
+std::vector<std::string> StepWorkerCandidates();
 
 // ReadStep in a child process. Errors: those of ReadStep; InvalidArgument naming `source_name`
-// when the child crashes (the signal is named), exceeds `limits` or cannot be started;
-// Cancelled / DeadlineExceeded from `stop` (the child is killed).
+// when the child crashes (the signal is named) or exceeds `limits`; FailedPrecondition naming
+// `source_name` and every path tried when there is no worker executable; Internal when it cannot
+// be started; Cancelled / DeadlineExceeded from `stop` (the child is killed).
 absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const std::string& source_name,
                                                 const StepOptions& options, const StepWorkerLimits& limits,
                                                 const StopToken& stop = {});

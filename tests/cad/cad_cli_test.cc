@@ -1,7 +1,8 @@
 // `setup-planner plan / mesh-info / access / visibility` on STEP and 3MF files, run as a user runs
-// them; and the STEP child process (step_subprocess.h) with the CLI binary as the worker.
+// them; and the STEP child process (step_subprocess.h) with the program setup-planner-step-worker.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "core/cad/step_subprocess.h"
@@ -24,6 +25,7 @@ using ::testing::HasSubstr;
 using testing::RunCommand;
 
 const std::string kCli = SP_CLI_PATH;
+const std::string kWorker = SP_STEP_WORKER_PATH;
 const std::string kPlanOptions = " --tool-radius 2 --clusters 32 --directions 64";
 
 TEST(CadCli, PlanOfAStepPartReportsEveryBRepFace) {
@@ -173,7 +175,7 @@ TEST(CadCli, AFileThatCrashesOpenCascadeIsAnErrorNotACrash) {
 
 TEST(StepSubprocess, ChildReadsTheSameTessellationAsThisProcess) {
   StepWorkerLimits limits;
-  limits.executable = kCli;
+  limits.executable = kWorker;
   const std::string bytes = testing::ReadStepText("plate_caxif.stp");
   auto child = ReadStepInChild(bytes, "plate.stp", {}, limits);
   ASSERT_TRUE(child.ok()) << child.status();
@@ -196,6 +198,47 @@ TEST(StepSubprocess, ChildReadsTheSameTessellationAsThisProcess) {
   stop.RequestStop();
   auto cancelled = ReadStepInChild(bytes, "plate.stp", {}, limits, stop);
   EXPECT_EQ(cancelled.status().code(), absl::StatusCode::kCancelled);
+}
+
+// An installed program finds the worker beside itself; a program of the build tree (this test)
+// finds the build tree's.
+TEST(StepSubprocess, TheWorkerIsLookedForBesideTheProgramThenInTheBuildTree) {
+  const std::vector<std::string> candidates = StepWorkerCandidates();
+  ASSERT_EQ(candidates.size(), 2u);
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  EXPECT_EQ(candidates[0], (self.parent_path() / "setup-planner-step-worker").string());
+  EXPECT_TRUE(std::filesystem::equivalent(candidates[1], kWorker));
+  auto found = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, StepWorkerLimits{});
+  EXPECT_TRUE(found.ok()) << found.status();
+}
+
+TEST(StepSubprocess, AMissingWorkerIsAnErrorNamingThePathTried) {
+  StepWorkerLimits limits;
+  limits.executable = ::testing::TempDir() + "/no-such-folder/setup-planner-step-worker";
+  auto missing = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, limits);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(missing.status().message()),
+              HasSubstr("plate.stp: reading STEP needs the program setup-planner-step-worker"));
+  EXPECT_THAT(std::string(missing.status().message()), HasSubstr("no executable at " + limits.executable));
+}
+
+// The CLI reads STEP through the worker, so it never maps OpenCASCADE's libraries.
+TEST(StepWorker, IsTheOnlyProgramThatLinksOpenCascade) {
+  auto cli = RunCommand("ldd " + kCli);
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_THAT(cli.out, HasSubstr("libembree3"));  // the list is there
+  EXPECT_THAT(cli.out, ::testing::Not(HasSubstr("libTK")));
+  auto worker = RunCommand("ldd " + kWorker);
+  ASSERT_EQ(worker.exit_code, 0) << worker.err;
+  EXPECT_THAT(worker.out, HasSubstr("libTKSTEP"));
+}
+
+// The worker is a program of its own; run by hand without its two limits it says what it is.
+TEST(StepWorker, WithoutItsLimitsItPrintsItsUsageAndExitsWithTwo) {
+  auto run = RunCommand(kWorker + " < /dev/null");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("usage: setup-planner-step-worker SECONDS MEMORY_MB"));
 }
 
 }  // namespace

@@ -5,10 +5,20 @@
 #include <regex>
 #include <string>
 
+#include "core/cad/load_part.h"
+#include "core/cad/step_reader.h"
 #include "core/mesh/mesh_reader.h"
 #include "gtest/gtest.h"
 
 namespace sp::testing {
+
+// Default options that read STEP in this process (the test links core_cad_step), so a failure of
+// the reader shows in the test's own stack and under its sanitizers.
+inline PartLoadOptions InProcessStep() {
+  PartLoadOptions options;
+  options.step_in_process = &ReadStep;
+  return options;
+}
 
 inline std::string StepPath(const std::string& name) { return std::string(SP_SOURCE_DIR) + "/tests/data/step/" + name; }
 

@@ -53,7 +53,7 @@ class StepFaceReference : public ::testing::TestWithParam<const char*> {};
 TEST_P(StepFaceReference, TrianglesOfFaceKCoverFaceKAndFaceOutward) {
   const std::string path = testing::StepPath(GetParam());
   const std::vector<ReferenceFace> reference = ReferenceFaces(path);
-  PartLoadOptions options;
+  PartLoadOptions options = testing::InProcessStep();
   options.mesh.orient.repair = false;
   auto part = LoadPartFile(path, options);
   ASSERT_TRUE(part.ok()) << part.status();

@@ -28,7 +28,7 @@ double SignedVolume(const TriangleMesh& mesh) {
 }
 
 TEST(StepReader, LBracketIsOneClosedOutwardSolidWithItsStatedVolumeAndArea) {
-  PartLoadOptions options;
+  PartLoadOptions options = testing::InProcessStep();
   options.mesh.orient.repair = false;  // the reader's own winding must already be outward
   auto part = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), options);
   ASSERT_TRUE(part.ok()) << part.status();
@@ -63,7 +63,7 @@ TEST(StepReader, LBracketIsOneClosedOutwardSolidWithItsStatedVolumeAndArea) {
 
 TEST(StepReader, OrientationRepairHasNothingToDoOnTheCorpus) {
   for (const char* name : {"l_bracket_caxif.stp", "plate_caxif.stp"}) {
-    auto part = LoadPartFile(testing::StepPath(name));
+    auto part = LoadPartFile(testing::StepPath(name), testing::InProcessStep());
     ASSERT_TRUE(part.ok()) << part.status();
     EXPECT_EQ(part->loaded.report.faces_reoriented, 0) << name;
     EXPECT_FALSE(part->loaded.report.flipped_outward) << name;
@@ -73,7 +73,7 @@ TEST(StepReader, OrientationRepairHasNothingToDoOnTheCorpus) {
 }
 
 TEST(StepReader, PlateMatchesItsStatedVolumeAndArea) {
-  auto part = LoadPartFile(testing::StepPath("plate_caxif.stp"));
+  auto part = LoadPartFile(testing::StepPath("plate_caxif.stp"), testing::InProcessStep());
   ASSERT_TRUE(part.ok()) << part.status();
   EXPECT_EQ(part->source.face_count, 18);
   EXPECT_EQ(part->loaded.mesh.faces.size(), 1716u);
@@ -82,7 +82,7 @@ TEST(StepReader, PlateMatchesItsStatedVolumeAndArea) {
 }
 
 TEST(StepReader, FinerDeflectionGivesMoreTrianglesAndACloserArea) {
-  PartLoadOptions coarse, fine;
+  PartLoadOptions coarse = testing::InProcessStep(), fine = testing::InProcessStep();
   coarse.step.deflection = 1.0;
   coarse.step.angular_deflection_deg = 30;
   fine.step.deflection = 0.01;
@@ -100,7 +100,7 @@ TEST(StepReader, FinerDeflectionGivesMoreTrianglesAndACloserArea) {
 }
 
 TEST(StepReader, DefaultDeflectionIsRelativeToTheDiagonal) {
-  auto part = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"));
+  auto part = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), testing::InProcessStep());
   ASSERT_TRUE(part.ok());
   const double diagonal = std::sqrt(50.0 * 50 + 60 * 60 + 100 * 100);
   EXPECT_NEAR(part->source.deflection, kDefaultRelativeDeflection * diagonal, 1e-6 * diagonal);
@@ -116,7 +116,7 @@ TEST(StepReader, LengthUnitIsReportedAndTheMeshStaysInFileUnits) {
   const Case cases[] = {
       {testing::WithInchUnit(mm), "inch", 25.4}, {testing::WithMetreUnit(mm), "m", 1000.0}, {mm, "mm", 1.0}};
   for (const Case& c : cases) {
-    auto part = LoadPartBytes(c.text, MeshFormat::kStep, "bracket.stp");
+    auto part = LoadPartBytes(c.text, MeshFormat::kStep, "bracket.stp", testing::InProcessStep());
     ASSERT_TRUE(part.ok()) << part.status();
     EXPECT_EQ(part->source.unit.name, c.unit);
     EXPECT_EQ(part->source.unit.millimetres, c.millimetres);
@@ -130,7 +130,7 @@ TEST(StepReader, LengthUnitIsReportedAndTheMeshStaysInFileUnits) {
 
 TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
   const std::string path = testing::StepPath("pr2_four_solids.stp");
-  auto listed = LoadPartFile(path);
+  auto listed = LoadPartFile(path, testing::InProcessStep());
   ASSERT_FALSE(listed.ok());
   EXPECT_EQ(listed.status().code(), absl::StatusCode::kInvalidArgument);
   const std::string message(listed.status().message());
@@ -147,7 +147,7 @@ TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
   }
   EXPECT_EQ(total_faces, 15);
 
-  PartLoadOptions all;
+  PartLoadOptions all = testing::InProcessStep();
   all.step.all_solids = true;
   auto together = LoadPartFile(path, all);
   ASSERT_TRUE(together.ok()) << together.status();
@@ -159,7 +159,7 @@ TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
   int faces_one_by_one = 0;
   size_t triangles_one_by_one = 0;
   for (int i = 1; i <= 4; ++i) {
-    PartLoadOptions one;
+    PartLoadOptions one = testing::InProcessStep();
     one.step.solid = i;
     one.step.deflection = 1.0;  // coarse: this loop checks the choice, not the tessellation
     one.step.angular_deflection_deg = 30;
@@ -180,7 +180,7 @@ TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
   EXPECT_EQ(faces_one_by_one, 15);
   EXPECT_GT(triangles_one_by_one, 0u);
 
-  PartLoadOptions too_far;
+  PartLoadOptions too_far = testing::InProcessStep();
   too_far.step.solid = 5;
   auto bad = LoadPartFile(path, too_far);
   ASSERT_FALSE(bad.ok());
@@ -189,7 +189,7 @@ TEST(StepReader, SeveralSolidsAreListedUnlessOneIsPickedOrAllArePlanned) {
 
 TEST(StepReader, ShellWithoutSolidIsPlannedAsFacesAndSaysSo) {
   auto part = LoadPartBytes(testing::AsSurfaceModel(testing::ReadStepText("l_bracket_caxif.stp")), MeshFormat::kStep,
-                            "shell.stp");
+                            "shell.stp", testing::InProcessStep());
   ASSERT_TRUE(part.ok()) << part.status();
   EXPECT_EQ(part->source.topology, CadTopology::kFacesOnly);
   EXPECT_TRUE(part->source.solids.empty());
@@ -209,7 +209,7 @@ TEST(StepReader, BadFilesAreCleanErrorsNamingTheFile) {
       {"binary", std::string("\x00\xff\x13ISO-10303-21;\x00\x01", 18)},
   };
   for (const auto& [name, text] : cases) {
-    auto part = LoadPartBytes(text, MeshFormat::kStep, name + ".stp");
+    auto part = LoadPartBytes(text, MeshFormat::kStep, name + ".stp", testing::InProcessStep());
     if (part.ok()) {
       // A truncated file may still hold complete faces; then it must be a valid part.
       EXPECT_GT(part->loaded.mesh.faces.size(), 0u) << name;
@@ -231,7 +231,7 @@ TEST(StepReader, OptionsOutOfRangeNameTheOption) {
   o.solid = 1;
   o.all_solids = true;
   EXPECT_THAT(std::string(ValidateStepOptions(o).message()), HasSubstr("--all-solids"));
-  PartLoadOptions tiny;
+  PartLoadOptions tiny = testing::InProcessStep();
   tiny.step.deflection = 1e-6;  // below 1e-5 x the bracket's 127 mm diagonal
   auto part = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), tiny);
   ASSERT_FALSE(part.ok());
@@ -241,14 +241,14 @@ TEST(StepReader, OptionsOutOfRangeNameTheOption) {
 TEST(StepReader, CancelledStopTokenStopsTheRead) {
   StopToken stop;
   stop.RequestStop();
-  auto part = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), {}, stop);
+  auto part = LoadPartFile(testing::StepPath("l_bracket_caxif.stp"), testing::InProcessStep(), stop);
   ASSERT_FALSE(part.ok());
   EXPECT_EQ(part.status().code(), absl::StatusCode::kCancelled);
 }
 
 TEST(StepReader, SameFileGivesTheSameMeshTwice) {
-  auto a = LoadPartFile(testing::StepPath("plate_caxif.stp"));
-  auto b = LoadPartFile(testing::StepPath("plate_caxif.stp"));
+  auto a = LoadPartFile(testing::StepPath("plate_caxif.stp"), testing::InProcessStep());
+  auto b = LoadPartFile(testing::StepPath("plate_caxif.stp"), testing::InProcessStep());
   ASSERT_TRUE(a.ok() && b.ok());
   EXPECT_EQ(a->loaded.mesh.faces, b->loaded.mesh.faces);
   EXPECT_EQ(a->source.triangle_face, b->source.triangle_face);

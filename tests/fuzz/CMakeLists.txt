@@ -7,5 +7,5 @@ sp_test(fuzz_replay_test
     ${PROJECT_SOURCE_DIR}/fuzz/plan_request_fuzz_entry.cc
     ${PROJECT_SOURCE_DIR}/fuzz/cad_fuzz_entry.cc
   DEPS core_cad sp_cli sp_api core_plan core_mhp core_mesh)
-add_dependencies(fuzz_replay_test setup-planner)
-target_compile_definitions(fuzz_replay_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")
+# The STEP target reads in the worker of this build tree (core/cad/step_subprocess.h).
+add_dependencies(fuzz_replay_test setup-planner-step-worker)

@@ -52,14 +52,6 @@ void Feed(Entry entry, const std::string& bytes) {
   entry(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
 }
 
-// The STEP target's child process is the CLI binary (its main() runs the worker).
-class StepWorkerEnvironment : public ::testing::Environment {
- public:
-  void SetUp() override { SetStepWorkerExecutable(SP_CLI_PATH); }
-};
-[[maybe_unused]] const ::testing::Environment* const kStepWorker =
-    ::testing::AddGlobalTestEnvironment(new StepWorkerEnvironment);
-
 TEST(FuzzReplay, EveryKeptInputOfEveryTargetIsHandled) {
   const fs::path root = fs::path(SP_SOURCE_DIR) / "tests/data/fuzz";
   int replayed = 0;

@@ -8,7 +8,7 @@ protobuf_generate(TARGET sp_test_reflection_proto LANGUAGE cpp
 
 sp_test(server_test
   SOURCES server_mechanics_test.cc flag_spelling_test.cc upload_assembly_test.cc
-  DEPS sp_server sp_cli sp_grpc_remote core_mesh sp_test_reflection_proto)
+  DEPS sp_server sp_cli core_mesh sp_test_reflection_proto)
 
 # ctest alone does not build: make the test's inputs part of building server_test.
 add_dependencies(server_test sp_proto_python setup-planner-server)
@@ -19,7 +19,7 @@ sp_test(server_mhp_test
 
 sp_test(server_plan_test
   SOURCES plan_rpc_test.cc
-  DEPS sp_server_production sp_server sp_cli sp_grpc_remote core_plan core_render_page)
+  DEPS sp_server_production sp_server sp_cli core_plan core_render_page)
 if(EXISTS "${SP_THREE_JS}")
   target_compile_definitions(server_plan_test PRIVATE SP_HAVE_THREE_JS)
 endif()
@@ -39,15 +39,14 @@ add_test(NAME server_manifests
     --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_manifests PROPERTIES TIMEOUT 300)
 
-# STEP and 3MF through the service; the STEP child process is the CLI binary.
+# STEP and 3MF through the service; the STEP child process is this build tree's worker.
 sp_test(server_step_test
   SOURCES step_rpc_test.cc
   DEPS sp_server_production sp_server sp_cli core_cad core_plan core_render_page nlohmann_json::nlohmann_json)
 if(EXISTS "${SP_THREE_JS}")
   target_compile_definitions(server_step_test PRIVATE SP_HAVE_THREE_JS)
 endif()
-add_dependencies(server_step_test setup-planner)
-target_compile_definitions(server_step_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")
+add_dependencies(server_step_test setup-planner-step-worker)
 
 # examples/python_client.py (stubs generated from proto/ by the example itself) uploads a bundled
 # part to a real server; its plan must be the in-process one.

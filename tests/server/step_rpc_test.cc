@@ -1,5 +1,5 @@
-// STEP and 3MF through the service: the server reads STEP in a child process (the CLI binary
-// started with --sp-step-worker) and answers with per-B-rep-face results equal to the in-process
+// STEP and 3MF through the service: the server reads STEP in a child process (the program
+// setup-planner-step-worker) and answers with per-B-rep-face results equal to the in-process
 // computation; several solids, bad options, a crashing or hanging reader are INVALID_ARGUMENT and
 // the server keeps serving; a 3MF plans like the same mesh as STL.
 #include <sys/stat.h>
@@ -50,7 +50,8 @@ v1::PlanRequest FileRequest(v1::MeshFormat format, const std::string& bytes, con
   return request;
 }
 
-server::ServerConfig WorkerConfig(const std::string& executable, double seconds = 60) {
+// "" = the worker the server finds itself (core/cad/step_subprocess.h, StepWorkerCandidates).
+server::ServerConfig WorkerConfig(const std::string& executable = "", double seconds = 60) {
   server::ServerConfig config;
   config.service.step_worker.executable = executable;
   config.service.step_worker.seconds = seconds;
@@ -73,7 +74,7 @@ std::string Script(const std::string& name, const std::string& body) {
 // PlanRequest.html_page on a STEP part: the page's per-triangle CAD faces (1-based "FaceN") are the
 // response's triangle_cad_face + 1, so hovering names the B-rep face.
 TEST(StepRpc, HtmlPageOfAStepPartCarriesItsCadFaces) {
-  TestServer server(server::ProductionBackend(), WorkerConfig(SP_CLI_PATH));
+  TestServer server(server::ProductionBackend(), WorkerConfig());
   ASSERT_TRUE(server.ok());
   v1::PlanRequest request = FileRequest(v1::MESH_FORMAT_STEP, StepFile("l_bracket_caxif.stp"), "bracket.stp");
   request.set_html_page(true);
@@ -100,7 +101,7 @@ TEST(StepRpc, HtmlPageOfAStepPartCarriesItsCadFaces) {
 }
 
 TEST(StepRpc, PlanOfAStepPartReturnsItsCadFacesLikeTheInProcessRun) {
-  TestServer server(server::ProductionBackend(), WorkerConfig(SP_CLI_PATH));
+  TestServer server(server::ProductionBackend(), WorkerConfig());
   ASSERT_TRUE(server.ok());
   v1::PlanResponse response;
   const grpc::Status status =
@@ -148,7 +149,7 @@ TEST(StepRpc, PlanOfAStepPartReturnsItsCadFacesLikeTheInProcessRun) {
 }
 
 TEST(StepRpc, SeveralSolidsAndBadStepOptionsAreInvalidArgument) {
-  TestServer server(server::ProductionBackend(), WorkerConfig(SP_CLI_PATH));
+  TestServer server(server::ProductionBackend(), WorkerConfig());
   ASSERT_TRUE(server.ok());
   v1::PlanResponse response;
   v1::PlanRequest four = FileRequest(v1::MESH_FORMAT_STEP, StepFile("pr2_four_solids.stp"), "four.stp");
@@ -174,7 +175,7 @@ TEST(StepRpc, SeveralSolidsAndBadStepOptionsAreInvalidArgument) {
 }
 
 TEST(StepRpc, AFileThatCrashesOpenCascadeIsInvalidArgumentAndTheServerKeepsServing) {
-  TestServer server(server::ProductionBackend(), WorkerConfig(SP_CLI_PATH));
+  TestServer server(server::ProductionBackend(), WorkerConfig());
   ASSERT_TRUE(server.ok());
   auto bytes =
       ReadFileBytes(std::string(SP_SOURCE_DIR) + "/tests/data/fuzz/step/regression-occt-segv-unclosed-point.stp");
@@ -217,7 +218,7 @@ TEST(StepRpc, ACrashingOrHangingReaderIsAnErrorAndTheServerKeepsServing) {
 }
 
 TEST(StepRpc, ThreeMfPlansLikeTheSameMeshAsStl) {
-  TestServer server(server::ProductionBackend(), WorkerConfig(SP_CLI_PATH));
+  TestServer server(server::ProductionBackend(), WorkerConfig());
   ASSERT_TRUE(server.ok());
   // Coordinates on a 1/4 grid survive lib3mf's six-decimal writer exactly.
   const TriangleMesh block =
