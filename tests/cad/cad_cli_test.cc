@@ -200,6 +200,33 @@ TEST(StepSubprocess, ChildReadsTheSameTessellationAsThisProcess) {
   EXPECT_EQ(cancelled.status().code(), absl::StatusCode::kCancelled);
 }
 
+// The worker applies its address-space limit itself; sanitizer builds leave it out, since their
+// shadow memory reserves terabytes of address space (step_subprocess.h).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kMemoryLimitApplies = false;
+#else
+constexpr bool kMemoryLimitApplies = true;
+#endif
+
+TEST(StepSubprocess, AReadOverTheMemoryLimitIsAnErrorNamingTheFile) {
+  StepWorkerLimits limits;
+  limits.executable = kWorker;
+  limits.memory_mb = 48;  // less than OpenCASCADE's libraries alone take
+  auto read = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, limits);
+  if (!kMemoryLimitApplies) {
+    EXPECT_TRUE(read.ok()) << read.status();
+    return;
+  }
+  // Which allocation fails decides the message: OpenCASCADE's mesher swallows its own failures
+  // ("produced no triangle"), a crash names the limit. Either way it is this file's error.
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(read.status().message()), ::testing::StartsWith("plate.stp: "));
+  limits.memory_mb = 4096;
+  auto roomy = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, limits);
+  EXPECT_TRUE(roomy.ok()) << roomy.status();
+}
+
 // An installed program finds the worker beside itself; a program of the build tree (this test)
 // finds the build tree's.
 TEST(StepSubprocess, TheWorkerIsLookedForBesideTheProgramThenInTheBuildTree) {
