@@ -11,9 +11,9 @@
 #include "app/plan_part.h"
 #include "client/args.h"
 #include "client/command.h"
+#include "client/grpc_remote.h"
 #include "client/part_options.h"
 #include "client/plan_json.h"
-#include "client/remote_plan.h"
 #include "client/tool_options.h"
 #include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
@@ -144,7 +144,8 @@ int RunPlan(const CommandArgs& argv) {
   PartSource source;                     // from the server, or from the local reader below
   std::vector<CadFaceResult> cad_faces;  // STEP: per B-rep face, from the server or computed below
   if (args->Has("server")) {
-    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces, &source);
+    plan = grpc_remote::PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces,
+                                      &source);
   } else {
     part = LoadPartFile(path, *load);
     if (!part.ok()) return ReportError("plan", part.status());

@@ -1,7 +1,8 @@
 // `setup-planner plan / mesh-info / access / visibility` on STEP and 3MF files, run as a user runs
-// them; and the STEP child process (step_subprocess.h) with the CLI binary as the worker.
+// them; and the STEP child process (step_subprocess.h) with the program setup-planner-step-worker.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "client/command.h"
@@ -26,6 +27,7 @@ using ::testing::HasSubstr;
 using testing::RunCommand;
 
 const std::string kCli = SP_CLI_PATH;
+const std::string kWorker = SP_STEP_WORKER_PATH;
 const std::string kPlanOptions = " --tool-radius 2 --clusters 32 --directions 64";
 
 TEST(CadCli, PlanOfAStepPartReportsEveryBRepFace) {
@@ -175,7 +177,7 @@ TEST(CadCli, AFileThatCrashesOpenCascadeIsAnErrorNotACrash) {
 
 TEST(StepSubprocess, ChildReadsTheSameTessellationAsThisProcess) {
   StepWorkerLimits limits;
-  limits.executable = kCli;
+  limits.executable = kWorker;
   const std::string bytes = testing::ReadStepText("plate_caxif.stp");
   auto child = ReadStepInChild(bytes, "plate.stp", {}, limits);
   ASSERT_TRUE(child.ok()) << child.status();
@@ -205,6 +207,74 @@ TEST(StepSubprocess, ChildReadsTheSameTessellationAsThisProcess) {
   stop.RequestStop();
   auto cancelled = ReadStepInChild(bytes, "plate.stp", {}, limits, stop);
   EXPECT_EQ(cancelled.status().code(), absl::StatusCode::kCancelled);
+}
+
+// The worker applies its address-space limit itself; sanitizer builds leave it out, since their
+// shadow memory reserves terabytes of address space (step_subprocess.h).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kMemoryLimitApplies = false;
+#else
+constexpr bool kMemoryLimitApplies = true;
+#endif
+
+TEST(StepSubprocess, AReadOverTheMemoryLimitIsAnErrorNamingTheFile) {
+  StepWorkerLimits limits;
+  limits.executable = kWorker;
+  limits.memory_mb = 48;  // less than OpenCASCADE's libraries alone take
+  auto read = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, limits);
+  if (!kMemoryLimitApplies) {
+    EXPECT_TRUE(read.ok()) << read.status();
+    return;
+  }
+  // Which allocation fails decides the message: OpenCASCADE's mesher swallows its own failures
+  // ("produced no triangle"), a crash names the limit. Either way it is this file's error.
+  ASSERT_FALSE(read.ok());
+  EXPECT_EQ(read.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(read.status().message()), ::testing::StartsWith("plate.stp: "));
+  limits.memory_mb = 4096;
+  auto roomy = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, limits);
+  EXPECT_TRUE(roomy.ok()) << roomy.status();
+}
+
+// An installed program finds the worker beside itself; a program of the build tree (this test)
+// finds the build tree's.
+TEST(StepSubprocess, TheWorkerIsLookedForBesideTheProgramThenInTheBuildTree) {
+  const std::vector<std::string> candidates = StepWorkerCandidates();
+  ASSERT_EQ(candidates.size(), 2u);
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
+  EXPECT_EQ(candidates[0], (self.parent_path() / "setup-planner-step-worker").string());
+  EXPECT_TRUE(std::filesystem::equivalent(candidates[1], kWorker));
+  auto found = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, StepWorkerLimits{});
+  EXPECT_TRUE(found.ok()) << found.status();
+}
+
+TEST(StepSubprocess, AMissingWorkerIsAnErrorNamingThePathTried) {
+  StepWorkerLimits limits;
+  limits.executable = ::testing::TempDir() + "/no-such-folder/setup-planner-step-worker";
+  auto missing = ReadStepInChild(testing::ReadStepText("plate_caxif.stp"), "plate.stp", {}, limits);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(missing.status().message()),
+              HasSubstr("plate.stp: reading STEP needs the program setup-planner-step-worker"));
+  EXPECT_THAT(std::string(missing.status().message()), HasSubstr("no executable at " + limits.executable));
+}
+
+// The CLI reads STEP through the worker, so it never maps OpenCASCADE's libraries.
+TEST(StepWorker, IsTheOnlyProgramThatLinksOpenCascade) {
+  auto cli = RunCommand("ldd " + kCli);
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_THAT(cli.out, HasSubstr("libembree3"));  // the list is there
+  EXPECT_THAT(cli.out, ::testing::Not(HasSubstr("libTK")));
+  auto worker = RunCommand("ldd " + kWorker);
+  ASSERT_EQ(worker.exit_code, 0) << worker.err;
+  EXPECT_THAT(worker.out, HasSubstr("libTKSTEP"));
+}
+
+// The worker is a program of its own; run by hand without its two limits it says what it is.
+TEST(StepWorker, WithoutItsLimitsItPrintsItsUsageAndExitsWithTwo) {
+  auto run = RunCommand(kWorker + " < /dev/null");
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_THAT(run.err, HasSubstr("usage: setup-planner-step-worker SECONDS MEMORY_MB"));
 }
 
 }  // namespace
