@@ -92,7 +92,10 @@ if [[ -d web/node_modules ]]; then cp -a web/node_modules "$work/src/web/"; fi
 # changed (the Dockerfile's SP_CMAKE_ARGS and CCACHE_* arguments; empty, i.e. no cache, elsewhere).
 mkdir -p "$cache/ccache"
 volumes=(--volume "$cache/ccache:/ccache")
-[[ -d /var/cache/apt/archives ]] && volumes+=(--volume /var/cache/apt/archives:/var/cache/apt/archives)
+# SP_APT_CACHE= (empty) gives the build no host cache: two runs at once on one machine would
+# otherwise wait on, or fail at, the one cache's lock.
+apt_cache=${SP_APT_CACHE-/var/cache/apt/archives}
+[[ -n "$apt_cache" && -d "$apt_cache" ]] && volumes+=(--volume "$apt_cache:/var/cache/apt/archives")
 say "building docker/Dockerfile at $(git -C "$repo" rev-parse --short HEAD)"
 build_start=$(date +%s)
 "${bah[@]}" bud --isolation chroot --network host --pull=never --layers --format docker "${volumes[@]}" \
