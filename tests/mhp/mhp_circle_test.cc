@@ -59,6 +59,13 @@ void ExpectSweepMatchesBrute(const MhpInstance& in, const std::string& label, bo
   if (feasible != nullptr) *feasible = sweep->feasible;
   if (sweep->feasible) {
     EXPECT_NEAR(sweep->objective, brute->objective, 1e-9 * (1 + brute->objective)) << label;
+    // Both agree with the value recomputed from the instance, at sides that are their optimum.
+    EXPECT_NEAR(testing_util::IndependentObjective(in, sweep->sides), sweep->objective, 1e-9 * (1 + brute->objective))
+        << label;
+    EXPECT_NEAR(testing_util::IndependentObjective(in, brute->sides), brute->objective, 1e-9 * (1 + brute->objective))
+        << label;
+    std::mt19937_64 rng(in.normals.size());
+    testing_util::ExpectSidesLocallyOptimal(in, sweep->sides, rng, 1e-9);
   }
 }
 
@@ -411,7 +418,7 @@ TEST(MhpCircle, TwentyFiveToSixtyLuneDualNormalsOnOneCircleMatchThePlanarReferen
     EXPECT_EQ(s->stats.truncated_circles, 0);
     EXPECT_GT(s->stats.branch_nodes, 0);
     EXPECT_NEAR(s->objective, reference, 1e-9 * (1 + reference)) << "k " << k;
-    EXPECT_NEAR(MhpObjective(p.instance, s->sides), s->objective, 1e-9 * (1 + reference));
+    EXPECT_NEAR(testing_util::IndependentObjective(p.instance, s->sides), s->objective, 1e-9 * (1 + reference));
   }
 }
 
@@ -471,7 +478,7 @@ void ExpectValidSplit(const MhpInstance& in, const MhpSolution& s) {
     }
   }
   EXPECT_EQ(seen, std::vector<int>(in.normals.size(), 1));
-  EXPECT_NEAR(MhpObjective(in, s.sides), s.objective, 1e-9 * (1 + std::fabs(s.objective)));
+  EXPECT_NEAR(testing_util::IndependentObjective(in, s.sides), s.objective, 1e-9 * (1 + std::fabs(s.objective)));
 }
 
 TEST(MhpCircle, TinyNodeBudgetReturnsAValidSplitNotProvenOptimal) {

@@ -16,10 +16,13 @@
 namespace sp {
 namespace {
 
+using testing_util::ExpectSidesLocallyOptimal;
+using testing_util::IndependentObjective;
 using testing_util::RandomConvexDual;
 using testing_util::RandomUnit;
 
-// Checks the solution's own consistency against the instance (not against another solver).
+// Checks the solution's own consistency against the instance (not against another solver, and
+// not through the solvers' helpers).
 void ExpectWellFormed(const MhpInstance& instance, const MhpSolution& s) {
   if (!s.feasible) return;
   const int m = static_cast<int>(instance.normals.size());
@@ -43,7 +46,10 @@ void ExpectWellFormed(const MhpInstance& instance, const MhpSolution& s) {
       }
     }
   }
-  EXPECT_NEAR(MhpObjective(instance, s.sides), s.objective, 1e-9 * (1 + std::fabs(s.objective)));
+  EXPECT_NEAR(IndependentObjective(instance, s.sides), s.objective, 1e-9 * (1 + std::fabs(s.objective)));
+  // Each side's direction is that side's optimum (checked without the solvers' side optimum).
+  std::mt19937_64 rng(m);
+  ExpectSidesLocallyOptimal(instance, s.sides, rng, 1e-9);
 }
 
 void ExpectSameOptimum(const MhpInstance& instance, const std::string& label) {
@@ -317,6 +323,53 @@ TEST(MhpSweep, ParallelSweepEqualsSerialSweepOnLargeInstances) {
     ExpectParallelEqualsSerial(instance, "trial " + std::to_string(trial));
     if (HasFatalFailure()) return;
   }
+}
+
+// The parallel sweep against the brute force on instances of 100 to 200 normals (the brute force
+// is O(m^3) and more: about as far as a test can afford): hemisphere duals, lunes, random convex
+// duals and integer directions with exact coplanarities and ties of E.
+TEST(MhpSweep, ParallelSweepMatchesBruteForceUpTo200Normals) {
+  std::mt19937_64 rng(200);
+  int feasible = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const int m = trial % 2 == 0 ? 200 : 100 + static_cast<int>(rng() % 100);
+    MhpInstance instance;
+    for (int i = 0; i < m; ++i) {
+      Vec3 n = RandomUnit(rng);
+      if (trial % 4 == 3) {
+        n = {double(int(rng() % 5) - 2), double(int(rng() % 5) - 2), double(int(rng() % 3) - 1)};
+        if (Norm(n) == 0) n = {0, 0, 1};
+      }
+      instance.normals.push_back(n);
+      instance.weights.push_back(0.5 + (rng() % 100) / 50.0);
+      switch (trial % 4) {
+        case 1:
+          instance.duals.push_back(SphericalPolygon::FromHalfspaces({n, Vec3{0, 0, 1}}));
+          break;
+        case 2:
+          instance.duals.push_back(RandomConvexDual(rng, Normalized(n)));
+          break;
+        default:
+          instance.duals.push_back(SphericalPolygon::Hemisphere(n));
+          break;
+      }
+    }
+    const std::string label = "trial " + std::to_string(trial) + " m " + std::to_string(m);
+    tbb::task_arena arena(4);
+    absl::StatusOr<MhpSolution> sweep;
+    arena.execute([&] { sweep = SolveMhpSweep(instance); });
+    auto brute = SolveMhpBruteForce(instance);
+    ASSERT_TRUE(sweep.ok()) << label << ": " << sweep.status();
+    ASSERT_TRUE(brute.ok()) << label << ": " << brute.status();
+    ASSERT_EQ(sweep->feasible, brute->feasible) << label;
+    ExpectWellFormed(instance, *sweep);
+    ExpectWellFormed(instance, *brute);
+    if (sweep->feasible) {
+      ++feasible;
+      EXPECT_NEAR(sweep->objective, brute->objective, 1e-9 * (1 + std::fabs(brute->objective))) << label;
+    }
+  }
+  EXPECT_GE(feasible, 4);  // the comparison covered optima, not only infeasibility
 }
 
 // A node budget that cuts the on-circle search short: the searches run after the pivots, in the
