@@ -115,6 +115,9 @@ PlanOptions OptionsFor(const Case& c) {
 // more_setups) on a small torus, whose every stage does real work; `--setups auto` on a pocket
 // box whose pockets the ball cannot finish from the first setups (also cover_leftover).
 const Case kCases[] = {{"torus", 2, 1.0, 2}, {"torus", 2, 1.0, 3}, {"pocket_box", 2, 2.0, 0}};
+// The stages of these cases that run long enough for a cancel from another thread to land inside.
+const char* const kInterruptibleStages[] = {"sample",      "scene",  "visibility", "mhp",           "search",
+                                            "more_setups", "refine", "assign",     "cover_leftover"};
 
 TEST(PlanCancel, TheCasesReachEveryStageOfThePlan) {
   std::vector<std::string> seen;
@@ -148,41 +151,70 @@ TEST(PlanCancel, ACancelAtAStageStartEndsThePlanInThatStage) {
   }
 }
 
-TEST(PlanCancel, ACancelHalfwayThroughAStageReturnsCancelled) {
+// One plan of `mesh` with a watcher thread that requests the stop `delay_s` after `stage` began.
+struct HalfwayRun {
+  absl::Status status;
+  std::string cancelled_in;  // the stage running when the stop was requested; "" if none was
+  std::string last_stage;    // the last stage the plan began
+  double latency_ms = 0;     // from the request to PlanSetups returning
+};
+HalfwayRun CancelDuring(const LoadedMesh& mesh, const PlanOptions& options, const std::string& stage, double delay_s) {
+  StopToken token;
+  StageProbe probe(token, stage, /*at_begin=*/false);
+  bool done = false;
+  std::thread watcher([&] {
+    if (!probe.WaitForStage(done)) return;
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
+    probe.CancelNow(done);
+  });
+  auto plan = PlanSetups(mesh, options, token, &probe);
+  const Clock::time_point end = Clock::now();
+  {
+    std::lock_guard<std::mutex> lock(probe.mutex());
+    done = true;
+  }
+  probe.started().notify_all();
+  watcher.join();
+  HalfwayRun run;
+  run.status = plan.status();
+  run.cancelled_in = probe.cancelled_in();
+  run.last_stage = probe.stages().back();
+  run.latency_ms = std::chrono::duration<double, std::milli>(end - probe.cancel_time()).count();
+  return run;
+}
+
+// A cancel from another thread while a stage runs ends the plan in that stage. When the watcher's
+// request comes too late (the stage finished first), the run is repeated with a shorter delay,
+// down to none; the test fails unless, for every stage that runs long enough to be interrupted
+// (the others are covered at their start above), one cancel landed inside it and the plan ended
+// there with CANCELLED. Any cancel requested while the plan ran must end it, except in the last
+// stage after its last poll.
+TEST(PlanCancel, ACancelHalfwayThroughAStageEndsThePlanInThatStage) {
   for (const Case& c : {kCases[1], kCases[2]}) {
     const LoadedMesh mesh = PartMesh(c.part, c.resolution);
     const PlanOptions options = OptionsFor(c);
     for (const auto& [stage, seconds] : StagesOf(mesh, options)) {
-      StopToken token;
-      StageProbe probe(token, stage, /*at_begin=*/false);
-      bool done = false;
-      std::thread watcher([&] {
-        if (!probe.WaitForStage(done)) return;
-        std::this_thread::sleep_for(std::chrono::duration<double>(0.5 * seconds));
-        probe.CancelNow(done);
-      });
-      auto plan = PlanSetups(mesh, options, token, &probe);
-      const Clock::time_point end = Clock::now();
-      {
-        std::lock_guard<std::mutex> lock(probe.mutex());
-        done = true;
-      }
-      probe.started().notify_all();
-      watcher.join();
-      // The plan may finish first if this run was faster than the measuring one, or the cancel
-      // came after the last stage's last poll; a cancel in any earlier stage must stop it.
-      const std::string cancelled_in = probe.cancelled_in();
-      if (plan.ok()) {
-        EXPECT_TRUE(cancelled_in.empty() || cancelled_in == "report")
-            << "a cancel during " << cancelled_in << " was ignored";
+      if (std::find(std::begin(kInterruptibleStages), std::end(kInterruptibleStages), stage) ==
+          std::end(kInterruptibleStages)) {
         continue;
       }
-      EXPECT_EQ(plan.status().code(), absl::StatusCode::kCancelled) << stage << ": " << plan.status();
-      ASSERT_FALSE(cancelled_in.empty());
-      std::printf(
-          "%s, setups %d (0: auto), cancel halfway through %-14s (runs %7.1f ms): returned after %6.2f ms, in %s\n",
-          c.part, c.setups, cancelled_in.c_str(), 1e3 * seconds,
-          std::chrono::duration<double, std::milli>(end - probe.cancel_time()).count(), probe.stages().back().c_str());
+      bool landed = false;
+      for (const double share : {0.5, 0.25, 0.1, 0.0, 0.0, 0.0}) {
+        const HalfwayRun run = CancelDuring(mesh, options, stage, share * seconds);
+        if (run.cancelled_in.empty()) continue;  // the plan finished before the request
+        if (run.cancelled_in != "report") {
+          EXPECT_EQ(run.status.code(), absl::StatusCode::kCancelled)
+              << "a cancel during " << run.cancelled_in << " was ignored: " << run.status;
+        }
+        if (run.cancelled_in == stage && run.last_stage == stage && absl::IsCancelled(run.status)) {
+          std::printf("%s, setups %d (0: auto), cancel %3.0f%% into %-14s (runs %7.1f ms): returned after %6.2f ms\n",
+                      c.part, c.setups, 100 * share, stage.c_str(), 1e3 * seconds, run.latency_ms);
+          landed = true;
+          break;
+        }
+      }
+      EXPECT_TRUE(landed) << c.part << ", setups " << c.setups << ": no cancel landed inside " << stage << " ("
+                          << 1e3 * seconds << " ms)";
     }
   }
 }

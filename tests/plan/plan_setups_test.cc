@@ -1,9 +1,17 @@
 // The plan pipeline on parts with known answers, and its invariants on every generated part.
 #include "core/plan/plan_setups.h"
 
+#include <png.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
 
+#include "core/mesh/mesh_reader.h"
 #include "core/render/plan_render.h"
 #include "core/sampling/sphere_directions.h"
 #include "gmock/gmock.h"
@@ -361,24 +369,141 @@ TEST(PlanSetups, ThreeSetupsComeCloseToTheBestCandidateTriple) {
   }
 }
 
-TEST(PlanRender, PlyAndPngAreWrittenForAPlan) {
+// The PNG as a viewer reads it: decoded with libpng, RGB, 8 bits per channel.
+absl::StatusOr<Image> ReadPng(const std::string& path) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, path.c_str())) return absl::InvalidArgumentError(png.message);
+  png.format = PNG_FORMAT_RGB;
+  Image image;
+  image.width = static_cast<int>(png.width);
+  image.height = static_cast<int>(png.height);
+  image.rgb.resize(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, image.rgb.data(), 0, nullptr)) {
+    return absl::InvalidArgumentError(png.message);
+  }
+  return image;
+}
+
+// Whether `pixel` is `c` scaled by some factor in [0.15, 1] (the renderer's Lambert shading
+// ranges over [0.35 * 0.55, 1]), up to the rounding of each channel.
+bool IsShadeOf(const uint8_t* pixel, const Rgb& c) {
+  const double cc = double(c[0]) * c[0] + double(c[1]) * c[1] + double(c[2]) * c[2];
+  const double f = (pixel[0] * double(c[0]) + pixel[1] * double(c[1]) + pixel[2] * double(c[2])) / cc;
+  if (f < 0.15 || f > 1.01) return false;
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(pixel[i] - c[i] * f) > 2.0) return false;
+  }
+  return true;
+}
+
+// Face colours of a binary little-endian PLY whose faces carry uchar red, green, blue, read from
+// the header's declared layout (not through the project's mesh reader, which drops colours).
+struct PlyFaces {
+  std::vector<std::array<int32_t, 3>> vertices;
+  std::vector<Rgb> colors;
+};
+absl::StatusOr<PlyFaces> ReadPlyFaceColors(const std::string& path) {
+  auto bytes = ReadFileBytes(path);
+  if (!bytes.ok()) return bytes.status();
+  const size_t header_end = bytes->find("end_header\n");
+  if (header_end == std::string::npos) return absl::InvalidArgumentError("no end_header");
+  std::istringstream header(bytes->substr(0, header_end));
+  std::string line, element;
+  int64_t vertices = 0, faces = 0, vertex_bytes = 0;
+  std::vector<std::string> face_properties;
+  bool little_endian = false;
+  while (std::getline(header, line)) {
+    std::istringstream words(line);
+    std::string word, type;
+    words >> word;
+    if (word == "format") {
+      words >> type;
+      little_endian = type == "binary_little_endian";
+    } else if (word == "element") {
+      int64_t count = 0;
+      words >> element >> count;
+      (element == "vertex" ? vertices : faces) = count;
+    } else if (word == "property" && element == "vertex") {
+      words >> type;
+      vertex_bytes += type == "double" ? 8 : 4;
+    } else if (word == "property" && element == "face") {
+      std::string rest;
+      std::getline(words, rest);
+      face_properties.push_back(rest);
+    }
+  }
+  const std::vector<std::string> expected = {" list uchar int vertex_indices", " uchar red", " uchar green",
+                                             " uchar blue"};
+  if (!little_endian || face_properties != expected) return absl::InvalidArgumentError("unexpected PLY layout");
+  size_t at = header_end + std::string("end_header\n").size() + static_cast<size_t>(vertices * vertex_bytes);
+  PlyFaces out;
+  for (int64_t f = 0; f < faces; ++f) {
+    if (at + 16 > bytes->size() || (*bytes)[at] != 3) return absl::InvalidArgumentError("face record");
+    std::array<int32_t, 3> v;
+    std::memcpy(v.data(), bytes->data() + at + 1, 12);
+    out.vertices.push_back(v);
+    out.colors.push_back({static_cast<uint8_t>((*bytes)[at + 13]), static_cast<uint8_t>((*bytes)[at + 14]),
+                          static_cast<uint8_t>((*bytes)[at + 15])});
+    at += 16;
+  }
+  if (at != bytes->size()) return absl::InvalidArgumentError("trailing bytes");
+  return out;
+}
+
+TEST(PlanRender, PlyAndPngShowEverySetupInItsColour) {
   const LoadedMesh mesh = PartMesh("pocket_box", 1);
   const SetupPlan plan = MustPlan(mesh, Tool(1));
-  auto image = RenderPlan(mesh.mesh, plan);
+  ASSERT_GE(plan.setups.size(), 2u);
+  const RenderOptions options;
+  auto image = RenderPlan(mesh.mesh, plan, options);
   ASSERT_TRUE(image.ok()) << image.status();
-  EXPECT_EQ(image->width, 2 * 640);
-  // Some pixels show each setup's colour (shaded), so both setups are visible.
+  EXPECT_EQ(image->width, 2 * options.panel_width);
+
+  // The PNG decodes to exactly the rendered raster.
   const std::string png = std::string(SP_BINARY_DIR) + "/plan_render_test.png";
   ASSERT_TRUE(WritePng(png, *image).ok());
-  std::FILE* f = std::fopen(png.c_str(), "rb");
-  ASSERT_NE(f, nullptr);
-  unsigned char magic[8];
-  ASSERT_EQ(std::fread(magic, 1, 8, f), 8u);
-  std::fclose(f);
-  EXPECT_EQ(magic[1], 'P');
-  EXPECT_EQ(magic[2], 'N');
+  auto decoded = ReadPng(png);
+  ASSERT_TRUE(decoded.ok()) << decoded.status();
+  ASSERT_EQ(decoded->width, image->width);
+  ASSERT_EQ(decoded->height, image->height);
+  EXPECT_TRUE(decoded->rgb == image->rgb);
+
+  // Each view (one per setup direction, the first two setups) shows its setup's faces: many
+  // pixels above the legend are shades of that setup's colour. The arrows and their labels are
+  // drawn in exactly Shade(colour, 0.6) and are left out of the count, so the faces alone must
+  // make it.
+  for (int view = 0; view < 2; ++view) {
+    const Rgb color = SetupColor(view);
+    const Rgb arrow = {uint8_t(color[0] * 0.6), uint8_t(color[1] * 0.6), uint8_t(color[2] * 0.6)};
+    int64_t shaded = 0;
+    for (int y = 0; y < options.panel_height; ++y) {
+      for (int x = view * options.panel_width; x < (view + 1) * options.panel_width; ++x) {
+        const uint8_t* p = &decoded->rgb[3 * (static_cast<size_t>(y) * decoded->width + x)];
+        if (p[0] == arrow[0] && p[1] == arrow[1] && p[2] == arrow[2]) continue;
+        if (IsShadeOf(p, color)) ++shaded;
+      }
+    }
+    std::printf("[ PNG ] view %d: %lld pixels of setup %d's colour\n", view + 1, static_cast<long long>(shaded),
+                view + 1);
+    EXPECT_GT(shaded, 2000) << "setup " << view + 1 << " is not visible in its view";
+  }
+
+  // The PLY carries every face, in order, coloured by the setup it was assigned to.
   const std::string ply = std::string(SP_BINARY_DIR) + "/plan_render_test.ply";
   ASSERT_TRUE(WritePlanPly(ply, mesh.mesh, plan).ok());
+  auto faces = ReadPlyFaceColors(ply);
+  ASSERT_TRUE(faces.ok()) << faces.status();
+  ASSERT_EQ(faces->colors.size(), mesh.mesh.faces.size());
+  std::set<int32_t> setups_seen;
+  for (size_t f = 0; f < mesh.mesh.faces.size(); ++f) {
+    EXPECT_EQ(faces->vertices[f], mesh.mesh.faces[f]) << "face " << f;
+    ASSERT_EQ(faces->colors[f], SetupColor(plan.face_setup[f])) << "face " << f;
+    setups_seen.insert(plan.face_setup[f]);
+  }
+  for (int32_t k = 0; k < static_cast<int32_t>(plan.setups.size()); ++k) {
+    EXPECT_TRUE(setups_seen.count(k)) << "no face of setup " << k + 1 << " in the PLY";
+  }
   auto reread = LoadMeshFile(ply);
   ASSERT_TRUE(reread.ok()) << reread.status();
   EXPECT_EQ(reread->mesh.faces.size(), mesh.mesh.faces.size());
