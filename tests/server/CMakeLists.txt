@@ -7,7 +7,7 @@ protobuf_generate(TARGET sp_test_reflection_proto LANGUAGE cpp
   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
 sp_test(server_test
-  SOURCES server_mechanics_test.cc flag_spelling_test.cc upload_assembly_test.cc
+  SOURCES server_mechanics_test.cc flag_spelling_test.cc upload_assembly_test.cc worker_pool_test.cc
   DEPS sp_server sp_cli sp_grpc_remote core_mesh sp_test_reflection_proto)
 
 # ctest alone does not build: make the test's inputs part of building server_test.

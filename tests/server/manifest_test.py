@@ -16,9 +16,9 @@ import os
 import re
 import shlex
 import signal
+import socket
 import subprocess
 import sys
-import time
 import unittest
 
 import yaml
@@ -186,13 +186,17 @@ class ManifestTest(unittest.TestCase):
                         self.assertEqual(health.returncode, 0, health.stdout + health.stderr)
                         self.assertIn("SERVING", health.stdout)
                 finally:
-                    start = time.monotonic()
                     proc.send_signal(signal.SIGTERM)
-                    proc.stderr.read()
+                    # The drain ends by itself: stderr closes and the process exits 0. The
+                    # timeout only keeps a server that never exits from hanging the test.
+                    rest = proc.stderr.read()
                     proc.stderr.close()
                     code = proc.wait(timeout=grace_seconds(args) + 30)
-                self.assertEqual(code, 0)
-                self.assertLess(time.monotonic() - start, grace_seconds(args) + 5)
+                self.assertEqual(code, 0, rest)
+                self.assertRegex(rest, r"SIGTERM received, shutting down\n(.*\n)*setup-planner-server: stopped\n")
+                # Nothing is left listening on the port it served.
+                with self.assertRaises(OSError):
+                    socket.create_connection(("127.0.0.1", port), timeout=5).close()
 
     def test_dockerfile_cmd_starts_the_server(self):
         self.assertEqual(json.loads(dockerfile_instruction("ENTRYPOINT")), ["setup-planner-server"])

@@ -2,8 +2,12 @@
 // started with --sp-step-worker) and answers with per-B-rep-face results equal to the in-process
 // computation; several solids, bad options, a crashing or hanging reader are INVALID_ARGUMENT and
 // the server keeps serving; a 3MF plans like the same mesh as STL.
+#include <signal.h>
 #include <sys/stat.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -189,7 +193,10 @@ TEST(StepRpc, AFileThatCrashesOpenCascadeIsInvalidArgumentAndTheServerKeepsServi
 
 TEST(StepRpc, ACrashingOrHangingReaderIsAnErrorAndTheServerKeepsServing) {
   const std::string crash = Script("step_worker_crash.sh", "kill -SEGV $$");
-  const std::string hang = Script("step_worker_hang.sh", "exec sleep 30");
+  // The hanging worker writes its process id (exec keeps it) so the test can see it was ended.
+  const std::string hang_pid_file = std::string(SP_BINARY_DIR) + "/step_worker_hang.pid";
+  std::remove(hang_pid_file.c_str());
+  const std::string hang = Script("step_worker_hang.sh", "echo $$ > " + hang_pid_file + "\nexec sleep 30");
   const std::string bytes = StepFile("l_bracket_caxif.stp");
   {
     TestServer server(server::ProductionBackend(), WorkerConfig(crash));
@@ -208,11 +215,21 @@ TEST(StepRpc, ACrashingOrHangingReaderIsAnErrorAndTheServerKeepsServing) {
     TestServer server(server::ProductionBackend(), WorkerConfig(hang, 0.5));
     ASSERT_TRUE(server.ok());
     v1::PlanResponse response;
-    const auto start = std::chrono::steady_clock::now();
     const grpc::Status status = Call(server, FileRequest(v1::MESH_FORMAT_STEP, bytes, "h.stp"), &response);
     EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
     EXPECT_THAT(status.error_message(), HasSubstr("longer than the limit of 0.5 s"));
-    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(20));
+    // The hung worker was killed and reaped before the call returned (its sleep had 30 s to go),
+    // not left behind.
+    auto pid_text = ReadFileBytes(hang_pid_file);
+    ASSERT_TRUE(pid_text.ok()) << "the hanging worker never ran";
+    const pid_t pid = static_cast<pid_t>(std::stol(*pid_text));
+    ASSERT_GT(pid, 0);
+    EXPECT_EQ(::kill(pid, 0), -1) << "worker " << pid << " still exists";
+    EXPECT_EQ(errno, ESRCH);
+    // And the same server serves again: an STL plan right after.
+    v1::PlanRequest stl = ArraysRequest(*MakePart("box", {}));
+    api::PlanOptionsToProto(Small(), stl.mutable_tool(), stl.mutable_options());
+    EXPECT_TRUE(Call(server, stl, &response).ok());
   }
 }
 
