@@ -28,6 +28,7 @@ SELECTORS = {"-R", "--tests-regex", "-E", "--exclude-regex", "-L", "--label-rege
 # Words before the command itself.
 PREFIXES = {"sudo", "env", "nice", "time", "exec"}
 ASSIGNMENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*=")
+REDIRECTION = re.compile(r"[0-9&]?>>?|<")
 PLACEHOLDER = re.compile(r"[<>{}]|\.\.\.|\*")
 
 
@@ -85,7 +86,9 @@ class Checker:
             return
         command = words[0]
         self.check_path(where, command)
-        for word in words[1:]:
+        for previous, word in zip(words, words[1:]):
+            if REDIRECTION.fullmatch(previous) or REDIRECTION.match(word):
+                continue  # a file the command writes (> out.log, 2>err.txt)
             # --flag=path or a bare path argument.
             self.check_path(where, word.split("=", 1)[1] if word.startswith("--") and "=" in word else word)
         for flag, lister in (("--gtest_filter", "--gtest_list_tests"), ("--benchmark_filter", "--benchmark_list_tests")):

@@ -5,10 +5,15 @@
 # The step target starts a child process and runs OpenCASCADE on every input (a tenth of a second
 # to a second each) and threemf unzips a package: with a run count (SP_FUZZ_RUNS) they do at most
 # SP_FUZZ_STEP_RUNS (default 30) and SP_FUZZ_3MF_RUNS (default 5000) runs.
-# Seeds: fuzz_make_seeds (generated parts) plus the real parts in examples/. The growing corpus
-# stays in build-fuzz/corpus/<target>/. A crash leaves build-fuzz/artifacts/<target>/crash-*,
-# makes this script exit 1, and is to be kept as tests/data/fuzz/<target>/<name> once fixed
-# (tests/fuzz replays every file there).
+# Seeds: fuzz_make_seeds (generated parts), the real parts in examples/, and fuzz/corpus/<target>/:
+# a small part of what long runs grew (minimised, small files), so a run starts from the coverage
+# earlier runs reached. The growing corpus stays in build-fuzz/corpus/<target>/. A crash leaves
+# build-fuzz/artifacts/<target>/crash-*, makes this script exit 1, and is to be kept as
+# tests/data/fuzz/<target>/<name> once fixed (tests/fuzz replays every file there and in
+# fuzz/corpus/).
+# SP_FUZZ_KEEP=1 then merges each target's grown corpus into fuzz/corpus/<target>/ (libFuzzer
+# -merge=1 keeps only inputs that add coverage; files above SP_FUZZ_KEEP_BYTES, default 2048, are
+# left out so the folder stays small).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -43,6 +48,7 @@ for t in "${targets[@]}"; do
   artifacts="$dir/artifacts/$t"
   mkdir -p "$corpus" "$artifacts"
   seeds=("$dir/seeds/$t")
+  [[ -d fuzz/corpus/$t ]] && seeds+=("fuzz/corpus/$t")
   # Crash inputs already fixed stay seeds, so the fuzzer starts from what once broke.
   [[ -d tests/data/fuzz/$t ]] && seeds+=("tests/data/fuzz/$t")
   case $t in
@@ -81,6 +87,16 @@ for t in "${targets[@]}"; do
   fi
   grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb" "$dir/fuzz_$t.log" |
     sed "s/^/fuzz.sh: $t /" >&2 || true
+  # The last status line: coverage (cov: edges) and features (ft:) reached, corpus size.
+  grep -E "^#[0-9]+" "$dir/fuzz_$t.log" | tail -n 1 | sed "s/^/fuzz.sh: $t /" >&2 || true
+  if [[ "${SP_FUZZ_KEEP:-0}" == "1" ]]; then
+    small="$dir/keep/$t"
+    rm -rf "$small"
+    mkdir -p "$small" "fuzz/corpus/$t"
+    find "$corpus" -type f -size -"$((${SP_FUZZ_KEEP_BYTES:-2048} + 1))"c -exec cp {} "$small/" \;
+    "$dir/fuzz/fuzz_$t" -merge=1 -max_len=65536 -timeout=25 "fuzz/corpus/$t" "$small" >"$dir/merge_$t.log" 2>&1
+    echo "fuzz.sh: $t kept $(find "fuzz/corpus/$t" -type f | wc -l) files, $(du -sk "fuzz/corpus/$t" | cut -f1) KB" >&2
+  fi
 done
 if [[ ${#failed[@]} -gt 0 ]]; then
   echo "fuzz.sh: FAILED: ${failed[*]} (inputs in $dir/artifacts/<target>/)" >&2

@@ -1,7 +1,8 @@
 // Replays, through the same functions the libFuzzer targets call (fuzz/fuzz_entry_points.h),
 // every input kept in tests/data/fuzz/<target>/ (crashes the fuzzers found, and hostile inputs
-// written by hand), plus deterministic truncations and byte flips of the example parts. Each
-// entry point aborts on a broken invariant, so a regression fails the test binary.
+// written by hand) and the seed corpus in fuzz/corpus/<target>/, plus deterministic truncations
+// and byte flips of the example parts. Each entry point aborts on a broken invariant, so a
+// regression fails the test binary.
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -77,6 +78,26 @@ TEST(FuzzReplay, EveryKeptInputOfEveryTargetIsHandled) {
     }
   }
   EXPECT_GE(replayed, 7);
+}
+
+// The seed corpus kept from long fuzzing runs (fuzz/corpus/<target>/, scripts/fuzz.sh): inputs
+// that reached new coverage once, so the readers' rarer paths stay exercised in every build.
+TEST(FuzzReplay, TheKeptSeedCorpusIsHandled) {
+  const fs::path root = fs::path(SP_SOURCE_DIR) / "fuzz/corpus";
+  int replayed = 0;
+  for (const Target& target : kTargets) {
+    const fs::path dir = root / target.name;
+    if (!fs::is_directory(dir)) continue;
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir)) files.push_back(entry.path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& file : files) {
+      SCOPED_TRACE(file.string());
+      Feed(target.entry, ReadAll(file));
+      ++replayed;
+    }
+  }
+  EXPECT_GT(replayed, 0) << root << " holds no input";
 }
 
 // A few thousand cheap mutations of the real parts, so the invariants are also checked by the
