@@ -32,7 +32,9 @@ double Weight(const PlanContext& ctx, size_t i) { return ctx.samples.weights[ctx
 
 // Set bits of a & b over `words` words. Built twice, with the POPCNT instruction and without,
 // the loader picking one for the CPU: a baseline x86-64 build otherwise calls libgcc's popcount.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under ThreadSanitizer: it instruments the clones' resolver, which the loader runs before
+// TSan's runtime is set up, so every binary linking core/plan crashed at start.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("popcnt", "default")))
 #endif
 int64_t
