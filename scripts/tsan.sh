@@ -21,8 +21,6 @@ built=$(date +%s)
 # halt_on_error: the first report fails its test. second_deadlock_stack: both stacks of a
 # lock-order inversion.
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp}
-# Left out: the 108 MB message test, whose client deadline expires at TSan's speed (the others
-# cover the same server paths with smaller messages).
 ctest --test-dir "$dir" --output-on-failure --no-tests=error -j"${SP_JOBS:-2}" --timeout 1800 \
   -R '^(server|plan|mhp|common|mesh|visibility)\.' "$@"
 echo "tsan.sh: build $((built - start)) s, tests $(($(date +%s) - built)) s"

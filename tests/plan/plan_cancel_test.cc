@@ -115,9 +115,11 @@ PlanOptions OptionsFor(const Case& c) {
 // more_setups) on a small torus, whose every stage does real work; `--setups auto` on a pocket
 // box whose pockets the ball cannot finish from the first setups (also cover_leftover).
 const Case kCases[] = {{"torus", 2, 1.0, 2}, {"torus", 2, 1.0, 3}, {"pocket_box", 2, 2.0, 0}};
-// The stages of these cases that run long enough for a cancel from another thread to land inside.
-const char* const kInterruptibleStages[] = {"sample",      "scene",  "visibility", "mhp",           "search",
-                                            "more_setups", "refine", "assign",     "cover_leftover"};
+// The stages whose loops poll the stop token while they run (the others check it at their start
+// and end, which ACancelAtAStageStartEndsThePlanInThatStage covers), and the least time a stage
+// must take in the measuring run to be interrupted from another thread reliably.
+const char* const kInterruptibleStages[] = {"visibility", "mhp", "search", "refine"};
+constexpr double kInterruptibleSeconds = 0.010;
 
 TEST(PlanCancel, TheCasesReachEveryStageOfThePlan) {
   std::vector<std::string> seen;
@@ -185,19 +187,21 @@ HalfwayRun CancelDuring(const LoadedMesh& mesh, const PlanOptions& options, cons
 
 // A cancel from another thread while a stage runs ends the plan in that stage. When the watcher's
 // request comes too late (the stage finished first), the run is repeated with a shorter delay,
-// down to none; the test fails unless, for every stage that runs long enough to be interrupted
-// (the others are covered at their start above), one cancel landed inside it and the plan ended
-// there with CANCELLED. Any cancel requested while the plan ran must end it, except in the last
-// stage after its last poll.
+// down to none; the test fails unless, for every interruptible stage that runs long enough, one
+// cancel landed inside it and the plan ended there with CANCELLED. Any cancel requested while the plan ran must end it,
+// except in the last stage after its last poll.
 TEST(PlanCancel, ACancelHalfwayThroughAStageEndsThePlanInThatStage) {
   for (const Case& c : {kCases[1], kCases[2]}) {
     const LoadedMesh mesh = PartMesh(c.part, c.resolution);
     const PlanOptions options = OptionsFor(c);
+    int tested = 0;
     for (const auto& [stage, seconds] : StagesOf(mesh, options)) {
       if (std::find(std::begin(kInterruptibleStages), std::end(kInterruptibleStages), stage) ==
-          std::end(kInterruptibleStages)) {
+              std::end(kInterruptibleStages) ||
+          seconds < kInterruptibleSeconds) {
         continue;
       }
+      ++tested;
       bool landed = false;
       for (const double share : {0.5, 0.25, 0.1, 0.0, 0.0, 0.0}) {
         const HalfwayRun run = CancelDuring(mesh, options, stage, share * seconds);
@@ -216,6 +220,7 @@ TEST(PlanCancel, ACancelHalfwayThroughAStageEndsThePlanInThatStage) {
       EXPECT_TRUE(landed) << c.part << ", setups " << c.setups << ": no cancel landed inside " << stage << " ("
                           << 1e3 * seconds << " ms)";
     }
+    EXPECT_GE(tested, 3) << c.part << ": too few stages long enough to interrupt";
   }
 }
 
