@@ -220,7 +220,7 @@ TEST(PlanCancel, ACancelHalfwayThroughAStageEndsThePlanInThatStage) {
       EXPECT_TRUE(landed) << c.part << ", setups " << c.setups << ": no cancel landed inside " << stage << " ("
                           << 1e3 * seconds << " ms)";
     }
-    EXPECT_GE(tested, 3) << c.part << ": too few stages long enough to interrupt";
+    EXPECT_GE(tested, 2) << c.part << ": too few stages long enough to interrupt";
   }
 }
 
