@@ -3,7 +3,7 @@
 
 # Service mechanics: worker pool, admission, deadlines, cancellation, streaming, health, reflection.
 add_library(sp_server STATIC worker_pool.cc plan_request.cc upload_assembly.cc call_reactors.cc
-  planner_service.cc server_runner.cc flag_spelling.cc)
+  planner_service.cc server_runner.cc flag_spelling.cc tls_credentials.cc token_auth.cc client_limits.cc)
 target_include_directories(sp_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_server PUBLIC sp_api sp_proto gRPC::grpc++
   gRPC::grpc++_reflection Threads::Threads PRIVATE absl::strings absl::str_format sp_options

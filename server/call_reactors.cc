@@ -14,6 +14,7 @@
 #include "api/status_convert.h"
 #include "core/common/status_macros.h"
 #include "server/plan_request.h"
+#include "server/tls_credentials.h"
 #include "server/upload_assembly.h"
 
 namespace sp::server {
@@ -80,13 +81,6 @@ absl::Status Guarded(const char* method, Body&& body) {
   }
 }
 
-const absl::Status& OverLimit() {
-  static const absl::Status* kStatus = new absl::Status(absl::ResourceExhaustedError(
-      "the server is already running its maximum number of plans (--max-concurrent); retry "
-      "later or on another replica"));
-  return *kStatus;
-}
-
 // Unary Plan / SolveMhp: admitted on the gRPC thread, computed on a worker, finished from there.
 class UnaryReactor final : public grpc::ServerUnaryReactor {
  public:
@@ -94,8 +88,8 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
       : shared_(shared), work_(std::move(work)) {
     record_.method = method;
     record_.peer = context->peer();
-    if (!shared_->TryAdmit()) {
-      FinishAndLog(OverLimit());
+    if (absl::Status admitted = shared_->Admit(*context, &record_); !admitted.ok()) {
+      FinishAndLog(admitted);
       return;
     }
     ApplyDeadline(*context, stop_, &stop_moment_);
@@ -114,7 +108,7 @@ class UnaryReactor final : public grpc::ServerUnaryReactor {
     absl::Status status = stop_.Check();
     if (status.ok()) status = Guarded(record_.method, [&] { return work_(stop_, &record_); });
     record_.stop_to_free_ms = stop_moment_.MsSinceStop(began);
-    shared_->Release();
+    shared_->Release(record_);
     FinishAndLog(status);  // last use of `this`: OnDone may delete it at once
   }
 
@@ -190,11 +184,11 @@ class PlanEventWriter : public Base, public Progress {
     record_.peer = context->peer();
   }
 
-  // Admits the call and carries its deadline over; false (and the call finished with
-  // RESOURCE_EXHAUSTED) when the server is full.
+  // Admits the call and carries its deadline over; false (and the call finished with the reason:
+  // CallShared::Admit) when it may not run now.
   bool Admit(const grpc::CallbackServerContext& context) {
-    if (!shared_->TryAdmit()) {
-      Complete(OverLimit(), nullptr);
+    if (absl::Status admitted = shared_->Admit(context, &record_); !admitted.ok()) {
+      Complete(admitted, nullptr);
       return false;
     }
     admitted_ = true;
@@ -222,7 +216,7 @@ class PlanEventWriter : public Base, public Progress {
     if (admitted_) {
       admitted_ = false;
       if (worker_began_) record_.stop_to_free_ms = stop_moment_.MsSinceStop(*worker_began_);
-      shared_->Release();
+      shared_->Release(record_);
     }
     Action action;
     {
@@ -361,30 +355,52 @@ class UploadPlanReactor final : public PlanEventWriter<grpc::ServerBidiReactor<v
 }  // namespace
 
 CallShared::CallShared(PlannerBackend backend, ServiceOptions options)
-    : backend_(std::move(backend)), options_(std::move(options)) {
+    : backend_(std::move(backend)),
+      options_(std::move(options)),
+      limits_(options_.max_concurrent, PerClientLimit(options_)) {
   SP_CHECK(backend_.plan != nullptr && backend_.validate != nullptr);
-  SP_CHECK(options_.max_concurrent >= 1);
+  if (!options_.auth_tokens_file.empty()) {
+    tokens_ = std::make_unique<TokenFile>(options_.auth_tokens_file, [this](const std::string& line) { Emit(line); });
+  }
   pool_ =
       std::make_unique<WorkerPool>(options_.worker_threads > 0 ? options_.worker_threads : WorkerPool::DefaultSize());
 }
 
-bool CallShared::TryAdmit() {
-  if (admitted_.fetch_add(1) >= options_.max_concurrent) {
-    admitted_.fetch_sub(1);
-    return false;
+absl::Status CallShared::Admit(const grpc::CallbackServerContext& context, RequestRecord* record) {
+  const std::shared_ptr<const grpc::AuthContext> auth = context.auth_context();
+  if (options_.require_tls && (auth == nullptr || !IsTlsConnection(*auth))) {
+    return absl::UnauthenticatedError(
+        "this port is plaintext and serves only health and reflection; call the server's TLS port");
   }
-  return true;
+  if (tokens_ != nullptr) {
+    std::vector<absl::string_view> authorization;
+    const auto [first, last] = context.client_metadata().equal_range(kAuthorizationKey);
+    for (auto it = first; it != last; ++it) authorization.emplace_back(it->second.data(), it->second.size());
+    absl::StatusOr<std::string> name = tokens_->Authorize(authorization, record->method);
+    if (!name.ok()) return name.status();
+    record->client = absl::StrCat("token:", *name);
+  } else if (auth != nullptr) {
+    if (const std::string subject = ClientCertificateSubject(*auth); !subject.empty()) {
+      record->client = absl::StrCat("cert:", subject);
+    }
+  }
+  return limits_.TryAdmit(record->client);
 }
 
-void CallShared::Release() { admitted_.fetch_sub(1); }
+void CallShared::Release(const RequestRecord& record) { limits_.Release(record.client); }
 
 void CallShared::Log(const RequestRecord& r, const absl::Status& status) const {
   const double ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - r.start).count();
-  std::string line = absl::StrFormat("%s peer=%s bytes=%d faces=%d status=%s ms=%.1f", r.method, r.peer,
-                                     r.request_bytes, r.faces, absl::StatusCodeToString(status.code()), ms);
+  std::string line = absl::StrFormat("%s peer=%s client=%s bytes=%d faces=%d status=%s ms=%.1f", r.method, r.peer,
+                                     r.client.empty() ? "-" : r.client, r.request_bytes, r.faces,
+                                     absl::StatusCodeToString(status.code()), ms);
   if (!status.ok() && r.stop_to_free_ms >= 0)
     absl::StrAppend(&line, absl::StrFormat(" stop_to_free_ms=%.1f", r.stop_to_free_ms));
   if (!status.ok()) absl::StrAppend(&line, " message=\"", status.message(), "\"");
+  Emit(line);
+}
+
+void CallShared::Emit(const std::string& line) const {
   if (options_.log) {
     options_.log(line);
   } else {

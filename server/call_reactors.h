@@ -1,5 +1,6 @@
 // The reactors of setupplanner.v1.SetupPlanner on gRPC's callback API, and what every call shares
-// (CallShared: admission under --max-concurrent, the worker pool, the backend, the log). Each
+// (CallShared: authentication and admission under the limits, the worker pool, the backend, the
+// log). Each
 // reactor admits its call on the gRPC thread, computes on a worker (server/plan_request.h for
 // plans), carries the deadline and cancellation into a sp::StopToken, converts the final status
 // once (api/status_convert.h), writes one log line and finishes exactly once.
@@ -15,7 +16,9 @@
 #include "absl/status/status.h"
 #include "core/common/stop_token.h"
 #include "grpcpp/grpcpp.h"
+#include "server/client_limits.h"
 #include "server/service_options.h"
+#include "server/token_auth.h"
 #include "server/worker_pool.h"
 #include "setupplanner/v1/setup_planner.pb.h"
 
@@ -25,6 +28,9 @@ namespace sp::server {
 struct RequestRecord {
   const char* method = "";
   std::string peer;
+  // Who the call is, as the log and the per-client limit name it: "token:NAME" or "cert:SUBJECT",
+  // "" for an anonymous call. Never the token itself.
+  std::string client;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   int64_t request_bytes = -1;
   int64_t faces = -1;
@@ -35,14 +41,18 @@ struct RequestRecord {
 
 class CallShared {
  public:
-  // `backend.plan` and `backend.validate` must be set; options.max_concurrent >= 1.
+  // `backend.plan` and `backend.validate` must be set; options as RunningServer checks them
+  // (server/server_runner.h, ValidateServerConfig).
   CallShared(PlannerBackend backend, ServiceOptions options);
 
-  // Admission: false when max_concurrent calls are already admitted. Every true is paired with
-  // exactly one Release.
-  bool TryAdmit();
-  void Release();
-  int admitted() const { return admitted_.load(); }
+  // Admission of one call of `record->method`: on a TLS connection when TLS is required, with a
+  // token that may call the method when tokens are required (server/token_auth.h), and under the
+  // server's and the client's limits (server/client_limits.h). Sets record->client. OK, or
+  // UNAUTHENTICATED / PERMISSION_DENIED / RESOURCE_EXHAUSTED saying why. Every OK is paired with
+  // exactly one Release of the same record.
+  absl::Status Admit(const grpc::CallbackServerContext& context, RequestRecord* record);
+  void Release(const RequestRecord& record);
+  int admitted() const { return limits_.admitted(); }
 
   void Submit(std::function<void()> task) { pool_->Submit(std::move(task)); }
   // Runs what is still queued and joins the workers (see PlannerService::JoinWorkers).
@@ -53,9 +63,12 @@ class CallShared {
   void Log(const RequestRecord& record, const absl::Status& status) const;
 
  private:
+  void Emit(const std::string& line) const;
+
   PlannerBackend backend_;
   ServiceOptions options_;
-  std::atomic<int> admitted_{0};
+  ClientLimits limits_;
+  std::unique_ptr<TokenFile> tokens_;  // null: no token needed
   std::unique_ptr<WorkerPool> pool_;
 };
 

@@ -1,7 +1,9 @@
-// Builds and runs the gRPC server around a PlannerService: listening address, message-size
-// limits, the standard grpc.health.v1.Health service, server reflection (v1alpha in gRPC 1.51)
-// and graceful shutdown. Used by setup-planner-server (server/main.cc) and, on a loopback port, by
-// the tests.
+// Builds and runs the gRPC server around a PlannerService: listening address and its transport
+// credentials (server/tls_credentials.h), message-size limits, the standard grpc.health.v1.Health
+// service, server reflection (v1alpha in gRPC 1.51) and graceful shutdown. Health and reflection
+// need no token and no client certificate beyond what the TLS handshake asks for: probes and
+// tools (grpcurl, Kubernetes' gRPC probe) reach them as they are. Used by setup-planner-server (server/main.cc) and, on
+// a loopback port, by the tests.
 #ifndef SETUP_PLANNER_SERVER_SERVER_RUNNER_H_
 #define SETUP_PLANNER_SERVER_SERVER_RUNNER_H_
 
@@ -13,20 +15,35 @@
 #include "absl/status/statusor.h"
 #include "grpcpp/server.h"
 #include "server/planner_service.h"
+#include "server/tls_credentials.h"
 
 namespace sp::server {
 
 inline constexpr char kServiceName[] = "setupplanner.v1.SetupPlanner";
 
 struct ServerConfig {
-  // host:port; port 0 picks a free one (RunningServer::port() tells which).
-  std::string listen = "0.0.0.0:50051";
+  // host:port; port 0 picks a free one (RunningServer::port() tells which). Loopback by default:
+  // a server started by hand is not reachable from the network until it is told to be.
+  std::string listen = "127.0.0.1:50051";
+  // TLS on `listen` (mutual TLS with client_ca_file); off when empty.
+  TlsFiles tls;
+  // With TLS: a second, plaintext host:port for probes that cannot speak TLS (Kubernetes' gRPC
+  // probe). It serves health and reflection; the planner's calls on it are UNAUTHENTICATED.
+  // Empty: none.
+  std::string probe_listen;
   // Largest single request message, in bytes (gRPC's own default is 4 MiB). Large meshes are
   // streamed in chunks by UploadPlan, so this stays modest. Responses are bounded only by
   // protobuf's 2 GiB: a plan of several million faces carries tens of MiB of per-face results.
   int64_t max_message_bytes = int64_t{64} << 20;
   ServiceOptions service;
 };
+
+// The one validator of a ServerConfig (and its ServiceOptions): InvalidArgument naming the flag;
+// the TLS files and the token file are read once to check them.
+absl::Status ValidateServerConfig(const ServerConfig& config);
+
+// True for addresses only this machine can reach: 127.0.0.0/8, [::1], localhost, unix: sockets.
+bool IsLoopbackAddress(const std::string& listen);
 
 class RunningServer {
  public:
@@ -37,6 +54,8 @@ class RunningServer {
   ~RunningServer();
 
   int port() const { return port_; }
+  // The --probe-listen port (0 when there is none).
+  int probe_port() const { return probe_port_; }
   PlannerService& service() { return *service_; }
 
   // Health goes NOT_SERVING, new calls are refused, calls still running after `grace` are
@@ -50,6 +69,7 @@ class RunningServer {
   std::unique_ptr<PlannerService> service_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
+  int probe_port_ = 0;
   bool shut_down_ = false;
 };
 

@@ -41,6 +41,15 @@ struct ServiceOptions {
   // Calls admitted at once (running, waiting for a worker, or uploading); one more is
   // RESOURCE_EXHAUSTED.
   int max_concurrent = 8;
+  // Calls admitted at once for one identified client (a token's name or a client certificate's
+  // subject, server/client_limits.h); 0 = half of max_concurrent, rounded up. Anonymous calls
+  // share max_concurrent only.
+  int max_concurrent_per_client = 0;
+  // File of hashed bearer tokens and their rights (server/token_auth.h); empty: no token needed.
+  std::string auth_tokens_file;
+  // Refuse this service's calls on plaintext connections (set by RunningServer when TLS is on, so
+  // the plaintext --probe-listen port serves health and reflection only).
+  bool require_tls = false;
   // Largest mesh accepted, in faces; 0 = no limit.
   int64_t max_faces = 5'000'000;
   // Largest mesh one UploadPlan call may stream, in bytes (checked against the header before
@@ -55,6 +64,11 @@ struct ServiceOptions {
   bool step_in_child = true;
   StepWorkerLimits step_worker;
 };
+
+// max_concurrent_per_client with its default resolved.
+inline int PerClientLimit(const ServiceOptions& options) {
+  return options.max_concurrent_per_client > 0 ? options.max_concurrent_per_client : (options.max_concurrent + 1) / 2;
+}
 
 }  // namespace sp::server
 
