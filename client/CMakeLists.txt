@@ -1,6 +1,6 @@
 # The command-line client. Commands live in a library so tests can call them in-process.
 add_library(sp_cli STATIC args.cc report_error.cc mesh_info_command.cc generate_command.cc
-  plan_command.cc plan_json.cc part_options.cc)
+  plan_command.cc plan_json.cc part_options.cc server_options.cc)
 # The gRPC client side (remote plan, health) is the plugin setup-planner-remote.so, opened on the
 # first remote call (remote_plugin.h), so a local run never maps gRPC, protobuf and OpenSSL.
 target_sources(sp_cli PRIVATE remote_plan_calls.cc health_command.cc)

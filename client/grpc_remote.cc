@@ -1,9 +1,13 @@
 #include "client/grpc_remote.h"
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <utility>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "api/plan_convert.h"
 #include "api/status_convert.h"
@@ -19,21 +23,74 @@ namespace {
 
 namespace v1 = ::setupplanner::v1;
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address) {
-  grpc::ChannelArguments args;
-  // gRPC's 4 MiB default would refuse big meshes and big per-face results; the server enforces
-  // its own limits and says so.
-  args.SetMaxReceiveMessageSize(-1);
-  args.SetMaxSendMessageSize(-1);
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
-}
-
 void SetTimeout(grpc::ClientContext& context, double timeout_seconds) {
   if (timeout_seconds > 0.0) {
     context.set_deadline(std::chrono::system_clock::now() +
                          std::chrono::duration_cast<std::chrono::system_clock::duration>(
                              std::chrono::duration<double>(timeout_seconds)));
   }
+}
+
+// The whole of a small file (a PEM file, a token file); NotFound naming the flag and the file.
+absl::StatusOr<std::string> ReadSmallFile(const char* flag, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad()) return absl::NotFoundError(absl::StrCat(flag, ": cannot read ", path));
+  return text.str();
+}
+
+absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> CredentialsFor(const ServerConnection& server) {
+  if (!server.tls()) return grpc::InsecureChannelCredentials();
+  if (server.tls_cert_file.empty() != server.tls_key_file.empty()) {
+    return absl::InvalidArgumentError("--tls-cert and --tls-key go together");
+  }
+  // grpcpp/security/credentials.h: empty root certificates mean the system's CA bundle.
+  grpc::SslCredentialsOptions options;
+  if (!server.tls_ca_file.empty()) {
+    SP_ASSIGN_OR_RETURN(options.pem_root_certs, ReadSmallFile("--tls-ca", server.tls_ca_file));
+  }
+  if (!server.tls_cert_file.empty()) {
+    SP_ASSIGN_OR_RETURN(options.pem_cert_chain, ReadSmallFile("--tls-cert", server.tls_cert_file));
+    SP_ASSIGN_OR_RETURN(options.pem_private_key, ReadSmallFile("--tls-key", server.tls_key_file));
+  }
+  return grpc::SslCredentials(options);
+}
+
+// The token from the first line of the token file, as the value of the `authorization` metadata.
+absl::StatusOr<std::string> AuthorizationOf(const std::string& token_file) {
+  SP_ASSIGN_OR_RETURN(const std::string text, ReadSmallFile("--token-file", token_file));
+  const std::string token(absl::StripAsciiWhitespace(text.substr(0, text.find('\n'))));
+  // Metadata values are printable ASCII (gRPC refuses the call otherwise, with a less clear
+  // message); a token never contains a space.
+  const bool printable = std::all_of(token.begin(), token.end(), [](char c) { return c > ' ' && c < 127; });
+  if (token.empty() || !printable) {
+    return absl::InvalidArgumentError(absl::StrCat("--token-file: the first line of ", token_file,
+                                                   " must be the token (printable ASCII, no spaces)"));
+  }
+  return absl::StrCat("Bearer ", token);
+}
+
+// A channel and a context for one call to `server`: its credentials, its token and its deadline.
+struct Call {
+  std::shared_ptr<grpc::Channel> channel;
+  grpc::ClientContext context;
+};
+
+absl::Status Prepare(const ServerConnection& server, double timeout_seconds, Call* call) {
+  SP_ASSIGN_OR_RETURN(std::shared_ptr<grpc::ChannelCredentials> credentials, CredentialsFor(server));
+  if (!server.token_file.empty()) {
+    SP_ASSIGN_OR_RETURN(const std::string authorization, AuthorizationOf(server.token_file));
+    call->context.AddMetadata("authorization", authorization);
+  }
+  grpc::ChannelArguments args;
+  // gRPC's 4 MiB default would refuse big meshes and big per-face results; the server enforces
+  // its own limits and says so.
+  args.SetMaxReceiveMessageSize(-1);
+  args.SetMaxSendMessageSize(-1);
+  call->channel = grpc::CreateCustomChannel(server.address, credentials, args);
+  SetTimeout(call->context, timeout_seconds);
+  return absl::OkStatus();
 }
 
 absl::Status WithAddress(const std::string& address, absl::Status status) {
@@ -45,14 +102,16 @@ absl::Status WithAddress(const std::string& address, absl::Status status) {
 
 }  // namespace
 
-absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
+absl::StatusOr<SetupPlan> PlanViaServer(const ServerConnection& server, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds, std::vector<CadFaceResult>* cad_faces,
                                         PartSource* source) {
   // The deadline starts before the file is read, so --timeout covers everything the client does:
   // the digest, the upload and the wait for the plan.
-  grpc::ClientContext context;
-  SetTimeout(context, timeout_seconds);
+  Call call;
+  SP_RETURN_IF_ERROR(Prepare(server, timeout_seconds, &call));
+  grpc::ClientContext& context = call.context;
+  const std::string& address = server.address;
   SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(mesh_path));
   SP_ASSIGN_OR_RETURN(UploadFile file, UploadFile::Open(mesh_path));
 
@@ -67,7 +126,7 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
   header->set_total_size(file.size());
   header->set_sha256(file.sha256());
 
-  auto stub = v1::SetupPlanner::NewStub(MakeChannel(address));
+  auto stub = v1::SetupPlanner::NewStub(call.channel);
   std::unique_ptr<grpc::ClientReaderWriter<v1::UploadRequest, v1::PlanEvent>> stream = stub->UploadPlan(&context);
   // A failed write means the server has already finished the call (an error it names, read by
   // Finish below) or the connection is gone: stop sending either way.
@@ -116,15 +175,15 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
   return api::SetupPlanFromProto(result.plan());
 }
 
-absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service,
+absl::StatusOr<std::string> QueryHealth(const ServerConnection& server, const std::string& service,
                                         double timeout_seconds) {
-  auto stub = grpc::health::v1::Health::NewStub(MakeChannel(address));
-  grpc::ClientContext context;
-  SetTimeout(context, timeout_seconds);
+  Call call;
+  SP_RETURN_IF_ERROR(Prepare(server, timeout_seconds, &call));
+  auto stub = grpc::health::v1::Health::NewStub(call.channel);
   grpc::health::v1::HealthCheckRequest request;
   request.set_service(service);
   grpc::health::v1::HealthCheckResponse response;
-  SP_RETURN_IF_ERROR(WithAddress(address, api::FromGrpcStatus(stub->Check(&context, request, &response))));
+  SP_RETURN_IF_ERROR(WithAddress(server.address, api::FromGrpcStatus(stub->Check(&call.context, request, &response))));
   return grpc::health::v1::HealthCheckResponse::ServingStatus_Name(response.status());
 }
 

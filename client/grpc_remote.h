@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "client/remote_plan.h"
 #include "core/cad/cad_face_results.h"
 #include "core/cad/load_part.h"
 #include "core/common/progress.h"
@@ -16,13 +17,14 @@
 namespace sp::cli::grpc_remote {
 
 // remote_plan.h, PlanViaServer.
-absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
+absl::StatusOr<SetupPlan> PlanViaServer(const ServerConnection& server, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds, std::vector<CadFaceResult>* cad_faces = nullptr,
                                         PartSource* source = nullptr);
 
 // remote_plan.h, QueryHealth.
-absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service, double timeout_seconds);
+absl::StatusOr<std::string> QueryHealth(const ServerConnection& server, const std::string& service,
+                                        double timeout_seconds);
 
 }  // namespace sp::cli::grpc_remote
 

@@ -22,14 +22,16 @@ const std::vector<Subcommand>& Subcommands() {
       {"plan",
        "plan MESH --tool-radius R [--setups K|auto] [--alternatives N] [--clusters m] [--directions D] [--samples W]\n"
        "       [--seed S] [--stepover s] [--json FILE|-] [--ply FILE] [--png FILE] [--html FILE]\n"
-       "       [--server HOST:PORT]\n"
+       "       [--server HOST:PORT [--tls-ca FILE] [--tls-cert FILE --tls-key FILE] [--token-file FILE]]\n"
        "       ...   plan the setups (docs/USAGE.md lists every option)",
        sp::cli::RunPlan},
       {"mesh-info", "mesh-info FILE [--weld-tolerance T] [--json]   validation report of a mesh", sp::cli::RunMeshInfo},
       {"generate", "generate PART OUT_FILE [--resolution N] [--slot-width W]   write a parametric test part",
        sp::cli::RunGenerate},
       {"mhp", "mhp INSTANCE.json [--algorithm sweep|brute] [--json]   solve one MHP instance", sp::cli::RunMhp},
-      {"health", "health --server HOST:PORT [--service NAME] [--timeout S]   exit 0 only when SERVING",
+      {"health",
+       "health --server HOST:PORT [--service NAME] [--timeout S] [--tls-ca FILE] [--tls-cert FILE --tls-key FILE]\n"
+       "       [--token-file FILE]   exit 0 only when SERVING",
        sp::cli::RunHealth},
       {"access",
        "access MESH --tool-radius R --direction x,y,z [--direction ...] [--tool-length L]\n"

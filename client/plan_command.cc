@@ -13,6 +13,7 @@
 #include "client/part_options.h"
 #include "client/plan_json.h"
 #include "client/remote_plan.h"
+#include "client/server_options.h"
 #include "core/cad/cad_face_results.h"
 #include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
@@ -108,8 +109,9 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 int RunPlan(const CommandArgs& argv) {
   OptionSpec spec{
       {"tool-radius", "tool-length", "holder-radius", "setups", "clusters", "cluster-method", "directions", "samples",
-       "seed", "stepover", "algorithm", "alternatives", "json", "ply", "png", "html", "color-by", "server", "timeout"},
+       "seed", "stepover", "algorithm", "alternatives", "json", "ply", "png", "html", "color-by", "timeout"},
       {"no-refine"}};
+  spec.with_value.insert(ServerOptionsWithValue().begin(), ServerOptionsWithValue().end());
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);
@@ -133,6 +135,8 @@ int RunPlan(const CommandArgs& argv) {
     return ReportError("plan", absl::InvalidArgumentError(
                                    absl::StrCat("--color-by cad-face: ", path, " has no B-rep faces (only STEP has)")));
   }
+  auto server = ParseServerConnection(*args);
+  if (!server.ok()) return ReportError("plan", server.status());
   auto timeout = args->GetDouble("timeout", 0.0);
   if (!timeout.ok()) return ReportError("plan", timeout.status());
   // A negative timeout was silently "no deadline"; it is a mistake (docs/ERRORS.md).
@@ -151,7 +155,7 @@ int RunPlan(const CommandArgs& argv) {
   PartSource source;                     // from the server, or from the local reader below
   std::vector<CadFaceResult> cad_faces;  // STEP: per B-rep face, from the server or computed below
   if (args->Has("server")) {
-    plan = PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces, &source);
+    plan = PlanViaServer(*server, path, *load, *options, progress.get(), *timeout, &cad_faces, &source);
   } else {
     part = LoadPartFile(path, *load);
     if (!part.ok()) return ReportError("plan", part.status());

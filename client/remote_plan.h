@@ -10,6 +10,7 @@
 #define SETUP_PLANNER_CLIENT_REMOTE_PLAN_H_
 
 #include <string>
+#include <utility>
 
 #include "absl/status/statusor.h"
 #include "core/cad/cad_face_results.h"
@@ -19,18 +20,43 @@
 
 namespace sp::cli {
 
-// Streams the bytes of `mesh_path` (format from its extension) with UploadPlan to `address`
-// (host:port) in 1 MiB chunks, with its size and SHA-256, and converts the result back. The mesh is
+// How to reach a server (`--server`, `--tls-ca`, `--tls-cert`, `--tls-key`, `--token-file`;
+// docs/USAGE.md "Through a server"). File contents are read when the call is made.
+struct ServerConnection {
+  ServerConnection() = default;
+  // Plaintext, no token: `{address}` where a connection is expected.
+  ServerConnection(std::string address) : address(std::move(address)) {}  // NOLINT(runtime/explicit)
+
+  // host:port.
+  std::string address;
+  // PEM CA certificate(s) that signed the server's certificate: TLS on. For a certificate from a
+  // public CA, the system bundle (/etc/ssl/certs/ca-certificates.crt). Empty, with no tls_cert_file:
+  // plaintext.
+  std::string tls_ca_file;
+  // PEM certificate and key of this client for a server that requires client certificates
+  // (mutual TLS); both or neither. Either one alone also turns TLS on (system CA bundle).
+  std::string tls_cert_file;
+  std::string tls_key_file;
+  // A file whose first line is the bearer token; it is sent as `authorization: Bearer TOKEN`.
+  std::string token_file;
+
+  bool tls() const { return !tls_ca_file.empty() || !tls_cert_file.empty(); }
+};
+
+// Streams the bytes of `mesh_path` (format from its extension) with UploadPlan to `server` in 1 MiB
+// chunks, with its size and SHA-256, and converts the result back. The mesh is
 // never parsed here: the server reads it. `load` travels as weld tolerance and orientation repair;
 // the server applies its own size limits. `progress` (may be null) receives the server's progress
 // events in order. `timeout_seconds` > 0 sets the call's deadline, which covers reading the file,
 // the upload and the plan (the server stops the plan when it expires); <= 0 waits without one.
-// Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
-// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy or
-// the mesh is over its limits, DeadlineExceeded, Unavailable when nothing answers at `address`).
+// Errors: NotFound / InvalidArgument for the local file, and for a TLS or token file that cannot
+// be read; otherwise the server's status with its code and message (InvalidArgument naming the
+// field, ResourceExhausted when the server or this client is at its limit or the mesh is over its
+// limits, DeadlineExceeded, Unavailable when nothing answers at the address or the TLS handshake
+// fails, Unauthenticated without a valid token, PermissionDenied when the token may not plan).
 // For a STEP file the server also returns its results per B-rep face: `cad_faces` and
 // `triangle_cad_face` (when not null) receive them (empty for mesh files).
-absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
+absl::StatusOr<SetupPlan> PlanViaServer(const ServerConnection& server, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds, std::vector<CadFaceResult>* cad_faces = nullptr,
                                         PartSource* source = nullptr);
@@ -38,7 +64,8 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
 // The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole
 // server): "SERVING", "NOT_SERVING", "UNKNOWN"; or the call's error (Unavailable, NotFound for an
 // unknown service, DeadlineExceeded).
-absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service, double timeout_seconds);
+absl::StatusOr<std::string> QueryHealth(const ServerConnection& server, const std::string& service,
+                                        double timeout_seconds);
 
 }  // namespace sp::cli
 

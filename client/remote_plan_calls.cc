@@ -14,18 +14,18 @@ absl::StatusOr<const RemotePluginTable*> RemotePlugin() {
 
 }  // namespace
 
-absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
+absl::StatusOr<SetupPlan> PlanViaServer(const ServerConnection& server, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds, std::vector<CadFaceResult>* cad_faces,
                                         PartSource* source) {
   SP_ASSIGN_OR_RETURN(const RemotePluginTable* plugin, RemotePlugin());
-  return plugin->plan_via_server(address, mesh_path, load, options, progress, timeout_seconds, cad_faces, source);
+  return plugin->plan_via_server(server, mesh_path, load, options, progress, timeout_seconds, cad_faces, source);
 }
 
-absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service,
+absl::StatusOr<std::string> QueryHealth(const ServerConnection& server, const std::string& service,
                                         double timeout_seconds) {
   SP_ASSIGN_OR_RETURN(const RemotePluginTable* plugin, RemotePlugin());
-  return plugin->query_health(address, service, timeout_seconds);
+  return plugin->query_health(server, service, timeout_seconds);
 }
 
 }  // namespace sp::cli

@@ -9,7 +9,7 @@
 namespace sp::cli {
 
 inline constexpr char kRemotePluginFile[] = "setup-planner-remote.so";
-inline constexpr char kRemotePluginEntry[] = "sp_remote_plugin_v1";
+inline constexpr char kRemotePluginEntry[] = "sp_remote_plugin_v2";
 
 // What the entry kRemotePluginEntry returns (PluginTable, core/plugin/plugin_loader.h).
 struct RemotePluginTable {

@@ -391,9 +391,10 @@ void CallShared::Release(const RequestRecord& record) { limits_.Release(record.c
 
 void CallShared::Log(const RequestRecord& r, const absl::Status& status) const {
   const double ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - r.start).count();
-  std::string line = absl::StrFormat("%s peer=%s client=%s bytes=%d faces=%d status=%s ms=%.1f", r.method, r.peer,
-                                     r.client.empty() ? "-" : r.client, r.request_bytes, r.faces,
-                                     absl::StatusCodeToString(status.code()), ms);
+  // client= names the token or certificate (never the token itself); "-" for an anonymous call.
+  std::string line =
+      absl::StrFormat("%s peer=%s bytes=%d faces=%d status=%s ms=%.1f client=%s", r.method, r.peer, r.request_bytes,
+                      r.faces, absl::StatusCodeToString(status.code()), ms, r.client.empty() ? "-" : r.client);
   if (!status.ok() && r.stop_to_free_ms >= 0)
     absl::StrAppend(&line, absl::StrFormat(" stop_to_free_ms=%.1f", r.stop_to_free_ms));
   if (!status.ok()) absl::StrAppend(&line, " message=\"", status.message(), "\"");

@@ -41,7 +41,7 @@ absl::Status ValidateServerConfig(const ServerConfig& config) {
       return absl::InvalidArgumentError(
           "--probe-listen is for TLS servers: without TLS, probes reach health on --listen itself");
     }
-    if (config.probe_listen == config.listen) {
+    if (config.probe_listen == config.listen && !absl::EndsWith(config.listen, ":0")) {
       return absl::InvalidArgumentError("--probe-listen must differ from --listen");
     }
   }

@@ -10,6 +10,11 @@ sp_test(server_test
   SOURCES server_mechanics_test.cc flag_spelling_test.cc upload_assembly_test.cc
   DEPS sp_server sp_cli sp_grpc_remote core_mesh sp_test_reflection_proto)
 
+# TLS, mutual TLS, tokens and per-client limits; certificates made by openssl at test time.
+sp_test(server_secure_test
+  SOURCES secure_server_test.cc
+  DEPS sp_server sp_grpc_remote core_mesh sp_test_reflection_proto)
+
 # ctest alone does not build: make the test's inputs part of building server_test.
 add_dependencies(server_test sp_proto_python setup-planner-server)
 

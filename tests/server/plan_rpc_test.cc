@@ -153,7 +153,7 @@ TEST_F(PlanRpc, PlanViaServerEqualsTheInProcessRunOnAnExampleFile) {
   } progress;
   PartLoadOptions part_load;
   part_load.mesh = load;
-  auto remote = cli::grpc_remote::PlanViaServer(server_.address(), path, part_load, options, &progress, 120);
+  auto remote = cli::grpc_remote::PlanViaServer({server_.address()}, path, part_load, options, &progress, 120);
   ASSERT_TRUE(remote.ok()) << remote.status();
   v1::SetupPlan actual;
   api::SetupPlanToProto(*remote, &actual);
@@ -279,7 +279,7 @@ TEST_F(PlanRpc, ShortDeadlineStopsARealPlanAndTheServerStaysHealthy) {
   }
   std::printf("torus resolution 5, deadline 50 ms: server released the call after %.3f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  EXPECT_EQ(*cli::grpc_remote::QueryHealth(server_.address(), "", 10), "SERVING");
+  EXPECT_EQ(*cli::grpc_remote::QueryHealth({server_.address()}, "", 10), "SERVING");
 }
 
 }  // namespace

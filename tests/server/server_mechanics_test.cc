@@ -147,16 +147,16 @@ TEST(ServerHealth, ReportsServingForServerAndPlannerUntilShutdown) {
   Script script;
   TestServer server(ScriptedBackend(&script));
   ASSERT_TRUE(server.ok());
-  auto overall = cli::grpc_remote::QueryHealth(server.address(), "", 10);
+  auto overall = cli::grpc_remote::QueryHealth({server.address()}, "", 10);
   ASSERT_TRUE(overall.ok()) << overall.status();
   EXPECT_EQ(*overall, "SERVING");
-  auto named = cli::grpc_remote::QueryHealth(server.address(), "setupplanner.v1.SetupPlanner", 10);
+  auto named = cli::grpc_remote::QueryHealth({server.address()}, "setupplanner.v1.SetupPlanner", 10);
   ASSERT_TRUE(named.ok()) << named.status();
   EXPECT_EQ(*named, "SERVING");
-  auto unknown = cli::grpc_remote::QueryHealth(server.address(), "no.such.Service", 10);
+  auto unknown = cli::grpc_remote::QueryHealth({server.address()}, "no.such.Service", 10);
   EXPECT_EQ(unknown.status().code(), absl::StatusCode::kNotFound);
   server.server().Shutdown(std::chrono::milliseconds(0));
-  EXPECT_FALSE(cli::grpc_remote::QueryHealth(server.address(), "", 2).ok());
+  EXPECT_FALSE(cli::grpc_remote::QueryHealth({server.address()}, "", 2).ok());
 }
 
 TEST(ServerReflection, ListsTheServiceAndDescribesItsFile) {
@@ -294,7 +294,7 @@ TEST(ServerDeadline, ExpiredDeadlineStopsThePlanAndTheServerStaysHealthy) {
   std::printf("worker free %.1f ms after the deadline\n", after_stop);
   script.mode = Script::Mode::kAnswer;
   EXPECT_TRUE(CallPlan(server, BoxRequest(), &response).ok());
-  EXPECT_EQ(*cli::grpc_remote::QueryHealth(server.address(), "", 10), "SERVING");
+  EXPECT_EQ(*cli::grpc_remote::QueryHealth({server.address()}, "", 10), "SERVING");
 }
 
 TEST(ServerCancel, CancelledCallStopsThePlanAndTheServerStaysHealthy) {
@@ -317,7 +317,7 @@ TEST(ServerCancel, CancelledCallStopsThePlanAndTheServerStaysHealthy) {
   EXPECT_GE(StopToFreeMs(server.log()), 0.0);
   script.mode = Script::Mode::kAnswer;
   EXPECT_TRUE(CallPlan(server, BoxRequest(), &response).ok());
-  EXPECT_EQ(*cli::grpc_remote::QueryHealth(server.address(), "", 10), "SERVING");
+  EXPECT_EQ(*cli::grpc_remote::QueryHealth({server.address()}, "", 10), "SERVING");
 }
 
 TEST(ServerCancel, StreamCancelledMidwayStopsThePlan) {
@@ -520,13 +520,13 @@ TEST(ServerMhp, WithoutASolverIsUnimplemented) {
 TEST(ServerClient, PlanViaServerReportsUnavailableForNoServer) {
   PlanOptions options;
   const std::string path = std::string(SP_SOURCE_DIR) + "/examples/torus.stl";
-  auto plan = cli::grpc_remote::PlanViaServer("127.0.0.1:1", path, {}, options, nullptr, 5);
+  auto plan = cli::grpc_remote::PlanViaServer({"127.0.0.1:1"}, path, {}, options, nullptr, 5);
   EXPECT_EQ(plan.status().code(), absl::StatusCode::kUnavailable);
   EXPECT_THAT(std::string(plan.status().message()), HasSubstr("127.0.0.1:1"));
 }
 
 TEST(ServerClient, PlanViaServerNamesAMissingFile) {
-  auto plan = cli::grpc_remote::PlanViaServer("127.0.0.1:1", "/nonexistent/part.stl", {}, {}, nullptr, 5);
+  auto plan = cli::grpc_remote::PlanViaServer({"127.0.0.1:1"}, "/nonexistent/part.stl", {}, {}, nullptr, 5);
   EXPECT_EQ(plan.status().code(), absl::StatusCode::kNotFound);
 }
 
@@ -745,7 +745,7 @@ TEST(ServerClient, PlanViaServerStreamsTheFileUnparsed) {
   PlanOptions options;
   options.tool.radius = 0.5;
   options.seed = 4;
-  auto plan = cli::grpc_remote::PlanViaServer(server.address(), path, {}, options, nullptr, 30);
+  auto plan = cli::grpc_remote::PlanViaServer({server.address()}, path, {}, options, nullptr, 30);
   ASSERT_TRUE(plan.ok()) << plan.status();
   auto local = LoadMeshFile(path, {});
   ASSERT_TRUE(local.ok());

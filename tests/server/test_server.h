@@ -53,11 +53,16 @@ class TestServer {
   std::string address() const { return absl::StrCat("127.0.0.1:", server_->port()); }
   LogCapture& log() { return log_; }
 
-  std::shared_ptr<grpc::Channel> Channel() const {
+  std::shared_ptr<grpc::Channel> Channel() const { return Channel(grpc::InsecureChannelCredentials()); }
+  // A channel of its own (its own connection: no subchannel shared with another channel) with
+  // `credentials`, to the server's port or to `port`.
+  std::shared_ptr<grpc::Channel> Channel(std::shared_ptr<grpc::ChannelCredentials> credentials, int port = 0) const {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(-1);
     args.SetMaxSendMessageSize(-1);
-    return grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args);
+    args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+    const std::string target = port == 0 ? address() : absl::StrCat("127.0.0.1:", port);
+    return grpc::CreateCustomChannel(target, std::move(credentials), args);
   }
   std::unique_ptr<v1::SetupPlanner::Stub> Stub() const { return v1::SetupPlanner::NewStub(Channel()); }
 
