@@ -2,10 +2,14 @@
 """Plans the setups of a mesh file on a setup-planner-server from Python (docs/DEPLOY.md).
 
     /usr/bin/python3 examples/python_client.py PART.stl --server 127.0.0.1:50051 --tool-radius 0.5
+    /usr/bin/python3 examples/python_client.py PART.stl --server planner.shop:50051 --tool-radius 0.5 \
+        --tls-ca ca.crt --token-file my.token
 
 Streams the file with UploadPlan: a header (format, options, tool, total size, SHA-256), then
 1 MiB chunks; prints the server's progress on stderr and the plan on stdout (a summary, or the
-whole PlanResponse as JSON with --json). Needs Debian's python3-grpcio and python3-protobuf; the
+whole PlanResponse as JSON with --json). --tls-ca turns TLS on (--tls-cert/--tls-key add a client
+certificate for a server that requires one) and --token-file sends the token on its first line as
+`authorization: Bearer TOKEN` (docs/DEPLOY.md, "TLS and client authentication"). Needs Debian's python3-grpcio and python3-protobuf; the
 stubs are generated from proto/ with protoc and grpc_python_plugin (protobuf-compiler-grpc) into a
 temporary folder, or taken from --stubs DIR. Exit status: 0 on success, 1 for a server error
 (its code and message on stderr), 2 for a usage error.
@@ -47,6 +51,32 @@ def file_digest(path):
     return size, sha.digest()
 
 
+def read_token(path):
+    """The bearer token on the first line of `path`."""
+    with open(path, encoding="ascii") as f:
+        token = f.readline().strip()
+    if not token or any(c <= " " or c > "~" for c in token):
+        sys.exit(f"python_client: --token-file: the first line of {path} must be the token")
+    return token
+
+
+def open_channel(args):
+    """A plaintext channel, or TLS with --tls-ca (and a client certificate with --tls-cert/--tls-key)."""
+    options = [("grpc.max_receive_message_length", -1)]
+    if not (args.tls_ca or args.tls_cert):
+        return grpc.insecure_channel(args.server, options=options)
+
+    def read(path):
+        with open(path, "rb") as f:
+            return f.read()
+
+    credentials = grpc.ssl_channel_credentials(
+        root_certificates=read(args.tls_ca) if args.tls_ca else None,
+        private_key=read(args.tls_key) if args.tls_key else None,
+        certificate_chain=read(args.tls_cert) if args.tls_cert else None)
+    return grpc.secure_channel(args.server, credentials, options=options)
+
+
 def upload_messages(pb2, path, header):
     """The header, then the file in chunks: what UploadPlan reads."""
     yield pb2.UploadRequest(header=header)
@@ -66,7 +96,17 @@ def main():
     parser.add_argument("--timeout", type=float, default=600.0, help="deadline of the whole call, seconds")
     parser.add_argument("--json", action="store_true", help="print the whole PlanResponse as JSON")
     parser.add_argument("--stubs", help="folder with generated setupplanner/v1 stubs (default: generate them)")
+    parser.add_argument("--tls-ca", help="PEM CA that signed the server's certificate: TLS on")
+    parser.add_argument("--tls-cert", help="PEM certificate of this client (mutual TLS), with --tls-key")
+    parser.add_argument("--tls-key", help="PEM private key of this client, with --tls-cert")
+    parser.add_argument("--token-file", help="file whose first line is the bearer token")
     args = parser.parse_args()
+    if bool(args.tls_cert) != bool(args.tls_key):
+        parser.error("--tls-cert and --tls-key go together")
+    for path in (args.tls_ca, args.tls_cert, args.tls_key, args.token_file):
+        if path and not os.path.isfile(path):
+            parser.error(f"{path}: no such file")
+    metadata = [("authorization", f"Bearer {read_token(args.token_file)}")] if args.token_file else []
 
     extension = os.path.splitext(args.mesh)[1].lower()
     if extension not in FORMATS:
@@ -92,11 +132,12 @@ def main():
         header.request.options.setups = args.setups
         header.request.options.seed = args.seed
 
-        with grpc.insecure_channel(args.server, options=[("grpc.max_receive_message_length", -1)]) as channel:
+        with open_channel(args) as channel:
             stub = pb2_grpc.SetupPlannerStub(channel)
             result = None
             try:
-                for event in stub.UploadPlan(upload_messages(pb2, args.mesh, header), timeout=args.timeout):
+                for event in stub.UploadPlan(upload_messages(pb2, args.mesh, header), timeout=args.timeout,
+                                             metadata=metadata):
                     if event.HasField("progress"):
                         print(f"{event.progress.stage} {event.progress.fraction:.2f}", file=sys.stderr)
                     else:

@@ -112,17 +112,18 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Before listening, so the warning stands above everything the server says later.
+  if (!config.tls.enabled() && !sp::server::IsLoopbackAddress(config.listen)) {
+    std::fprintf(stderr,
+                 "setup-planner-server: WARNING: listening on %s without TLS: part files, plans and tokens "
+                 "cross the network in plaintext; use --tls-cert and --tls-key (docs/DEPLOY.md, \"TLS and "
+                 "client authentication\")\n",
+                 config.listen.c_str());
+  }
   auto server = sp::server::RunningServer::Start(config, sp::server::ProductionBackend());
   if (!server.ok()) {
     std::fprintf(stderr, "setup-planner-server: %s\n", std::string(server.status().message()).c_str());
     return server.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
-  }
-  if (!config.tls.enabled() && !sp::server::IsLoopbackAddress(config.listen)) {
-    std::fprintf(stderr,
-                 "setup-planner-server: WARNING: listening on %s without TLS: part files and tokens cross the "
-                 "network in plaintext and anyone who reaches the port can call it; use --tls-cert/--tls-key "
-                 "(docs/DEPLOY.md, \"TLS\")\n",
-                 config.listen.c_str());
   }
   const int workers =
       config.service.worker_threads > 0 ? config.service.worker_threads : sp::server::WorkerPool::DefaultSize();

@@ -62,6 +62,14 @@ add_test(NAME server_python_example
     --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_python_example PROPERTIES TIMEOUT 600)
 
+# The CLI, the Python example and the server binary with TLS, mutual TLS and tokens (openssl makes
+# the certificates at test time).
+add_test(NAME server_python_secure
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_secure_test.py
+    --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
+    --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(server_python_secure PROPERTIES TIMEOUT 600)
+
 # A generated 1,000,000-face binary STL (50 MB) through plan --server on a 4 MiB message limit.
 # Label heavy: the plain pass only (scripts/test.sh leaves it out of the sanitizer pass).
 add_test(NAME server_upload_1m_faces
