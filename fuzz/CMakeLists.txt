@@ -16,7 +16,7 @@ target_link_libraries(sp_fuzz_mhp_json PUBLIC core_mhp nlohmann_json::nlohmann_j
 add_library(sp_fuzz_cad STATIC cad_fuzz_entry.cc)
 target_link_libraries(sp_fuzz_cad PUBLIC core_cad PRIVATE sp_options sp_sanitizers)
 add_library(sp_fuzz_plan_request STATIC plan_request_fuzz_entry.cc)
-target_link_libraries(sp_fuzz_plan_request PUBLIC sp_api core_plan
+target_link_libraries(sp_fuzz_plan_request PUBLIC sp_api core_plan sp_token_auth
   PRIVATE sp_options sp_sanitizers)
 
 # sp_fuzzer(NAME LIB): executable fuzz_NAME from NAME_fuzzer.cc.

@@ -43,7 +43,13 @@ void FuzzMhpJson(const uint8_t* data, size_t size);
 
 // `data` is a serialised setupplanner.v1.PlanRequest, decoded exactly as server::PlanRequest (server/plan_request.cc)
 // does up to planning: load options, plan options, the mesh (max 100000 faces), then
-// ValidatePlanOptions.
+// ValidatePlanOptions. The same bytes are also read as a call with credentials: byte 0 is the
+// number of `authorization` metadata values (malformed, huge, many), each a 2-byte little-endian
+// length and its bytes, and the rest is the request. The values go through the server's token
+// check (server/token_auth.h) against a fixed token table, once for Plan and once for SolveMhp;
+// the request is decoded only for a call the check admits. Checks: admitted exactly when there is
+// one value and it is the known token with the method's right; every refusal UNAUTHENTICATED or
+// PERMISSION_DENIED, the latter only for the known token.
 void FuzzPlanRequest(const uint8_t* data, size_t size);
 
 }  // namespace sp::fuzz

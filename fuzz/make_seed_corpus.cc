@@ -41,6 +41,18 @@ std::string MhpJson(const sp::TriangleMesh& mesh, size_t max_normals, bool with_
   return json + "}\n";
 }
 
+// The credentials framing FuzzPlanRequest reads: a count byte, then each value with a 2-byte
+// little-endian length, then the request.
+std::string WithCredentials(const std::vector<std::string>& values, const std::string& request) {
+  std::string bytes(1, static_cast<char>(values.size()));
+  for (const std::string& value : values) {
+    bytes += static_cast<char>(value.size() & 0xff);
+    bytes += static_cast<char>(value.size() >> 8);
+    bytes += value;
+  }
+  return bytes + request;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -97,6 +109,14 @@ int main(int argc, char** argv) {
     file.mutable_options()->set_directions(64);
     file.mutable_options()->set_stepover(0.1);
     ok &= Write(out + "/plan_request", part + "_file.pb", file.SerializeAsString());
+    // The same requests behind credentials (fuzz_entry_points.h, FuzzPlanRequest): the known token,
+    // then many values and one huge one.
+    ok &= Write(out + "/plan_request", part + "_token.bin",
+                WithCredentials({"Bearer fuzz-planner"}, arrays.SerializeAsString()));
+    ok &= Write(out + "/plan_request", part + "_many.bin",
+                WithCredentials(std::vector<std::string>(40, "Bearer x"), file.SerializeAsString()));
+    ok &= Write(out + "/plan_request", part + "_huge.bin",
+                WithCredentials({"Bearer " + std::string(60000, 'k')}, arrays.SerializeAsString()));
   }
   return ok ? 0 : 1;
 }

@@ -89,7 +89,7 @@ absl::StatusOr<std::string> TokenTable::Authorize(const std::vector<absl::string
                                                   absl::string_view method) const {
   if (authorization.empty()) {
     return absl::UnauthenticatedError(
-        "this server needs a token: send metadata 'authorization: Bearer TOKEN' (setup-planner --token-file)");
+        "this server needs a token: send it as the call's metadata 'authorization: Bearer TOKEN'");
   }
   if (authorization.size() > 1) {
     return absl::UnauthenticatedError("the call carries more than one 'authorization' metadata value");

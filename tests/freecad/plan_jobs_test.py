@@ -7,11 +7,13 @@ Run by CTest (tests/freecad/CMakeLists.txt) as
 FreeCAD's interpreter takes no script arguments, hence the environment variables.
 """
 
+import hashlib
 import os
 import random
 import socket
 import subprocess
 import sys
+import tempfile
 import traceback
 import unittest
 
@@ -25,7 +27,7 @@ from loopback_server import LoopbackServer  # noqa: E402
 import Part  # noqa: E402
 
 import setup_planner_freecad as spf  # noqa: E402
-from setup_planner_freecad import face_results, jobs as jobs_mod, placement, tessellation  # noqa: E402
+from setup_planner_freecad import face_results, jobs as jobs_mod, placement, preferences, tessellation  # noqa: E402
 
 STEP_PART = os.path.join(HERE, "data", "pocket_block.step")
 TOOL_RADIUS = 3.0
@@ -492,6 +494,91 @@ class FailureTest(unittest.TestCase):
             jobs_mod.set_setup = real
         self.assertEqual(calls, [0, 1])
         self.assert_unchanged()
+
+
+def _openssl(*args):
+    subprocess.run(["openssl", *args], check=True, capture_output=True)
+
+
+def _certificate(folder, name, ca=None):
+    """A CA (ca=None) or a server certificate for 127.0.0.1 signed by `ca`: (cert, key) paths."""
+    cert, key = os.path.join(folder, f"{name}.crt"), os.path.join(folder, f"{name}.key")
+    ec = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout", key]
+    if ca is None:
+        _openssl("req", "-x509", *ec, "-days", "2", "-out", cert, "-subj", f"/CN={name}",
+                 "-addext", "basicConstraints=critical,CA:TRUE", "-addext", "keyUsage=critical,keyCertSign,cRLSign")
+        return cert, key
+    csr, ext = os.path.join(folder, f"{name}.csr"), os.path.join(folder, f"{name}.ext")
+    with open(ext, "w") as f:
+        f.write("subjectAltName=IP:127.0.0.1\nextendedKeyUsage=serverAuth\n")
+    _openssl("req", *ec, "-out", csr, "-subj", f"/CN={name}")
+    _openssl("x509", "-req", "-days", "2", "-in", csr, "-CA", ca[0], "-CAkey", ca[1], "-CAcreateserial",
+             "-out", cert, "-extfile", ext)
+    return cert, key
+
+
+class SecureServerTest(unittest.TestCase):
+    """The preferences' CA file and token file against a server with TLS and tokens (certificates
+    made by openssl at test time)."""
+
+    TOKEN = "freecad-office-token-51"
+
+    @classmethod
+    def setUpClass(cls):
+        cls.folder = tempfile.TemporaryDirectory(prefix="sp-freecad-tls-")
+        d = cls.folder.name
+        cls.ca = _certificate(d, "ca")
+        server_cert = _certificate(d, "server", cls.ca)
+        tokens = os.path.join(d, "tokens")
+        with open(tokens, "w") as f:
+            f.write(f"freecad-office {hashlib.sha256(cls.TOKEN.encode()).hexdigest()} plan\n")
+        cls.token_file = os.path.join(d, "token")
+        with open(cls.token_file, "w") as f:
+            f.write(cls.TOKEN + "\n")
+        cls.server = LoopbackServer(os.environ["SP_SERVER"], "--workers", "2", "--tls-cert", server_cert[0],
+                                    "--tls-key", server_cert[1], "--auth-tokens", tokens)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.stop()
+        cls.folder.cleanup()
+
+    def setUp(self):
+        self.doc, self.obj = new_doc_with_part("Secure")
+
+    def tearDown(self):
+        preferences.set_security()
+        FreeCAD.closeDocument(self.doc.Name)
+
+    def plan(self):
+        return spf.plan_jobs(self.doc, self.obj, server=self.server.address, tool_radius=TOOL_RADIUS, setups=2,
+                             deadline_s=120)
+
+    def test_ca_and_token_from_the_preferences_plan(self):
+        preferences.set_security(ca_file=self.ca[0], token_file=self.token_file)
+        self.assertEqual(preferences.security().token_file, self.token_file)
+        self.assertEqual(len(self.plan()), 2)
+
+    def test_without_a_token_the_message_says_where_to_set_it(self):
+        preferences.set_security(ca_file=self.ca[0])
+        with self.assertRaises(spf.PlanError) as ctx:
+            self.plan()
+        self.assertEqual(ctx.exception.kind, "auth")
+        self.assertIn("Edit > Preferences > Setup Planner", ctx.exception.message)
+
+    def test_plaintext_against_tls_is_unreachable_and_names_the_ca_file(self):
+        preferences.set_security(token_file=self.token_file)
+        with self.assertRaises(spf.PlanError) as ctx:
+            self.plan()
+        self.assertEqual(ctx.exception.kind, "unreachable")
+        self.assertIn("CA file", ctx.exception.message)
+
+    def test_a_missing_ca_file_is_a_client_error(self):
+        preferences.set_security(ca_file=os.path.join(self.folder.name, "missing.crt"))
+        with self.assertRaises(spf.PlanError) as ctx:
+            self.plan()
+        self.assertEqual(ctx.exception.kind, "client")
+        self.assertIn("missing.crt", ctx.exception.message)
 
 
 def main():

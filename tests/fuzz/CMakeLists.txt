@@ -6,6 +6,6 @@ sp_test(fuzz_replay_test
     ${PROJECT_SOURCE_DIR}/fuzz/mhp_json_fuzz_entry.cc
     ${PROJECT_SOURCE_DIR}/fuzz/plan_request_fuzz_entry.cc
     ${PROJECT_SOURCE_DIR}/fuzz/cad_fuzz_entry.cc
-  DEPS core_cad sp_cli sp_api core_plan core_mhp core_mesh)
+  DEPS core_cad sp_cli sp_api core_plan core_mhp core_mesh sp_token_auth)
 add_dependencies(fuzz_replay_test setup-planner)
 target_compile_definitions(fuzz_replay_test PRIVATE SP_CLI_PATH="$<TARGET_FILE:setup-planner>")

@@ -96,7 +96,8 @@ def plan_jobs(
     """Plans the setups of `obj` (a Part object of `doc`, or a mesh object: see below) and makes
     one CAM Job per setup.
 
-    server: "HOST:PORT" of a setup-planner-server; None = the add-on's preference.
+    server: "HOST:PORT" of a setup-planner-server; None = the add-on's preference. TLS and the
+    token always come from the preferences (preferences.security()).
     tool_radius: ball-end radius in mm, or a ToolController / ToolBit (radius = Diameter / 2).
     setups: number of setups K >= 1; 0 = the server's default (2); "auto" = the fewest setups
     that reach everything reachable (needs a server API with PlanOptions.auto_setups).
@@ -212,7 +213,9 @@ def _call(pb2, pb2_grpc, server, obj, request, tess, shape, radius, deadline_s):
         )
         + f", tool radius {radius:g} mm)\n"
     )
-    response = planner_call.plan(pb2, pb2_grpc, server, request, deadline_s, report_view.progress_printer())
+    response = planner_call.plan(
+        pb2, pb2_grpc, server, request, deadline_s, report_view.progress_printer(), preferences.security()
+    )
     plan = response.plan
     if not plan.setups:
         raise PlanError("server", "setup-planner: the server returned a plan without setups")

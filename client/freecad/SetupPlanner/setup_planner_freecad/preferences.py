@@ -2,6 +2,7 @@
 "Setup Planner" of Edit > Preferences (preferences.ui) or in the Plan setups panel."""
 
 import os
+from collections import namedtuple
 
 import FreeCAD
 
@@ -24,6 +25,26 @@ def server():
 
 def deadline_s():
     return _params().GetFloat("DeadlineSeconds", DEFAULT_DEADLINE_S) or DEFAULT_DEADLINE_S
+
+
+# How the add-on secures its calls (docs/FREECAD.md, "A server with TLS or tokens"): file paths,
+# "" for none. ca_file (PEM CA of the server's certificate) turns TLS on; cert_file and key_file
+# are this computer's client certificate for a server that requires one; token_file holds the
+# bearer token on its first line.
+Security = namedtuple("Security", "ca_file cert_file key_file token_file")
+_SECURITY_ENTRIES = Security("TlsCaFile", "TlsCertFile", "TlsKeyFile", "TokenFile")
+
+
+def security():
+    """The Security the preferences name."""
+    params = _params()
+    return Security(*(params.GetString(entry, "") for entry in _SECURITY_ENTRIES))
+
+
+def set_security(ca_file="", cert_file="", key_file="", token_file=""):
+    params = _params()
+    for entry, value in zip(_SECURITY_ENTRIES, (ca_file, cert_file, key_file, token_file)):
+        params.SetString(entry, value)
 
 
 def set_server(address):
