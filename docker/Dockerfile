@@ -31,10 +31,16 @@ COPY --from=build /src/build/client/setup-planner /usr/local/bin/setup-planner
 COPY --from=build /src/build/lib/setup-planner /usr/local/lib/setup-planner
 USER 10001
 EXPOSE 50051
+# Health needs no token. A server with TLS also serves it in plaintext on its --probe-listen port;
+# docker/compose.yaml points its healthcheck there.
 HEALTHCHECK --interval=15s --timeout=5s --start-period=5s --retries=3 \
   CMD ["setup-planner", "health", "--server", "127.0.0.1:50051", "--timeout", "3"]
 # Docker sends SIGTERM on stop: the server turns NOT_SERVING, drains for the grace period
 # (keep it below the stop timeout) and exits 0.
 STOPSIGNAL SIGTERM
 ENTRYPOINT ["setup-planner-server"]
+# All interfaces on purpose: inside a container, loopback is the container's own, so 127.0.0.1
+# would answer nobody; the port is published (or not) by whoever runs the image. This default is
+# plaintext and the server says so in a warning at start: docker/compose.yaml and docker/k8s.yaml
+# add TLS and tokens (docs/DEPLOY.md, "TLS and client authentication").
 CMD ["--listen", "0.0.0.0:50051", "--shutdown-grace-seconds", "20"]

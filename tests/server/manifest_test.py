@@ -3,14 +3,17 @@
 
 For every manifest that starts setup-planner-server -- the Dockerfile's CMD, docker/compose.yaml's
 command, docker/k8s.yaml's args and each setup-planner-server command line in docs/DEPLOY.md --
-the server is started with exactly those arguments (only the port of --listen becomes 0, so
-parallel tests never collide), once as written and once with every `--flag V` rewritten to
-`--flag=V`. Each run must print the flag values the manifest asked for, answer health SERVING and
-exit 0 within the grace period after SIGTERM. The orchestration settings around the server are
+the server is started with exactly those arguments (only the ports of --listen and --probe-listen
+become 0, so parallel tests never collide, and the TLS and token files the manifest names become
+files made here: a CA and a certificate for 127.0.0.1 by openssl, a token file), once as written
+and once with every `--flag V` rewritten to `--flag=V`. Each run must print the flag values the
+manifest asked for, answer health SERVING (over TLS when the manifest turns it on, and in
+plaintext on its probe port) and exit 0 within the grace period after SIGTERM. The orchestration settings around the server are
 checked against its arguments: ports and probes name the listening port and the service,
 terminationGracePeriodSeconds / stop_grace_period exceed --shutdown-grace-seconds, resources are set.
 """
 import argparse
+import hashlib
 import json
 import os
 import re
@@ -18,6 +21,7 @@ import shlex
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 import unittest
 
@@ -112,17 +116,66 @@ def equals_form(args):
     return out
 
 
-def free_port(args):
-    """`args` with the port of every --listen value replaced by 0."""
+PORT_FLAGS = ("--listen", "--probe-listen")
+FILE_FLAGS = ("--tls-cert", "--tls-key", "--tls-client-ca", "--auth-tokens")
+
+
+class LocalFiles:
+    """What the manifests' TLS and token paths hold in a deployment, made here: a CA, a server
+    certificate for 127.0.0.1 signed by it, and a token file with one hashed token."""
+
+    def __init__(self):
+        self.folder = tempfile.TemporaryDirectory(prefix="sp-manifest-")
+        d = self.folder.name
+        self.ca = os.path.join(d, "ca.crt")
+        ec = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"]
+        self.run("req", "-x509", *ec, "-days", "2", "-keyout", os.path.join(d, "ca.key"), "-out", self.ca,
+                 "-subj", "/CN=manifest-ca", "-addext", "basicConstraints=critical,CA:TRUE",
+                 "-addext", "keyUsage=critical,keyCertSign,cRLSign")
+        with open(os.path.join(d, "server.ext"), "w") as f:
+            f.write("subjectAltName=IP:127.0.0.1\nextendedKeyUsage=serverAuth\n")
+        self.run("req", *ec, "-keyout", os.path.join(d, "server.key"), "-out", os.path.join(d, "server.csr"),
+                 "-subj", "/CN=127.0.0.1")
+        self.run("x509", "-req", "-days", "2", "-in", os.path.join(d, "server.csr"), "-CA", self.ca,
+                 "-CAkey", os.path.join(d, "ca.key"), "-CAcreateserial", "-out", os.path.join(d, "server.crt"),
+                 "-extfile", os.path.join(d, "server.ext"))
+        with open(os.path.join(d, "tokens"), "w") as f:
+            f.write(f"manifest {hashlib.sha256(b'manifest-token').hexdigest()} plan\n")
+        self.files = {"--tls-cert": os.path.join(d, "server.crt"), "--tls-key": os.path.join(d, "server.key"),
+                      "--tls-client-ca": self.ca, "--auth-tokens": os.path.join(d, "tokens")}
+
+    @staticmethod
+    def run(*args):
+        subprocess.run(["openssl", *args], check=True, capture_output=True)
+
+
+LOCAL = None
+
+
+def local_args(args):
+    """`args` with the port of --listen and --probe-listen replaced by 0 and the TLS and token files
+    by LOCAL's."""
     out = []
     for i, arg in enumerate(args):
-        if arg.startswith("--listen="):
-            out.append(re.sub(r":\d+$", ":0", arg))
-        elif i > 0 and args[i - 1] == "--listen":
-            out.append(re.sub(r":\d+$", ":0", arg))
+        name, eq, value = arg.partition("=")
+        if not eq:
+            # `--flag V`: V is rewritten on its own, the flag's name stays.
+            name, value = (args[i - 1], arg) if i > 0 and args[i - 1] in PORT_FLAGS + FILE_FLAGS else ("", arg)
+        if name in PORT_FLAGS:
+            value = re.sub(r":\d+$", ":0", value)
+        elif name in FILE_FLAGS:
+            value = LOCAL.files[name]
         else:
             out.append(arg)
+            continue
+        out.append(f"{name}={value}" if eq else value)
     return out
+
+
+def probe_port(args):
+    """The --probe-listen port, or None."""
+    value = flag_values(args).get("probe-listen")
+    return int(value.rsplit(":", 1)[1]) if value else None
 
 
 def listen_port(args):
@@ -143,12 +196,15 @@ def seconds(duration):
 
 class ManifestTest(unittest.TestCase):
     def start(self, args):
-        """Runs the server with `args`; returns (process, startup line)."""
+        """Runs the server with `args`; returns (process, startup line and, with TLS or tokens,
+        the line after it)."""
         proc = subprocess.Popen([ARGS.server] + args, stderr=subprocess.PIPE, text=True)
         line = ""
         for line in proc.stderr:
             if "listening on port" in line or "ERROR" in line:
                 break
+        if "listening on port" in line and any(a.startswith(("--tls-cert", "--auth-tokens")) for a in args):
+            line += proc.stderr.readline()
         if "listening on port" not in line:
             proc.kill()
             rest = proc.stderr.read()
@@ -161,7 +217,7 @@ class ManifestTest(unittest.TestCase):
         expected = flag_values(args)
         for form in (args, equals_form(args)):
             with self.subTest(manifest=manifest, args=" ".join(form)):
-                proc, line = self.start(free_port(form))
+                proc, line = self.start(local_args(form))
                 try:
                     port = int(re.search(r"listening on port (\d+)", line).group(1))
                     # The startup line reports what the flags set: a flag parsed but ignored fails here.
@@ -169,6 +225,7 @@ class ManifestTest(unittest.TestCase):
                         "max-message-mb": r"max message (\d+) MiB",
                         "max-upload-mb": r"max upload (\d+) MiB",
                         "max-concurrent": r"max concurrent (\d+)",
+                        "max-concurrent-per-client": r"\((\d+) per client\)",
                         "max-faces": r"max faces (\d+)",
                         "shutdown-grace-seconds": r"shutdown grace ([\d.]+) s",
                         "step-timeout": r"step timeout ([\d.]+) s",
@@ -178,13 +235,19 @@ class ManifestTest(unittest.TestCase):
                         if flag in expected:
                             value = re.search(pattern, line).group(1)
                             self.assertEqual(float(value), float(expected[flag]), f"{flag} in: {line}")
-                    for service in ("", SERVICE):
-                        command = [ARGS.client, "health", "--server", f"127.0.0.1:{port}", "--timeout", "10"]
-                        if service:
-                            command += ["--service", service]
-                        health = subprocess.run(command, capture_output=True, text=True, timeout=60)
-                        self.assertEqual(health.returncode, 0, health.stdout + health.stderr)
-                        self.assertIn("SERVING", health.stdout)
+                    tls = ["--tls-ca", LOCAL.ca] if "tls-cert" in expected else []
+                    servers = [[f"127.0.0.1:{port}", *tls]]
+                    if "probe-listen" in expected:
+                        probe = int(re.search(r"probe port (\d+)", line).group(1))
+                        servers.append([f"127.0.0.1:{probe}"])  # plaintext
+                    for server in servers:
+                        for service in ("", SERVICE):
+                            command = [ARGS.client, "health", "--server", *server, "--timeout", "10"]
+                            if service:
+                                command += ["--service", service]
+                            health = subprocess.run(command, capture_output=True, text=True, timeout=60)
+                            self.assertEqual(health.returncode, 0, health.stdout + health.stderr)
+                            self.assertIn("SERVING", health.stdout)
                 finally:
                     start = time.monotonic()
                     proc.send_signal(signal.SIGTERM)
@@ -210,6 +273,11 @@ class ManifestTest(unittest.TestCase):
         port = listen_port(args)
         self.assertTrue(any(str(p).endswith(f":{port}") for p in service["ports"]), service["ports"])
         self.assertGreater(seconds(service["stop_grace_period"]), grace_seconds(args))
+        # Health in plaintext on the probe port when TLS is on (the image's own check speaks none).
+        if "tls-cert" in flag_values(args):
+            self.assertIn(f"127.0.0.1:{probe_port(args)}", service["healthcheck"]["test"])
+            for name in ("server.crt", "server.key", "tokens"):
+                self.assertIn(f"/run/secrets/{name}", args)
         limits = service["deploy"]["resources"]["limits"]
         self.assertTrue(limits.get("cpus") and limits.get("memory"), limits)
         self.check_runs("docker/compose.yaml", args)
@@ -222,9 +290,17 @@ class ManifestTest(unittest.TestCase):
         port = listen_port(args)
         ports = {p["name"]: p["containerPort"] for p in container["ports"]}
         self.assertEqual(ports["grpc"], port)
-        self.assertEqual(container["readinessProbe"]["grpc"]["port"], port)
+        # The kubelet's gRPC probe speaks no TLS: with TLS on it calls the plaintext probe port.
+        probed = probe_port(args) if "tls-cert" in flag_values(args) else port
+        if probed != port:
+            self.assertEqual(ports["probe"], probed)
+        self.assertEqual(container["readinessProbe"]["grpc"]["port"], probed)
         self.assertEqual(container["readinessProbe"]["grpc"]["service"], SERVICE)
-        self.assertEqual(container["livenessProbe"]["grpc"]["port"], port)
+        self.assertEqual(container["livenessProbe"]["grpc"]["port"], probed)
+        mounts = {m["mountPath"] for m in container.get("volumeMounts", [])}
+        for flag in FILE_FLAGS:
+            if flag[2:] in flag_values(args):
+                self.assertIn(os.path.dirname(flag_values(args)[flag[2:]]), mounts, flag)
         self.assertGreater(pod["terminationGracePeriodSeconds"], grace_seconds(args))
         for kind in ("requests", "limits"):
             self.assertTrue(container["resources"][kind].get("cpu") and container["resources"][kind].get("memory"))
@@ -233,7 +309,7 @@ class ManifestTest(unittest.TestCase):
         for s in services:
             self.assertEqual(s["spec"]["selector"], k8s_deployment()["spec"]["selector"]["matchLabels"])
             for p in s["spec"]["ports"]:
-                self.assertIn(p["targetPort"], (port, "grpc"))
+                self.assertIn(p["targetPort"], (port, "grpc"))  # never the plaintext probe port
         self.check_runs("docker/k8s.yaml", args)
 
     def test_deploy_md_command_lines_start_the_server(self):
@@ -255,4 +331,5 @@ if __name__ == "__main__":
     parser.add_argument("--client", required=True)
     parser.add_argument("--source", required=True)
     ARGS, rest = parser.parse_known_args()
+    LOCAL = LocalFiles()
     unittest.main(argv=[sys.argv[0]] + rest)
