@@ -122,7 +122,8 @@ FILE_FLAGS = ("--tls-cert", "--tls-key", "--tls-client-ca", "--auth-tokens")
 
 class LocalFiles:
     """What the manifests' TLS and token paths hold in a deployment, made here: a CA, a server
-    certificate for 127.0.0.1 signed by it, and a token file with one hashed token."""
+    certificate for 127.0.0.1 and a client certificate signed by it, and a token file with one
+    hashed token."""
 
     def __init__(self):
         self.folder = tempfile.TemporaryDirectory(prefix="sp-manifest-")
@@ -139,6 +140,13 @@ class LocalFiles:
         self.run("x509", "-req", "-days", "2", "-in", os.path.join(d, "server.csr"), "-CA", self.ca,
                  "-CAkey", os.path.join(d, "ca.key"), "-CAcreateserial", "-out", os.path.join(d, "server.crt"),
                  "-extfile", os.path.join(d, "server.ext"))
+        with open(os.path.join(d, "client.ext"), "w") as f:
+            f.write("extendedKeyUsage=clientAuth\n")
+        self.client = [os.path.join(d, "client.crt"), os.path.join(d, "client.key")]
+        self.run("req", *ec, "-keyout", self.client[1], "-out", os.path.join(d, "client.csr"), "-subj", "/CN=probe")
+        self.run("x509", "-req", "-days", "2", "-in", os.path.join(d, "client.csr"), "-CA", self.ca,
+                 "-CAkey", os.path.join(d, "ca.key"), "-CAcreateserial", "-out", self.client[0],
+                 "-extfile", os.path.join(d, "client.ext"))
         with open(os.path.join(d, "tokens"), "w") as f:
             f.write(f"manifest {hashlib.sha256(b'manifest-token').hexdigest()} plan\n")
         self.files = {"--tls-cert": os.path.join(d, "server.crt"), "--tls-key": os.path.join(d, "server.key"),
@@ -234,8 +242,13 @@ class ManifestTest(unittest.TestCase):
                     for flag, pattern in reported.items():
                         if flag in expected:
                             value = re.search(pattern, line).group(1)
-                            self.assertEqual(float(value), float(expected[flag]), f"{flag} in: {line}")
+                            wanted = float(expected[flag])
+                            if flag == "max-concurrent-per-client" and wanted == 0:
+                                wanted = (int(expected.get("max-concurrent", "8")) + 1) // 2  # 0: half, rounded up
+                            self.assertEqual(float(value), wanted, f"{flag} in: {line}")
                     tls = ["--tls-ca", LOCAL.ca] if "tls-cert" in expected else []
+                    if "tls-client-ca" in expected:
+                        tls += ["--tls-cert", LOCAL.client[0], "--tls-key", LOCAL.client[1]]
                     servers = [[f"127.0.0.1:{port}", *tls]]
                     if "probe-listen" in expected:
                         probe = int(re.search(r"probe port (\d+)", line).group(1))
