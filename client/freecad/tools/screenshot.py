@@ -54,6 +54,13 @@ def show_plan():
     server_edit = [w for w in page.findChildren(QtGui.QLineEdit) if w.objectName() == "server"]
     assert server_edit and server_edit[0].metaObject().className() == "Gui::PrefLineEdit", server_edit
     assert bytes(server_edit[0].property("prefPath")).decode() == "Mod/SetupPlanner"
+    # The TLS and token files (preferences.security()) are file choosers bound to the same group.
+    choosers = {w.objectName(): w for w in page.findChildren(QtGui.QWidget)
+                if w.metaObject().className() == "Gui::PrefFileChooser"}
+    for name, entry in (("caFile", "TlsCaFile"), ("certFile", "TlsCertFile"), ("keyFile", "TlsKeyFile"),
+                        ("tokenFile", "TokenFile")):
+        assert name in choosers, sorted(choosers)
+        assert bytes(choosers[name].property("prefEntry")).decode() == entry
     doc = FreeCAD.newDocument("PocketBlock")
     obj = doc.addObject("Part::Feature", "PocketBlock")
     obj.Shape = Part.read(os.path.join(ROOT, "tests", "freecad", "data", "pocket_block.step"))
