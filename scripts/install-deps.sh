@@ -18,6 +18,7 @@ build_packages=(
   lib3mf-dev
   python3 python3-grpcio python3-protobuf python3-numpy
   clang libclang-rt-14-dev clang-format ccache
+  openssl  # the server's TLS tests make their certificates at test time
 )
 runtime_packages=(
   libembree3-3 libtbb12 libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623
