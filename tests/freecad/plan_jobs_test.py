@@ -24,6 +24,7 @@ sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
 
 import FreeCAD  # noqa: E402
 from loopback_server import LoopbackServer  # noqa: E402
+from test_certificates import issue, make_ca  # noqa: E402
 import Part  # noqa: E402
 
 import setup_planner_freecad as spf  # noqa: E402
@@ -496,27 +497,6 @@ class FailureTest(unittest.TestCase):
         self.assert_unchanged()
 
 
-def _openssl(*args):
-    subprocess.run(["openssl", *args], check=True, capture_output=True)
-
-
-def _certificate(folder, name, ca=None):
-    """A CA (ca=None) or a server certificate for 127.0.0.1 signed by `ca`: (cert, key) paths."""
-    cert, key = os.path.join(folder, f"{name}.crt"), os.path.join(folder, f"{name}.key")
-    ec = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout", key]
-    if ca is None:
-        _openssl("req", "-x509", *ec, "-days", "2", "-out", cert, "-subj", f"/CN={name}",
-                 "-addext", "basicConstraints=critical,CA:TRUE", "-addext", "keyUsage=critical,keyCertSign,cRLSign")
-        return cert, key
-    csr, ext = os.path.join(folder, f"{name}.csr"), os.path.join(folder, f"{name}.ext")
-    with open(ext, "w") as f:
-        f.write("subjectAltName=IP:127.0.0.1\nextendedKeyUsage=serverAuth\n")
-    _openssl("req", *ec, "-out", csr, "-subj", f"/CN={name}")
-    _openssl("x509", "-req", "-days", "2", "-in", csr, "-CA", ca[0], "-CAkey", ca[1], "-CAcreateserial",
-             "-out", cert, "-extfile", ext)
-    return cert, key
-
-
 class SecureServerTest(unittest.TestCase):
     """The preferences' CA file and token file against a server with TLS and tokens (certificates
     made by openssl at test time)."""
@@ -527,8 +507,8 @@ class SecureServerTest(unittest.TestCase):
     def setUpClass(cls):
         cls.folder = tempfile.TemporaryDirectory(prefix="sp-freecad-tls-")
         d = cls.folder.name
-        cls.ca = _certificate(d, "ca")
-        server_cert = _certificate(d, "server", cls.ca)
+        cls.ca = make_ca(d, "ca")
+        server_cert = issue(d, cls.ca, "server", True)
         tokens = os.path.join(d, "tokens")
         with open(tokens, "w") as f:
             f.write(f"freecad-office {hashlib.sha256(cls.TOKEN.encode()).hexdigest()} plan\n")

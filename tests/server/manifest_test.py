@@ -27,6 +27,9 @@ import unittest
 
 import yaml
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from test_certificates import issue, make_ca  # noqa: E402
+
 ARGS = None
 SERVICE = "setupplanner.v1.SetupPlanner"
 
@@ -128,33 +131,14 @@ class LocalFiles:
     def __init__(self):
         self.folder = tempfile.TemporaryDirectory(prefix="sp-manifest-")
         d = self.folder.name
-        self.ca = os.path.join(d, "ca.crt")
-        ec = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"]
-        self.run("req", "-x509", *ec, "-days", "2", "-keyout", os.path.join(d, "ca.key"), "-out", self.ca,
-                 "-subj", "/CN=manifest-ca", "-addext", "basicConstraints=critical,CA:TRUE",
-                 "-addext", "keyUsage=critical,keyCertSign,cRLSign")
-        with open(os.path.join(d, "server.ext"), "w") as f:
-            f.write("subjectAltName=IP:127.0.0.1\nextendedKeyUsage=serverAuth\n")
-        self.run("req", *ec, "-keyout", os.path.join(d, "server.key"), "-out", os.path.join(d, "server.csr"),
-                 "-subj", "/CN=127.0.0.1")
-        self.run("x509", "-req", "-days", "2", "-in", os.path.join(d, "server.csr"), "-CA", self.ca,
-                 "-CAkey", os.path.join(d, "ca.key"), "-CAcreateserial", "-out", os.path.join(d, "server.crt"),
-                 "-extfile", os.path.join(d, "server.ext"))
-        with open(os.path.join(d, "client.ext"), "w") as f:
-            f.write("extendedKeyUsage=clientAuth\n")
-        self.client = [os.path.join(d, "client.crt"), os.path.join(d, "client.key")]
-        self.run("req", *ec, "-keyout", self.client[1], "-out", os.path.join(d, "client.csr"), "-subj", "/CN=probe")
-        self.run("x509", "-req", "-days", "2", "-in", os.path.join(d, "client.csr"), "-CA", self.ca,
-                 "-CAkey", os.path.join(d, "ca.key"), "-CAcreateserial", "-out", self.client[0],
-                 "-extfile", os.path.join(d, "client.ext"))
+        ca = make_ca(d, "ca")
+        self.ca = ca[0]
+        server = issue(d, ca, "server", True)
+        self.client = list(issue(d, ca, "probe", False))
         with open(os.path.join(d, "tokens"), "w") as f:
             f.write(f"manifest {hashlib.sha256(b'manifest-token').hexdigest()} plan\n")
-        self.files = {"--tls-cert": os.path.join(d, "server.crt"), "--tls-key": os.path.join(d, "server.key"),
-                      "--tls-client-ca": self.ca, "--auth-tokens": os.path.join(d, "tokens")}
-
-    @staticmethod
-    def run(*args):
-        subprocess.run(["openssl", *args], check=True, capture_output=True)
+        self.files = {"--tls-cert": server[0], "--tls-key": server[1], "--tls-client-ca": self.ca,
+                      "--auth-tokens": os.path.join(d, "tokens")}
 
 
 LOCAL = None

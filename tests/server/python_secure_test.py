@@ -19,37 +19,13 @@ import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from loopback_server import LoopbackServer  # noqa: E402
+from test_certificates import issue, make_ca  # noqa: E402
 
 ARGS = None
 PART = "block_featuretype.stl"
 TOKEN = "shop-floor-token-7d1c0e"
 # TEST-NET-1 (RFC 5737): never an address of this machine, so binding it fails.
 UNBINDABLE = "192.0.2.1:0"
-
-
-def openssl(*args):
-    subprocess.run(["openssl", *args], check=True, capture_output=True)
-
-
-def make_ca(folder, name):
-    cert, key = os.path.join(folder, f"{name}.crt"), os.path.join(folder, f"{name}.key")
-    openssl("req", "-x509", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-days", "2",
-            "-keyout", key, "-out", cert, "-subj", f"/CN={name}",
-            "-addext", "basicConstraints=critical,CA:TRUE", "-addext", "keyUsage=critical,keyCertSign,cRLSign")
-    return cert, key
-
-
-def issue(folder, ca, name, server):
-    cert, key = os.path.join(folder, f"{name}.crt"), os.path.join(folder, f"{name}.key")
-    csr, ext = os.path.join(folder, f"{name}.csr"), os.path.join(folder, f"{name}.ext")
-    with open(ext, "w") as f:
-        f.write("subjectAltName=DNS:localhost,IP:127.0.0.1\nextendedKeyUsage=serverAuth\n" if server
-                else "extendedKeyUsage=clientAuth\n")
-    openssl("req", "-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes", "-keyout", key,
-            "-out", csr, "-subj", f"/CN={name}")
-    openssl("x509", "-req", "-days", "2", "-in", csr, "-CA", ca[0], "-CAkey", ca[1], "-CAcreateserial",
-            "-out", cert, "-extfile", ext)
-    return cert, key
 
 
 class SecureServerTest(unittest.TestCase):
