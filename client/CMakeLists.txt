@@ -1,6 +1,6 @@
 # The command-line client. Commands live in a library so tests can call them in-process.
 add_library(sp_cli STATIC args.cc report_error.cc mesh_info_command.cc generate_command.cc
-  plan_command.cc plan_json.cc part_options.cc tool_options.cc health_command.cc)
+  plan_command.cc plan_json.cc part_options.cc tool_options.cc server_options.cc health_command.cc)
 target_include_directories(sp_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_cli PUBLIC sp_app core_cad core_plan core_render core_render_page core_mesh sp_grpc_remote
   nlohmann_json::nlohmann_json absl::strings absl::str_format PRIVATE sp_options sp_sanitizers)

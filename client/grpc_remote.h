@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "client/server_connection.h"
 #include "core/cad/cad_face_results.h"
 #include "core/cad/load_part.h"
 #include "core/common/progress.h"
@@ -17,18 +18,20 @@
 
 namespace sp::cli::grpc_remote {
 
-// Streams the bytes of `mesh_path` (format from its extension) with UploadPlan to `address`
-// (host:port) in 1 MiB chunks, with its size and SHA-256, and converts the result back. The mesh is
+// Streams the bytes of `mesh_path` (format from its extension) with UploadPlan to `server` in 1 MiB
+// chunks, with its size and SHA-256, and converts the result back. The mesh is
 // never parsed here: the server reads it. `load` travels as weld tolerance and orientation repair;
 // the server applies its own size limits. `progress` (may be null) receives the server's progress
 // events in order. `timeout_seconds` > 0 sets the call's deadline, which covers reading the file,
 // the upload and the plan (the server stops the plan when it expires); <= 0 waits without one.
-// Errors: NotFound / InvalidArgument for the local file; otherwise the server's status with its
-// code and message (InvalidArgument naming the field, ResourceExhausted when the server is busy or
-// the mesh is over its limits, DeadlineExceeded, Unavailable when nothing answers at `address`).
+// Errors: NotFound / InvalidArgument for the local file, and for a TLS or token file that cannot
+// be read; otherwise the server's status with its code and message (InvalidArgument naming the
+// field, ResourceExhausted when the server or this client is at its limit or the mesh is over its
+// limits, DeadlineExceeded, Unavailable when nothing answers at the address or the TLS handshake
+// fails, Unauthenticated without a valid token, PermissionDenied when the token may not plan).
 // For a STEP file the server also returns its results per B-rep face: `cad_faces` and
 // `triangle_cad_face` (when not null) receive them (empty for mesh files).
-absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::string& mesh_path,
+absl::StatusOr<SetupPlan> PlanViaServer(const ServerConnection& server, const std::string& mesh_path,
                                         const PartLoadOptions& load, const PlanOptions& options, Progress* progress,
                                         double timeout_seconds, std::vector<CadFaceResult>* cad_faces = nullptr,
                                         PartSource* source = nullptr);
@@ -36,7 +39,8 @@ absl::StatusOr<SetupPlan> PlanViaServer(const std::string& address, const std::s
 // The serving status the standard grpc.health.v1 service reports for `service` ("" = the whole
 // server): "SERVING", "NOT_SERVING", "UNKNOWN"; or the call's error (Unavailable, NotFound for an
 // unknown service, DeadlineExceeded).
-absl::StatusOr<std::string> QueryHealth(const std::string& address, const std::string& service, double timeout_seconds);
+absl::StatusOr<std::string> QueryHealth(const ServerConnection& server, const std::string& service,
+                                        double timeout_seconds);
 
 }  // namespace sp::cli::grpc_remote
 

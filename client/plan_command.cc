@@ -14,6 +14,7 @@
 #include "client/grpc_remote.h"
 #include "client/part_options.h"
 #include "client/plan_json.h"
+#include "client/server_options.h"
 #include "client/tool_options.h"
 #include "core/cad/load_part.h"
 #include "core/common/status_macros.h"
@@ -100,9 +101,10 @@ absl::StatusOr<PlanOptions> ParsePlanOptions(const Args& args) {
 
 int RunPlan(const CommandArgs& argv) {
   OptionSpec spec{{"setups", "clusters", "cluster-method", "directions", "samples", "seed", "stepover", "algorithm",
-                   "alternatives", "json", "ply", "png", "html", "color-by", "server", "timeout"},
+                   "alternatives", "json", "ply", "png", "html", "color-by", "timeout"},
                   {"no-refine"}};
   spec.with_value.insert(ToolOptionsWithValue().begin(), ToolOptionsWithValue().end());
+  spec.with_value.insert(ServerOptionsWithValue().begin(), ServerOptionsWithValue().end());
   spec.with_value.insert(PartOptionsWithValue().begin(), PartOptionsWithValue().end());
   spec.switches.insert(PartOptionSwitches().begin(), PartOptionSwitches().end());
   auto args = Args::Parse(argv, spec);
@@ -126,6 +128,8 @@ int RunPlan(const CommandArgs& argv) {
     return ReportError("plan", absl::InvalidArgumentError(
                                    absl::StrCat("--color-by cad-face: ", path, " has no B-rep faces (only STEP has)")));
   }
+  auto server = ParseServerConnection(*args);
+  if (!server.ok()) return ReportError("plan", server.status());
   auto timeout = args->GetDouble("timeout", 0.0);
   if (!timeout.ok()) return ReportError("plan", timeout.status());
   // A negative timeout is a mistake, not "no deadline" (docs/ERRORS.md).
@@ -144,8 +148,7 @@ int RunPlan(const CommandArgs& argv) {
   PartSource source;                     // from the server, or from the local reader below
   std::vector<CadFaceResult> cad_faces;  // STEP: per B-rep face, from the server or computed below
   if (args->Has("server")) {
-    plan = grpc_remote::PlanViaServer(args->Get("server"), path, *load, *options, progress.get(), *timeout, &cad_faces,
-                                      &source);
+    plan = grpc_remote::PlanViaServer(*server, path, *load, *options, progress.get(), *timeout, &cad_faces, &source);
   } else {
     part = LoadPartFile(path, *load);
     if (!part.ok()) return ReportError("plan", part.status());

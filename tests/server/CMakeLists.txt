@@ -10,6 +10,11 @@ sp_test(server_test
   SOURCES server_mechanics_test.cc flag_spelling_test.cc upload_assembly_test.cc worker_pool_test.cc
   DEPS sp_server sp_cli core_mesh sp_test_reflection_proto)
 
+# TLS, mutual TLS, tokens and per-client limits; certificates made by openssl at test time.
+sp_test(server_secure_test
+  SOURCES secure_server_test.cc
+  DEPS sp_server sp_grpc_remote core_mesh sp_test_reflection_proto)
+
 # ctest alone does not build: make the test's inputs part of building server_test.
 add_dependencies(server_test sp_proto_python setup-planner-server)
 
@@ -55,6 +60,14 @@ add_test(NAME server_python_example
     --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
     --source ${PROJECT_SOURCE_DIR})
 set_tests_properties(server_python_example PROPERTIES TIMEOUT 600)
+
+# The CLI, the Python example and the server binary with TLS, mutual TLS and tokens (openssl makes
+# the certificates at test time).
+add_test(NAME server_python_secure
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_secure_test.py
+    --server $<TARGET_FILE:setup-planner-server> --client $<TARGET_FILE:setup-planner>
+    --source ${PROJECT_SOURCE_DIR})
+set_tests_properties(server_python_secure PROPERTIES TIMEOUT 600)
 
 # A generated 1,000,000-face binary STL (50 MB) through plan --server on a 4 MiB message limit.
 # Label heavy: the plain pass only (scripts/test.sh leaves it out of the sanitizer pass).
