@@ -259,7 +259,7 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
       const int32_t s = ctx.reachable[i];
       const VisibilityMap& map = ctx.maps[s];
       for (size_t j = 0; j < d_count; ++j) {
-        if (map.Accessible(static_cast<int>(j)) && Dot(ctx.directions[j], ctx.samples.normals[s]) >= 0.0) {
+        if (map.Accessible(static_cast<int>(j))) {
           out.served[j * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
         }
       }
@@ -275,7 +275,7 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
       for (size_t k = begin; k < end; ++k) {
         const size_t c = d_count + first + k;
         for (size_t i = 0; i < w; ++i) {
-          if (rows[k][i] && Dot(batch[k], ctx.samples.normals[ctx.reachable[i]]) >= 0.0) {
+          if (rows[k][i]) {
             out.served[c * out.words + (i >> 6)] |= uint64_t{1} << (i & 63);
           }
         }

@@ -79,7 +79,9 @@ absl::StatusOr<FaceAssignment> AssignFaces(const FaceFrame& faces, const Accessi
     }
     if (out.face_setup[f] < 0) continue;
     out.assigned_area += faces.areas[f];
-    out.served_quality += faces.areas[f] * best;
+    // A face reached along a grazing direction (within the tolerance below its plane) serves
+    // with quality 0, not a negative amount.
+    out.served_quality += faces.areas[f] * std::max(0.0, best);
   }
   return out;
 }
@@ -103,7 +105,7 @@ absl::StatusOr<std::vector<uint8_t>> ReachableFromAny(const FaceFrame& faces, co
       order.clear();
       for (size_t k = 0; k < directions.size(); ++k) {
         const double a = Dot(directions[k], faces.normals[f]);
-        if (a >= 0.0) order.push_back({-a, k});
+        if (oracle.Facing(directions[k], faces.normals[f])) order.push_back({-a, k});
       }
       std::sort(order.begin(), order.end());
       sorted.clear();

@@ -35,7 +35,7 @@ absl::Status ComputeCones(PlanContext& ctx, const DirectionSet& directions, int 
     // ball already overlaps the part.
     for (size_t s = 0; s < maps.size(); ++s) {
       if (!maps[s].start_clear) continue;
-      for (const Vec3& d : directions.directions()) ctx.rays += Dot(d, part.normals[s]) >= 0.0;
+      for (const Vec3& d : directions.directions()) ctx.rays += ctx.oracle->Facing(d, part.normals[s]);
     }
     SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones, FitVisibilityCones(maps, part, directions, stop));
     for (auto& c : cones) ctx.cones.push_back(std::move(c));

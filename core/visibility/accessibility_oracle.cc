@@ -100,6 +100,18 @@ absl::StatusOr<double> Extent(const TriangleMesh& mesh, const StopToken& stop) {
   return std::max(all.box.Diagonal(), all.max_abs);
 }
 
+// D: twice the largest distance of a vertex from the vertices' mean, at least the diameter of
+// the part and of each of its faces, and unchanged when the part is turned or moved (unlike E,
+// whose terms follow the file's axes and origin).
+double PlacementFreeDiameter(const TriangleMesh& mesh) {
+  Vec3 mean{0, 0, 0};
+  for (const Vec3& v : mesh.vertices) mean = mean + v;
+  mean = mean * (1.0 / static_cast<double>(mesh.vertices.size()));
+  double max2 = 0.0;
+  for (const Vec3& v : mesh.vertices) max2 = std::max(max2, SquaredNorm(v - mean));
+  return 2.0 * std::sqrt(max2);
+}
+
 }  // namespace
 
 struct AccessibilityOracle::Impl {
@@ -108,6 +120,7 @@ struct AccessibilityOracle::Impl {
   double clearance = 0.0;         // r_s
   double holder_clearance = 0.0;  // R_s
   double offset = 0.0;            // h
+  double grazing_slope = 0.0;     // delta / D: condition 1 is d . n >= -grazing_slope
   AccessSceneStats stats;
   // The mesh in double for the point-query callback: a copy, or the caller's (Build's overloads).
   std::shared_ptr<const TriangleMesh> mesh;
@@ -154,13 +167,14 @@ struct AccessibilityOracle::Impl {
                                uint8_t* out) const;
   void TraceFromClearStart(const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count, bool unit,
                            uint8_t* out) const;
-  // Directions the definition considers at all: non-zero, finite and d . n >= 0 (unit d out).
-  static bool Facing(const Vec3& direction, const Vec3& n, Vec3* d) {
+  // Directions the definition considers at all: non-zero, finite and d . n >= -grazing_slope
+  // (condition 1; unit d out).
+  bool Facing(const Vec3& direction, const Vec3& n, Vec3* d) const {
     *d = Normalized(direction);
     return FacingUnit(*d, n);
   }
-  static bool FacingUnit(const Vec3& d, const Vec3& n) {
-    return SquaredNorm(d) != 0.0 && IsFinite(d) && Dot(d, n) >= 0.0;
+  bool FacingUnit(const Vec3& d, const Vec3& n) const {
+    return SquaredNorm(d) != 0.0 && IsFinite(d) && Dot(d, n) >= -grazing_slope;
   }
   // The tool is clear along d; a holder, if any, decides.
   uint8_t Accept(const Vec3& centre, const Vec3& d) const { return !HasHolder() || HolderClear(centre, d) ? 1 : 0; }
@@ -284,6 +298,10 @@ double AccessibilityOracle::tolerance() const { return impl_->delta; }
 double AccessibilityOracle::clearance_radius() const { return impl_->clearance; }
 double AccessibilityOracle::holder_clearance_radius() const { return impl_->holder_clearance; }
 double AccessibilityOracle::centre_offset() const { return impl_->offset; }
+double AccessibilityOracle::grazing_slope() const { return impl_->grazing_slope; }
+bool AccessibilityOracle::Facing(const Vec3& unit_direction, const Vec3& unit_normal) const {
+  return Dot(unit_direction, unit_normal) >= -impl_->grazing_slope;
+}
 const AccessSceneStats& AccessibilityOracle::stats() const { return impl_->stats; }
 
 absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::Build(const TriangleMesh& mesh,
@@ -339,6 +357,10 @@ absl::StatusOr<std::unique_ptr<AccessibilityOracle>> AccessibilityOracle::BuildS
     impl->clearance = std::max(tool.radius - impl->delta, 0.0);
     impl->offset = std::max(tool.radius, impl->delta);
     impl->holder_clearance = impl->HasHolder() ? std::max(tool.holder_radius - impl->delta, 0.0) : 0.0;
+    // Condition 1 within the tolerance (docs/ACCESSIBILITY.md): a tool sloping into its own
+    // face by at most delta / D sinks at most delta into it over any travel within the part.
+    const double diameter = PlacementFreeDiameter(mesh);
+    impl->grazing_slope = diameter > 0.0 ? impl->delta / diameter : 0.0;
     // Three independent builds run concurrently (oneTBB tasks in the caller's arena), so that the
     // serial phases of each (Embree's commits, the concatenations of the pieces) overlap with
     // the others' parallel work. Each writes only its own members of `impl`.
@@ -431,12 +453,33 @@ constexpr int64_t kMinDirectionsForPlaneTest = 4;
 
 void AccessibilityOracle::Impl::FillSettled(const Vec3& n, const Vec3& centre, const Vec3* directions, int64_t count,
                                             bool unit, uint8_t* out) const {
-  // The ball centre moves at height >= offset over a part that stays below offset - r_s.
+  // The ball centre moves at height >= offset over a part that stays below offset - r_s, for
+  // d . n >= 0. Directions sloping into the face within the grazing slope sink below that
+  // height and are traced (the start is clear).
   Vec3 d;
+  bool grazing = false;
   for (int64_t i = 0; i < count; ++i) {
     const bool facing = unit ? FacingUnit(d = directions[i], n) : Facing(directions[i], n, &d);
-    if (facing) out[i] = Accept(centre, d);
+    if (!facing) continue;
+    if (Dot(d, n) >= 0.0) {
+      out[i] = Accept(centre, d);
+    } else {
+      grazing = true;
+    }
   }
+  if (!grazing) return;
+  std::vector<Vec3> band;
+  std::vector<int64_t> slots;
+  for (int64_t i = 0; i < count; ++i) {
+    const bool facing = unit ? FacingUnit(d = directions[i], n) : Facing(directions[i], n, &d);
+    if (facing && Dot(d, n) < 0.0) {
+      band.push_back(d);
+      slots.push_back(i);
+    }
+  }
+  std::vector<uint8_t> traced(band.size());
+  TraceFromClearStart(n, centre, band.data(), static_cast<int64_t>(band.size()), /*unit=*/true, traced.data());
+  for (size_t k = 0; k < band.size(); ++k) out[slots[k]] = traced[k];
 }
 
 bool AccessibilityOracle::Impl::SettledByPlane(const Vec3& point, const Vec3& n, const Vec3& centre,
@@ -504,11 +547,17 @@ void AccessibilityOracle::AccessibleAlong(AccessStart* const* starts, const int6
       out[i] = 0;
       AccessStart& start = *starts[i];
       if (!start.usable) continue;
-      const bool facing = usable_unit && Dot(unit, start.n) >= 0.0;
+      const double along = Dot(unit, start.n);
+      const bool facing = usable_unit && along >= -impl_->grazing_slope;
       if (call_counts[i] >= kMinDirectionsForPlaneTest) {
         if (impl_->BelowPlane(start)) {
-          if (facing) out[i] = impl_->Accept(start.centre, unit);
-          continue;
+          // Settled for d . n >= 0; a grazing direction is traced (FillSettled).
+          if (facing && along >= 0.0) {
+            out[i] = impl_->Accept(start.centre, unit);
+            continue;
+          }
+          if (!facing) continue;
+          start.start_clear = 1;  // the part below the tangent plane keeps the start clear
         }
       }
       if (!StartClear(start) || !facing) continue;

@@ -4,8 +4,11 @@
 // from many threads; core/visibility's maps and cones are built on it.
 //
 // Definition (docs/ACCESSIBILITY.md): the point p with outward unit normal n is accessible from
-// the unit direction d (part -> spindle) iff d . n >= 0 and the swept ball
-// {c + t d + x : t >= 0, |x| <= r}, c = p + r n, stays at distance >= r from every triangle.
+// the unit direction d (part -> spindle) iff the swept ball {c + t d + x : t >= 0, |x| <= r},
+// c = p + r n, sinks at most the machining tolerance delta into the part, its own face included:
+// d . n >= -delta / D (D the part's diameter bound, so a tool sloping into its own face sinks at
+// most delta over any travel within the part) and the ball keeps distance >= r - delta from
+// every triangle.
 // With a length L only t in [0, L] counts; a holder of radius R_h is the swept ball of radius R_h
 // starting at c + L d. A point whose ball at t = 0 already overlaps the part is accessible from
 // nowhere.
@@ -127,6 +130,13 @@ class AccessibilityOracle {
   double clearance_radius() const;         // r_s = max(r - delta, 0)
   double holder_clearance_radius() const;  // max(R_h - delta, 0), 0 without a holder
   double centre_offset() const;            // max(r, delta): c = p + centre_offset() n
+  // delta / D, D twice the largest distance of a vertex from the vertices' mean (unchanged by
+  // turning or moving the part): condition 1 is d . n >= -grazing_slope().
+  double grazing_slope() const;
+  // Condition 1 for unit vectors: Dot(unit_direction, unit_normal) >= -grazing_slope(). Every
+  // consumer that pre-filters directions by their side of a face asks this, so that none drops
+  // a direction the oracle would accept. Thread-safe.
+  bool Facing(const Vec3& unit_direction, const Vec3& unit_normal) const;
   const AccessSceneStats& stats() const;
 
   // The t = 0 ball at p + centre_offset() n keeps clearance r_s from every triangle. False means

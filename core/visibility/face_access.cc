@@ -48,6 +48,7 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> PointAccessibility(
     AccessStart* block_starts[kPointsPerBlock];
     int64_t calls[kPointsPerBlock];
     int32_t block_points[kPointsPerBlock];
+    Vec3 block_normals[kPointsPerBlock];  // unit, as the oracle compares them
     AccessStart* live[kPointsPerBlock];
     int64_t live_calls[kPointsPerBlock];
     int32_t live_points[kPointsPerBlock];
@@ -59,20 +60,22 @@ absl::StatusOr<std::vector<std::vector<uint8_t>>> PointAccessibility(
       for (size_t at = first; at != last; ++at) {
         const int32_t p = static_cast<int32_t>(at);
         if (SquaredNorm(normals[p]) == 0.0) continue;
+        const Vec3 n = Normalized(normals[p]);
         int64_t facing = 0;
-        for (size_t k = 0; k < unit.size(); ++k) facing += Dot(unit[k], normals[p]) >= 0.0;
+        for (size_t k = 0; k < unit.size(); ++k) facing += oracle.Facing(ray_unit[k], n);
         if (facing == 0) continue;
         block_starts[m] = starts != nullptr ? &(*starts)[p]
                                             : &(local_starts[at - first] = oracle.PrepareStart(points[p], normals[p]));
         calls[m] = facing;
         block_points[m] = p;
+        block_normals[m] = n;
         local += facing;
         ++m;
       }
       for (size_t k = 0; k < unit.size() && m > 0; ++k) {
         int64_t q = 0;
         for (int64_t i = 0; i < m; ++i) {
-          if (!(Dot(unit[k], normals[block_points[i]]) >= 0.0)) continue;
+          if (!oracle.Facing(ray_unit[k], block_normals[i])) continue;
           live[q] = block_starts[i];
           live_calls[q] = calls[i];
           live_points[q] = block_points[i];

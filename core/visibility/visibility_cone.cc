@@ -180,20 +180,16 @@ VisibilityCone FitVisibilityCone(const VisibilityMap& map, const DirectionSet& d
   if (map.start_clear) {
     accessible.reserve(dirs.size() + map.refined_directions.size());
     blocked.reserve(dirs.size() + map.refined_directions.size());
+    // The cone stays in d . n >= 0: accessible directions of the grazing band below the tangent
+    // plane (docs/ACCESSIBILITY.md, condition 1) are left out, neither axis nor obstacle.
     for (int i = 0; i < directions.size(); ++i) {
-      if (map.Accessible(i)) {
-        accessible.push_back(dirs[i]);
-      } else if (Dot(dirs[i], n) >= 0.0) {
-        blocked.push_back(dirs[i]);
-      }
+      if (!(Dot(dirs[i], n) >= 0.0)) continue;
+      (map.Accessible(i) ? accessible : blocked).push_back(dirs[i]);
     }
     for (size_t i = 0; i < map.refined_directions.size(); ++i) {
       const Vec3& d = map.refined_directions[i];
-      if (map.refined_accessible[i]) {
-        accessible.push_back(d);
-      } else if (Dot(d, n) >= 0.0) {
-        blocked.push_back(d);
-      }
+      if (!(Dot(d, n) >= 0.0)) continue;
+      (map.refined_accessible[i] ? accessible : blocked).push_back(d);
     }
   }
   if (accessible.empty() || SquaredNorm(n) == 0.0) {

@@ -49,8 +49,9 @@ namespace {
 // one byte per base direction).
 void RefineMap(const AccessibilityOracle& oracle, const Vec3& point, const Vec3& n, const DirectionSet& directions,
                const VisibilityMapOptions& options, const std::vector<uint8_t>& accessible, VisibilityMap* map) {
-  // Bisection on every (accessible, blocked) neighbour pair; pairs blocked only by d . n < 0
-  // are skipped because cones take that boundary exactly from Hemisphere(n).
+  // Bisection on every (accessible, blocked) neighbour pair; pairs whose blocked end is below
+  // the tangent plane are skipped because cones take that boundary exactly from Hemisphere(n)
+  // (cones stay in d . n >= 0, inside the accessible set, which reaches the grazing slope below).
   struct Pair {
     Vec3 in;   // accessible end
     Vec3 out;  // blocked end

@@ -1,7 +1,8 @@
 // Brute-force twin of core/visibility/accessibility_oracle.h for tests: the definition of
 // docs/ACCESSIBILITY.md evaluated with double-precision segment-to-triangle distances over all
 // triangles, with the same tolerance policy (delta, c = p + max(r, delta) n, clearance
-// max(r - delta, 0)). Each answer also says whether it is a near-tangent tie: a clearance within
+// max(r - delta, 0), condition 1 as d . n >= -delta / D with D twice the largest distance of a
+// vertex from the vertices' mean). Each answer also says whether it is a near-tangent tie: a clearance within
 // `tie` of the required one, or for r = 0 a ray that passes within `tie` of an edge.
 #ifndef SETUP_PLANNER_TESTS_VISIBILITY_BRUTE_FORCE_ACCESS_H_
 #define SETUP_PLANNER_TESTS_VISIBILITY_BRUTE_FORCE_ACCESS_H_
@@ -95,12 +96,13 @@ enum class Verdict { kBlocked, kAccessible, kTie };
 struct BruteForceAccess {
   const TriangleMesh* mesh;
   ToolSpec tool;
-  double delta;  // the documented tolerance
-  double tie;    // half-width of the tie band
+  double delta;          // the documented tolerance
+  double grazing_slope;  // delta / D: condition 1 is d . n >= -grazing_slope
+  double tie;            // half-width of the tie band
   Vec3 lo, hi;
 
   BruteForceAccess(const TriangleMesh& m, const ToolSpec& t, double relative_to_radius = 1e-3,
-                   double relative_to_extent = 1e-5, double tie_band = 0.0)
+                   double relative_to_extent = 1e-5, double tie_band = 0.0, double absolute = 0.0)
       : mesh(&m), tool(t) {
     lo = hi = m.vertices[m.faces[0][0]];
     double max_abs = 0;
@@ -112,7 +114,13 @@ struct BruteForceAccess {
       }
     }
     const double extent = std::max(Norm(hi - lo), max_abs);
-    delta = std::max(relative_to_radius * t.radius, relative_to_extent * extent);
+    delta = std::max({relative_to_radius * t.radius, relative_to_extent * extent, absolute});
+    Vec3 mean{0, 0, 0};
+    for (const Vec3& v : m.vertices) mean = mean + v;
+    mean = mean * (1.0 / static_cast<double>(m.vertices.size()));
+    double max2 = 0;
+    for (const Vec3& v : m.vertices) max2 = std::max(max2, SquaredNorm(v - mean));
+    grazing_slope = max2 > 0 ? delta / (2.0 * std::sqrt(max2)) : 0.0;
     // A third of delta: the own face stays delta away, so it never falls in the band.
     tie = tie_band > 0 ? tie_band : 0.3 * delta;
   }
@@ -152,7 +160,7 @@ struct BruteForceAccess {
 
   Verdict Access(const Vec3& p, const Vec3& normal, const Vec3& direction) const {
     const Vec3 n = Normalized(normal), d = Normalized(direction);
-    if (Dot(d, n) < 0) return Verdict::kBlocked;
+    if (!(Dot(d, n) >= -grazing_slope)) return Verdict::kBlocked;
     const double clearance = std::max(tool.radius - delta, 0.0);
     const Vec3 c = p + n * std::max(tool.radius, delta);
     const Verdict start = Start(c, clearance);
