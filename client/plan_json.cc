@@ -122,6 +122,9 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options, Splic
     if (options.stepover > 0) j["max_scallop_height"] = s.max_scallop_height;
     setups.push_back(std::move(j));
   }
+  const PartFrame& pf = plan.part_frame;
+  const nlohmann::json part_frame = {
+      {"x", ToJson(pf.x)}, {"y", ToJson(pf.y)}, {"z", ToJson(pf.z)}, {"from_planar_faces", pf.from_planar_faces}};
   nlohmann::json clusters = nlohmann::json::array();
   for (const GaussCluster& c : plan.clusters) {
     clusters.push_back({{"normal", ToJson(c.normal)}, {"weight", c.weight}, {"setup", c.setup}});
@@ -146,6 +149,7 @@ nlohmann::json PlanJson(const SetupPlan& plan, const PlanOptions& options, Splic
         {"length", options.tool.length},
         {"holder_radius", options.tool.holder_radius}}},
       {"setups", setups},
+      {"part_frame", part_frame},
       {"face_setup", list(plan.face_setup)},
       {"objective", plan.objective},
       {"served_quality", plan.served_quality},
@@ -183,6 +187,12 @@ std::string PlanSummary(const SetupPlan& plan, const PlanOptions& options, const
   std::string out = absl::StrFormat("%s: %d faces (%d valid), tool radius %g", mesh_name, plan.stats.faces,
                                     plan.stats.valid_faces, options.tool.radius);
   if (options.tool.length > 0) absl::StrAppendFormat(&out, ", length %g", options.tool.length);
+  const PartFrame& pf = plan.part_frame;
+  absl::StrAppendFormat(&out,
+                        "\npart axes (file coordinates, %s): X (%+.4f, %+.4f, %+.4f)  Y (%+.4f, %+.4f, %+.4f)  "
+                        "Z (%+.4f, %+.4f, %+.4f)",
+                        pf.from_planar_faces ? "from its largest planar faces" : "no planar faces: the file's axes",
+                        pf.x.x, pf.x.y, pf.x.z, pf.y.x, pf.y.y, pf.y.z, pf.z.x, pf.z.y, pf.z.z);
   out += "\n\n";
   for (size_t k = 0; k < plan.setups.size(); ++k) {
     const Setup& s = plan.setups[k];

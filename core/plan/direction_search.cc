@@ -145,15 +145,16 @@ struct PlanarGroup {
 
 }  // namespace
 
-std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces) {
-  // Area of the faces whose normal is +-axis (to 1e-6, the planar grouping of FrameDirections).
+std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces, const PartFrame& part_frame) {
+  // Area of the faces whose normal is +-axis (to kAxisCircleFaceAngle).
+  const Vec3 axes[3] = {part_frame.x, part_frame.y, part_frame.z};
+  const double cos_along = std::cos(kAxisCircleFaceAngle);
   double along[3] = {0, 0, 0}, total = 0;
   for (size_t f = 0; f < faces.areas.size(); ++f) {
     if (!faces.valid[f]) continue;
     const Vec3& n = faces.normals[f];
-    const double c[3] = {n.x, n.y, n.z};
     for (int axis = 0; axis < 3; ++axis) {
-      if (std::abs(c[axis]) >= 1.0 - 5e-13) along[axis] += faces.areas[f];
+      if (std::abs(Dot(n, axes[axis])) >= cos_along) along[axis] += faces.areas[f];
     }
     total += faces.areas[f];
   }
@@ -164,15 +165,19 @@ std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces) {
       if (k % (kAxisCircleSteps / 4) == 0) continue;  // the axes themselves are frame directions
       const double t = 2 * kPi * k / kAxisCircleSteps;
       const double c = std::cos(t), s = std::sin(t);
-      // The component along `axis` is exactly 0: walls whose normal is that axis stay grazing.
-      out.push_back(axis == 0 ? Vec3{0, c, s} : axis == 1 ? Vec3{s, 0, c} : Vec3{c, s, 0});
+      // No component along `axis` (exactly none on the file's axes): walls whose normal is that
+      // axis stay grazing, within the accessibility tolerance.
+      const Vec3& u = axes[(axis + 1) % 3];
+      const Vec3& v = axes[(axis + 2) % 3];
+      out.push_back(u * c + v * s);
     }
   }
   return out;
 }
 
-absl::StatusOr<std::vector<Vec3>> FrameDirections(const FaceFrame& faces, const StopToken& stop) {
-  std::vector<Vec3> out = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+absl::StatusOr<std::vector<Vec3>> FrameDirections(const FaceFrame& faces, const PartFrame& part_frame,
+                                                  const StopToken& stop) {
+  std::vector<Vec3> out = FrameAxisDirections(part_frame);
   const size_t nf = faces.areas.size();
   auto grouped = [&](size_t f) { return faces.valid[f] && faces.areas[f] > 0; };
   // Faces sorted by (key, index): each group is one run, the runs in key order and the faces of
@@ -250,7 +255,7 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
   };
   for (const Vec3& d : frame) add(d, 1);
   for (const Vec3& d : engine) add(d, 0);
-  for (const Vec3& d : AxisCircleDirections(ctx.faces)) add(d, 0);
+  for (const Vec3& d : AxisCircleDirections(ctx.faces, ctx.part_frame)) add(d, 0);
   const size_t d_count = ctx.directions.size();
   out.served.assign(out.directions.size() * out.words, 0);
   // Parallel over words of 64 samples: each word is written by one chunk.
@@ -292,7 +297,7 @@ absl::StatusOr<CandidateDirections> BuildCandidates(PlanContext& ctx, const std:
         for (uint64_t m = row[word]; m != 0; m &= m - 1) {
           const int32_t s = ctx.reachable[word * 64 + __builtin_ctzll(m)];
           out.covered[c] += ctx.samples.weights[s];
-          out.quality[c] += ctx.samples.weights[s] * Dot(out.directions[c], ctx.samples.normals[s]);
+          out.quality[c] += ctx.samples.weights[s] * std::max(0.0, Dot(out.directions[c], ctx.samples.normals[s]));
         }
       }
     }
@@ -305,13 +310,13 @@ PlanScore ScorePicks(const PlanContext& ctx, const CandidateDirections& cands, c
   score.frame_directions = FrameCount(cands, picks);
   for (size_t i = 0; i < ctx.reachable.size(); ++i) {
     const int32_t s = ctx.reachable[i];
-    double best = -1.0;
+    double best = -2.0;  // as ScoreSamples: grazing service covers with quality 0
     for (int c : picks) {
       if (cands.Served(c, i)) best = std::max(best, Dot(cands.directions[c], ctx.samples.normals[s]));
     }
-    if (best < 0.0) continue;
+    if (best < -1.0) continue;
     score.covered += ctx.samples.weights[s];
-    score.quality += ctx.samples.weights[s] * best;
+    score.quality += ctx.samples.weights[s] * std::max(0.0, best);
   }
   return score;
 }

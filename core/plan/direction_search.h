@@ -19,18 +19,22 @@
 
 namespace sp::plan_internal {
 
-// ±X, ±Y, ±Z, then the mean normals of the largest planar regions (faces grouped by normal
-// rounded to 1e-6; groups of at least 1% of the area, at most 12, largest first), each unit,
-// none repeated. Errors: from `stop`.
-absl::StatusOr<std::vector<Vec3>> FrameDirections(const FaceFrame& faces, const StopToken& stop);
+// ±x, ±y, ±z of the part's frame (part_frame.h), then the mean normals of the largest planar
+// regions (faces grouped by normal rounded to 1e-6; groups of at least 1% of the area, at most
+// 12, largest first), each unit, none repeated. Errors: from `stop`.
+absl::StatusOr<std::vector<Vec3>> FrameDirections(const FaceFrame& faces, const PartFrame& part_frame,
+                                                  const StopToken& stop);
 
-// Directions on the great circle perpendicular to each part axis whose faces (normal +-axis to
-// 1e-6) cover at least 1 % of the area, every 360 / kAxisCircleSteps degrees (the axes left
-// out): a direction there is exactly perpendicular to that axis, so it reaches both walls of a
-// slot or pocket across it at 90 degrees, which no evenly spread direction does. Parts without
-// such walls (a torus, a sphere) get none.
+// Directions on the great circle perpendicular to each axis of the part's frame whose faces
+// (normal +-axis to kAxisCircleFaceAngle) cover at least 1 % of the area, every 360 / kAxisCircleSteps degrees (the
+// axes left out): a direction there is exactly perpendicular to that axis, so it reaches both walls of a slot or pocket
+// across it at 90 degrees, which no evenly spread direction does. Parts without such walls (a torus, a sphere) get
+// none.
 inline constexpr int kAxisCircleSteps = 72;
-std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces);
+// Wider than the 1e-7 rad by which a large face's normal moves when a turned part's coordinates
+// are rounded to float, so a turned part keeps its circles.
+inline constexpr double kAxisCircleFaceAngle = 1e-5;
+std::vector<Vec3> AxisCircleDirections(const FaceFrame& faces, const PartFrame& part_frame);
 
 struct CandidateDirections {
   std::vector<Vec3> directions;  // #C unit vectors, sampled ones first (index = map direction)

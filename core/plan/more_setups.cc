@@ -26,7 +26,8 @@ std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& ca
   double total = 0.0;
   for (double x : ctx.samples.weights) total += x;
   const double servable = ServableWeight(ctx, cands);
-  // Best N . n each sample gets from the picks (-1: not served).
+  // Best N . n each sample gets from the picks (-1: not served; a grazing direction, within the
+  // accessibility tolerance below the sample's plane, serves with 0).
   std::vector<double> align(w, -1.0);
   double covered = 0.0;
   auto take = [&](int c) {
@@ -34,7 +35,7 @@ std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& ca
       if (!cands.Served(c, i)) continue;
       const int32_t s = ctx.reachable[i];
       if (align[i] < 0.0) covered += ctx.samples.weights[s];
-      align[i] = std::max(align[i], Dot(cands.directions[c], ctx.samples.normals[s]));
+      align[i] = std::max(align[i], std::max(0.0, Dot(cands.directions[c], ctx.samples.normals[s])));
     }
   };
   for (int c : picks) take(c);
@@ -51,7 +52,7 @@ std::vector<int> AddSetups(const PlanContext& ctx, const CandidateDirections& ca
           for (uint64_t m = row[word]; m != 0; m &= m - 1) {
             const size_t i = word * 64 + __builtin_ctzll(m);
             const int32_t s = ctx.reachable[i];
-            const double a = Dot(cands.directions[c], ctx.samples.normals[s]);
+            const double a = std::max(0.0, Dot(cands.directions[c], ctx.samples.normals[s]));
             if (align[i] < 0.0) {
               gain[c] += ctx.samples.weights[s];
               gain_q[c] += ctx.samples.weights[s] * a;

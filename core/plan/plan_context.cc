@@ -26,12 +26,14 @@ SampleScore ScoreSamples(const PlanContext& ctx, const std::vector<Vec3>& direct
   SampleScore score;
   for (size_t i = 0; i < ctx.reachable.size(); ++i) {
     const int32_t s = ctx.reachable[i];
-    double best = -1.0;
+    // A sample served only along a grazing direction (within the accessibility tolerance below
+    // its plane) is covered with quality 0.
+    double best = -2.0;
     for (size_t k = 0; k < directions.size(); ++k) {
       if (service.served[k][i]) best = std::max(best, Dot(directions[k], ctx.samples.normals[s]));
     }
-    if (best < 0.0) continue;
-    score.quality += ctx.samples.weights[s] * best;
+    if (best < -1.0) continue;
+    score.quality += ctx.samples.weights[s] * std::max(0.0, best);
     score.covered += ctx.samples.weights[s];
   }
   return score;

@@ -10,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "core/common/stop_token.h"
 #include "core/plan/face_assignment.h"
+#include "core/plan/part_frame.h"
 #include "core/sampling/surface_samples.h"
 #include "core/visibility/accessibility_oracle.h"
 #include "core/visibility/visibility_cone.h"
@@ -19,6 +20,7 @@ namespace sp::plan_internal {
 
 struct PlanContext {
   FaceFrame faces;
+  PartFrame part_frame;  // ComputePartFrame(faces)
   SurfaceSamples samples;
   std::vector<VisibilityMap> maps;    // #S, over `directions`
   std::vector<VisibilityCone> cones;  // #S

@@ -9,18 +9,6 @@
 
 namespace sp::plan_internal {
 
-double NearestPartAxis(const Vec3& d, std::string* name) {
-  const double c[3] = {d.x, d.y, d.z};
-  int axis = 0;
-  for (int k = 1; k < 3; ++k) {
-    if (std::abs(c[k]) > std::abs(c[axis])) axis = k;
-  }
-  *name = std::string(c[axis] < 0 ? "-" : "+") + "XYZ"[axis];
-  Vec3 unit;
-  (axis == 0 ? unit.x : axis == 1 ? unit.y : unit.z) = c[axis] < 0 ? -1.0 : 1.0;
-  return AngleBetween(d, unit);
-}
-
 absl::Status FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
                         const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
                         const FaceRowCache& rows, const StopToken& stop, SetupPlan& plan) {
@@ -92,19 +80,20 @@ absl::Status FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const 
     setup.quaternion = QuaternionFromRotation(setup.rotation);
     setup.mean_angle = setup.area > 0 ? angle_sum[s] / setup.area : 0.0;
     setup.patches = std::move(patches[s]);
-    setup.axis_angle = NearestPartAxis(directions[s], &setup.nearest_axis);
+    setup.axis_angle = NearestFrameAxis(plan.part_frame, directions[s], &setup.nearest_axis);
     setup.frame_direction = frame[s] != 0;
   }
   return absl::OkStatus();
 }
 
-PlanAlternative MakeAlternative(const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
-                                const FaceAssignment& assignment, double total_area) {
+PlanAlternative MakeAlternative(const PartFrame& part_frame, const std::vector<Vec3>& directions,
+                                const std::vector<uint8_t>& frame, const FaceAssignment& assignment,
+                                double total_area) {
   PlanAlternative out;
   out.directions = directions;
   for (size_t k = 0; k < directions.size(); ++k) {
     std::string name;
-    out.axis_angles.push_back(NearestPartAxis(directions[k], &name));
+    out.axis_angles.push_back(NearestFrameAxis(part_frame, directions[k], &name));
     out.nearest_axes.push_back(name);
     out.frame_directions += frame[k] != 0;
   }

@@ -15,19 +15,16 @@
 
 namespace sp::plan_internal {
 
-// The part axis (±X, ±Y, ±Z) nearest to the unit vector d; returns the angle to it (radians)
-// and sets *name ("+X", ..., "-Z"; ties: X before Y before Z).
-double NearestPartAxis(const Vec3& d, std::string* name);
-
-// Fills plan.setups from plan.face_setup for `directions` (frame[k]: a frame direction). `rows`
+// Fills plan.setups from plan.face_setup for `directions` (frame[k]: a frame direction), each
+// setup's nearest axis taken from plan.part_frame. `rows`
 // must hold the exact face rows of every direction (for the exclusive faces). Errors: from
 // `stop` (polled every few thousand faces; plan.setups is then partial).
 absl::Status FillSetups(const LoadedMesh& loaded, const FaceFrame& faces, const PlanOptions& options,
                         const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
                         const FaceRowCache& rows, const StopToken& stop, SetupPlan& plan);
 
-PlanAlternative MakeAlternative(const std::vector<Vec3>& directions, const std::vector<uint8_t>& frame,
-                                const FaceAssignment& assignment, double total_area);
+PlanAlternative MakeAlternative(const PartFrame& part_frame, const std::vector<Vec3>& directions,
+                                const std::vector<uint8_t>& frame, const FaceAssignment& assignment, double total_area);
 
 }  // namespace sp::plan_internal
 

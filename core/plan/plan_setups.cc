@@ -124,7 +124,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
     clock.Begin("search");
     std::vector<Vec3> engine = {mhp.directions[0], mhp.directions[1]};
     for (const Vec3& d : mhp.more_directions) engine.push_back(d);
-    SP_ASSIGN_OR_RETURN(std::vector<Vec3> frame, plan_internal::FrameDirections(ctx.faces, stop));
+    SP_ASSIGN_OR_RETURN(std::vector<Vec3> frame, plan_internal::FrameDirections(ctx.faces, ctx.part_frame, stop));
     SP_ASSIGN_OR_RETURN(cands, plan_internal::BuildCandidates(ctx, frame, engine, stop));
     std::vector<std::vector<int>> picks = SamplePlans(ctx, cands, options, stop);
     SP_RETURN_IF_ERROR(stop.Check());
@@ -252,6 +252,7 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   // The last ray is cast: the scenes go before FillSetups allocates its edge table and patches,
   // which would otherwise sit on top of them at the plan's peak memory.
   ctx.oracle.reset();
+  plan.part_frame = ctx.part_frame;
   SP_RETURN_IF_ERROR(
       plan_internal::FillSetups(loaded, ctx.faces, options, chosen.directions, chosen.frame, face_rows, stop, plan));
   plan.objective = plan_internal::ClusterObjective(duals, chosen.directions, &plan.clusters);
@@ -264,7 +265,8 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
       for (const auto& other : listed) distinct = distinct && plan_internal::DistinctPlans(s.directions, other);
       if (!distinct) continue;
       listed.push_back(s.directions);
-      plan.alternatives.push_back(plan_internal::MakeAlternative(s.directions, s.frame, s.faces, plan.total_area));
+      plan.alternatives.push_back(
+          plan_internal::MakeAlternative(plan.part_frame, s.directions, s.frame, s.faces, plan.total_area));
     }
   }
   if (!chosen.directions.empty()) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/common/vec3.h"
+#include "core/plan/part_frame.h"
 #include "core/visibility/tool.h"  // ToolSpec
 
 namespace sp {
@@ -48,8 +49,8 @@ struct Setup {
   double max_angle = 0.0;
   double max_scallop_height = 0.0;  // with stepover > 0
   std::vector<Patch> patches;       // largest first
-  // The part axis (+X, -X, +Y, -Y, +Z, -Z of the input frame) nearest to `direction`, and the
-  // angle between them: 0 means the part sits square in a vise.
+  // The part axis (+X, -X, +Y, -Y, +Z, -Z of SetupPlan::part_frame, the part's own frame)
+  // nearest to `direction`, and the angle between them: 0 means the part sits square in a vise.
   std::string nearest_axis;
   double axis_angle = 0.0;
   // Along a part axis or the normal of one of the part's largest planar regions (docs/MHP.md).
@@ -99,6 +100,9 @@ inline constexpr int32_t kInvalidFace = -2;
 
 struct SetupPlan {
   std::vector<Setup> setups;
+  // The part's own axes in the file's coordinates (part_frame.h): what nearest_axis names and
+  // the frame directions are taken from.
+  PartFrame part_frame;
   // #F: setup index per input face, kUnassignedFace, or kInvalidFace (degenerate/duplicate).
   std::vector<int32_t> face_setup;
   // #F with stepover > 0, else empty: scallop height of each assigned face (0 otherwise).

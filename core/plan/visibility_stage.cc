@@ -57,6 +57,7 @@ absl::Status RunVisibilityStage(const LoadedMesh& loaded, const PlanOptions& opt
   const std::vector<bool> valid = ValidFaceMask(loaded.report);
   clock.Begin("sample");
   ctx->faces = MakeFaceFrame(loaded.mesh, valid);
+  ctx->part_frame = ComputePartFrame(ctx->faces);
   const int64_t valid_faces = std::count(valid.begin(), valid.end(), true);
   SamplingOptions sampling;
   sampling.seed = options.seed;
@@ -74,7 +75,9 @@ absl::Status RunVisibilityStage(const LoadedMesh& loaded, const PlanOptions& opt
 
   clock.Begin("visibility");
   const int direction_count = EffectiveDirections(options);
-  const DirectionSet directions(direction_count, 6);
+  // The sampled directions in the part's own frame, so that a turned part gets turned candidates.
+  const PartFrame& frame = ctx->part_frame;
+  const DirectionSet directions(direction_count, 6, frame.x, frame.y, frame.z);
   SP_RETURN_IF_ERROR(ComputeCones(*ctx, directions, direction_count, clock, stop));
   clock.End();
   return absl::OkStatus();

@@ -20,6 +20,16 @@ DirectionSet::DirectionSet(int count, int neighbours)
   for (const Vec3& d : directions_) units_.push_back(Normalized(d));
 }
 
+DirectionSet::DirectionSet(int count, int neighbours, const Vec3& x, const Vec3& y, const Vec3& z)
+    : DirectionSet(count, neighbours) {
+  // Neighbours depend on angles only, which the turn keeps.
+  for (size_t i = 0; i < directions_.size(); ++i) {
+    const Vec3 l = directions_[i];
+    directions_[i] = x * l.x + y * l.y + z * l.z;
+    units_[i] = Normalized(directions_[i]);
+  }
+}
+
 int64_t VisibilityMap::AccessibleCount() const {
   int64_t count = 0;
   for (uint64_t w : bits) count += __builtin_popcountll(w);

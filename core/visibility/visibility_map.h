@@ -27,6 +27,10 @@ class DirectionSet {
  public:
   // count >= 1 directions from SphereDirections(count); `neighbours` nearest per direction.
   DirectionSet(int count, int neighbours);
+  // The same lattice turned into the frame (x, y, z) (orthonormal, right-handed): direction i is
+  // x l.x + y l.y + z l.z for the lattice's l, with the same neighbours. A part's own frame makes
+  // the set turn with the part (exactly the lattice for the file's axes).
+  DirectionSet(int count, int neighbours, const Vec3& x, const Vec3& y, const Vec3& z);
   const std::vector<Vec3>& directions() const { return directions_; }
   const std::vector<std::vector<int>>& neighbours() const { return neighbours_; }
   // Normalized(directions()[i]): what the oracle computes from each direction, made once.

@@ -172,7 +172,8 @@ TEST(CoverageFirst, PlatePocketedOnBothSidesGetsPlusAndMinusZ) {
 // The drafted frustum turned by 25 degrees about a skew axis (its top tilts by 24 degrees, more
 // than the draft): the answer {+Z, -Z} turns with it
 // (the normals of its largest planar regions are candidates), and the input's axes, now 25
-// degrees off, never win over it. The unturned part gets the unturned answer.
+// degrees off, never win over it. The unturned part gets the unturned answer, and both are
+// square to the part's own frame.
 TEST(CoverageFirst, RotatedPartGetsTheRotatedAnswerNotTheInputAxes) {
   const PlanOptions options = Tool(1);
   {
@@ -199,7 +200,10 @@ TEST(CoverageFirst, RotatedPartGetsTheRotatedAnswerNotTheInputAxes) {
   // Every pair of the input's axes covers less than the plan.
   const FaceReach axes_only = Reach(mesh, options.tool, Axes());
   EXPECT_LT(BestCoverage(axes_only, 2), plan.assigned_area - kCoverageTolerance * reach.total);
-  for (const sp::Setup& s : plan.setups) EXPECT_NEAR(s.axis_angle, AngleBetween(up, {0, 0, 1}), 1e-6);
+  // The setups are reported against the part's own frame, which turned with the part: square to
+  // it, as on the unturned part.
+  for (const sp::Setup& s : plan.setups) EXPECT_NEAR(s.axis_angle, 0.0, 1e-6);
+  EXPECT_NEAR(std::abs(Dot(plan.part_frame.z, up)), 1.0, 1e-9);
 }
 
 // `--setups auto` on the C-shaped overhang: every face some candidate direction reaches is

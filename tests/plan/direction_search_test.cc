@@ -154,7 +154,8 @@ Vec3 RandomUnit(std::mt19937_64& rng) {
 }
 
 void ExpectSameFrame(const FaceFrame& faces, const char* what) {
-  auto got = FrameDirections(faces, StopToken());
+  // The file's axes as the part frame: the serial twin starts from them.
+  auto got = FrameDirections(faces, PartFrame{}, StopToken());
   ASSERT_TRUE(got.ok()) << got.status();
   EXPECT_EQ(*got, SerialFrameDirections(faces)) << what;
 }

@@ -85,7 +85,7 @@ inline void ExpectConsistentPlan(const LoadedMesh& loaded, const PlanOptions& op
       EXPECT_NEAR(Dot(plan.setups[s].direction, n), best, 1e-12) << "face " << f;
     }
     assigned += area;
-    quality += area * Dot(plan.setups[s].direction, n);
+    quality += area * std::max(0.0, Dot(plan.setups[s].direction, n));  // grazing: quality 0
     ++count[s];
   }
   EXPECT_NEAR(plan.total_area, total, 1e-9 * total);
@@ -114,11 +114,13 @@ inline void ExpectConsistentPlan(const LoadedMesh& loaded, const PlanOptions& op
       }
     }
     EXPECT_EQ(in_patches, setup.face_count);
-    // The nearest part axis and the angle to it.
-    const double c[3] = {setup.direction.x, setup.direction.y, setup.direction.z};
+    // The nearest axis of the part's frame and the angle to it.
+    const double c[3] = {Dot(setup.direction, plan.part_frame.x), Dot(setup.direction, plan.part_frame.y),
+                         Dot(setup.direction, plan.part_frame.z)};
     double largest = 0;
     for (double x : c) largest = std::max(largest, std::abs(x));
     EXPECT_NEAR(std::cos(setup.axis_angle), largest, 1e-9) << "setup " << k;
+    EXPECT_NEAR(Dot(Cross(plan.part_frame.x, plan.part_frame.y), plan.part_frame.z), 1.0, 1e-12);
     ASSERT_EQ(setup.nearest_axis.size(), 2u);
     const int axis = setup.nearest_axis[1] - 'X';
     EXPECT_EQ(std::abs(c[axis]), largest);

@@ -1,0 +1,122 @@
+#include "core/plan/part_frame.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <unordered_map>
+
+#include "core/plan/face_assignment.h"
+
+namespace sp {
+namespace {
+
+struct Region {
+  Vec3 seed;  // normal of the region's first (largest) face
+  Vec3 sum;   // area-weighted normal sum
+  double area = 0.0;
+};
+
+// Cells of side 2 kFrameGroupAngle on each coordinate of the unit normal: a normal within
+// kFrameGroupAngle of a seed lies in the seed's cell or a neighbouring one. The grid only finds
+// candidates; the angle test decides, so the grouping does not depend on the file's axes.
+constexpr double kCell = 2 * kFrameGroupAngle;
+
+int64_t CellCoord(double c) { return static_cast<int64_t>(std::floor((c + 1.0) / kCell)); }
+
+uint64_t CellKey(int64_t i, int64_t j, int64_t k) {
+  return (static_cast<uint64_t>(i) << 42) ^ (static_cast<uint64_t>(j) << 21) ^ static_cast<uint64_t>(k);
+}
+
+}  // namespace
+
+PartFrame ComputePartFrame(const FaceFrame& faces) {
+  PartFrame frame;
+  std::vector<uint32_t> order;
+  double total = 0.0;
+  for (size_t f = 0; f < faces.areas.size(); ++f) {
+    if (!faces.valid[f] || !(faces.areas[f] > 0)) continue;
+    order.push_back(static_cast<uint32_t>(f));
+    total += faces.areas[f];
+  }
+  if (order.empty()) return frame;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return faces.areas[a] > faces.areas[b]; });
+  const double cos_group = std::cos(kFrameGroupAngle);
+  std::vector<Region> regions;
+  std::unordered_map<uint64_t, std::vector<int32_t>> seeds_in_cell;
+  for (const uint32_t f : order) {
+    const Vec3& n = faces.normals[f];
+    const int64_t ci = CellCoord(n.x), cj = CellCoord(n.y), ck = CellCoord(n.z);
+    int32_t joined = -1;
+    // The earliest seed within the angle (seeds are in face order, so the lowest index).
+    for (int64_t di = -1; di <= 1; ++di) {
+      for (int64_t dj = -1; dj <= 1; ++dj) {
+        for (int64_t dk = -1; dk <= 1; ++dk) {
+          const auto it = seeds_in_cell.find(CellKey(ci + di, cj + dj, ck + dk));
+          if (it == seeds_in_cell.end()) continue;
+          for (const int32_t r : it->second) {
+            if ((joined < 0 || r < joined) && Dot(regions[r].seed, n) >= cos_group) joined = r;
+          }
+        }
+      }
+    }
+    if (joined < 0) {
+      joined = static_cast<int32_t>(regions.size());
+      regions.push_back({n, {0, 0, 0}, 0.0});
+      seeds_in_cell[CellKey(ci, cj, ck)].push_back(joined);
+    }
+    regions[joined].sum += faces.areas[f] * n;
+    regions[joined].area += faces.areas[f];
+  }
+  std::vector<int32_t> large;
+  for (size_t r = 0; r < regions.size(); ++r) {
+    if (regions[r].area >= kFramePlanarShare * total && Norm(regions[r].sum) > 0) {
+      large.push_back(static_cast<int32_t>(r));
+    }
+  }
+  if (large.empty()) return frame;  // no planar faces to go by: the file's axes
+  std::stable_sort(large.begin(), large.end(), [&](int32_t a, int32_t b) { return regions[a].area > regions[b].area; });
+  const Vec3 z = Normalized(regions[large[0]].sum);
+  Vec3 x{0, 0, 0};
+  const double cos_second = std::cos(kFrameSecondAxisAngle);
+  for (size_t k = 1; k < large.size(); ++k) {
+    const Vec3 n = Normalized(regions[large[k]].sum);
+    if (std::abs(Dot(n, z)) <= cos_second) {
+      x = Normalized(n - z * Dot(n, z));
+      break;
+    }
+  }
+  if (SquaredNorm(x) == 0.0) {
+    // One planar direction only (a disc, a dome on a flat base): the file axis least aligned
+    // with z gives x, the rest of the frame turning about z is the part's own freedom.
+    const Vec3 axes[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    int least = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (std::abs(Dot(axes[k], z)) < std::abs(Dot(axes[least], z))) least = k;
+    }
+    x = Normalized(axes[least] - z * Dot(axes[least], z));
+  }
+  frame.z = z;
+  frame.x = x;
+  frame.y = Normalized(Cross(z, x));
+  frame.from_planar_faces = true;
+  return frame;
+}
+
+double NearestFrameAxis(const PartFrame& frame, const Vec3& d, std::string* name) {
+  const Vec3 axes[3] = {frame.x, frame.y, frame.z};
+  int best = 0;
+  double best_c = Dot(d, axes[0]);
+  for (int k = 1; k < 3; ++k) {
+    const double c = Dot(d, axes[k]);
+    if (std::abs(c) > std::abs(best_c)) best = k, best_c = c;
+  }
+  *name = std::string(best_c < 0 ? "-" : "+") + "XYZ"[best];
+  return AngleBetween(d, best_c < 0 ? axes[best] * -1.0 : axes[best]);
+}
+
+std::vector<Vec3> FrameAxisDirections(const PartFrame& frame) {
+  return {frame.x, frame.x * -1.0, frame.y, frame.y * -1.0, frame.z, frame.z * -1.0};
+}
+
+}  // namespace sp
