@@ -15,7 +15,34 @@ struct Region {
   Vec3 seed;  // normal of the region's first (largest) face
   Vec3 sum;   // area-weighted normal sum
   double area = 0.0;
+  // Area-weighted sums of the faces' offsets o = seed . (centroid - vertex mean) and of o^2: a
+  // region of several parallel planes (a top face and a pocket floor) has a spread of offsets.
+  double offset_sum = 0.0;
+  double offset2_sum = 0.0;
+  int64_t faces = 0;
+  double Spread() const {
+    const double mean = offset_sum / area;
+    return std::max(0.0, offset2_sum / area - mean * mean);
+  }
 };
+
+// Areas (and spreads) this close relative to each other are equal: a part turned and rounded to
+// float changes them by about 1e-7 relative, and which of two equal regions comes first must not
+// be decided by that.
+constexpr double kFrameTieRelative = 1e-5;
+
+bool Tied(double a, double b) { return std::abs(a - b) <= kFrameTieRelative * std::max(std::abs(a), std::abs(b)); }
+
+// Region a before region b: larger area; among equal areas, the larger spread of offsets (the
+// side with the features of a part whose opposite sides are equally large), then more faces;
+// then the earlier seed (a true symmetry, or round-off).
+bool Before(const Region& a, int32_t ia, const Region& b, int32_t ib, double size2) {
+  if (!Tied(a.area, b.area)) return a.area > b.area;
+  const double sa = a.Spread(), sb = b.Spread();
+  if (std::abs(sa - sb) > kFrameTieRelative * size2) return sa > sb;
+  if (a.faces != b.faces) return a.faces > b.faces;
+  return ia < ib;
+}
 
 // Cells of side 2 kFrameGroupAngle on each coordinate of the unit normal: a normal within
 // kFrameGroupAngle of a seed lies in the seed's cell or a neighbouring one. The grid only finds
@@ -40,6 +67,11 @@ PartFrame ComputePartFrame(const FaceFrame& faces) {
     total += faces.areas[f];
   }
   if (order.empty()) return frame;
+  Vec3 mean{0, 0, 0};
+  for (const uint32_t f : order) mean += faces.centroids[f];
+  mean = mean * (1.0 / static_cast<double>(order.size()));
+  double size2 = 0.0;  // squared size of the part, the scale of the offsets' spread
+  for (const uint32_t f : order) size2 = std::max(size2, SquaredNorm(faces.centroids[f] - mean));
   std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return faces.areas[a] > faces.areas[b]; });
   const double cos_group = std::cos(kFrameGroupAngle);
   std::vector<Region> regions;
@@ -65,8 +97,13 @@ PartFrame ComputePartFrame(const FaceFrame& faces) {
       regions.push_back({n, {0, 0, 0}, 0.0});
       seeds_in_cell[CellKey(ci, cj, ck)].push_back(joined);
     }
-    regions[joined].sum += faces.areas[f] * n;
-    regions[joined].area += faces.areas[f];
+    Region& r = regions[joined];
+    const double o = Dot(r.seed, faces.centroids[f] - mean);
+    r.sum += faces.areas[f] * n;
+    r.area += faces.areas[f];
+    r.offset_sum += faces.areas[f] * o;
+    r.offset2_sum += faces.areas[f] * o * o;
+    ++r.faces;
   }
   std::vector<int32_t> large;
   for (size_t r = 0; r < regions.size(); ++r) {
@@ -75,16 +112,23 @@ PartFrame ComputePartFrame(const FaceFrame& faces) {
     }
   }
   if (large.empty()) return frame;  // no planar faces to go by: the file's axes
-  std::stable_sort(large.begin(), large.end(), [&](int32_t a, int32_t b) { return regions[a].area > regions[b].area; });
-  const Vec3 z = Normalized(regions[large[0]].sum);
-  Vec3 x{0, 0, 0};
-  const double cos_second = std::cos(kFrameSecondAxisAngle);
-  for (size_t k = 1; k < large.size(); ++k) {
-    const Vec3 n = Normalized(regions[large[k]].sum);
-    if (std::abs(Dot(n, z)) <= cos_second) {
-      x = Normalized(n - z * Dot(n, z));
-      break;
+  // The first region by Before(), among those `allowed`, by a scan (Before's tolerance is not a
+  // strict ordering, so no sort).
+  auto first = [&](auto allowed) {
+    int32_t best = -1;
+    for (const int32_t r : large) {
+      if (allowed(r) && (best < 0 || Before(regions[r], r, regions[best], best, size2))) best = r;
     }
+    return best;
+  };
+  const int32_t z_region = first([](int32_t) { return true; });
+  const Vec3 z = Normalized(regions[z_region].sum);
+  const double cos_second = std::cos(kFrameSecondAxisAngle);
+  const int32_t x_region = first([&](int32_t r) { return std::abs(Dot(Normalized(regions[r].sum), z)) <= cos_second; });
+  Vec3 x{0, 0, 0};
+  if (x_region >= 0) {
+    const Vec3 n = Normalized(regions[x_region].sum);
+    x = Normalized(n - z * Dot(n, z));
   }
   if (SquaredNorm(x) == 0.0) {
     // One planar direction only (a disc, a dome on a flat base): the file axis least aligned

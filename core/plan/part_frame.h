@@ -34,8 +34,11 @@ inline constexpr double kFrameSecondAxisAngle = 0.2;
 
 // z: the area-weighted mean normal of the largest planar region (faces by area, largest first,
 // ties by index, each joining the region of the first earlier seed within kFrameGroupAngle);
-// x: the next largest region's normal far enough from the line of z, made orthogonal to z (when
-// there is none, the file axis least aligned with z, made orthogonal); y = z cross x. Every rule
+// x: the largest region's normal far enough from the line of z, made orthogonal to z (when
+// there is none, the file axis least aligned with z, made orthogonal); y = z cross x. Regions
+// whose areas agree to 1e-5 relative (a box's opposite faces) are ordered by the spread of
+// their faces' offsets along the normal (the side with a pocket floor or a step first), then by
+// face count. Every rule
 // uses areas, angles and face order only, so a turned part gets the turned frame (up to the
 // choices among regions of equal area, which a symmetric part such as a cube has several of).
 // Cost: O(#F log #F) for the sort, one hash lookup per face.
