@@ -274,6 +274,10 @@ void SetupPlanToProto(const SetupPlan& plan, v1::SetupPlan* out) {
   out->set_unreachable_area(plan.unreachable_area);
   out->mutable_unreachable_faces()->Add(plan.unreachable_faces.begin(), plan.unreachable_faces.end());
   for (const Vec3& d : plan.unrefined_directions) Vec3ToProto(d, out->add_unrefined_directions());
+  Vec3ToProto(plan.part_frame.x, out->mutable_part_frame()->mutable_x());
+  Vec3ToProto(plan.part_frame.y, out->mutable_part_frame()->mutable_y());
+  Vec3ToProto(plan.part_frame.z, out->mutable_part_frame()->mutable_z());
+  out->mutable_part_frame()->set_from_planar_faces(plan.part_frame.from_planar_faces);
   out->set_unrefined_served_quality(plan.unrefined_served_quality);
   out->set_unrefined_coverage(plan.unrefined_coverage);
   out->set_mhp_feasible(plan.mhp_feasible);
@@ -339,6 +343,12 @@ absl::StatusOr<SetupPlan> SetupPlanFromProto(const v1::SetupPlan& plan) {
     s.exclusive_area = p.exclusive_area();
     s.exclusive_faces = ToVector<int32_t>(p.exclusive_faces());
     out.setups.push_back(std::move(s));
+  }
+  if (plan.has_part_frame()) {
+    out.part_frame.x = Vec3FromProto(plan.part_frame().x());
+    out.part_frame.y = Vec3FromProto(plan.part_frame().y());
+    out.part_frame.z = Vec3FromProto(plan.part_frame().z());
+    out.part_frame.from_planar_faces = plan.part_frame().from_planar_faces();
   }
   out.face_setup = ToVector<int32_t>(plan.face_setup());
   out.face_scallop_height = ToVector<double>(plan.face_scallop_height());

@@ -53,6 +53,7 @@ SetupPlan RandomPlan(std::mt19937_64& rng) {
   for (int f = n(rng); f > 0; --f) plan.unreachable_faces.push_back(static_cast<int32_t>(rng()));
   for (int d = n(rng); d > 0; --d) plan.unrefined_directions.push_back({u(rng), u(rng), u(rng)});
   plan.unrefined_served_quality = u(rng);
+  plan.part_frame = {{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, rng() % 2 == 0};
   plan.unrefined_coverage = u(rng);
   plan.mhp_feasible = rng() % 2;
   plan.mhp_note = plan.mhp_feasible ? "" : "no split with non-empty duals";
@@ -116,6 +117,10 @@ void ExpectSame(const SetupPlan& a, const SetupPlan& b) {
   EXPECT_EQ(a.unreachable_faces, b.unreachable_faces);
   EXPECT_EQ(a.unrefined_directions, b.unrefined_directions);
   EXPECT_EQ(a.unrefined_served_quality, b.unrefined_served_quality);
+  EXPECT_EQ(a.part_frame.x, b.part_frame.x);
+  EXPECT_EQ(a.part_frame.y, b.part_frame.y);
+  EXPECT_EQ(a.part_frame.z, b.part_frame.z);
+  EXPECT_EQ(a.part_frame.from_planar_faces, b.part_frame.from_planar_faces);
   EXPECT_EQ(a.unrefined_coverage, b.unrefined_coverage);
   EXPECT_EQ(a.mhp_feasible, b.mhp_feasible);
   EXPECT_EQ(a.mhp_note, b.mhp_note);
