@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Plan quality of turned copies (docs/QUALITY.md, "Turned copies"): each part, and three copies of
+# it turned by bench/plan/turn_mesh.py's fixed rotations (and moved) and written as float32 binary
+# STL, through bench/plan/quality_table.sh (the gap to the best pair of each copy), then per copy
+# its difference to the unturned part's plan.
+#   bench/plan/turned_quality_table.sh [BUILD_DIR] PART...
+# Environment as quality_table.sh (SP_QUALITY_RADII, SP_QUALITY_CANDIDATES, SP_QUALITY_PLAN_ARGS).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=build
+if [[ $# -gt 0 && -d "$1" ]]; then
+  build=$1
+  shift
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+parts=()
+for part in "$@"; do
+  name=$(basename "$part")
+  stem=${name%.*}
+  mkdir -p "$work/$stem"
+  cp "$part" "$work/$stem/$name"
+  parts+=("$work/$stem/$name")
+  for k in 1 2 3; do
+    /usr/bin/python3 bench/plan/turn_mesh.py "$part" "$work/$stem/${stem}_turned$k.stl" "$k" >/dev/null
+    parts+=("$work/$stem/${stem}_turned$k.stl")
+  done
+done
+SP_QUALITY_PARTS="${parts[*]}" bench/plan/quality_table.sh "$build" | tee "$work/table.md"
+echo
+echo "| part | ball radius (of diagonal) | turned copy | coverage change (points) | Q ratio to the unturned plan | coverage gap to the best pair (points) |"
+echo "|---|---|---|---:|---:|---:|"
+/usr/bin/python3 - "$work/table.md" <<'PY'
+import re, sys
+rows = [l.split("|")[1:-1] for l in open(sys.argv[1]) if l.startswith("| ") and not l.startswith("| part")]
+base = {}
+def num(s):
+    return float(re.sub(r"[^0-9.+-]", "", s))
+for r in rows:
+    c = [x.strip() for x in r]
+    label, radius = c[0], c[1]
+    m = re.match(r"(.*)_turned(\d)\.stl$", label)
+    if not m:
+        base[(re.sub(r"\.[^.]*$", "", label), radius)] = c
+        continue
+    b = base.get((m.group(1), radius))
+    if b is None or not c[4].endswith("%") or not b[4].endswith("%"):
+        continue
+    dcov = num(c[4]) - num(b[4])
+    ratio = num(c[5]) / num(b[5]) if num(b[5]) > 0 else float("nan")
+    print(f"| {m.group(1)} | {radius} | {m.group(2)} | {dcov:+.2f} | {ratio:.4f} | {c[8]} |")
+PY
