@@ -1,10 +1,11 @@
 #include "core/plan/part_frame.h"
 
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 
 #include "core/plan/face_assignment.h"
 
@@ -49,8 +50,6 @@ bool Before(const Region& a, int32_t ia, const Region& b, int32_t ib, double siz
 // candidates; the angle test decides, so the grouping does not depend on the file's axes.
 constexpr double kCell = 2 * kFrameGroupAngle;
 
-int64_t CellCoord(double c) { return static_cast<int64_t>(std::floor((c + 1.0) / kCell)); }
-
 uint64_t CellKey(int64_t i, int64_t j, int64_t k) {
   return (static_cast<uint64_t>(i) << 42) ^ (static_cast<uint64_t>(j) << 21) ^ static_cast<uint64_t>(k);
 }
@@ -72,30 +71,57 @@ PartFrame ComputePartFrame(const FaceFrame& faces) {
   mean = mean * (1.0 / static_cast<double>(order.size()));
   double size2 = 0.0;  // squared size of the part, the scale of the offsets' spread
   for (const uint32_t f : order) size2 = std::max(size2, SquaredNorm(faces.centroids[f] - mean));
-  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return faces.areas[a] > faces.areas[b]; });
+  // Largest area first, ties by index: a total order, so the parallel sort is deterministic.
+  tbb::parallel_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return faces.areas[a] != faces.areas[b] ? faces.areas[a] > faces.areas[b] : a < b;
+  });
   const double cos_group = std::cos(kFrameGroupAngle);
   std::vector<Region> regions;
-  std::unordered_map<uint64_t, std::vector<int32_t>> seeds_in_cell;
+  // Seeds by cell: an open-addressing table (linear probing, at most half full) from a cell's
+  // key to its latest seed, and per seed the cell's previous one (-1 ends). Curved parts start a
+  // region at nearly every face, so the table avoids a node allocation per region.
+  size_t capacity = 16;
+  while (capacity < 2 * order.size()) capacity *= 2;
+  constexpr uint64_t kNoKey = ~uint64_t{0};
+  std::vector<uint64_t> table_key(capacity, kNoKey);
+  std::vector<int32_t> table_seed(capacity, -1);
+  auto slot_of = [&](uint64_t key) {
+    size_t at = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & (capacity - 1);
+    while (table_key[at] != kNoKey && table_key[at] != key) at = (at + 1) & (capacity - 1);
+    return at;
+  };
+  std::vector<int32_t> previous_seed;
+  regions.reserve(order.size() / 8 + 16);
+  previous_seed.reserve(order.size() / 8 + 16);
   for (const uint32_t f : order) {
     const Vec3& n = faces.normals[f];
-    const int64_t ci = CellCoord(n.x), cj = CellCoord(n.y), ck = CellCoord(n.z);
+    // A seed within kFrameGroupAngle differs by less than half a cell in each coordinate, so it
+    // is in n's cell or the neighbour on the nearer side: 8 cells, not 27.
+    int64_t cell[3], side[3];
+    for (int a = 0; a < 3; ++a) {
+      const double u = (n[a] + 1.0) / kCell;
+      cell[a] = static_cast<int64_t>(std::floor(u));
+      side[a] = u - static_cast<double>(cell[a]) < 0.5 ? -1 : 1;
+    }
     int32_t joined = -1;
     // The earliest seed within the angle (seeds are in face order, so the lowest index).
-    for (int64_t di = -1; di <= 1; ++di) {
-      for (int64_t dj = -1; dj <= 1; ++dj) {
-        for (int64_t dk = -1; dk <= 1; ++dk) {
-          const auto it = seeds_in_cell.find(CellKey(ci + di, cj + dj, ck + dk));
-          if (it == seeds_in_cell.end()) continue;
-          for (const int32_t r : it->second) {
-            if ((joined < 0 || r < joined) && Dot(regions[r].seed, n) >= cos_group) joined = r;
-          }
-        }
+    for (int corner = 0; corner < 8; ++corner) {
+      const uint64_t key = CellKey(cell[0] + (corner & 1 ? side[0] : 0), cell[1] + (corner & 2 ? side[1] : 0),
+                                   cell[2] + (corner & 4 ? side[2] : 0));
+      const size_t at = slot_of(key);
+      if (table_key[at] == kNoKey) continue;
+      for (int32_t r = table_seed[at]; r >= 0; r = previous_seed[r]) {
+        if ((joined < 0 || r < joined) && Dot(regions[r].seed, n) >= cos_group) joined = r;
       }
     }
     if (joined < 0) {
       joined = static_cast<int32_t>(regions.size());
       regions.push_back({n, {0, 0, 0}, 0.0});
-      seeds_in_cell[CellKey(ci, cj, ck)].push_back(joined);
+      const uint64_t key = CellKey(cell[0], cell[1], cell[2]);
+      const size_t at = slot_of(key);
+      table_key[at] = key;
+      previous_seed.push_back(table_seed[at]);
+      table_seed[at] = joined;
     }
     Region& r = regions[joined];
     const double o = Dot(r.seed, faces.centroids[f] - mean);
