@@ -12,7 +12,8 @@
 # planar normals; SP_QUALITY_RADII (default "0.005 0.02"); SP_QUALITY_PARTS (default all) a
 # space-separated list of paths or gen:NAME to run instead; SP_QUALITY_PLAN_ARGS extra `plan`
 # options (e.g. "--setups auto": every setup of the plan is scored, against the pairs and against
-# the area reachable from any candidate).
+# the area reachable from any candidate); SP_QUALITY_DIAGONAL the length the radii are fractions of
+# (default each part's bounding-box diagonal; turned copies of a part use the unturned one's).
 # Prints a markdown table on stdout; rows that miss the target are marked.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -71,7 +72,7 @@ for part in "${parts[@]}"; do
   fi
   solid_count=$(/usr/bin/python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1])).get("source", {}).get("solids", [])))' "$work/info.json")
   ((solid_count > 1)) && label="$label (all solids)"
-  diagonal=$(/usr/bin/python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["bbox_diagonal"]))' "$work/info.json")
+  diagonal=${SP_QUALITY_DIAGONAL:-$(/usr/bin/python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["bbox_diagonal"]))' "$work/info.json")}
   for fraction in $radii; do
     radius=$(/usr/bin/python3 -c "import sys; print('%.4g' % (float(sys.argv[1]) * float(sys.argv[2])))" "$fraction" "$diagonal")
     plan_json="$work/plan.json"

@@ -14,25 +14,37 @@ if [[ $# -gt 0 && -d "$1" ]]; then
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-parts=()
+: >"$work/table.md"
+first=1
 for part in "$@"; do
   name=$(basename "$part")
   stem=${name%.*}
   mkdir -p "$work/$stem"
   cp "$part" "$work/$stem/$name"
-  parts+=("$work/$stem/$name")
+  group=("$work/$stem/$name")
   for k in 1 2 3; do
     /usr/bin/python3 bench/plan/turn_mesh.py "$part" "$work/$stem/${stem}_turned$k.stl" "$k" >/dev/null
-    parts+=("$work/$stem/${stem}_turned$k.stl")
+    group+=("$work/$stem/${stem}_turned$k.stl")
   done
+  # The same ball for every copy: radii are fractions of the unturned part's diagonal (a turned
+  # copy's bounding box is larger).
+  diagonal=$("$build"/client/setup-planner mesh-info "$part" --weld-tolerance 1e-6 --json |
+    /usr/bin/python3 -c 'import json,sys; print(repr(json.load(sys.stdin)["bbox_diagonal"]))')
+  SP_QUALITY_DIAGONAL=$diagonal SP_QUALITY_PARTS="${group[*]}" bench/plan/quality_table.sh "$build" >"$work/part.md"
+  if ((first)); then
+    cat "$work/part.md"
+    first=0
+  else
+    tail -n +3 "$work/part.md"
+  fi
+  tail -n +3 "$work/part.md" >>"$work/table.md"
 done
-SP_QUALITY_PARTS="${parts[*]}" bench/plan/quality_table.sh "$build" | tee "$work/table.md"
 echo
 echo "| part | ball radius (of diagonal) | turned copy | coverage change (points) | Q ratio to the unturned plan | coverage gap to the best pair (points) |"
 echo "|---|---|---|---:|---:|---:|"
 /usr/bin/python3 - "$work/table.md" <<'PY'
 import re, sys
-rows = [l.split("|")[1:-1] for l in open(sys.argv[1]) if l.startswith("| ") and not l.startswith("| part")]
+rows = [l.split("|")[1:-1] for l in open(sys.argv[1]) if l.startswith("| ")]
 base = {}
 def num(s):
     return float(re.sub(r"[^0-9.+-]", "", s))
