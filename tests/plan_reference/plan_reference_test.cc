@@ -4,6 +4,7 @@
 // the brute-force geometric twin of the oracle; and the generated parts' known answers.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -234,25 +235,43 @@ INSTANTIATE_TEST_SUITE_P(GeneratedParts, KnownAnswers,
                                   std::to_string(static_cast<int>(info.param.radius * 10));
                          });
 
-// A rotated copy: the candidates include the rotated part's planar normals, so the best pair
-// rotates with the part. The rotation is a cyclic permutation of the axes, which is exact in
-// floating point: under a general rotation a wall's grazing d . n = 0 becomes a rounding-error
-// sign and the oracle's d . n >= 0 test drops about half of such walls (docs/QUALITY.md).
-TEST(KnownAnswers, BestPairRotatesWithThePart) {
-  TriangleMesh mesh = Part("pocket_hole", 1);
-  auto rotate = [](const Vec3& v) { return Vec3{v.z, v.x, v.y}; };  // X -> Y -> Z -> X
-  for (Vec3& v : mesh.vertices) v = rotate(v);
-  for (const double radius : {0.0, 1.0}) {
-    const auto oracle = Oracle(mesh, radius);
-    ASSERT_NE(oracle, nullptr);
-    const std::vector<Vec3> dirs = CandidateDirections(mesh, {}, {.spread = 60});
-    auto table = BuildFaceReachTable(*oracle, mesh, {}, dirs);
-    ASSERT_TRUE(table.ok());
-    const BestPair best = SearchBestPair(*table);
-    const Vec3 up = rotate({0, 0, 1}), side = rotate({0, -1, 0});
-    const Vec3 d1 = dirs[best.best.first], d2 = dirs[best.best.second];
-    EXPECT_TRUE((d1 == up && d2 == side) || (d1 == side && d2 == up)) << radius;
-    EXPECT_NEAR(best.best.score.coverage_area, table->reachable_area, 1e-9 * table->total_area);
+// A turned copy: the candidates include the turned part's planar normals, so the best pair turns
+// with the part. A cyclic permutation of the axes is exact in floating point; a general rotation,
+// its coordinates rounded to float as a binary STL stores them, makes a wall's grazing d . n = 0 a
+// rounding error of either sign, which condition 1's tolerance (docs/ACCESSIBILITY.md) accepts:
+// the best pair still reaches everything reachable, as on the unturned part.
+TEST(KnownAnswers, BestPairTurnsWithThePart) {
+  const double c = std::cos(0.7), s = std::sin(0.7), c2 = std::cos(0.4), s2 = std::sin(0.4);
+  const std::vector<std::function<Vec3(const Vec3&)>> turns = {
+      [](const Vec3& v) {
+        return Vec3{v.z, v.x, v.y};
+      },                    // X -> Y -> Z -> X
+      [=](const Vec3& v) {  // 0.7 rad about Z, then 0.4 rad about X
+        const Vec3 w{c * v.x - s * v.y, s * v.x + c * v.y, v.z};
+        return Vec3{w.x, c2 * w.y - s2 * w.z, s2 * w.y + c2 * w.z};
+      }};
+  for (size_t t = 0; t < turns.size(); ++t) {
+    TriangleMesh mesh = Part("pocket_hole", 1);
+    for (Vec3& v : mesh.vertices) {
+      const Vec3 w = turns[t](v);
+      v = {static_cast<float>(w.x), static_cast<float>(w.y), static_cast<float>(w.z)};
+    }
+    for (const double radius : {0.0, 1.0}) {
+      const auto oracle = Oracle(mesh, radius);
+      ASSERT_NE(oracle, nullptr);
+      const std::vector<Vec3> dirs = CandidateDirections(mesh, {}, {.spread = 60});
+      auto table = BuildFaceReachTable(*oracle, mesh, {}, dirs);
+      ASSERT_TRUE(table.ok());
+      const BestPair best = SearchBestPair(*table);
+      const Vec3 up = turns[t]({0, 0, 1}), side = turns[t]({0, -1, 0});
+      const Vec3 d1 = dirs[best.best.first], d2 = dirs[best.best.second];
+      const double straight = std::max(AngleBetween(d1, up), AngleBetween(d2, side));
+      const double crossed = std::max(AngleBetween(d1, side), AngleBetween(d2, up));
+      EXPECT_LT(std::min(straight, crossed), 1e-5) << "turn " << t << " r " << radius;
+      EXPECT_NEAR(best.best.score.coverage_area, table->reachable_area, 1e-9 * table->total_area)
+          << "turn " << t << " r " << radius;
+      EXPECT_NEAR(table->reachable_area, table->total_area, 1e-9 * table->total_area);
+    }
   }
 }
 
