@@ -1,6 +1,6 @@
 sp_test(plan_test
   SOURCES plan_setups_test.cc setup_geometry_test.cc face_assignment_test.cc coverage_first_test.cc
-          direction_search_test.cc part_frame_test.cc
+          direction_search_test.cc part_frame_test.cc placement_test.cc
   DEPS core_plan core_render core_mesh)
 sp_test(plan_cli_test
   SOURCES plan_cli_test.cc
