@@ -164,6 +164,11 @@ nlohmann::json PageData(const TriangleMesh& mesh, const SetupPlan& plan, const P
                             {"mhp_feasible", plan.mhp_feasible},
                             {"mhp_note", plan.mhp_note}};
   if (options.stepover > 0) summary["stepover"] = options.stepover;
+  // The part's own axes, which the setups' nearest axes name (file coordinates).
+  summary["part_frame"] = {{"x", VecJson(plan.part_frame.x)},
+                           {"y", VecJson(plan.part_frame.y)},
+                           {"z", VecJson(plan.part_frame.z)},
+                           {"from_planar_faces", plan.part_frame.from_planar_faces}};
 
   nlohmann::json data = {
       {"format", 1},

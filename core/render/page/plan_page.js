@@ -352,6 +352,13 @@
     if (typeof s.objective === 'number') lines.push(['objective E', num(s.objective, 6)]);
     if (data.summary.tool_radius > 0) lines.push(['tool radius', num(data.summary.tool_radius)]);
     if (data.summary.stepover > 0) lines.push(['stepover', num(data.summary.stepover)]);
+    const frame = data.summary.part_frame;
+    if (frame && Array.isArray(frame.x)) {
+      // The axes the setups' "nearest axis" names, in the file's coordinates.
+      const v = a => '(' + a.map(c => c.toFixed(3)).join(', ') + ')';
+      lines.push(['part axes', 'X ' + v(frame.x) + ' Y ' + v(frame.y) + ' Z ' + v(frame.z) +
+        (frame.from_planar_faces ? '' : ' (the file\'s: no planar faces)')]);
+    }
     const box = document.getElementById('summary');
     box.textContent = '';
     box.appendChild(el('div', { class: 'muted', text: 'showing: ' + plan.name }));
