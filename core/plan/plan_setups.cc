@@ -140,7 +140,7 @@ absl::StatusOr<Shortlist> ShortlistPlans(const PlanScene& scene, PlanCache& cach
   clock.Begin("search");
   std::vector<Vec3> engine = {mhp.directions[0], mhp.directions[1]};
   for (const Vec3& d : mhp.more_directions) engine.push_back(d);
-  SP_ASSIGN_OR_RETURN(std::vector<Vec3> frame, plan_internal::FrameDirections(scene.faces, stop));
+  SP_ASSIGN_OR_RETURN(std::vector<Vec3> frame, plan_internal::FrameDirections(scene.faces, scene.part_frame, stop));
   SP_ASSIGN_OR_RETURN(out.cands, plan_internal::BuildCandidates(scene, cache, frame, engine, stop));
   std::vector<std::vector<int>> picks = SamplePlans(scene, out.cands, options, stop);
   SP_RETURN_IF_ERROR(stop.Check());
@@ -272,7 +272,8 @@ absl::StatusOr<Unreachable> FindUnreachable(const PlanScene& scene, PlanCache& c
 
 // The distinct runners-up of the ranking, up to options.alternatives.
 std::vector<PlanAlternative> ListAlternatives(const Choice& choice, const Shortlisted& chosen,
-                                              const PlanOptions& options, double total_area) {
+                                              const PlanOptions& options, const PartFrame& part_frame,
+                                              double total_area) {
   std::vector<PlanAlternative> out;
   std::vector<std::vector<Vec3>> listed;
   for (size_t k : choice.order) {
@@ -282,7 +283,7 @@ std::vector<PlanAlternative> ListAlternatives(const Choice& choice, const Shortl
     for (const auto& other : listed) distinct = distinct && plan_internal::DistinctPlans(s.directions, other);
     if (!distinct) continue;
     listed.push_back(s.directions);
-    out.push_back(plan_internal::MakeAlternative(s.directions, s.frame, s.faces, total_area));
+    out.push_back(plan_internal::MakeAlternative(part_frame, s.directions, s.frame, s.faces, total_area));
   }
   return out;
 }
@@ -361,10 +362,11 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   // The last ray is cast: the scenes go before FillSetups allocates its edge table and patches,
   // which would otherwise sit on top of them at the plan's peak memory.
   scene.oracle.reset();
+  plan.part_frame = scene.part_frame;
   SP_RETURN_IF_ERROR(
       plan_internal::FillSetups(loaded, scene.faces, options, chosen.directions, chosen.frame, face_rows, stop, plan));
   plan.objective = plan_internal::ClusterObjective(duals, chosen.directions, &plan.clusters);
-  if (options.alternatives > 0) plan.alternatives = ListAlternatives(choice, chosen, options, plan.total_area);
+  if (options.alternatives > 0) plan.alternatives = ListAlternatives(choice, chosen, options, plan.part_frame, plan.total_area);
   if (!chosen.directions.empty()) plan.selection_note = SelectionNote(shortlist, choice, chosen, scene);
   plan.stats.rays = scene.visibility_rays + cache.rays;
   clock.End();

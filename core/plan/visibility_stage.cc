@@ -35,7 +35,7 @@ absl::Status ComputeCones(PlanScene& ctx, const DirectionSet& directions, int di
     // ball already overlaps the part.
     for (size_t s = 0; s < maps.size(); ++s) {
       if (!maps[s].start_clear) continue;
-      for (const Vec3& d : directions.directions()) ctx.visibility_rays += Dot(d, part.normals[s]) >= 0.0;
+      for (const Vec3& d : directions.directions()) ctx.visibility_rays += ctx.oracle->Facing(d, part.normals[s]);
     }
     SP_ASSIGN_OR_RETURN(std::vector<VisibilityCone> cones, FitVisibilityCones(maps, part, directions, stop));
     for (auto& c : cones) ctx.cones.push_back(std::move(c));
@@ -57,6 +57,7 @@ absl::StatusOr<PlanScene> RunVisibilityStage(const LoadedMesh& loaded, const Pla
   const std::vector<bool> valid = ValidFaceMask(loaded.report);
   clock.Begin("sample");
   scene.faces = MakeFaceFrame(loaded.mesh, valid);
+  scene.part_frame = ComputePartFrame(scene.faces);
   const int64_t valid_faces = std::count(valid.begin(), valid.end(), true);
   SamplingOptions sampling;
   sampling.seed = options.seed;
@@ -74,7 +75,9 @@ absl::StatusOr<PlanScene> RunVisibilityStage(const LoadedMesh& loaded, const Pla
 
   clock.Begin("visibility");
   const int direction_count = EffectiveDirections(options);
-  const DirectionSet directions(direction_count, 6);
+  // The sampled directions in the part's own frame, so that a turned part gets turned candidates.
+  const PartFrame& frame = scene.part_frame;
+  const DirectionSet directions(direction_count, 6, frame.x, frame.y, frame.z);
   SP_RETURN_IF_ERROR(ComputeCones(scene, directions, direction_count, clock, stop));
   clock.End();
   return scene;
