@@ -3,7 +3,7 @@
 add_subdirectory(memory)
 
 # The use cases: planning a part (the plan, its B-rep face results, its page).
-add_library(sp_app STATIC plan_part.cc)
+add_library(sp_app STATIC plan_part.cc users_file.cc)
 target_include_directories(sp_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sp_app PUBLIC core_cad core_plan PRIVATE core_render_page sp_options sp_sanitizers)
 

@@ -2,6 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "app/users_file.h"
 #include "client/mesh_json.h"
 #include "core/common/angles.h"
 #include "core/common/status_macros.h"
@@ -20,7 +21,7 @@ const std::set<std::string>& PartOptionSwitches() {
 }
 
 absl::StatusOr<PartLoadOptions> ParsePartLoadOptions(const Args& args) {
-  PartLoadOptions o = UsersOwnFileOptions();
+  PartLoadOptions o = app::UsersOwnFileOptions();
   SP_ASSIGN_OR_RETURN(o.mesh.weld.relative_tolerance, args.GetDouble("weld-tolerance", 0.0));
   SP_ASSIGN_OR_RETURN(o.step.deflection, args.GetDouble("deflection", 0.0));
   if (args.Has("deflection") && !(o.step.deflection > 0)) {

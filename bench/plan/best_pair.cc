@@ -22,6 +22,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "app/users_file.h"
 #include "bench/plan/best_pair_search.h"
 #include "bench/plan/candidate_directions.h"
 #include "bench/plan/face_reach_table.h"
@@ -170,7 +171,7 @@ void PrintSet(const char* label, const FaceReachTable& table, const std::vector<
 absl::Status Run(const Options& o) {
   // Every input the CLI reads, as it reads them (STEP and 3MF too, with the CLI's default
   // tessellation), so the table scores the same triangles the plan was made on.
-  PartLoadOptions load = UsersOwnFileOptions();
+  PartLoadOptions load = app::UsersOwnFileOptions();
   load.mesh.weld.relative_tolerance = o.weld_tolerance;
   load.step.all_solids = o.all_solids;
   SP_ASSIGN_OR_RETURN(const LoadedPart part, LoadPartFile(o.mesh, load));

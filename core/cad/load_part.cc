@@ -63,13 +63,6 @@ absl::StatusOr<LoadedPart> LoadPartBytes(absl::string_view bytes, MeshFormat for
   return out;
 }
 
-PartLoadOptions UsersOwnFileOptions() {
-  PartLoadOptions o;
-  o.step_worker.seconds = 0;
-  o.step_worker.memory_mb = 0;
-  return o;
-}
-
 absl::StatusOr<LoadedPart> LoadPartFile(const std::string& path, const PartLoadOptions& options,
                                         const StopToken& stop) {
   SP_ASSIGN_OR_RETURN(MeshFormat format, MeshFormatFromPath(path));

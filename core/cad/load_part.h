@@ -32,11 +32,6 @@ struct PartLoadOptions {
   StepWorkerLimits step_worker;
 };
 
-// The options for a file the user gave on the command line (the CLI, the bench tools): STEP is
-// read in a child process without time or memory limits, so a file that crashes OpenCASCADE 7.6.3
-// (a one-character typo in a point can) is an error message, not a crash.
-PartLoadOptions UsersOwnFileOptions();
-
 struct LoadedPart {
   LoadedMesh loaded;  // face i = triangle i of the reader's output
   PartSource source;  // source.triangle_face[i] = B-rep face of face i (STEP), else empty
