@@ -366,7 +366,8 @@ absl::StatusOr<SetupPlan> PlanSetups(const LoadedMesh& loaded, const PlanOptions
   SP_RETURN_IF_ERROR(
       plan_internal::FillSetups(loaded, scene.faces, options, chosen.directions, chosen.frame, face_rows, stop, plan));
   plan.objective = plan_internal::ClusterObjective(duals, chosen.directions, &plan.clusters);
-  if (options.alternatives > 0) plan.alternatives = ListAlternatives(choice, chosen, options, plan.part_frame, plan.total_area);
+  if (options.alternatives > 0)
+    plan.alternatives = ListAlternatives(choice, chosen, options, plan.part_frame, plan.total_area);
   if (!chosen.directions.empty()) plan.selection_note = SelectionNote(shortlist, choice, chosen, scene);
   plan.stats.rays = scene.visibility_rays + cache.rays;
   clock.End();
