@@ -16,11 +16,11 @@ cd "$(dirname "$0")/.."
 start=$(date +%s)
 binaries=(server_test server_mhp_test server_plan_test plan_test plan_cancel_test mhp_test common_test mesh_test
   visibility_test)
+# halt_on_error: the first report fails its test. second_deadlock_stack: both stacks of a
+# lock-order inversion. Set before the build: the build runs every binary once to list its tests.
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp}
 dir=$(SP_TSAN=1 SP_BUILD_BENCH=0 SP_TARGETS="${binaries[*]}" scripts/build.sh | tail -n 1)
 built=$(date +%s)
-# halt_on_error: the first report fails its test. second_deadlock_stack: both stacks of a
-# lock-order inversion.
-export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/sanitizers/tsan.supp}
 ctest --test-dir "$dir" --output-on-failure --no-tests=error -j"${SP_JOBS:-2}" --timeout 1800 \
   -R '^(server|plan|mhp|common|mesh|visibility)\.' "$@"
 echo "tsan.sh: build $((built - start)) s, tests $(($(date +%s) - built)) s"
