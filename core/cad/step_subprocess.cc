@@ -138,26 +138,19 @@ absl::StatusOr<CadTessellation> ReadStepInChild(absl::string_view bytes, const s
   while (::waitpid(pid, &wait_status, 0) < 0 && errno == EINTR) {
   }
   if (!stopped.ok()) return stopped;
-  if (timed_out) {
-    return PrefixMessage(
-        FieldMessage()
-            .Text(absl::StrCat("reading the STEP file took longer than the limit (", limits.seconds, " s, "))
-            .Field("step_worker.seconds")
-            .Text(")")
-            .Status(),
-        absl::StrCat(source_name, ": "));
-  }
+  // "<file>: reading the STEP file <what> the limit (S s, step_worker.seconds)".
+  auto over_time_limit = [&](const char* what) {
+    return PrefixMessage(FieldMessage()
+                             .Text(absl::StrCat("reading the STEP file ", what, " the limit (", limits.seconds, " s, "))
+                             .Field("step_worker.seconds")
+                             .Text(")")
+                             .Status(),
+                         absl::StrCat(source_name, ": "));
+  };
+  if (timed_out) return over_time_limit("took longer than");
   if (WIFSIGNALED(wait_status)) {
     const int sig = WTERMSIG(wait_status);
-    if (sig == SIGXCPU) {
-      return PrefixMessage(
-          FieldMessage()
-              .Text(absl::StrCat("reading the STEP file used more CPU time than the limit (", limits.seconds, " s, "))
-              .Field("step_worker.seconds")
-              .Text(")")
-              .Status(),
-          absl::StrCat(source_name, ": "));
-    }
+    if (sig == SIGXCPU) return over_time_limit("used more CPU time than");
     return Error(
         source_name,
         absl::StrCat("OpenCASCADE crashed reading the STEP file (signal ", sig, ", ", strsignal(sig),
